@@ -1,0 +1,19 @@
+//! helinav-core: the plain data every stage of helinav shares.
+//!
+//! Units follow SPEC.md §2: lengths in µm, time in s, angles in rad, field in mT,
+//! current in A. World frame: x right, y up, origin at the workspace's lower-left corner.
+//! Nothing here depends on any other helinav crate; every other crate may depend on this one.
+#![warn(missing_docs)]
+
+pub mod angle;
+pub mod calibration;
+pub mod plant;
+pub mod shape;
+
+pub use angle::wrap_angle;
+pub use calibration::Calibration;
+pub use plant::{Frame, FrameContent, ImageFrame, Plant, PlantError, PoseMeasurement};
+pub use shape::Shape;
+
+/// A point or vector in the world frame, µm.
+pub type Vec2 = [f64; 2];

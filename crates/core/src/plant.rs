@@ -1,0 +1,117 @@
+//! The `Plant` boundary of SPEC.md §1: everything above it (vision, control, supervisor)
+//! sees only coil-current commands going down and timestamped camera frames coming up.
+//! The digital twin implements it; so will a driver for real hardware. Nothing above this
+//! boundary may read simulator ground truth.
+
+use image::GrayImage;
+
+/// A grayscale camera frame, or the part of it that was captured.
+///
+/// A camera (or the twin's renderer) may deliver only a window of the full sensor: the
+/// window's top-left pixel is `origin_px` in full-frame pixel coordinates, and every pixel
+/// outside the window reads as `fill`. A full frame has `origin_px = (0, 0)` and
+/// `window` the size of the sensor. Pixel (column i, row j) of the full frame has its centre
+/// at image coordinates (i, j) (SPEC.md §2).
+#[derive(Debug, Clone)]
+pub struct ImageFrame {
+    /// Full sensor width, px.
+    pub width_px: u32,
+    /// Full sensor height, px.
+    pub height_px: u32,
+    /// Full-frame pixel coordinates (column, row) of the window's top-left pixel.
+    pub origin_px: (u32, u32),
+    /// The captured pixels (0 = black, 255 = white).
+    pub window: GrayImage,
+    /// Value of every pixel outside the window.
+    pub fill: u8,
+}
+
+impl ImageFrame {
+    /// A frame whose window is the whole sensor.
+    pub fn full(image: GrayImage) -> Self {
+        ImageFrame {
+            width_px: image.width(),
+            height_px: image.height(),
+            origin_px: (0, 0),
+            window: image,
+            fill: 255,
+        }
+    }
+
+    /// True when the window covers the whole sensor.
+    pub fn is_full(&self) -> bool {
+        self.origin_px == (0, 0)
+            && self.window.width() == self.width_px
+            && self.window.height() == self.height_px
+    }
+
+    /// Pixel value at full-frame coordinates (column `u`, row `v`).
+    pub fn get(&self, u: u32, v: u32) -> u8 {
+        let (ox, oy) = self.origin_px;
+        if u >= ox && v >= oy && u - ox < self.window.width() && v - oy < self.window.height() {
+            self.window.get_pixel(u - ox, v - oy).0[0]
+        } else {
+            self.fill
+        }
+    }
+}
+
+/// A pose measured by an idealised sensor (no image): world frame, µm and rad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseMeasurement {
+    /// Centroid x, µm.
+    pub x_um: f64,
+    /// Centroid y, µm.
+    pub y_um: f64,
+    /// Body-axis heading, rad, (−π, π].
+    pub heading_rad: f64,
+}
+
+/// What a frame carries.
+#[derive(Debug, Clone)]
+pub enum FrameContent {
+    /// A camera image (or a window of it).
+    Image(ImageFrame),
+    /// A direct pose measurement (the twin's `ideal` sensor mode).
+    Pose(PoseMeasurement),
+    /// The frame was lost (dropped by the camera or the link).
+    Lost,
+}
+
+/// One camera frame and when it was captured.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    /// Frame counter, from 0.
+    pub index: u64,
+    /// Capture time, s, on the plant's clock.
+    pub t_s: f64,
+    /// The frame's content.
+    pub content: FrameContent,
+}
+
+/// Why a plant could not deliver.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlantError {
+    /// The command had the wrong number of coils or a non-finite current.
+    #[error("bad coil command: {0}")]
+    BadCommand(String),
+    /// The hardware (or simulation) stopped.
+    #[error("plant stopped: {0}")]
+    Stopped(String),
+}
+
+/// The boundary between helinav's software and the rig (SPEC.md §1).
+///
+/// A control cycle is: `command` the coil currents, then `next_frame` to advance the rig by one
+/// camera period and receive the frame captured meanwhile (it may show the world one or more
+/// frames late: camera latency is the plant's business, not the caller's).
+pub trait Plant {
+    /// Number of coils this plant drives.
+    fn coil_count(&self) -> usize;
+    /// Sets the coil-current set-points, A, one per coil. They hold until the next command.
+    fn command(&mut self, currents_a: &[f64]) -> Result<(), PlantError>;
+    /// Advances by one camera period and returns the next frame.
+    fn next_frame(&mut self) -> Result<Frame, PlantError>;
+    /// The plant's clock, s.
+    fn time_s(&self) -> f64;
+}

@@ -1,0 +1,9 @@
+//! One module per subcommand.
+
+pub mod compare;
+pub mod demo;
+pub mod gridbench;
+pub mod locate;
+pub mod plan;
+pub mod scenarios;
+pub mod simulate;
