@@ -8,6 +8,7 @@
 pub mod angle;
 pub mod calibration;
 pub mod plant;
+pub mod robot;
 pub mod shape;
 
 pub use angle::wrap_angle;

@@ -1,0 +1,434 @@
+//! The helical robot's propulsion model (paper eq. 1, PHYSICS.md "Robot and propulsion").
+//!
+//! Pure functions over plain data, shared by the digital twin (which integrates the model) and
+//! the controller (which inverts it). Nothing here is random or stateful.
+//!
+//! The model, for a field of magnitude |B| (mT) rotating at f (Hz) about the body's axis:
+//!
+//! ```text
+//! f_so   = f_so_ref · (|B| / B_ref)^n                       step-out frequency
+//! Ω(f)   = f                        for |f| ≤ f_so          mean body rotation rate
+//!        = f − sign(f)·sqrt(f² − f_so²)   for |f| > f_so    (overdamped step-out law)
+//! ψ(f)   = min(ψ_max, ψ_2·(2 Hz/|f|) + ψ_2·(|f|/f_so)^4)    wobble angle
+//! F(f,α) = κ · Ω(f) · cos ψ(f)                               speed along the body axis
+//! g      = F(f,α) · cos α                                    in-plane speed (eq. 1)
+//! ```
+//!
+//! The step-out law is the mean rate of the lag equation dφ/dt = ω − ω_so·sin φ (φ the lag of
+//! the magnetisation behind the field, ω = 2πf, ω_so = 2πf_so): below step-out the lag locks at
+//! sin φ = ω/ω_so and the body turns with the field; above it φ slips, its mean rate is
+//! sqrt(ω² − ω_so²), and the body turns on average at ω − sqrt(ω² − ω_so²).
+//!
+//! The wobble angle ψ: in the wobbling regime at low frequency the helix axis precesses about
+//! the rotation axis with ψ ∝ 1/f (Man & Lauga, Phys. Fluids 2013); near step-out the growing
+//! phase lag lets the body tilt again. The 1/f term is calibrated by `wobble_deg_at_2hz`
+//! (ψ_2); the step-out term is ψ_2·(f/f_so)^4 (an assumption, PHYSICS.md [assume]: it adds
+//! ψ_2 at step-out and is negligible below ½·f_so); the sum is capped at `wobble_max_deg`.
+//! With the defaults F rises monotonically from 0 to its maximum at f_so (≈ 23.8 µm/s at
+//! 10 mT), and at the nominal 8 Hz F ≈ 19.7 µm/s.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Why a parameter set is not valid: names the scenario key (`section.key`) and the problem.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{key}: {message}")]
+pub struct ParamError {
+    /// The scenario key, e.g. `robot.length_um`.
+    pub key: String,
+    /// What is wrong with its value.
+    pub message: String,
+}
+
+impl ParamError {
+    /// A new error for `key`.
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        ParamError {
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Checks that `value` is finite and within `[lo, hi]` (use ±∞ for an open side), naming `key`.
+pub fn check_range(key: &str, value: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
+    if !value.is_finite() {
+        return Err(ParamError::new(
+            key,
+            format!("must be a finite number, got {value}"),
+        ));
+    }
+    if value < lo || value > hi {
+        return Err(ParamError::new(
+            key,
+            format!("must be in [{lo}, {hi}], got {value}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks that `value` is finite and strictly positive, naming `key`.
+pub fn check_positive(key: &str, value: f64) -> Result<(), ParamError> {
+    if !value.is_finite() || value <= 0.0 {
+        return Err(ParamError::new(
+            key,
+            format!("must be a finite number > 0, got {value}"),
+        ));
+    }
+    Ok(())
+}
+
+/// The robot's geometry and propulsion parameters (scenario section `[robot]`, PHYSICS.md).
+///
+/// Every key is optional in a scenario file; missing keys take the PHYSICS.md defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RobotParams {
+    /// Body length, µm (paper: 75).
+    pub length_um: f64,
+    /// Body width, µm (paper: 31).
+    pub width_um: f64,
+    /// Advance per body revolution κ, µm (default 2.5, [assume]).
+    pub advance_per_rev_um: f64,
+    /// Step-out frequency f_so_ref at the reference field `step_out_field_mt`, Hz (default 10).
+    pub step_out_hz: f64,
+    /// Reference field B_ref for `step_out_hz`, mT (default 10).
+    pub step_out_field_mt: f64,
+    /// Exponent n of f_so ∝ |B|^n (default 2: nanoparticle composite, torque ∝ B²).
+    pub step_out_exponent: f64,
+    /// Wobble angle ψ_2 at 2 Hz, degrees (default 15).
+    pub wobble_deg_at_2hz: f64,
+    /// Cap on the wobble angle ψ_max, degrees (default 30).
+    pub wobble_max_deg: f64,
+    /// Pitch angle α of the propulsion axis out of the dish plane, degrees (default 0).
+    pub pitch_deg: f64,
+    /// Time constant of the body axis turning toward the field's rotation axis, s (default 0.1).
+    pub heading_tau_s: f64,
+    /// Maximum yaw rate of the body axis ω_max, rad/s (default 1.0); sets R_min (eq. 17).
+    pub max_yaw_rate_rad_s: f64,
+}
+
+impl Default for RobotParams {
+    fn default() -> Self {
+        RobotParams {
+            length_um: 75.0,
+            width_um: 31.0,
+            advance_per_rev_um: 2.5,
+            step_out_hz: 10.0,
+            step_out_field_mt: 10.0,
+            step_out_exponent: 2.0,
+            wobble_deg_at_2hz: 15.0,
+            wobble_max_deg: 30.0,
+            pitch_deg: 0.0,
+            heading_tau_s: 0.1,
+            max_yaw_rate_rad_s: 1.0,
+        }
+    }
+}
+
+impl RobotParams {
+    /// Checks every value, naming the first bad key (`robot.KEY`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("robot.length_um", self.length_um)?;
+        check_positive("robot.width_um", self.width_um)?;
+        if self.width_um > self.length_um {
+            return Err(ParamError::new(
+                "robot.width_um",
+                format!(
+                    "must not exceed robot.length_um ({}), got {}",
+                    self.length_um, self.width_um
+                ),
+            ));
+        }
+        check_positive("robot.advance_per_rev_um", self.advance_per_rev_um)?;
+        check_positive("robot.step_out_hz", self.step_out_hz)?;
+        check_positive("robot.step_out_field_mt", self.step_out_field_mt)?;
+        check_range("robot.step_out_exponent", self.step_out_exponent, 0.0, 10.0)?;
+        check_range("robot.wobble_deg_at_2hz", self.wobble_deg_at_2hz, 0.0, 89.0)?;
+        check_range("robot.wobble_max_deg", self.wobble_max_deg, 0.0, 89.0)?;
+        check_range("robot.pitch_deg", self.pitch_deg, -89.0, 89.0)?;
+        check_range("robot.heading_tau_s", self.heading_tau_s, 0.0, 1e6)?;
+        check_positive("robot.max_yaw_rate_rad_s", self.max_yaw_rate_rad_s)?;
+        Ok(())
+    }
+
+    /// Pitch angle α, rad.
+    pub fn pitch_rad(&self) -> f64 {
+        self.pitch_deg.to_radians()
+    }
+}
+
+/// Mean body rotation rate Ω(f) under a field rotating at `f_hz`, for step-out frequency
+/// `step_out_hz` (PHYSICS.md step-out law), Hz.
+///
+/// Odd in f (a reversed field turns the body backwards). A non-positive step-out frequency
+/// (no field) gives Ω = 0.
+pub fn rotation_rate_hz(f_hz: f64, step_out_hz: f64) -> f64 {
+    let fa = f_hz.abs();
+    let fso = step_out_hz.max(0.0);
+    if fa <= fso {
+        f_hz
+    } else {
+        // f − sqrt(f² − f_so²), written as f_so² / (f + sqrt(f² − f_so²)) to avoid cancellation.
+        let mag = fso * fso / (fa + (fa * fa - fso * fso).sqrt());
+        mag.copysign(f_hz)
+    }
+}
+
+/// Step-out frequency f_so = f_so_ref·(|B|/B_ref)^n at field magnitude `field_mt`, Hz.
+/// A non-positive or non-finite field gives 0.
+pub fn step_out_hz(p: &RobotParams, field_mt: f64) -> f64 {
+    if !(field_mt.is_finite() && field_mt > 0.0) {
+        return 0.0;
+    }
+    p.step_out_hz * (field_mt / p.step_out_field_mt).powf(p.step_out_exponent)
+}
+
+/// Wobble angle ψ(f) for step-out frequency `step_out_hz`, rad (see the module docs).
+///
+/// ψ = min(ψ_max, ψ_2·(2 Hz/|f|) + ψ_2·(|f|/f_so)^4); ψ_max at f = 0 or f_so ≤ 0.
+pub fn wobble_angle_for_step_out_rad(p: &RobotParams, f_hz: f64, step_out_hz: f64) -> f64 {
+    let psi_max = p.wobble_max_deg.to_radians();
+    let psi2 = p.wobble_deg_at_2hz.to_radians();
+    let fa = f_hz.abs();
+    if fa <= 0.0 || step_out_hz <= 0.0 {
+        return psi_max;
+    }
+    let low = psi2 * (2.0 / fa);
+    let x = fa / step_out_hz;
+    let high = psi2 * x * x * x * x;
+    (low + high).min(psi_max)
+}
+
+/// Wobble angle ψ(f) at the reference field (`robot.step_out_field_mt`), rad.
+pub fn wobble_angle_rad(p: &RobotParams, f_hz: f64) -> f64 {
+    wobble_angle_for_step_out_rad(p, f_hz, p.step_out_hz)
+}
+
+/// Speed along the body axis F(f, α) = κ·Ω(f)·cos ψ(f) (eq. 1), µm/s, at field magnitude
+/// `field_mt`. Signed like f.
+pub fn axial_speed_um_s(p: &RobotParams, f_hz: f64, field_mt: f64) -> f64 {
+    let fso = step_out_hz(p, field_mt);
+    let omega = rotation_rate_hz(f_hz, fso);
+    p.advance_per_rev_um * omega * wobble_angle_for_step_out_rad(p, f_hz, fso).cos()
+}
+
+/// In-plane forward speed g = F(f, α)·cos α (eq. 1), µm/s, for a field of `field_mt` rotating
+/// at `f_hz`. Signed like f.
+pub fn forward_speed_um_s(p: &RobotParams, f_hz: f64, field_mt: f64) -> f64 {
+    axial_speed_um_s(p, f_hz, field_mt) * p.pitch_rad().cos()
+}
+
+/// Number of grid intervals used to bracket roots and the maximum of F on [0, f_so].
+const SCAN: usize = 256;
+
+/// The lowest frequency in [0, f_so] at which the forward speed is largest, and that speed:
+/// `(f_hz, speed_um_s)`. With the defaults this is (f_so, F(f_so)).
+pub fn top_speed(p: &RobotParams, field_mt: f64) -> (f64, f64) {
+    let fso = step_out_hz(p, field_mt);
+    if fso <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let g = |f: f64| forward_speed_um_s(p, f, field_mt);
+    let mut best = (0.0, 0.0);
+    let mut best_i = 0;
+    for i in 1..=SCAN {
+        let f = fso * i as f64 / SCAN as f64;
+        let v = g(f);
+        if v > best.1 {
+            best = (f, v);
+            best_i = i;
+        }
+    }
+    if best_i == SCAN {
+        return best;
+    }
+    // Golden-section refinement around the grid maximum.
+    let (mut a, mut b) = (
+        fso * (best_i.saturating_sub(1)) as f64 / SCAN as f64,
+        fso * (best_i + 1) as f64 / SCAN as f64,
+    );
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    for _ in 0..80 {
+        let c = b - r * (b - a);
+        let d = a + r * (b - a);
+        if g(c) >= g(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    let f = 0.5 * (a + b);
+    let v = g(f);
+    if v > best.1 { (f, v) } else { best }
+}
+
+/// Inverse of [`forward_speed_um_s`]: the lowest rotation frequency f ∈ [0, f_so] whose
+/// in-plane speed is `speed_um_s` in a field of `field_mt`, Hz.
+///
+/// Never above step-out: a speed beyond the top speed saturates at the frequency of the top
+/// speed ([`top_speed`]). A speed ≤ 0, a NaN speed, or no field gives 0 Hz (stop).
+pub fn frequency_for_speed_hz(p: &RobotParams, speed_um_s: f64, field_mt: f64) -> f64 {
+    if speed_um_s.is_nan() || speed_um_s <= 0.0 {
+        return 0.0;
+    }
+    let fso = step_out_hz(p, field_mt);
+    if fso <= 0.0 {
+        return 0.0;
+    }
+    let g = |f: f64| forward_speed_um_s(p, f, field_mt) - speed_um_s;
+    let mut lo = 0.0;
+    for i in 1..=SCAN {
+        let f = fso * i as f64 / SCAN as f64;
+        if g(f) >= 0.0 {
+            // Root in [lo, f]: g(lo) < 0 ≤ g(f). Bisect to machine precision.
+            let mut a = lo;
+            let mut b = f;
+            for _ in 0..100 {
+                let m = 0.5 * (a + b);
+                if m <= a || m >= b {
+                    break;
+                }
+                if g(m) >= 0.0 {
+                    b = m;
+                } else {
+                    a = m;
+                }
+            }
+            return b;
+        }
+        lo = f;
+    }
+    top_speed(p, field_mt).0
+}
+
+/// Minimum turning radius R_min = v / ω_max (eq. 17), µm, at speed `speed_um_s`.
+pub fn min_turn_radius_um(p: &RobotParams, speed_um_s: f64) -> f64 {
+    speed_um_s.abs() / p.max_yaw_rate_rad_s
+}
+
+/// Body rotation period at field rotation rate `f_hz`, s (∞ at 0 Hz). Helper for metrics that
+/// average over one field rotation.
+pub fn rotation_period_s(f_hz: f64) -> f64 {
+    if f_hz == 0.0 {
+        f64::INFINITY
+    } else {
+        1.0 / f_hz.abs()
+    }
+}
+
+/// Angular frequency ω = 2πf, rad/s.
+pub fn angular_hz(f_hz: f64) -> f64 {
+    2.0 * PI * f_hz
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_match_physics_md() {
+        let p = RobotParams::default();
+        p.validate().unwrap();
+        assert_eq!(p.length_um, 75.0);
+        assert_eq!(p.width_um, 31.0);
+        // Nominal 8 Hz at 10 mT: κ·8·cos ψ(8) with ψ(8) = 15°·(2/8 + 0.8^4).
+        let psi = 15f64.to_radians() * (0.25 + 0.8f64.powi(4));
+        let v = forward_speed_um_s(&p, 8.0, 10.0);
+        assert!((v - 20.0 * psi.cos()).abs() < 1e-12, "{v}");
+    }
+
+    #[test]
+    fn step_out_law_closed_form() {
+        assert_eq!(rotation_rate_hz(5.0, 10.0), 5.0);
+        assert_eq!(rotation_rate_hz(10.0, 10.0), 10.0);
+        let f: f64 = 20.0;
+        let expect = f - (f * f - 100.0).sqrt();
+        assert!((rotation_rate_hz(f, 10.0) - expect).abs() < 1e-12);
+        assert!((rotation_rate_hz(-f, 10.0) + expect).abs() < 1e-12);
+        assert_eq!(rotation_rate_hz(3.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn step_out_scales_with_field() {
+        let p = RobotParams::default();
+        assert!((step_out_hz(&p, 10.0) - 10.0).abs() < 1e-12);
+        assert!((step_out_hz(&p, 5.0) - 2.5).abs() < 1e-12);
+        assert_eq!(step_out_hz(&p, 0.0), 0.0);
+        assert_eq!(step_out_hz(&p, f64::NAN), 0.0);
+    }
+
+    #[test]
+    fn inverse_round_trips_and_saturates() {
+        let p = RobotParams::default();
+        let (f_top, v_top) = top_speed(&p, 10.0);
+        assert!((f_top - 10.0).abs() < 1e-9, "{f_top}");
+        for &v in &[0.5, 5.0, 10.0, 19.0, 20.0, 23.0] {
+            let f = frequency_for_speed_hz(&p, v, 10.0);
+            assert!(f <= 10.0);
+            assert!(
+                (forward_speed_um_s(&p, f, 10.0) - v).abs() < 1e-9,
+                "{v} {f}"
+            );
+        }
+        assert!((frequency_for_speed_hz(&p, 1e3, 10.0) - f_top).abs() < 1e-9);
+        assert!(v_top > 23.0 && v_top < 25.0);
+        assert_eq!(frequency_for_speed_hz(&p, -1.0, 10.0), 0.0);
+        assert_eq!(frequency_for_speed_hz(&p, f64::NAN, 10.0), 0.0);
+        assert_eq!(frequency_for_speed_hz(&p, 5.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn inverse_picks_lowest_root_of_a_non_monotone_curve() {
+        // A wobble cap reached early near step-out makes F peak below f_so.
+        let p = RobotParams {
+            wobble_deg_at_2hz: 60.0,
+            wobble_max_deg: 80.0,
+            ..RobotParams::default()
+        };
+        let (f_top, v_top) = top_speed(&p, 10.0);
+        assert!(f_top < 10.0);
+        let v = 0.9 * v_top;
+        let f = frequency_for_speed_hz(&p, v, 10.0);
+        assert!(f < f_top);
+        assert!((forward_speed_um_s(&p, f, 10.0) - v).abs() < 1e-9);
+        // Every lower frequency is slower.
+        for i in 0..100 {
+            let g = f * i as f64 / 100.0;
+            assert!(forward_speed_um_s(&p, g, 10.0) < v);
+        }
+    }
+
+    #[test]
+    fn pitch_and_turn_radius() {
+        let p = RobotParams {
+            pitch_deg: 60.0,
+            ..RobotParams::default()
+        };
+        let a = axial_speed_um_s(&p, 5.0, 10.0);
+        assert!((forward_speed_um_s(&p, 5.0, 10.0) - 0.5 * a).abs() < 1e-12);
+        assert!((min_turn_radius_um(&p, 20.0) - 20.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn validation_names_the_key() {
+        let p = RobotParams {
+            heading_tau_s: f64::NAN,
+            ..RobotParams::default()
+        };
+        assert_eq!(p.validate().unwrap_err().key, "robot.heading_tau_s");
+        let p = RobotParams {
+            length_um: -1.0,
+            ..RobotParams::default()
+        };
+        assert_eq!(p.validate().unwrap_err().key, "robot.length_um");
+    }
+
+    #[test]
+    fn toml_keys_and_unknown_keys() {
+        let p: RobotParams = toml::from_str("length_um = 80.0\nmax_yaw_rate_rad_s = 0.5").unwrap();
+        assert_eq!(p.length_um, 80.0);
+        assert_eq!(p.width_um, 31.0);
+        assert!(toml::from_str::<RobotParams>("lenght_um = 80.0").is_err());
+    }
+}
