@@ -1,0 +1,88 @@
+//! Current allocation: the minimum-norm currents that make a desired field at a position,
+//! scaled uniformly to the current limit (SPEC.md §3.6).
+
+use crate::COIL_COUNT;
+use crate::error::ActuationError;
+use crate::system::CoilSystem;
+use nalgebra::{Matrix3, Vector3};
+
+/// Smallest accepted ratio of the smallest to the largest eigenvalue of M·Mᵀ (the squared
+/// condition number of M). Below it the enabled coils cannot make an arbitrary 3-D field.
+pub const RANK_THRESHOLD: f64 = 1e-10;
+
+/// The result of [`allocate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Allocation {
+    /// Coil currents, A, index k = coil k + 1; 0 for disabled coils; |I_k| ≤ the limit.
+    pub currents_a: [f64; COIL_COUNT],
+    /// Uniform scale applied to the requested field: 1 when unsaturated, in (0, 1) when the
+    /// requested field would have needed more than the current limit in some coil.
+    pub scale: f64,
+    /// True when `scale < 1` (the field was reduced to stay within the limit).
+    pub saturated: bool,
+    /// The field these currents make at the position (model), mT: `scale` × requested.
+    pub field_mt: Vector3<f64>,
+}
+
+/// Minimum-norm coil currents for the field `desired_b_mt` (mT) at `p_m` (m), using only
+/// the coils with `enabled[k]` (index k = coil k + 1).
+///
+/// With M_e = M(p) restricted to the enabled columns, I = M_eᵀ (M_e M_eᵀ)⁻¹ B (the
+/// Moore–Penrose pseudo-inverse of the full-row-rank 3 × k matrix, solved by Cholesky on the
+/// 3 × 3 normal matrix). When some |I_k| would exceed the system's limit, every current (and
+/// so the field) is scaled by the same factor, which preserves the field's direction, and
+/// the result says so. Disabled coils get exactly 0 A and the others are re-allocated.
+///
+/// Errors: a non-finite position or field; [`ActuationError::RankDeficient`] when the
+/// enabled coils cannot make a 3-D field at `p_m`.
+pub fn allocate(
+    system: &CoilSystem,
+    p_m: &Vector3<f64>,
+    desired_b_mt: &Vector3<f64>,
+    enabled: &[bool; COIL_COUNT],
+) -> Result<Allocation, ActuationError> {
+    if !p_m.iter().all(|v| v.is_finite()) {
+        return Err(ActuationError::NonFinite { what: "position" });
+    }
+    if !desired_b_mt.iter().all(|v| v.is_finite()) {
+        return Err(ActuationError::NonFinite {
+            what: "desired field",
+        });
+    }
+    let mut m = system.actuation_matrix(p_m);
+    for (k, &on) in enabled.iter().enumerate() {
+        if !on {
+            m.column_mut(k).fill(0.0);
+        }
+    }
+    let g: Matrix3<f64> = m * m.transpose();
+    let ev = g.symmetric_eigenvalues();
+    let (lo, hi) = (ev.min(), ev.max());
+    let ratio = if hi > 0.0 { lo / hi } else { 0.0 };
+    let rank_error = || ActuationError::RankDeficient {
+        enabled: (1..=COIL_COUNT).filter(|&c| enabled[c - 1]).collect(),
+        ratio,
+        threshold: RANK_THRESHOLD,
+    };
+    if ratio.is_nan() || ratio < RANK_THRESHOLD {
+        return Err(rank_error());
+    }
+    let chol = g.cholesky().ok_or_else(rank_error)?;
+    let y = chol.solve(desired_b_mt);
+    let i = m.transpose() * y;
+    let limit = system.max_current_a();
+    let peak = i.amax();
+    let scale = if peak > limit { limit / peak } else { 1.0 };
+    let mut currents_a = [0.0; COIL_COUNT];
+    for (k, out) in currents_a.iter_mut().enumerate() {
+        if enabled[k] {
+            *out = (i[k] * scale).clamp(-limit, limit);
+        }
+    }
+    Ok(Allocation {
+        currents_a,
+        scale,
+        saturated: scale < 1.0,
+        field_mt: desired_b_mt * scale,
+    })
+}

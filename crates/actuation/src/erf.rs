@@ -1,0 +1,99 @@
+//! The error function erf(x), and its inverse, in pure Rust to about 1e-15.
+//!
+//! - |x| < 3: the everywhere-convergent series of Abramowitz & Stegun 7.1.6,
+//!   erf x = (2/√π) e^{−x²} Σ_{n≥0} 2ⁿ x^{2n+1} / (1·3·…·(2n+1)), whose terms are all
+//!   positive (no cancellation); at most ≈ 60 terms.
+//! - 3 ≤ |x| < 6: erfc x by its continued fraction (A&S 7.1.14, evaluated by the modified
+//!   Lentz algorithm), erf = 1 − erfc.
+//! - |x| ≥ 6: ±1 (erfc 6 ≈ 2·10⁻¹⁷ is below the f64 resolution of 1).
+
+use std::f64::consts::PI;
+
+/// erf(x) = (2/√π) ∫₀ˣ e^{−t²} dt. NaN for NaN.
+pub fn erf(x: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    let ax = x.abs();
+    let v = if ax < 3.0 {
+        erf_series(ax)
+    } else if ax < 6.0 {
+        1.0 - erfc_continued_fraction(ax)
+    } else {
+        1.0
+    };
+    v.copysign(x)
+}
+
+fn erf_series(x: f64) -> f64 {
+    let x2 = x * x;
+    let mut term = x;
+    let mut sum = x;
+    let mut n = 0.0;
+    loop {
+        n += 1.0;
+        term *= 2.0 * x2 / (2.0 * n + 1.0);
+        sum += term;
+        if term < sum * 1e-17 {
+            break;
+        }
+    }
+    2.0 / PI.sqrt() * (-x2).exp() * sum
+}
+
+/// erfc(x) for x ≥ 3 by the continued fraction
+/// erfc x = e^{−x²}/√π · 1/(x + (1/2)/(x + 1/(x + (3/2)/(x + 2/(x + …))))).
+fn erfc_continued_fraction(x: f64) -> f64 {
+    const TINY: f64 = 1e-300;
+    // f = b0 + a1/(b1 + a2/(b2 + ...)) with b_k = x, a_k = k/2.
+    let mut f = x;
+    let mut c = x;
+    let mut d = 0.0;
+    for k in 1..200 {
+        let a = k as f64 / 2.0;
+        d = x + a * d;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = x + a / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        let delta = c * d;
+        f *= delta;
+        if (delta - 1.0).abs() < 1e-16 {
+            break;
+        }
+    }
+    (-x * x).exp() / (PI.sqrt() * f)
+}
+
+/// The inverse of [`erf`] on (−1, 1): Newton's method from a logarithmic start, to the
+/// precision of `erf`. ±∞ at ±1, NaN outside [−1, 1].
+pub fn erf_inv(y: f64) -> f64 {
+    if y.is_nan() || y.abs() > 1.0 {
+        return f64::NAN;
+    }
+    if y.abs() == 1.0 {
+        return f64::INFINITY.copysign(y);
+    }
+    if y == 0.0 {
+        return y;
+    }
+    let ay = y.abs();
+    // Start: Winitzki's approximation (relative error < 2e-3).
+    let a = 0.147;
+    let ln = (1.0 - ay * ay).ln();
+    let t = 2.0 / (PI * a) + ln / 2.0;
+    let mut x = ((t * t - ln / a).sqrt() - t).sqrt();
+    for _ in 0..50 {
+        let err = erf(x) - ay;
+        let step = err / (2.0 / PI.sqrt() * (-x * x).exp());
+        x -= step;
+        if step.abs() <= 1e-16 * x.abs() {
+            break;
+        }
+    }
+    x.copysign(y)
+}

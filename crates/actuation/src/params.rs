@@ -1,0 +1,149 @@
+//! `[actuation]` parameters of a scenario, with the defaults of PHYSICS.md.
+
+use crate::COIL_COUNT;
+use crate::error::ActuationError;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the eight-coil actuation system (scenario section `[actuation]`).
+///
+/// `Default` gives the reference conditions of PHYSICS.md ("Electromagnetic actuation").
+/// Unknown keys are an error when deserialising; missing keys take their default.
+/// Call [`ActuationParams::validate`] (done by every constructor of this crate) before use.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ActuationParams {
+    /// Amplitude of the rotating field (eq. 23), mT. Default 10 [assume].
+    pub field_mt: f64,
+    /// Field per ampere of each coil at the workspace centre, mT/A. Default 1.5 [assume].
+    pub mt_per_a: f64,
+    /// Current limit of every coil's supply, A (set-points are clipped to ±this). Default 5.
+    pub max_current_a: f64,
+    /// Time constant τ = L/R of each coil's first-order current lag, ms. Default 10.
+    /// 0 means the current follows its set-point instantly (the slew limit still applies).
+    pub coil_tau_ms: f64,
+    /// Maximum rate of change of a coil current, A/ms. Default 0.5 [assume]: a supply with
+    /// 10 V of voltage headroom above the I·R drop on a coil of L = 20 mH (τ = L/R = 10 ms with
+    /// R = 2 Ω) slews at V/L = 500 A/s. It never binds on the nominal rotating field
+    /// (5 A at 10 Hz needs at most 2π·10·5 A/s = 0.31 A/ms) but limits large reversals.
+    pub slew_a_per_ms: f64,
+    /// Core saturation on (the erf form I_eff = a·erf(b·I), a = 2·I_max, a·b = √π/2, as in
+    /// ETH's mag_manip) or off (I_eff = I). Default on.
+    pub saturation: bool,
+    /// Width of the play-operator hysteresis on each coil's effective current, as a fraction
+    /// of `max_current_a` (the full width of the loop along the current axis). Default 0.03.
+    pub hysteresis_frac: f64,
+    /// Coils that are out of order, numbered 1–8 as in Table I (see [`crate::layout`]).
+    /// They carry no current in the twin and are dropped from the allocation. Default none.
+    pub failed_coils: Vec<usize>,
+    /// Distance from the workspace centre to the pole faces of the in-plane coils 1–4, mm
+    /// (Table I: R = a/2 = 73.5).
+    pub in_plane_face_mm: f64,
+    /// Horizontal distance from the workspace centre to the pole faces of the tilted coils
+    /// 5–8, mm (Table I: b = 52.5).
+    pub tilted_face_radius_mm: f64,
+    /// Downward tilt of the axes of coils 5–8, deg (45).
+    pub tilt_deg: f64,
+    /// Distance δ from a pole face back to the coil's equivalent point dipole, mm (20) [assume].
+    pub dipole_setback_mm: f64,
+}
+
+impl Default for ActuationParams {
+    fn default() -> Self {
+        ActuationParams {
+            field_mt: 10.0,
+            mt_per_a: 1.5,
+            max_current_a: 5.0,
+            coil_tau_ms: 10.0,
+            slew_a_per_ms: 0.5,
+            saturation: true,
+            hysteresis_frac: 0.03,
+            failed_coils: Vec::new(),
+            in_plane_face_mm: 73.5,
+            tilted_face_radius_mm: 52.5,
+            tilt_deg: 45.0,
+            dipole_setback_mm: 20.0,
+        }
+    }
+}
+
+fn positive(key: &'static str, v: f64) -> Result<(), ActuationError> {
+    if !v.is_finite() {
+        return Err(ActuationError::InvalidParam {
+            key,
+            reason: format!("{v} is not a finite number"),
+        });
+    }
+    if v <= 0.0 {
+        return Err(ActuationError::InvalidParam {
+            key,
+            reason: format!("{v} must be > 0"),
+        });
+    }
+    Ok(())
+}
+
+fn non_negative(key: &'static str, v: f64) -> Result<(), ActuationError> {
+    if !v.is_finite() || v < 0.0 {
+        return Err(ActuationError::InvalidParam {
+            key,
+            reason: format!("{v} must be a finite number ≥ 0"),
+        });
+    }
+    Ok(())
+}
+
+impl ActuationParams {
+    /// Checks every value; the error names the offending key.
+    pub fn validate(&self) -> Result<(), ActuationError> {
+        positive("field_mt", self.field_mt)?;
+        positive("mt_per_a", self.mt_per_a)?;
+        positive("max_current_a", self.max_current_a)?;
+        non_negative("coil_tau_ms", self.coil_tau_ms)?;
+        positive("slew_a_per_ms", self.slew_a_per_ms)?;
+        non_negative("hysteresis_frac", self.hysteresis_frac)?;
+        if self.hysteresis_frac >= 1.0 {
+            return Err(ActuationError::InvalidParam {
+                key: "hysteresis_frac",
+                reason: format!("{} must be < 1", self.hysteresis_frac),
+            });
+        }
+        positive("in_plane_face_mm", self.in_plane_face_mm)?;
+        positive("tilted_face_radius_mm", self.tilted_face_radius_mm)?;
+        positive("dipole_setback_mm", self.dipole_setback_mm)?;
+        if !self.tilt_deg.is_finite() || self.tilt_deg <= 0.0 || self.tilt_deg >= 90.0 {
+            return Err(ActuationError::InvalidParam {
+                key: "tilt_deg",
+                reason: format!("{} must be in (0, 90)", self.tilt_deg),
+            });
+        }
+        let mut seen = [false; COIL_COUNT];
+        for &c in &self.failed_coils {
+            if !(1..=COIL_COUNT).contains(&c) {
+                return Err(ActuationError::InvalidParam {
+                    key: "failed_coils",
+                    reason: format!("coil {c} does not exist (coils are numbered 1–{COIL_COUNT})"),
+                });
+            }
+            if seen[c - 1] {
+                return Err(ActuationError::InvalidParam {
+                    key: "failed_coils",
+                    reason: format!("coil {c} is listed twice"),
+                });
+            }
+            seen[c - 1] = true;
+        }
+        Ok(())
+    }
+
+    /// `true` for each coil (index 0–7 = coil 1–8) that is not in `failed_coils`.
+    /// Numbers outside 1–8 are ignored here ([`Self::validate`] rejects them).
+    pub fn enabled_mask(&self) -> [bool; COIL_COUNT] {
+        let mut m = [true; COIL_COUNT];
+        for &c in &self.failed_coils {
+            if (1..=COIL_COUNT).contains(&c) {
+                m[c - 1] = false;
+            }
+        }
+        m
+    }
+}
