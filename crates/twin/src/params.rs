@@ -1,0 +1,339 @@
+//! The twin's parameter sections `[disturbance]` and `[camera]` (PHYSICS.md, SPEC.md §3.8).
+//!
+//! Every key is optional in a scenario file (`#[serde(default)]`); missing keys take the
+//! PHYSICS.md defaults, unknown keys are an error. `validate()` names the first bad key.
+//! The robot's own parameters are [`helinav_core::robot::RobotParams`] (the controller inverts
+//! that model, so it lives in core).
+
+use helinav_core::robot::{ParamError, check_positive, check_range};
+use serde::{Deserialize, Serialize};
+
+/// Boltzmann constant times the reference temperature 25 °C (298.15 K), J. Used with the
+/// Einstein relation to turn the Brownian diffusivity into a drag mobility.
+pub const KT_J: f64 = 1.380_649e-23 * 298.15;
+
+/// Disturbances D in eq. 1 (PHYSICS.md "Disturbances"). Every magnitude is multiplied by
+/// `scale`; each term can be switched off (a boolean, or a zero magnitude).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DisturbanceParams {
+    /// Overall scale multiplying every magnitude below (0 = no disturbance), default 1.
+    pub scale: f64,
+    /// Brownian motion on/off (default on).
+    pub brownian: bool,
+    /// Free translational diffusivity D_t from Stokes–Einstein, µm²/s (default 0.016:
+    /// η = 0.89 mPa·s at 25 °C, hydrodynamic radius ≈ 15 µm).
+    pub brownian_d_um2_s: f64,
+    /// Near-wall reduction of the diffusivity (and, by the Einstein relation, of the drag
+    /// mobility): the robot swims on the dish bottom (default 0.5).
+    pub near_wall_factor: f64,
+    /// Stationary standard deviation σ of the Ornstein–Uhlenbeck drift flow, per axis, µm/s
+    /// (default 0.5; evaporation / thermal convection). 0 switches it off.
+    pub drift_sigma_um_s: f64,
+    /// Correlation time τ of the drift flow, s (default 10).
+    pub drift_tau_s: f64,
+    /// Wall-induced lateral drift as a fraction of the forward speed, perpendicular to the
+    /// body axis, to the right of the direction of travel (clockwise normal) for a positive
+    /// rotation; a negative value drifts to the left (default 0.1; Zhang et al. 2009).
+    pub wall_drift_ratio: f64,
+    /// Amplitude of the centroid wobble at the body's rotation phase, µm (default 0.5), lateral
+    /// to the body axis as seen from below.
+    pub wobble_um: f64,
+    /// Field-gradient drift F = ∇(m·B) from the coil model on/off (default on).
+    pub gradient_drift: bool,
+    /// Magnetic moment |m| of the robot for the gradient force, A·m² (default 1.3e-12).
+    pub moment_a_m2: f64,
+    /// Gaussian white velocity noise (SPEC.md §3.8): the standard deviation, per axis, of the
+    /// noise velocity averaged over 1 s, µm/s; over a time T the displacement it causes has
+    /// standard deviation `white_noise_um_s`·sqrt(T·1 s) per axis, i.e. a random walk with
+    /// diffusivity σ²/2 (default 0.5 [assume]: speed irregularity of the surface-contact
+    /// "spin-top" motion, ≈ 2.5 % of the 20 µm/s nominal speed over one second, ≈ 0.09 µm per
+    /// 30-fps frame).
+    pub white_noise_um_s: f64,
+}
+
+impl Default for DisturbanceParams {
+    fn default() -> Self {
+        DisturbanceParams {
+            scale: 1.0,
+            brownian: true,
+            brownian_d_um2_s: 0.016,
+            near_wall_factor: 0.5,
+            drift_sigma_um_s: 0.5,
+            drift_tau_s: 10.0,
+            wall_drift_ratio: 0.1,
+            wobble_um: 0.5,
+            gradient_drift: true,
+            moment_a_m2: 1.3e-12,
+            white_noise_um_s: 0.5,
+        }
+    }
+}
+
+impl DisturbanceParams {
+    /// All disturbances off (scale 0).
+    pub fn none() -> Self {
+        DisturbanceParams {
+            scale: 0.0,
+            ..DisturbanceParams::default()
+        }
+    }
+
+    /// Checks every value, naming the first bad key (`disturbance.KEY`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("disturbance.scale", self.scale, 0.0, 1e3)?;
+        check_range(
+            "disturbance.brownian_d_um2_s",
+            self.brownian_d_um2_s,
+            0.0,
+            1e6,
+        )?;
+        check_range(
+            "disturbance.near_wall_factor",
+            self.near_wall_factor,
+            0.0,
+            1.0,
+        )?;
+        check_range(
+            "disturbance.drift_sigma_um_s",
+            self.drift_sigma_um_s,
+            0.0,
+            1e6,
+        )?;
+        check_positive("disturbance.drift_tau_s", self.drift_tau_s)?;
+        check_range(
+            "disturbance.wall_drift_ratio",
+            self.wall_drift_ratio,
+            -10.0,
+            10.0,
+        )?;
+        check_range("disturbance.wobble_um", self.wobble_um, 0.0, 1e4)?;
+        check_range("disturbance.moment_a_m2", self.moment_a_m2, 0.0, 1.0)?;
+        check_range(
+            "disturbance.white_noise_um_s",
+            self.white_noise_um_s,
+            0.0,
+            1e6,
+        )?;
+        Ok(())
+    }
+
+    /// Effective diffusivity scale² · D_t · near-wall factor, µm²/s (0 when Brownian is off).
+    /// The scale multiplies the displacement magnitude, so the diffusivity goes with scale².
+    pub fn brownian_effective_d_um2_s(&self) -> f64 {
+        if self.brownian {
+            self.scale * self.scale * self.brownian_d_um2_s * self.near_wall_factor
+        } else {
+            0.0
+        }
+    }
+
+    /// Drag mobility of the robot on the dish bottom by the Einstein relation,
+    /// μ = D_t·near_wall_factor / kT, in (µm/s) per pN. Turns the gradient force into a drift
+    /// velocity (independent of `brownian` and `scale`).
+    pub fn mobility_um_s_per_pn(&self) -> f64 {
+        // D in m²/s / kT in J = m/(N·s); ×1e6 µm/m ×1e-12 N/pN.
+        (self.brownian_d_um2_s * 1e-12 * self.near_wall_factor / KT_J) * 1e-6
+    }
+}
+
+/// Which sensor the twin's camera is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SensorKind {
+    /// Render grayscale frames for the vision pipeline (the default).
+    #[default]
+    Vision,
+    /// Return the true pose plus Gaussian noise, no image (large Monte Carlo runs).
+    Ideal,
+}
+
+/// The camera (PHYSICS.md "Camera and vision"; SPEC.md §3.8).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CameraParams {
+    /// `"vision"` (rendered frames, default) or `"ideal"` (true pose + noise).
+    pub sensor: SensorKind,
+    /// Frame rate, Hz (paper: 30).
+    pub fps: f64,
+    /// Pixel size in the object plane, µm/px (default 0.86: 3.45 µm pixels behind 4×).
+    pub pixel_um: f64,
+    /// Frame width, px (default 2048).
+    pub width_px: u32,
+    /// Frame height, px (default 1536).
+    pub height_px: u32,
+    /// Ideal sensor: standard deviation of the centroid noise, per axis, px (default 0.3).
+    pub centroid_noise_px: f64,
+    /// Ideal sensor: standard deviation of the body-axis heading noise, rad (default 0.01
+    /// [assume]: second-moment orientation of a 87 × 36 px blob with 0.3 px edge noise).
+    pub heading_noise_rad: f64,
+    /// Latency, whole frames: the frame delivered now shows the state this many frames ago
+    /// (default 1).
+    pub latency_frames: u32,
+    /// Rendered frames: standard deviation of the Gaussian pixel noise, fraction of full scale
+    /// (default 0.02).
+    pub pixel_noise: f64,
+    /// Rendered frames: Gaussian optical blur σ, px (default 1.2 [phys]: a 4× objective at
+    /// NA 0.1, σ ≈ 0.21·λ/NA ≈ 1.2 µm at λ = 0.55 µm).
+    pub blur_sigma_px: f64,
+    /// Rendered frames: background (bright-field) level, fraction of full scale (default 0.85).
+    pub background_level: f64,
+    /// Rendered frames: level inside the robot, fraction of full scale (default 0.2).
+    pub robot_level: f64,
+    /// Rendered frames: level inside an obstacle, fraction of full scale (default 0.3).
+    pub obstacle_level: f64,
+    /// Rendered frames: sub-scanlines per pixel row for anti-aliasing (coverage is exact along
+    /// each sub-scanline), default 16.
+    pub supersample: u32,
+    /// Rendered frames: margin around the robot's footprint in the region rendered each
+    /// frame, µm (default 40).
+    pub roi_margin_um: f64,
+    /// Rendered frames: also deliver a full frame every this many frames (0 = only the first
+    /// frame and when obstacles appear; default 0).
+    pub full_frame_every: u32,
+    /// Probability that a frame is lost (delivered as `FrameContent::Lost`), default 0.
+    pub frame_drop_prob: f64,
+}
+
+impl Default for CameraParams {
+    fn default() -> Self {
+        CameraParams {
+            sensor: SensorKind::Vision,
+            fps: 30.0,
+            pixel_um: 0.86,
+            width_px: 2048,
+            height_px: 1536,
+            centroid_noise_px: 0.3,
+            heading_noise_rad: 0.01,
+            latency_frames: 1,
+            pixel_noise: 0.02,
+            blur_sigma_px: 1.2,
+            background_level: 0.85,
+            robot_level: 0.2,
+            obstacle_level: 0.3,
+            supersample: 16,
+            roi_margin_um: 40.0,
+            full_frame_every: 0,
+            frame_drop_prob: 0.0,
+        }
+    }
+}
+
+impl CameraParams {
+    /// Checks every value, naming the first bad key (`camera.KEY`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("camera.fps", self.fps, 0.1, 1e4)?;
+        check_positive("camera.pixel_um", self.pixel_um)?;
+        if self.width_px == 0 || self.width_px > 16384 {
+            return Err(ParamError::new(
+                "camera.width_px",
+                format!("must be in [1, 16384], got {}", self.width_px),
+            ));
+        }
+        if self.height_px == 0 || self.height_px > 16384 {
+            return Err(ParamError::new(
+                "camera.height_px",
+                format!("must be in [1, 16384], got {}", self.height_px),
+            ));
+        }
+        check_range("camera.centroid_noise_px", self.centroid_noise_px, 0.0, 1e4)?;
+        check_range(
+            "camera.heading_noise_rad",
+            self.heading_noise_rad,
+            0.0,
+            10.0,
+        )?;
+        if self.latency_frames > 100 {
+            return Err(ParamError::new(
+                "camera.latency_frames",
+                format!("must be in [0, 100], got {}", self.latency_frames),
+            ));
+        }
+        check_range("camera.pixel_noise", self.pixel_noise, 0.0, 1.0)?;
+        check_range("camera.blur_sigma_px", self.blur_sigma_px, 0.0, 50.0)?;
+        check_range("camera.background_level", self.background_level, 0.0, 1.0)?;
+        check_range("camera.robot_level", self.robot_level, 0.0, 1.0)?;
+        check_range("camera.obstacle_level", self.obstacle_level, 0.0, 1.0)?;
+        if self.supersample == 0 || self.supersample > 256 {
+            return Err(ParamError::new(
+                "camera.supersample",
+                format!("must be in [1, 256], got {}", self.supersample),
+            ));
+        }
+        check_range("camera.roi_margin_um", self.roi_margin_um, 0.0, 1e6)?;
+        check_range("camera.frame_drop_prob", self.frame_drop_prob, 0.0, 1.0)?;
+        Ok(())
+    }
+
+    /// The camera's field of view, µm: `[width_px·pixel_um, height_px·pixel_um]`
+    /// (default 1761.28 × 1320.96 µm, the default workspace).
+    pub fn field_of_view_um(&self) -> [f64; 2] {
+        [
+            self.width_px as f64 * self.pixel_um,
+            self.height_px as f64 * self.pixel_um,
+        ]
+    }
+
+    /// Camera period 1/fps, s.
+    pub fn period_s(&self) -> f64 {
+        1.0 / self.fps
+    }
+
+    /// The calibration of this camera with the image's lower-left corner at world (0, 0).
+    pub fn calibration(&self) -> helinav_core::Calibration {
+        helinav_core::Calibration::new(self.pixel_um, self.height_px)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_physics_md() {
+        let d = DisturbanceParams::default();
+        d.validate().unwrap();
+        assert_eq!(d.drift_sigma_um_s, 0.5);
+        assert_eq!(d.drift_tau_s, 10.0);
+        assert!((d.brownian_effective_d_um2_s() - 0.008).abs() < 1e-15);
+        let c = CameraParams::default();
+        c.validate().unwrap();
+        let fov = c.field_of_view_um();
+        assert!((fov[0] - 1761.28).abs() < 1e-9 && (fov[1] - 1320.96).abs() < 1e-9);
+    }
+
+    #[test]
+    fn mobility_matches_stokes_drag() {
+        // D = kT/(6πηa): with η = 0.89 mPa·s, D = 0.016 µm²/s gives a ≈ 15.3 µm; the free
+        // mobility 1/(6πηa) in µm/s per pN must equal D/kT.
+        let d = DisturbanceParams {
+            near_wall_factor: 1.0,
+            ..DisturbanceParams::default()
+        };
+        let a_m = KT_J / (6.0 * std::f64::consts::PI * 0.89e-3 * 0.016e-12);
+        assert!(a_m > 14e-6 && a_m < 16e-6);
+        let mu = 1.0 / (6.0 * std::f64::consts::PI * 0.89e-3 * a_m) * 1e6 * 1e-12;
+        assert!((d.mobility_um_s_per_pn() - mu).abs() < 1e-12 * mu.max(1.0));
+    }
+
+    #[test]
+    fn keys_parse_and_bad_values_are_named() {
+        let c: CameraParams = toml::from_str("sensor = \"ideal\"\nfps = 60.0").unwrap();
+        assert_eq!(c.sensor, SensorKind::Ideal);
+        assert_eq!(c.fps, 60.0);
+        assert!(toml::from_str::<CameraParams>("sensor = \"radar\"").is_err());
+        assert!(toml::from_str::<CameraParams>("fsp = 3.0").is_err());
+        let d: DisturbanceParams = toml::from_str("scale = 2.0\nbrownian = false").unwrap();
+        assert!(!d.brownian && d.scale == 2.0);
+        let bad = DisturbanceParams {
+            drift_tau_s: 0.0,
+            ..d
+        };
+        assert_eq!(bad.validate().unwrap_err().key, "disturbance.drift_tau_s");
+        let bad = CameraParams {
+            pixel_um: f64::INFINITY,
+            ..c
+        };
+        assert_eq!(bad.validate().unwrap_err().key, "camera.pixel_um");
+    }
+}
