@@ -1,2 +1,11 @@
-//! helinav-supervisor: Scenario files and the navigation supervisor that closes the loop through a Plant.
+//! helinav-supervisor: scenario files and the navigation supervisor that closes the loop through
+//! a [`helinav_core::Plant`] (SPEC.md §1, §3.9, §4, §5).
 #![warn(missing_docs)]
+
+pub mod locate;
+pub mod scenario;
+
+pub use scenario::{Scenario, ScenarioError};
+pub mod geometry;
+pub mod log;
+pub mod metrics;

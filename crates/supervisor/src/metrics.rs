@@ -1,0 +1,348 @@
+//! Run metrics (SPEC.md §5), computed from the twin's ground truth, never from estimates.
+//!
+//! Per control frame the loop hands a [`FrameSample`] (true E_d and E_θ from
+//! [`crate::geometry`], collision, clearance, saturation, compute time…) to a
+//! [`MetricsAccumulator`]; [`MetricsAccumulator::finish`] reduces them to [`Metrics`].
+//!
+//! Definitions:
+//! - `mean_error_um`: mean |E_d| over all control frames;
+//! - `steady_error_um`, `steady_heading_error_rad`: mean |E_d| and |E_θ| over the last quarter
+//!   of the tracking frames (frames with a valid pose, controller active);
+//! - `mean_heading_error_rad`: mean |E_θ| over all frames where the course is defined;
+//! - `overshoot_um`: the largest excursion to the side opposite the initial offset,
+//!   max(0, max_t −sign(E_d(0))·E_d(t)) (Fig. 8 claim);
+//! - `settling_time_s`: the first time after which |E_d| stays below the settling band
+//!   (`supervisor.settle_band_um`, 5 µm) to the end of the run; `null` when it never settles;
+//! - `path_length_um`: distance travelled along the true course (wobble-free), ∫|v_course| dt;
+//! - `frame_compute_p50_ms`, `frame_compute_p99_ms`: wall time from frame receipt to the coil
+//!   command (perception, control, field, allocation), nearest-rank percentiles.
+
+use serde::{Deserialize, Serialize};
+
+/// What the loop records per control frame for the metrics (ground truth where it matters).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameSample {
+    /// Time of the frame, s.
+    pub t_s: f64,
+    /// True signed cross-track error E_d, µm.
+    pub e_d_um: f64,
+    /// True course-angle error E_θ, rad (`None` when the robot does not move).
+    pub e_theta_rad: Option<f64>,
+    /// The controller was tracking (a valid pose, watchdog not tripped).
+    pub tracking: bool,
+    /// The true footprint overlaps a true obstacle.
+    pub collision: bool,
+    /// True clearance from the footprint to the nearest obstacle, µm (∞ when none).
+    pub clearance_um: f64,
+    /// The allocation had to scale the field down.
+    pub saturated: bool,
+    /// True course speed, µm/s.
+    pub course_speed_um_s: f64,
+    /// Wall time of this frame's perception + control + actuation, ms.
+    pub compute_ms: f64,
+}
+
+/// Counters the loop keeps itself.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct EventCounts {
+    /// Frames the plant reported lost.
+    pub lost_frames: u64,
+    /// Frames with no valid pose (lost, not found, rejected).
+    pub no_pose_frames: u64,
+    /// Measurements rejected as outliers.
+    pub outliers: u64,
+    /// Times the watchdog zeroed the currents.
+    pub watchdog_trips: u64,
+    /// Frames spent with the currents zeroed by the watchdog.
+    pub watchdog_frames: u64,
+    /// Emergency (IAPF) activations.
+    pub emergencies: u64,
+    /// Global replans.
+    pub replans: u64,
+}
+
+/// The metrics of one run (`metrics.json`, `simulate --json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// Scenario name.
+    pub scenario: String,
+    /// Controller kind.
+    pub controller: String,
+    /// `vision` or `ideal`.
+    pub sensor: String,
+    /// Seed of the run.
+    pub seed: u64,
+    /// Mean |E_d| over all control frames, µm.
+    pub mean_error_um: f64,
+    /// Mean |E_d| over the last quarter of the tracking frames, µm.
+    pub steady_error_um: f64,
+    /// Mean |E_θ| over the last quarter of the tracking frames, rad.
+    pub steady_heading_error_rad: f64,
+    /// Mean |E_θ| over all frames with a defined course, rad.
+    pub mean_heading_error_rad: f64,
+    /// Largest |E_d|, µm.
+    pub max_error_um: f64,
+    /// Largest excursion opposite to the initial offset, µm.
+    pub overshoot_um: f64,
+    /// Time after which |E_d| stays inside the settling band, s (`null`: never).
+    pub settling_time_s: Option<f64>,
+    /// Frames with footprint overlap.
+    pub collisions: u64,
+    /// Smallest true clearance, µm (`null` when there are no obstacles).
+    pub min_clearance_um: Option<f64>,
+    /// The end of the path (or the goal) was reached.
+    pub reached_goal: bool,
+    /// Simulated time of the run, s.
+    pub time_s: f64,
+    /// Distance travelled along the true course, µm.
+    pub path_length_um: f64,
+    /// Length of the reference path, µm.
+    pub reference_length_um: f64,
+    /// Emergency activations.
+    pub emergencies: u64,
+    /// Global replans.
+    pub replans: u64,
+    /// Frames whose field had to be scaled down.
+    pub saturation_frames: u64,
+    /// Control frames.
+    pub frames: u64,
+    /// Tracking frames.
+    pub tracking_frames: u64,
+    /// Lost frames.
+    pub lost_frames: u64,
+    /// Frames without a valid pose.
+    pub no_pose_frames: u64,
+    /// Rejected outliers.
+    pub outliers: u64,
+    /// Watchdog trips.
+    pub watchdog_trips: u64,
+    /// Frames with currents zeroed by the watchdog.
+    pub watchdog_frames: u64,
+    /// Median per-frame compute time, ms.
+    pub frame_compute_p50_ms: f64,
+    /// 99th-percentile per-frame compute time, ms.
+    pub frame_compute_p99_ms: f64,
+    /// Why the run failed (`null` when it succeeded).
+    pub failure: Option<String>,
+}
+
+impl Metrics {
+    /// The metrics without the wall-clock fields, for determinism comparisons.
+    pub fn without_timing(&self) -> Metrics {
+        Metrics {
+            frame_compute_p50_ms: 0.0,
+            frame_compute_p99_ms: 0.0,
+            ..self.clone()
+        }
+    }
+}
+
+/// Nearest-rank percentile `q` ∈ [0, 1] of `v` (sorted in place); 0 for an empty slice.
+pub fn percentile(v: &mut [f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let rank = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len());
+    v[rank - 1]
+}
+
+/// Collects [`FrameSample`]s and reduces them to [`Metrics`].
+#[derive(Debug, Clone, Default)]
+pub struct MetricsAccumulator {
+    samples: Vec<FrameSample>,
+    last_t: Option<f64>,
+    path_length_um: f64,
+}
+
+/// What the run was, for the metrics' header fields.
+#[derive(Debug, Clone)]
+pub struct RunInfo {
+    /// Scenario name.
+    pub scenario: String,
+    /// Controller kind.
+    pub controller: String,
+    /// Sensor mode.
+    pub sensor: String,
+    /// Seed.
+    pub seed: u64,
+    /// Reference length, µm.
+    pub reference_length_um: f64,
+    /// Settling band, µm.
+    pub settle_band_um: f64,
+}
+
+impl MetricsAccumulator {
+    /// An empty accumulator.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds one control frame.
+    pub fn push(&mut self, s: FrameSample) {
+        if let Some(t0) = self.last_t {
+            self.path_length_um += s.course_speed_um_s * (s.t_s - t0).max(0.0);
+        }
+        self.last_t = Some(s.t_s);
+        self.samples.push(s);
+    }
+
+    /// The samples so far.
+    pub fn samples(&self) -> &[FrameSample] {
+        &self.samples
+    }
+
+    /// Reduces to metrics.
+    pub fn finish(
+        &self,
+        info: &RunInfo,
+        counts: &EventCounts,
+        reached_goal: bool,
+        failure: Option<String>,
+    ) -> Metrics {
+        let s = &self.samples;
+        let n = s.len();
+        let mean = |it: &mut dyn Iterator<Item = f64>| {
+            let (sum, k) = it.fold((0.0, 0usize), |(a, k), x| (a + x, k + 1));
+            if k == 0 { 0.0 } else { sum / k as f64 }
+        };
+        let mean_error_um = mean(&mut s.iter().map(|x| x.e_d_um.abs()));
+        let max_error_um = s.iter().map(|x| x.e_d_um.abs()).fold(0.0, f64::max);
+        let tracking: Vec<&FrameSample> = s.iter().filter(|x| x.tracking).collect();
+        let quarter = tracking.len() - tracking.len() * 3 / 4;
+        let tail = &tracking[tracking.len() - quarter..];
+        let steady_error_um = mean(&mut tail.iter().map(|x| x.e_d_um.abs()));
+        let steady_heading_error_rad =
+            mean(&mut tail.iter().filter_map(|x| x.e_theta_rad.map(f64::abs)));
+        let mean_heading_error_rad =
+            mean(&mut s.iter().filter_map(|x| x.e_theta_rad.map(f64::abs)));
+        let sign0 = s.first().map(|x| x.e_d_um.signum()).unwrap_or(1.0);
+        let overshoot_um = s.iter().map(|x| -sign0 * x.e_d_um).fold(0.0, f64::max);
+        let band = info.settle_band_um;
+        let settling_time_s = match s.iter().rposition(|x| x.e_d_um.abs() >= band) {
+            None => s.first().map(|x| x.t_s),
+            Some(i) if i + 1 < n => Some(s[i + 1].t_s),
+            Some(_) => None,
+        };
+        let min_clearance_um = {
+            let m = s
+                .iter()
+                .map(|x| x.clearance_um)
+                .fold(f64::INFINITY, f64::min);
+            m.is_finite().then_some(m)
+        };
+        let mut compute: Vec<f64> = s.iter().map(|x| x.compute_ms).collect();
+        let p50 = percentile(&mut compute, 0.50);
+        let p99 = percentile(&mut compute, 0.99);
+        Metrics {
+            scenario: info.scenario.clone(),
+            controller: info.controller.clone(),
+            sensor: info.sensor.clone(),
+            seed: info.seed,
+            mean_error_um,
+            steady_error_um,
+            steady_heading_error_rad,
+            mean_heading_error_rad,
+            max_error_um,
+            overshoot_um,
+            settling_time_s,
+            collisions: s.iter().filter(|x| x.collision).count() as u64,
+            min_clearance_um,
+            reached_goal,
+            time_s: s.last().map(|x| x.t_s).unwrap_or(0.0),
+            path_length_um: self.path_length_um,
+            reference_length_um: info.reference_length_um,
+            emergencies: counts.emergencies,
+            replans: counts.replans,
+            saturation_frames: s.iter().filter(|x| x.saturated).count() as u64,
+            frames: n as u64,
+            tracking_frames: tracking.len() as u64,
+            lost_frames: counts.lost_frames,
+            no_pose_frames: counts.no_pose_frames,
+            outliers: counts.outliers,
+            watchdog_trips: counts.watchdog_trips,
+            watchdog_frames: counts.watchdog_frames,
+            frame_compute_p50_ms: p50,
+            frame_compute_p99_ms: p99,
+            failure,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(t: f64, e_d: f64, e_th: f64) -> FrameSample {
+        FrameSample {
+            t_s: t,
+            e_d_um: e_d,
+            e_theta_rad: Some(e_th),
+            tracking: true,
+            collision: false,
+            clearance_um: f64::INFINITY,
+            saturated: false,
+            course_speed_um_s: 2.0,
+            compute_ms: t,
+        }
+    }
+
+    fn info() -> RunInfo {
+        RunInfo {
+            scenario: "t".into(),
+            controller: "c".into(),
+            sensor: "ideal".into(),
+            seed: 1,
+            reference_length_um: 10.0,
+            settle_band_um: 5.0,
+        }
+    }
+
+    #[test]
+    fn hand_computed_reduction() {
+        // E_d: 30, 10, −6, 4, 2, −1, 1, 0 at t = 0..7; E_θ alternating ±0.1, ±0.02 at the end.
+        let e = [30.0, 10.0, -6.0, 4.0, 2.0, -1.0, 1.0, 0.0];
+        let th = [0.5, -0.3, 0.2, 0.1, -0.1, 0.05, -0.02, 0.02];
+        let mut acc = MetricsAccumulator::new();
+        for (i, (&d, &h)) in e.iter().zip(th.iter()).enumerate() {
+            acc.push(sample(i as f64, d, h));
+        }
+        let m = acc.finish(&info(), &EventCounts::default(), true, None);
+        assert!((m.mean_error_um - 54.0 / 8.0).abs() < 1e-12);
+        assert_eq!(m.max_error_um, 30.0);
+        // Last quarter of 8 tracking frames = frames 6, 7: |E_d| 1, 0; |E_θ| 0.02, 0.02.
+        assert!((m.steady_error_um - 0.5).abs() < 1e-12);
+        assert!((m.steady_heading_error_rad - 0.02).abs() < 1e-12);
+        // Initial offset positive; the largest negative excursion is −6.
+        assert_eq!(m.overshoot_um, 6.0);
+        // |E_d| ≥ 5 last at t = 2 (−6): settled from t = 3.
+        assert_eq!(m.settling_time_s, Some(3.0));
+        // Course speed 2 µm/s over 7 s.
+        assert!((m.path_length_um - 14.0).abs() < 1e-12);
+        assert_eq!(m.time_s, 7.0);
+        assert_eq!(m.min_clearance_um, None);
+        // compute_ms = t: nearest-rank p50 of 0..7 is the 4th value (3), p99 the 8th (7).
+        assert_eq!(m.frame_compute_p50_ms, 3.0);
+        assert_eq!(m.frame_compute_p99_ms, 7.0);
+    }
+
+    #[test]
+    fn never_settles_and_counts() {
+        let mut acc = MetricsAccumulator::new();
+        for i in 0..4 {
+            let mut s = sample(i as f64, 6.0, 0.0);
+            s.collision = i == 2;
+            s.saturated = i >= 2;
+            s.clearance_um = 10.0 - i as f64;
+            s.tracking = i != 1;
+            acc.push(s);
+        }
+        let m = acc.finish(&info(), &EventCounts::default(), false, Some("x".into()));
+        assert_eq!(m.settling_time_s, None);
+        assert_eq!(m.collisions, 1);
+        assert_eq!(m.saturation_frames, 2);
+        assert_eq!(m.min_clearance_um, Some(7.0));
+        assert_eq!(m.tracking_frames, 3);
+        assert_eq!(m.overshoot_um, 0.0);
+    }
+}

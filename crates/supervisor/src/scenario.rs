@@ -1,0 +1,579 @@
+//! Scenario files (SPEC.md §4): one TOML file describes one run.
+//!
+//! Every table is `deny_unknown_fields`; every missing key takes its documented default (the
+//! PHYSICS.md defaults live in the parameter structs of the crates that own them: `[robot]` in
+//! `helinav_core::robot`, `[actuation]` in `helinav_actuation`, `[disturbance]` and `[camera]` in
+//! `helinav_twin`, `[controller]` in `helinav_control`, `[vision]` in `helinav_vision`; the
+//! supervisor's own keys are here). [`Scenario::defaults_toml`] prints all of them as one
+//! complete TOML document (`helinav scenarios --defaults`).
+//!
+//! Loading is three steps, each of whose errors names the file, the line and the key:
+//! 1. the TOML parse and serde decoding (unknown keys, wrong types);
+//! 2. a scan for NaN / infinite floats anywhere in the file;
+//! 3. validation of every section (negative sizes, out-of-range values, inconsistent keys).
+//!
+//! Relative map paths are resolved against the scenario file's folder.
+
+use crate::locate::KeyIndex;
+use helinav_core::Vec2;
+use helinav_core::robot::{ParamError, RobotParams, check_positive, check_range};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A scenario error: which file, which line (when the key is written in the file), which key,
+/// and what is wrong. Displays as `file:line: key: message`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct ScenarioError {
+    /// The scenario file (or `<builtin NAME>` for an embedded one).
+    pub file: String,
+    /// 1-based line, when known.
+    pub line: Option<usize>,
+    /// Dotted key, e.g. `robot.length_um` or `world.obstacles[1].circle.radius`.
+    pub key: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(l) = self.line {
+            write!(f, ":{l}")?;
+        }
+        write!(f, ": ")?;
+        if let Some(k) = &self.key {
+            write!(f, "{k}: ")?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+/// What a run does (SPEC.md §4 `mode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// Track `task.reference`.
+    #[default]
+    Follow,
+    /// Plan from `task.start` to `task.goal` and follow the plan.
+    Navigate,
+}
+
+/// An optional occupancy map under the world (`world.map`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapSpec {
+    /// `.png`, `.pgm` or `.map` file; a relative path is resolved against the scenario file.
+    pub file: PathBuf,
+    /// Size of one map cell or pixel, µm.
+    pub cell_um: f64,
+    /// Gray level below which an image pixel is an obstacle (images only; default 128).
+    #[serde(default = "default_threshold")]
+    pub threshold: u8,
+}
+
+fn default_threshold() -> u8 {
+    128
+}
+
+/// A disc, as written in a scenario (`circle = { center, radius }`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CircleSpec {
+    /// Centre, µm.
+    pub center: Vec2,
+    /// Radius, µm.
+    pub radius: f64,
+}
+
+/// An axis-aligned rectangle (`rect = { min, max }`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RectSpec {
+    /// Lower-left corner, µm.
+    pub min: Vec2,
+    /// Upper-right corner, µm.
+    pub max: Vec2,
+}
+
+/// A polygon (`polygon = { vertices }`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonSpec {
+    /// Vertices in order, µm.
+    pub vertices: Vec<Vec2>,
+}
+
+/// An obstacle that appears during the run (`world.events`), possibly moving. Exactly one of
+/// `circle`, `rect`, `polygon` is given.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventSpec {
+    /// Time of appearance, s.
+    pub at_s: f64,
+    /// A disc.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub circle: Option<CircleSpec>,
+    /// A rectangle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rect: Option<RectSpec>,
+    /// A polygon.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon: Option<PolygonSpec>,
+    /// Constant velocity after appearing, µm/s (default at rest).
+    #[serde(default)]
+    pub velocity_um_s: Vec2,
+}
+
+impl EventSpec {
+    /// The obstacle's shape at its appearance.
+    pub fn shape(&self) -> Option<helinav_core::Shape> {
+        use helinav_core::Shape;
+        match (&self.circle, &self.rect, &self.polygon) {
+            (Some(c), None, None) => Some(Shape::Circle {
+                center: c.center,
+                radius: c.radius,
+            }),
+            (None, Some(r), None) => Some(Shape::Rect {
+                min: r.min,
+                max: r.max,
+            }),
+            (None, None, Some(p)) => Some(Shape::Polygon {
+                vertices: p.vertices.clone(),
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// `[world]`: the workspace and what is in it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct WorldSpec {
+    /// Workspace width, µm (default: the camera's field of view, `camera.width_px · pixel_um`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub width_um: Option<f64>,
+    /// Workspace height, µm (default: the camera's field of view).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub height_um: Option<f64>,
+    /// Optional occupancy map.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub map: Option<MapSpec>,
+    /// Static obstacles.
+    pub obstacles: Vec<helinav_core::Shape>,
+    /// Obstacles appearing during the run.
+    pub events: Vec<EventSpec>,
+}
+
+/// A sine reference: from `from` to `to`, `periods` full periods of amplitude `amplitude_um`
+/// perpendicular to the chord (positive amplitude: first lobe to the left of `from → to`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SineSpec {
+    /// Start of the chord, µm.
+    pub from: Vec2,
+    /// End of the chord, µm.
+    pub to: Vec2,
+    /// Amplitude, µm.
+    pub amplitude_um: f64,
+    /// Number of periods along the chord.
+    pub periods: f64,
+}
+
+/// The path to follow (`task.reference`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum ReferenceSpec {
+    /// Straight segments through the given points, µm.
+    Polyline(Vec<Vec2>),
+    /// A sine along a chord.
+    Sine(SineSpec),
+}
+
+impl ReferenceSpec {
+    /// The reference as a dense polyline, µm: a polyline as written, a sine sampled every
+    /// ≤ `step_um` of chord (at least 64 points per period).
+    pub fn to_polyline(&self, step_um: f64) -> Vec<Vec2> {
+        match self {
+            ReferenceSpec::Polyline(p) => p.clone(),
+            ReferenceSpec::Sine(s) => {
+                let d = [s.to[0] - s.from[0], s.to[1] - s.from[1]];
+                let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                let (ux, uy) = (d[0] / len, d[1] / len);
+                let (nx, ny) = (-uy, ux);
+                let n = ((len / step_um).ceil() as usize)
+                    .max((64.0 * s.periods).ceil() as usize)
+                    .max(2);
+                (0..=n)
+                    .map(|i| {
+                        let tau = i as f64 / n as f64;
+                        let a =
+                            s.amplitude_um * (2.0 * std::f64::consts::PI * s.periods * tau).sin();
+                        [
+                            s.from[0] + tau * d[0] + a * nx,
+                            s.from[1] + tau * d[1] + a * ny,
+                        ]
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
+/// `[task]`: where the robot starts and what it must do.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TaskSpec {
+    /// Start position of the robot's centroid, µm.
+    pub start: Vec2,
+    /// Start heading of the body axis, rad from +x, counter-clockwise.
+    pub start_heading_rad: f64,
+    /// Goal (navigate mode), µm.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal: Option<Vec2>,
+    /// Reference path (follow mode).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceSpec>,
+}
+
+impl Default for TaskSpec {
+    fn default() -> Self {
+        TaskSpec {
+            start: [150.0, 150.0],
+            start_heading_rad: 0.0,
+            goal: None,
+            reference: None,
+        }
+    }
+}
+
+/// `[planner]`: the supervisor's speed set-point (and, in navigate mode, the planner's).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlannerSpec {
+    /// Nominal rotation frequency, Hz (PHYSICS.md `planner.nominal_hz`, default 8: 0.8·f_so,
+    /// ≈ 20 µm/s). The controllers' nominal speed is F(nominal_hz) (eq. 1).
+    pub nominal_hz: f64,
+}
+
+impl Default for PlannerSpec {
+    fn default() -> Self {
+        PlannerSpec { nominal_hz: 8.0 }
+    }
+}
+
+/// `[supervisor]`: the loop's own settings (safety and termination).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SupervisorSpec {
+    /// Watchdog: the coil currents are zeroed when no valid pose has arrived for this long, s
+    /// (default 0.5 s = 15 frames at 30 fps) [assume].
+    pub watchdog_s: f64,
+    /// The task is done when the true robot is within this distance of the end of the
+    /// reference, µm (default 15, a fifth of the body length) [assume].
+    pub arrive_tolerance_um: f64,
+    /// The settling band for the settling-time metric, µm (default 5, issue 6).
+    pub settle_band_um: f64,
+}
+
+impl Default for SupervisorSpec {
+    fn default() -> Self {
+        SupervisorSpec {
+            watchdog_s: 0.5,
+            arrive_tolerance_um: 15.0,
+            settle_band_um: 5.0,
+        }
+    }
+}
+
+fn default_name() -> String {
+    "scenario".to_string()
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_duration() -> f64 {
+    120.0
+}
+
+/// One scenario file (SPEC.md §4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Run name (the default output folder is `runs/NAME/`).
+    #[serde(default = "default_name")]
+    pub name: String,
+    /// Seed of every random draw of the run.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Longest run time, s (default 120).
+    #[serde(default = "default_duration")]
+    pub duration_s: f64,
+    /// `follow` or `navigate`.
+    #[serde(default)]
+    pub mode: Mode,
+    /// The workspace.
+    #[serde(default)]
+    pub world: WorldSpec,
+    /// Start and task.
+    #[serde(default)]
+    pub task: TaskSpec,
+    /// Robot model (PHYSICS.md "Robot and propulsion").
+    #[serde(default)]
+    pub robot: RobotParams,
+    /// Nominal frequency.
+    #[serde(default)]
+    pub planner: PlannerSpec,
+    /// Loop settings.
+    #[serde(default)]
+    pub supervisor: SupervisorSpec,
+    /// Folder of the scenario file (for resolving relative paths); not a key.
+    #[serde(skip)]
+    pub base_dir: PathBuf,
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+            file: file.clone(),
+            line: None,
+            key: None,
+            message: format!("cannot read: {e}"),
+        })?;
+        let base = path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
+        Scenario::parse(&text, &file, &base)
+    }
+
+    /// Parses and validates scenario text; `file` names it in errors, `base_dir` resolves
+    /// relative paths.
+    pub fn parse(text: &str, file: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
+        let idx = KeyIndex::new(text);
+        let err_at = |key: Option<String>, line: Option<usize>, message: String| ScenarioError {
+            file: file.to_string(),
+            line,
+            key,
+            message,
+        };
+        let mut sc: Scenario = toml::from_str(text).map_err(|e| {
+            let (line, key) = match e.span() {
+                Some(span) => (Some(idx.line_of_offset(span.start)), idx.key_at(span.start)),
+                None => (None, None),
+            };
+            err_at(key, line, e.message().trim().to_string())
+        })?;
+        if let Some((key, line)) = KeyIndex::non_finite_floats(text).into_iter().next() {
+            return Err(err_at(
+                Some(key),
+                Some(line),
+                "must be a finite number (NaN and infinity are not allowed)".into(),
+            ));
+        }
+        sc.base_dir = base_dir.to_path_buf();
+        sc.validate().map_err(|p| {
+            let line = idx.line_of_key(&p.key).or_else(|| {
+                // A key inside an array item, e.g. `world.obstacles[1]`: the item's own line.
+                let mut k = p.key.as_str();
+                while let Some(i) = k.rfind(['.', '[']) {
+                    k = &k[..i];
+                    if let Some(l) = idx.line_of_key(k) {
+                        return Some(l);
+                    }
+                }
+                None
+            });
+            err_at(Some(p.key), line, p.message)
+        })?;
+        Ok(sc)
+    }
+
+    /// The workspace size, µm: `world.width_um`/`height_um`, else the camera's field of view.
+    pub fn workspace_um(&self) -> [f64; 2] {
+        let fov = self.camera_fov_um();
+        [
+            self.world.width_um.unwrap_or(fov[0]),
+            self.world.height_um.unwrap_or(fov[1]),
+        ]
+    }
+
+    /// The camera's field of view, µm.
+    pub fn camera_fov_um(&self) -> [f64; 2] {
+        // PHYSICS.md camera defaults: 2048 × 1536 px at 0.86 µm/px.
+        [2048.0 * 0.86, 1536.0 * 0.86]
+    }
+
+    /// The map file's path, resolved against the scenario file's folder.
+    pub fn map_path(&self) -> Option<PathBuf> {
+        self.world.map.as_ref().map(|m| {
+            if m.file.is_absolute() {
+                m.file.clone()
+            } else {
+                self.base_dir.join(&m.file)
+            }
+        })
+    }
+
+    /// Checks every section, naming the first bad key.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if self.name.trim().is_empty() {
+            return Err(ParamError::new("name", "must not be empty"));
+        }
+        if self
+            .name
+            .chars()
+            .any(|c| c == '/' || c == '\\' || c.is_control())
+        {
+            return Err(ParamError::new(
+                "name",
+                "must not contain path separators or control characters (it names the output folder)",
+            ));
+        }
+        check_positive("duration_s", self.duration_s)?;
+        check_range("duration_s", self.duration_s, 0.0, 86_400.0)?;
+        self.robot.validate()?;
+        check_range("planner.nominal_hz", self.planner.nominal_hz, 1e-3, 1e3)?;
+        check_positive("supervisor.watchdog_s", self.supervisor.watchdog_s)?;
+        check_positive(
+            "supervisor.arrive_tolerance_um",
+            self.supervisor.arrive_tolerance_um,
+        )?;
+        check_positive("supervisor.settle_band_um", self.supervisor.settle_band_um)?;
+        self.validate_world()?;
+        self.validate_task()
+    }
+
+    fn validate_world(&self) -> Result<(), ParamError> {
+        if let Some(w) = self.world.width_um {
+            check_positive("world.width_um", w)?;
+        }
+        if let Some(h) = self.world.height_um {
+            check_positive("world.height_um", h)?;
+        }
+        if let Some(m) = &self.world.map {
+            check_positive("world.map.cell_um", m.cell_um)?;
+            if m.file.as_os_str().is_empty() {
+                return Err(ParamError::new("world.map.file", "must not be empty"));
+            }
+        }
+        for (i, s) in self.world.obstacles.iter().enumerate() {
+            s.validate()
+                .map_err(|e| ParamError::new(format!("world.obstacles[{i}]"), e.to_string()))?;
+        }
+        for (i, ev) in self.world.events.iter().enumerate() {
+            let key = format!("world.events[{i}]");
+            check_range(&format!("{key}.at_s"), ev.at_s, 0.0, f64::INFINITY)?;
+            let shape = ev.shape().ok_or_else(|| {
+                ParamError::new(&key, "needs exactly one of `circle`, `rect`, `polygon`")
+            })?;
+            shape
+                .validate()
+                .map_err(|e| ParamError::new(&key, e.to_string()))?;
+            for (j, v) in ev.velocity_um_s.iter().enumerate() {
+                check_range(
+                    &format!("{key}.velocity_um_s[{j}]"),
+                    *v,
+                    f64::NEG_INFINITY,
+                    f64::INFINITY,
+                )?;
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_task(&self) -> Result<(), ParamError> {
+        let [w, h] = self.workspace_um();
+        let inside = |key: &str, p: Vec2| -> Result<(), ParamError> {
+            check_range(&format!("{key}[0]"), p[0], 0.0, w)?;
+            check_range(&format!("{key}[1]"), p[1], 0.0, h)?;
+            Ok(())
+        };
+        inside("task.start", self.task.start)?;
+        check_range(
+            "task.start_heading_rad",
+            self.task.start_heading_rad,
+            -100.0,
+            100.0,
+        )?;
+        if let Some(g) = self.task.goal {
+            inside("task.goal", g)?;
+        }
+        match self.mode {
+            Mode::Follow => {
+                let r = self.task.reference.as_ref().ok_or_else(|| {
+                    ParamError::new("task.reference", "follow mode needs a reference path")
+                })?;
+                match r {
+                    ReferenceSpec::Polyline(pts) => {
+                        if pts.len() < 2 {
+                            return Err(ParamError::new(
+                                "task.reference.polyline",
+                                format!("needs at least 2 points, got {}", pts.len()),
+                            ));
+                        }
+                        for (i, p) in pts.iter().enumerate() {
+                            inside(&format!("task.reference.polyline[{i}]"), *p)?;
+                        }
+                        for i in 1..pts.len() {
+                            let d = (pts[i][0] - pts[i - 1][0]).hypot(pts[i][1] - pts[i - 1][1]);
+                            if d <= 1e-9 {
+                                return Err(ParamError::new(
+                                    format!("task.reference.polyline[{i}]"),
+                                    "repeats the previous point (zero-length segment)",
+                                ));
+                            }
+                        }
+                    }
+                    ReferenceSpec::Sine(s) => {
+                        inside("task.reference.sine.from", s.from)?;
+                        inside("task.reference.sine.to", s.to)?;
+                        let chord = (s.to[0] - s.from[0]).hypot(s.to[1] - s.from[1]);
+                        if chord <= 1e-9 {
+                            return Err(ParamError::new(
+                                "task.reference.sine.to",
+                                "must differ from `from`",
+                            ));
+                        }
+                        check_range(
+                            "task.reference.sine.amplitude_um",
+                            s.amplitude_um,
+                            f64::NEG_INFINITY,
+                            f64::INFINITY,
+                        )?;
+                        check_positive("task.reference.sine.periods", s.periods)?;
+                        for (i, p) in self.reference_polyline().iter().enumerate() {
+                            if !(0.0..=w).contains(&p[0]) || !(0.0..=h).contains(&p[1]) {
+                                return Err(ParamError::new(
+                                    "task.reference.sine.amplitude_um",
+                                    format!(
+                                        "the sine leaves the {w:.0} × {h:.0} µm workspace \
+                                         (sample {i} at [{:.1}, {:.1}])",
+                                        p[0], p[1]
+                                    ),
+                                ));
+                            }
+                        }
+                    }
+                }
+            }
+            Mode::Navigate => {
+                if self.task.goal.is_none() {
+                    return Err(ParamError::new("task.goal", "navigate mode needs a goal"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The reference path as a polyline, µm (a sine sampled every ≤ 2 µm of chord).
+    pub fn reference_polyline(&self) -> Vec<Vec2> {
+        self.task
+            .reference
+            .as_ref()
+            .map(|r| r.to_polyline(2.0))
+            .unwrap_or_default()
+    }
+}
