@@ -1,2 +1,40 @@
-//! helinav-control: Path following: errors (eqs. 2-3), ESO (eq. 15), PLOS (eq. 18), PID (eq. 19), blend (eq. 20) and baselines.
+//! helinav-control: path following for helical microrobots (paper Sections II-B and III-C).
+//!
+//! - [`ReferencePath`] and [`PathProgress`]: the reference path, arc-length parameterised, with
+//!   monotone segment progress, signed cross-track error E_d (eq. 2), path direction γ and the
+//!   look-ahead point at L = 2·R_min (eq. 17).
+//! - [`heading`]: the yaw error E_θ (eq. 3).
+//! - [`eso`]: the linear extended state observer (eq. 15) in discrete time.
+//! - [`plos`], [`pid`], [`blend`], [`ilos`]: the guidance laws (eqs. 18–20, and an outside
+//!   baseline, integral LOS).
+//! - [`speed`]: the velocity-space compensation of eq. 21 and the frequency mapping (eq. 1
+//!   inverted, never above step-out).
+//! - [`PathFollower`]: one camera frame in ([`Observation`]), one field command out
+//!   ([`Command`]); [`make_controller`] builds the named controllers from [`ControllerParams`].
+//!
+//! Units (SPEC.md §2): µm, s, rad, Hz; world frame x right, y up; headings from +x, CCW.
+//! Control runs on real hardware too: this crate depends on `helinav-core` only.
 #![warn(missing_docs)]
+
+pub mod blend;
+pub mod eso;
+pub mod follower;
+pub mod guidance;
+pub mod heading;
+pub mod ilos;
+pub mod lowpass;
+pub mod params;
+pub mod path;
+pub mod pid;
+pub mod plos;
+pub mod progress;
+pub mod speed;
+
+pub use follower::{
+    Command, EsoInput, Follower, FollowerSettings, HeadingSource, Observation, PathFollower,
+    StepInfo,
+};
+pub use helinav_core::robot::ParamError;
+pub use params::{ControllerKind, ControllerParams, make_controller};
+pub use path::{PathError, ReferencePath};
+pub use progress::{DEFAULT_WINDOW_UM, PathProgress, Projection};

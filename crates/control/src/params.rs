@@ -1,0 +1,381 @@
+//! Controller settings as a scenario file writes them (section `[controller]`), their defaults,
+//! validation, and the factory [`make_controller`].
+//!
+//! Every key is optional; the defaults are the values below (and in the README's controller
+//! table). Gains are in the units their names carry: cross-track errors in µm, headings in rad.
+
+use crate::blend::PlosPid;
+use crate::eso::Discretisation;
+use crate::follower::{EsoInput, Follower, FollowerSettings, HeadingSource, PathFollower};
+use crate::guidance::PidLaw;
+use crate::ilos::Ilos;
+use crate::lowpass::LowPass;
+use crate::pid::PidGains;
+use crate::plos::Plos;
+use crate::speed::SpeedMap;
+use helinav_core::robot::{
+    ParamError, RobotParams, check_positive, check_range, min_turn_radius_um,
+};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// The controllers by name (scenario `controller.kind`, CLI `--controller`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerKind {
+    /// Pure pursuit with line of sight alone (eq. 18).
+    Plos,
+    /// PID on the look-ahead error alone (eq. 19).
+    Pid,
+    /// The PLOS-PID blend with low-pass (eq. 20), no observer: the ESO ablation.
+    PlosPid,
+    /// The paper's controller: PLOS-PID with the ESO (eq. 15) and compensation (eq. 21).
+    #[default]
+    PlosPidEso,
+    /// Outside baseline: integral line of sight (Børhaug, Pavlov & Pettersen 2008).
+    Ilos,
+}
+
+impl ControllerKind {
+    /// Every controller, in the order `compare` runs them.
+    pub const ALL: [ControllerKind; 5] = [
+        ControllerKind::Plos,
+        ControllerKind::Pid,
+        ControllerKind::PlosPid,
+        ControllerKind::PlosPidEso,
+        ControllerKind::Ilos,
+    ];
+
+    /// The scenario / CLI name.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            ControllerKind::Plos => "plos",
+            ControllerKind::Pid => "pid",
+            ControllerKind::PlosPid => "plos-pid",
+            ControllerKind::PlosPidEso => "plos-pid-eso",
+            ControllerKind::Ilos => "ilos",
+        }
+    }
+
+    /// True for the controllers that run the ESO.
+    pub fn has_eso(&self) -> bool {
+        matches!(self, ControllerKind::PlosPidEso)
+    }
+}
+
+impl fmt::Display for ControllerKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for ControllerKind {
+    type Err = ParamError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        ControllerKind::ALL
+            .into_iter()
+            .find(|k| k.as_str() == s)
+            .ok_or_else(|| {
+                ParamError::new(
+                    "controller.kind",
+                    format!(
+                        "unknown controller `{s}`; expected one of {}",
+                        ControllerKind::ALL.map(|k| k.as_str()).join(", ")
+                    ),
+                )
+            })
+    }
+}
+
+/// The `[controller]` section. Units in the names: `_per_um` = per µm of cross-track error.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ControllerParams {
+    /// Which controller (default `plos-pid-eso`, the paper's).
+    pub kind: ControllerKind,
+    /// Nominal rotation frequency, Hz; the nominal speed is F at this frequency (eq. 1).
+    /// Default 8 Hz (planner.nominal_hz in PHYSICS.md: 0.8·f_so → ≈ 20 µm/s).
+    pub nominal_hz: f64,
+    /// Look-ahead factor: L = factor·R_min with R_min = v/ω_max (eq. 17: factor 2).
+    pub lookahead_factor: f64,
+    /// K_LOS of eq. 18, rad/µm.
+    pub k_los_per_um: f64,
+    /// PLOS aims from the robot at the look-ahead point instead of using −atan2(d, b).
+    pub plos_pursuit: bool,
+    /// K_p of eq. 19, rad/µm.
+    pub kp_rad_per_um: f64,
+    /// K_i of eq. 19, rad/(µm·s).
+    pub ki_rad_per_um_s: f64,
+    /// K_d of eq. 19, rad·s/µm.
+    pub kd_rad_s_per_um: f64,
+    /// Anti-windup: bound on |K_i ∫e_la|, rad.
+    pub integral_limit_rad: f64,
+    /// Time constant of the PID's derivative filter, s.
+    pub derivative_tau_s: f64,
+    /// Bound on every law's deviation |ψ − γ| from the path direction, rad.
+    pub max_deviation_rad: f64,
+    /// μ of eq. 20: weight ratio of PLOS to PID.
+    pub mu: f64,
+    /// Time constant of the low-pass LP(·) of eq. 20, s (0 = none).
+    pub lowpass_tau_s: f64,
+    /// ESO bandwidth ω_o (both observer poles at −ω_o), rad/s.
+    pub eso_bandwidth_rad_s: f64,
+    /// ESO discretisation: `exact` (pole-matched) or `euler`.
+    pub eso_discretisation: Discretisation,
+    /// Heading used for the ESO's expected velocity g: `command` or `body`.
+    pub eso_input: EsoInput,
+    /// Steer from the ESO's latency-compensated position estimate instead of the measurement.
+    pub eso_predict_position: bool,
+    /// Measurement latency the controller assumes, frames (camera.latency_frames: 1).
+    pub latency_frames: u32,
+    /// Source of E_θ: `auto`, `positions`, `body`, `estimate`.
+    pub heading_source: HeadingSource,
+    /// Window of the position-based course (eq. 3 over several frames), frames.
+    pub course_window_frames: u32,
+    /// ILOS integral weight σ (dimensionless).
+    pub ilos_sigma: f64,
+    /// ILOS anti-windup: bound on |σ·y_int|, µm.
+    pub ilos_integral_limit_um: f64,
+    /// Optional cap on the commanded frequency below step-out, Hz.
+    pub max_frequency_hz: Option<f64>,
+    /// Stop the robot (f = 0) once it has passed the end of the path.
+    pub stop_at_end: bool,
+}
+
+impl Default for ControllerParams {
+    fn default() -> Self {
+        ControllerParams {
+            kind: ControllerKind::PlosPidEso,
+            nominal_hz: 8.0,
+            lookahead_factor: 2.0,
+            k_los_per_um: 0.02,
+            plos_pursuit: false,
+            kp_rad_per_um: 0.05,
+            ki_rad_per_um_s: 0.01,
+            kd_rad_s_per_um: 0.0,
+            integral_limit_rad: 0.3,
+            derivative_tau_s: 0.2,
+            max_deviation_rad: 1.2,
+            mu: 1.0,
+            lowpass_tau_s: 0.1,
+            eso_bandwidth_rad_s: 1.5,
+            eso_discretisation: Discretisation::Exact,
+            eso_input: EsoInput::Command,
+            eso_predict_position: false,
+            latency_frames: 1,
+            heading_source: HeadingSource::Auto,
+            course_window_frames: 8,
+            ilos_sigma: 0.25,
+            ilos_integral_limit_um: 40.0,
+            max_frequency_hz: None,
+            stop_at_end: true,
+        }
+    }
+}
+
+impl ControllerParams {
+    /// Checks every value, naming the first bad key (`controller.KEY`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("controller.nominal_hz", self.nominal_hz)?;
+        check_positive("controller.lookahead_factor", self.lookahead_factor)?;
+        check_range("controller.k_los_per_um", self.k_los_per_um, 0.0, 1e3)?;
+        check_range("controller.kp_rad_per_um", self.kp_rad_per_um, 0.0, 1e3)?;
+        check_range("controller.ki_rad_per_um_s", self.ki_rad_per_um_s, 0.0, 1e3)?;
+        check_range("controller.kd_rad_s_per_um", self.kd_rad_s_per_um, 0.0, 1e3)?;
+        check_range(
+            "controller.integral_limit_rad",
+            self.integral_limit_rad,
+            0.0,
+            10.0,
+        )?;
+        check_range(
+            "controller.derivative_tau_s",
+            self.derivative_tau_s,
+            0.0,
+            1e3,
+        )?;
+        check_range(
+            "controller.max_deviation_rad",
+            self.max_deviation_rad,
+            1e-6,
+            std::f64::consts::PI,
+        )?;
+        check_range("controller.mu", self.mu, 0.0, 1e6)?;
+        check_range("controller.lowpass_tau_s", self.lowpass_tau_s, 0.0, 1e3)?;
+        check_positive("controller.eso_bandwidth_rad_s", self.eso_bandwidth_rad_s)?;
+        if self.latency_frames > 30 {
+            return Err(ParamError::new(
+                "controller.latency_frames",
+                format!("must be at most 30, got {}", self.latency_frames),
+            ));
+        }
+        if self.course_window_frames == 0 || self.course_window_frames > 300 {
+            return Err(ParamError::new(
+                "controller.course_window_frames",
+                format!("must be in [1, 300], got {}", self.course_window_frames),
+            ));
+        }
+        check_range("controller.ilos_sigma", self.ilos_sigma, 0.0, 1e3)?;
+        check_range(
+            "controller.ilos_integral_limit_um",
+            self.ilos_integral_limit_um,
+            0.0,
+            1e6,
+        )?;
+        if let Some(m) = self.max_frequency_hz {
+            check_positive("controller.max_frequency_hz", m)?;
+        }
+        Ok(())
+    }
+
+    /// The nominal speed v = F(nominal_hz) (eq. 1) in a field of `field_mt`, µm/s, capped at
+    /// the top speed below step-out.
+    pub fn nominal_speed_um_s(
+        &self,
+        robot: &RobotParams,
+        field_mt: f64,
+    ) -> Result<f64, ParamError> {
+        let map = SpeedMap::new(robot, field_mt, self.max_frequency_hz)?;
+        Ok(map.speed_um_s(self.nominal_hz.min(map.max_frequency_hz())))
+    }
+
+    /// The look-ahead distance L = lookahead_factor·R_min(v) (eq. 17), µm.
+    pub fn lookahead_um(&self, robot: &RobotParams, field_mt: f64) -> Result<f64, ParamError> {
+        let v = self.nominal_speed_um_s(robot, field_mt)?;
+        Ok(self.lookahead_factor * min_turn_radius_um(robot, v))
+    }
+}
+
+/// Builds the controller `params.kind` for `robot` driven by a rotating field of `field_mt`
+/// (mT; actuation.field_mt), after validating both. Errors name the key.
+pub fn make_controller(
+    params: &ControllerParams,
+    robot: &RobotParams,
+    field_mt: f64,
+) -> Result<Box<dyn PathFollower>, ParamError> {
+    params.validate()?;
+    let map = SpeedMap::new(robot, field_mt, params.max_frequency_hz)?;
+    let speed = params.nominal_speed_um_s(robot, field_mt)?;
+    if speed.is_nan() || speed <= 0.0 {
+        return Err(ParamError::new(
+            "controller.nominal_hz",
+            format!("gives no forward speed ({speed} µm/s) with this robot and field"),
+        ));
+    }
+    let lookahead = params.lookahead_um(robot, field_mt)?;
+    let p = params;
+    let kind = p.kind;
+    let settings = FollowerSettings {
+        name: kind.as_str().to_string(),
+        speed_map: map,
+        speed_um_s: speed,
+        lookahead_um: lookahead,
+        eso: kind
+            .has_eso()
+            .then_some((p.eso_bandwidth_rad_s, p.eso_discretisation)),
+        eso_input: p.eso_input,
+        eso_predict_position: p.eso_predict_position,
+        latency_frames: p.latency_frames as usize,
+        heading_source: p.heading_source,
+        course_window_frames: p.course_window_frames as usize,
+        stop_at_end: p.stop_at_end,
+    };
+    let plos = Plos {
+        k_los_per_um: p.k_los_per_um,
+        pursuit: p.plos_pursuit,
+        max_deviation_rad: p.max_deviation_rad,
+    };
+    let pid = PidLaw::new(PidGains {
+        kp: p.kp_rad_per_um,
+        ki: p.ki_rad_per_um_s,
+        kd: p.kd_rad_s_per_um,
+        derivative_tau_s: p.derivative_tau_s,
+        integral_limit: p.integral_limit_rad,
+        output_limit: p.max_deviation_rad,
+    });
+    Ok(match kind {
+        ControllerKind::Plos => Box::new(Follower::new(settings, plos)),
+        ControllerKind::Pid => Box::new(Follower::new(settings, pid)),
+        ControllerKind::PlosPid | ControllerKind::PlosPidEso => Box::new(Follower::new(
+            settings,
+            PlosPid {
+                plos,
+                pid,
+                mu: p.mu,
+                lowpass: LowPass::new(p.lowpass_tau_s),
+                max_deviation_rad: p.max_deviation_rad,
+            },
+        )),
+        ControllerKind::Ilos => Box::new(Follower::new(
+            settings,
+            Ilos::new(p.ilos_sigma, p.max_deviation_rad, p.ilos_integral_limit_um),
+        )),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_build_every_kind() {
+        let p = ControllerParams::default();
+        p.validate().unwrap();
+        let robot = RobotParams::default();
+        for k in ControllerKind::ALL {
+            let c = make_controller(
+                &ControllerParams {
+                    kind: k,
+                    ..p.clone()
+                },
+                &robot,
+                10.0,
+            )
+            .unwrap();
+            assert_eq!(c.name(), k.as_str());
+            assert_eq!(k.as_str().parse::<ControllerKind>().unwrap(), k);
+        }
+        // Eq. 17 at the defaults: v = F(8 Hz) ≈ 19.7 µm/s, R_min = v/1 rad/s, L = 2·R_min.
+        let v = p.nominal_speed_um_s(&robot, 10.0).unwrap();
+        assert!((v - helinav_core::robot::forward_speed_um_s(&robot, 8.0, 10.0)).abs() < 1e-12);
+        assert!((p.lookahead_um(&robot, 10.0).unwrap() - 2.0 * v).abs() < 1e-12);
+    }
+
+    #[test]
+    fn validation_names_the_key() {
+        let bad = ControllerParams {
+            kp_rad_per_um: f64::NAN,
+            ..Default::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().key, "controller.kp_rad_per_um");
+        let bad = ControllerParams {
+            eso_bandwidth_rad_s: -1.0,
+            ..Default::default()
+        };
+        assert_eq!(
+            bad.validate().unwrap_err().key,
+            "controller.eso_bandwidth_rad_s"
+        );
+        let bad = ControllerParams {
+            course_window_frames: 0,
+            ..Default::default()
+        };
+        assert_eq!(
+            bad.validate().unwrap_err().key,
+            "controller.course_window_frames"
+        );
+        assert_eq!(
+            "lqr".parse::<ControllerKind>().unwrap_err().key,
+            "controller.kind"
+        );
+        let robot = RobotParams {
+            max_yaw_rate_rad_s: 0.0,
+            ..Default::default()
+        };
+        let err = make_controller(&ControllerParams::default(), &robot, 10.0)
+            .err()
+            .unwrap();
+        assert_eq!(err.key, "robot.max_yaw_rate_rad_s");
+    }
+}
