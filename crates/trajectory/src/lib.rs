@@ -1,2 +1,23 @@
-//! helinav-trajectory: Safe corridors and the minimum-jerk trajectory QP (eqs. 4-8), verified collision-free.
+//! helinav-trajectory: safe corridors and the minimum-jerk trajectory QP (the paper's
+//! Section III-A-2, eqs. 4–8), verified collision-free in continuous world coordinates.
 #![warn(missing_docs)]
+// Numerical code indexes several parallel arrays with one loop index; iterators would hide it.
+#![allow(clippy::needless_range_loop)]
+
+pub mod error;
+pub mod grid_view;
+pub mod obstacles;
+pub mod poly;
+pub mod profile;
+pub mod qp;
+pub mod reference;
+pub mod safe_box;
+pub mod settings;
+pub mod trajectory;
+
+pub use error::TrajectoryError;
+pub use grid_view::{CellGrid, GridView};
+pub use obstacles::ObstacleIndex;
+pub use safe_box::SafeBox;
+pub use settings::{CorridorMode, Limits, TrajectorySettings};
+pub use trajectory::{Segment, State, Trajectory};

@@ -1,0 +1,389 @@
+//! The minimum-jerk QP (eqs. 5–8) assembled in closed form and solved with Clarabel.
+//!
+//! # Parameterisation
+//! Each segment k of duration T_k is a polynomial in τ = (t − t_k)/T_k of degree N, written as
+//! `c = B·ℓ` with local parameters `ℓ = [p₀, T·v₀, T²·a₀, p₁, T·v₁, T²·a₁, β₀, …]`: the
+//! quintic Hermite basis on the end states plus `N − 5` bubbles `τ³(1−τ)³τᵐ`
+//! ([`crate::poly::local_to_monomial`]). The decision variables are the interior joints'
+//! position, velocity and acceleration per axis (shared by the two segments that meet there)
+//! and the bubbles. Continuity of position, velocity and acceleration (N_φ = 3) and the
+//! boundary states therefore hold *by construction*: they are the equality constraints
+//! `A_eq p = b_eq` of eq. 6 eliminated exactly, which leaves a smaller, better-conditioned
+//! QP with inequalities only. Start and goal states are constants (rest-to-rest, or a
+//! mid-course state for replanning).
+//!
+//! # Conditioning
+//! Positions are shifted to an origin and divided by a length scale L; joint velocities and
+//! accelerations are scaled by the joint's time scale θ (mean of the adjacent durations), so
+//! every variable is O(1). The cost per segment is `T⁻⁵ ℓᵀBᵀQ₃Bℓ + λT(ℓᵀBᵀM₀Bℓ − 2ℓᵀBᵀm)` with
+//! Q₃, M₀ the closed-form Gram matrices ([`crate::poly::gram`]) and m the closed-form moments
+//! of f_d ([`crate::reference::segment_moments`]); the whole objective is divided by the largest
+//! Hessian diagonal. Speed rows are divided by v_max, acceleration rows by a_max.
+//!
+//! # Inequalities (at constraint points τ of each segment)
+//! - box: `x_min + δ ≤ x(τ) ≤ x_max − δ` (δ = 1 nm, a margin for the solver's tolerance);
+//! - speed: the regular n-gon inscribed in |v| ≤ v_max, `u_i·v(τ) ≤ v_max·cos(π/n)`;
+//! - acceleration: the same polygon for |a| ≤ a_max.
+//!
+//! Between constraint points nothing is assumed: [`crate::verify`] samples densely and the
+//! planner adds points where a check fails.
+
+use crate::poly::{basis_row, congruence, gram, local_len, local_to_monomial, row_times};
+use crate::safe_box::SafeBox;
+use crate::settings::Limits;
+use crate::trajectory::{Segment, State, Trajectory};
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use helinav_core::Vec2;
+
+/// Constraint kind bit: position inside the segment's box.
+pub const BOX: u8 = 1;
+/// Constraint kind bit: speed polygon.
+pub const SPEED: u8 = 2;
+/// Constraint kind bit: acceleration polygon.
+pub const ACCEL: u8 = 4;
+
+/// Everything one QP solve needs.
+#[derive(Debug, Clone)]
+pub struct QpInput<'a> {
+    /// Degree N per axis (5..=9).
+    pub degree: usize,
+    /// One box per segment, µm.
+    pub boxes: &'a [SafeBox],
+    /// One duration per segment, s.
+    pub durations: &'a [f64],
+    /// State at t = 0.
+    pub start: State,
+    /// State at the end (rest at the goal).
+    pub goal: State,
+    /// λ of eq. 8, s⁻⁶.
+    pub lambda: f64,
+    /// Per segment, `[x, y]` moments ∫₀¹ τʲ f̂_d dτ in scaled units (origin, scale below).
+    pub moments: &'a [[Vec<f64>; 2]],
+    /// Origin of the scaled coordinates, µm.
+    pub origin: Vec2,
+    /// Length scale L, µm.
+    pub scale: f64,
+    /// Speed and acceleration limits.
+    pub limits: Limits,
+    /// Sides of the inscribed limit polygons.
+    pub polygon_sides: usize,
+    /// Per segment: constraint points `(τ, kinds)`, kinds a mask of [`BOX`], [`SPEED`],
+    /// [`ACCEL`].
+    pub points: &'a [Vec<(f64, u8)>],
+}
+
+/// A solved QP.
+#[derive(Debug, Clone)]
+pub struct QpOutput {
+    /// The trajectory (coefficients in world µm and s).
+    pub trajectory: Trajectory,
+    /// Number of decision variables.
+    pub variables: usize,
+    /// Number of inequality rows.
+    pub constraints: usize,
+    /// Solver iterations.
+    pub iterations: u32,
+    /// Wall time in Clarabel (setup + solve), s.
+    pub solver_s: f64,
+}
+
+/// Why a solve produced no trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub enum QpFailure {
+    /// The constraints cannot all hold (the solver's certificate, or a constant row violated).
+    Infeasible,
+    /// The solver stopped for another reason.
+    Solver(String),
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Entry {
+    Var(usize, f64),
+    Const(f64),
+}
+
+struct Layout {
+    m: usize,
+    nb: usize,
+    per_axis: usize,
+}
+
+impl Layout {
+    fn joint(&self, axis: usize, i: usize, what: usize) -> usize {
+        axis * self.per_axis + 3 * (i - 1) + what
+    }
+    fn bubble(&self, axis: usize, k: usize, b: usize) -> usize {
+        axis * self.per_axis + 3 * (self.m - 1) + k * self.nb + b
+    }
+}
+
+fn entries(inp: &QpInput, lay: &Layout, k: usize, axis: usize) -> Vec<Entry> {
+    let t = inp.durations;
+    let tk = t[k];
+    let l = inp.scale;
+    let o = inp.origin[axis];
+    let mut e = Vec::with_capacity(6 + lay.nb);
+    for (end, i) in [(0usize, k), (1usize, k + 1)] {
+        let fixed = if end == 0 && i == 0 {
+            Some(inp.start)
+        } else if end == 1 && i == lay.m {
+            Some(inp.goal)
+        } else {
+            None
+        };
+        match fixed {
+            Some(s) => {
+                e.push(Entry::Const((s.p[axis] - o) / l));
+                e.push(Entry::Const(tk * s.v[axis] / l));
+                e.push(Entry::Const(tk * tk * s.a[axis] / l));
+            }
+            None => {
+                let theta = 0.5 * (t[i - 1] + t[i]);
+                let r = tk / theta;
+                e.push(Entry::Var(lay.joint(axis, i, 0), 1.0));
+                e.push(Entry::Var(lay.joint(axis, i, 1), r));
+                e.push(Entry::Var(lay.joint(axis, i, 2), r * r));
+            }
+        }
+    }
+    for b in 0..lay.nb {
+        e.push(Entry::Var(lay.bubble(axis, k, b), 1.0));
+    }
+    e
+}
+
+/// Accumulates one inequality row `Σ coef·z ≤ rhs − const`.
+struct Rows {
+    ri: Vec<usize>,
+    ci: Vec<usize>,
+    v: Vec<f64>,
+    b: Vec<f64>,
+    infeasible_const: bool,
+    scratch: Vec<(usize, f64)>,
+}
+
+impl Rows {
+    fn push(&mut self, terms: &[(&[Entry], &[f64], f64)], rhs: f64) {
+        self.scratch.clear();
+        let mut cst = 0.0;
+        for (ents, coefs, mult) in terms {
+            for (e, c) in ents.iter().zip(coefs.iter()) {
+                let c = c * mult;
+                if c == 0.0 {
+                    continue;
+                }
+                match *e {
+                    Entry::Var(i, s) => self.scratch.push((i, c * s)),
+                    Entry::Const(v) => cst += c * v,
+                }
+            }
+        }
+        if self.scratch.is_empty() {
+            if cst > rhs + 1e-9 * rhs.abs().max(1.0) {
+                self.infeasible_const = true;
+            }
+            return;
+        }
+        let row = self.b.len();
+        for &(i, c) in &self.scratch {
+            self.ri.push(row);
+            self.ci.push(i);
+            self.v.push(c);
+        }
+        self.b.push(rhs - cst);
+    }
+}
+
+/// Assembles and solves the QP.
+pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
+    let m = inp.boxes.len();
+    assert!(m >= 1 && inp.durations.len() == m && inp.points.len() == m);
+    let deg = inp.degree;
+    let nl = local_len(deg);
+    let lay = Layout {
+        m,
+        nb: deg - 5,
+        per_axis: 3 * (m - 1) + m * (deg - 5),
+    };
+    let n = 2 * lay.per_axis;
+    let bmat = local_to_monomial(deg);
+    let bqb = congruence(&bmat, &gram(deg, 3));
+    let bmb = congruence(&bmat, &gram(deg, 0));
+    let l = inp.scale;
+
+    let ents: Vec<[Vec<Entry>; 2]> = (0..m)
+        .map(|k| [entries(inp, &lay, k, 0), entries(inp, &lay, k, 1)])
+        .collect();
+
+    // Objective.
+    let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
+    let mut q = vec![0.0; n];
+    for k in 0..m {
+        let tk = inp.durations[k];
+        let wj = tk.powi(-5);
+        let wl = inp.lambda * tk;
+        for axis in 0..2 {
+            let e = &ents[k][axis];
+            let g: Vec<f64> = if wl > 0.0 {
+                row_times(&inp.moments[k][axis], &bmat)
+                    .iter()
+                    .map(|v| -2.0 * wl * v)
+                    .collect()
+            } else {
+                vec![0.0; nl]
+            };
+            for a in 0..nl {
+                let Entry::Var(ia, sa) = e[a] else { continue };
+                q[ia] += g[a] * sa;
+                for b in 0..nl {
+                    let kab = wj * bqb[a][b] + wl * bmb[a][b];
+                    match e[b] {
+                        Entry::Var(ib, sb) => {
+                            if ia <= ib {
+                                pi.push(ia);
+                                pj.push(ib);
+                                pv.push(2.0 * kab * sa * sb);
+                            }
+                        }
+                        Entry::Const(cb) => q[ia] += 2.0 * kab * sa * cb,
+                    }
+                }
+            }
+        }
+    }
+    let mut dmax: f64 = 0.0;
+    for ((&i, &j), &v) in pi.iter().zip(&pj).zip(&pv) {
+        if i == j {
+            dmax = dmax.max(v.abs());
+        }
+    }
+    let norm = if dmax > 0.0 { 1.0 / dmax } else { 1.0 };
+    pv.iter_mut().for_each(|v| *v *= norm);
+    q.iter_mut().for_each(|v| *v *= norm);
+
+    // Inequalities.
+    let mut rows = Rows {
+        ri: Vec::new(),
+        ci: Vec::new(),
+        v: Vec::new(),
+        b: Vec::new(),
+        infeasible_const: false,
+        scratch: Vec::new(),
+    };
+    let ns = inp.polygon_sides;
+    let h = (std::f64::consts::PI / ns as f64).cos() * (1.0 - 1e-7);
+    let dirs: Vec<(f64, f64)> = (0..ns)
+        .map(|i| {
+            let a = 2.0 * std::f64::consts::PI * i as f64 / ns as f64;
+            (a.cos(), a.sin())
+        })
+        .collect();
+    for k in 0..m {
+        let tk = inp.durations[k];
+        let bx = &inp.boxes[k];
+        let lo = [bx.x_min, bx.y_min];
+        let hi = [bx.x_max, bx.y_max];
+        for &(tau, mask) in &inp.points[k] {
+            if mask & BOX != 0 {
+                let r = row_times(&basis_row(deg, 0, tau), &bmat);
+                for axis in 0..2 {
+                    let width = hi[axis] - lo[axis];
+                    let delta = (1e-3f64).min(0.25 * width);
+                    let up = (hi[axis] - delta - inp.origin[axis]) / l;
+                    let dn = (lo[axis] + delta - inp.origin[axis]) / l;
+                    rows.push(&[(&ents[k][axis], &r, 1.0)], up);
+                    rows.push(&[(&ents[k][axis], &r, -1.0)], -dn);
+                }
+            }
+            for (bit, deriv, limit) in [
+                (SPEED, 1usize, inp.limits.speed_um_s),
+                (ACCEL, 2usize, inp.limits.accel_um_s2),
+            ] {
+                if mask & bit == 0 {
+                    continue;
+                }
+                let r = row_times(&basis_row(deg, deriv, tau), &bmat);
+                let f = l / (tk.powi(deriv as i32) * limit);
+                for &(cx, cy) in &dirs {
+                    rows.push(&[(&ents[k][0], &r, f * cx), (&ents[k][1], &r, f * cy)], h);
+                }
+            }
+        }
+    }
+    if rows.infeasible_const {
+        return Err(QpFailure::Infeasible);
+    }
+    let mrows = rows.b.len();
+
+    let mut x = vec![0.0; n];
+    let mut iterations = 0;
+    let mut solver_s = 0.0;
+    if n > 0 {
+        let p = CscMatrix::new_from_triplets(n, n, pi, pj, pv);
+        let a = CscMatrix::new_from_triplets(mrows, n, rows.ri, rows.ci, rows.v);
+        let cones: Vec<SupportedConeT<f64>> = if mrows > 0 {
+            vec![SupportedConeT::NonnegativeConeT(mrows)]
+        } else {
+            Vec::new()
+        };
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .max_iter(200)
+            .build()
+            .map_err(|e| QpFailure::Solver(format!("settings: {e:?}")))?;
+        let t0 = std::time::Instant::now();
+        let mut solver = DefaultSolver::new(&p, &q, &a, &rows.b, &cones, settings)
+            .map_err(|e| QpFailure::Solver(format!("setup: {e}")))?;
+        solver.solve();
+        solver_s = t0.elapsed().as_secs_f64();
+        let sol = &solver.solution;
+        iterations = sol.iterations;
+        match sol.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => x.copy_from_slice(&sol.x),
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                return Err(QpFailure::Infeasible);
+            }
+            other => return Err(QpFailure::Solver(format!("{other:?}"))),
+        }
+    }
+
+    // Back to world coefficients in powers of (t − t0) seconds.
+    let mut segments = Vec::with_capacity(m);
+    let mut t0 = 0.0;
+    for k in 0..m {
+        let tk = inp.durations[k];
+        let mut coefs: [Vec<f64>; 2] = [vec![0.0; deg + 1], vec![0.0; deg + 1]];
+        for axis in 0..2 {
+            let lv: Vec<f64> = ents[k][axis]
+                .iter()
+                .map(|e| match *e {
+                    Entry::Var(i, s) => x[i] * s,
+                    Entry::Const(c) => c,
+                })
+                .collect();
+            for (j, out) in coefs[axis].iter_mut().enumerate() {
+                let c: f64 = (0..nl).map(|e| bmat[j][e] * lv[e]).sum();
+                *out = l * c / tk.powi(j as i32);
+            }
+            coefs[axis][0] += inp.origin[axis];
+        }
+        let [coef_x, coef_y] = coefs;
+        segments.push(Segment {
+            t0,
+            t1: t0 + tk,
+            coef_x,
+            coef_y,
+        });
+        t0 += tk;
+    }
+    Ok(QpOutput {
+        trajectory: Trajectory { segments },
+        variables: n,
+        constraints: mrows,
+        iterations,
+        solver_s,
+    })
+}

@@ -1,0 +1,277 @@
+//! Settings of the corridor builder and the trajectory optimiser, with validated defaults.
+//!
+//! # Where the limits come from (PHYSICS.md)
+//! - **Speed** `max_speed_um_s = κ·f_so = 2.5 µm × 10 Hz = 25 µm/s`: above the step-out
+//!   frequency the body's rotation falls behind the field and the forward speed drops (eq. 1),
+//!   so κ·f_so is the robot's top speed at the default 10 mT field.
+//! - **Acceleration** `max_accel_um_s2 = v_max·ω_max = 25 µm/s × 1 rad/s = 25 µm/s²`. The robot
+//!   is overdamped (Re ≈ 2.5·10⁻³): its speed follows the field frequency within milliseconds,
+//!   so the tangential acceleration is not what limits it. What does is the bounded yaw rate
+//!   ω_max = 1 rad/s of the body turning toward the field axis: a path of curvature κ_p at speed
+//!   v needs a yaw rate v·κ_p, i.e. a lateral acceleration a_n = v²κ_p ≤ v·ω_max. At top speed
+//!   this is 25 µm/s². The same bound is applied to the whole acceleration vector (it also
+//!   keeps the current changes gentle, the paper's argument for minimising jerk against coil
+//!   hysteresis). It is a setting: below top speed the true yaw bound is tighter (a_n ≤ v·ω_max)
+//!   and is not convex, so the path follower's look-ahead (L = 2·R_min, eq. 17) absorbs it.
+//! - **Cruise** `cruise_speed_um_s = κ·f_nominal = 2.5 µm × 8 Hz = 20 µm/s` (planner.nominal_hz):
+//!   time allocation plans for 80 % of top speed, leaving the follower headroom to correct.
+
+use crate::error::TrajectoryError;
+
+/// How the corridor boxes are sized.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CorridorMode {
+    /// Boxes grown from the path until blocked (Btraj-style cube inflation): few, large boxes.
+    /// The default.
+    Maximal,
+    /// The paper's eq. 4: one box around each waypoint sampled every half robot length, sides
+    /// at most 3/2 of the robot length (and at least 3/4 where the free space allows).
+    Paper,
+}
+
+/// Speed and acceleration limits the trajectory obeys.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Largest speed |v|, µm/s.
+    pub speed_um_s: f64,
+    /// Largest acceleration |a|, µm/s².
+    pub accel_um_s2: f64,
+}
+
+impl Limits {
+    /// Limits from the robot model (see the module docs): speed κ·f_so, acceleration
+    /// speed·ω_max.
+    pub fn from_robot(advance_per_rev_um: f64, step_out_hz: f64, max_yaw_rate_rad_s: f64) -> Self {
+        let speed = advance_per_rev_um * step_out_hz;
+        Limits {
+            speed_um_s: speed,
+            accel_um_s2: speed * max_yaw_rate_rad_s,
+        }
+    }
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits::from_robot(2.5, 10.0, 1.0)
+    }
+}
+
+/// Every setting of [`crate::plan_trajectory`]. Build with `TrajectorySettings::default()` and
+/// change fields; [`TrajectorySettings::validate`] is called by every entry point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectorySettings {
+    /// Robot body length l_robot (eq. 4), µm. Default 75 (the paper).
+    pub robot_length_um: f64,
+    /// Clearance every trajectory point must keep from the true obstacles, µm: the radius the
+    /// grid was inflated by. Default 45 (half the robot length plus 7.5 µm margin).
+    pub inflation_radius_um: f64,
+    /// Verification accepts clearance ≥ `inflation_radius_um − clearance_tolerance_um`. Boxes are
+    /// grown with the full radius wherever the start, goal and path allow, and with at most this
+    /// much less where the discretised inflation let the path come closer. Default 1 µm.
+    pub clearance_tolerance_um: f64,
+    /// Speed and acceleration limits.
+    pub limits: Limits,
+    /// Speed the time allocation plans for, µm/s (≤ `limits.speed_um_s`). Default 20.
+    pub cruise_speed_um_s: f64,
+    /// Acceleration the time allocation plans for, µm/s² (≤ `limits.accel_um_s2`).
+    /// Default 12.5 (half the limit: the polynomial's peaks exceed the trapezoid's).
+    pub alloc_accel_um_s2: f64,
+    /// Corridor sizing rule. Default [`CorridorMode::Maximal`].
+    pub corridor: CorridorMode,
+    /// Box growth step per side per round, µm; 0 = automatic (max(cell, l_robot/4)).
+    pub growth_step_um: f64,
+    /// Polynomial degree N per axis and segment (eq. 5), 5..=9. Default 7.
+    pub degree: usize,
+    /// Weight λ of the guidance term of eq. 8, s⁻⁶ (the jerk term has units µm²/s⁵, the
+    /// guidance term µm²·s). 0 gives eq. 7. Default 1e-6 (a guidance time constant of 10 s).
+    pub lambda: f64,
+    /// Sides of the regular polygon inscribed in the speed and acceleration discs
+    /// (|v| ≤ v_max is imposed as n linear cuts; the polygon loses at most 1 − cos(π/n) of the
+    /// limit: 1.9 % at the default 16).
+    pub polygon_sides: usize,
+    /// Interior points per segment where box, speed and acceleration constraints are imposed in
+    /// the first solve (joints are always constrained). Default 3.
+    pub constraint_points: usize,
+    /// Verification rounds that add constraint points where a check failed. Default 8.
+    pub max_refinements: usize,
+    /// How many times all durations may be lengthened after an infeasible QP. Default 5.
+    pub max_time_retries: usize,
+    /// Factor each lengthening applies. Default 1.4.
+    pub retry_time_factor: f64,
+    /// Largest travel between two verification samples, µm (≤ 1). Default 0.5.
+    pub verify_step_um: f64,
+    /// Shortest segment duration, s. Default 0.2.
+    pub min_segment_s: f64,
+}
+
+impl Default for TrajectorySettings {
+    fn default() -> Self {
+        TrajectorySettings {
+            robot_length_um: 75.0,
+            inflation_radius_um: 45.0,
+            clearance_tolerance_um: 1.0,
+            limits: Limits::default(),
+            cruise_speed_um_s: 20.0,
+            alloc_accel_um_s2: 12.5,
+            corridor: CorridorMode::Maximal,
+            growth_step_um: 0.0,
+            degree: 7,
+            lambda: 1e-6,
+            polygon_sides: 16,
+            constraint_points: 3,
+            max_refinements: 8,
+            max_time_retries: 5,
+            retry_time_factor: 1.4,
+            verify_step_um: 0.5,
+            min_segment_s: 0.2,
+        }
+    }
+}
+
+fn positive(key: &'static str, v: f64) -> Result<(), TrajectoryError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(TrajectoryError::BadSetting {
+            key,
+            why: format!("must be a positive finite number, got {v}"),
+        })
+    }
+}
+
+fn non_negative(key: &'static str, v: f64) -> Result<(), TrajectoryError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(TrajectoryError::BadSetting {
+            key,
+            why: format!("must be a finite number ≥ 0, got {v}"),
+        })
+    }
+}
+
+impl TrajectorySettings {
+    /// Checks every field; the error names the offending one.
+    pub fn validate(&self) -> Result<(), TrajectoryError> {
+        positive("robot_length_um", self.robot_length_um)?;
+        non_negative("inflation_radius_um", self.inflation_radius_um)?;
+        non_negative("clearance_tolerance_um", self.clearance_tolerance_um)?;
+        if self.clearance_tolerance_um > self.inflation_radius_um {
+            return Err(TrajectoryError::BadSetting {
+                key: "clearance_tolerance_um",
+                why: format!(
+                    "{} exceeds the inflation radius {}",
+                    self.clearance_tolerance_um, self.inflation_radius_um
+                ),
+            });
+        }
+        positive("limits.speed_um_s", self.limits.speed_um_s)?;
+        positive("limits.accel_um_s2", self.limits.accel_um_s2)?;
+        positive("cruise_speed_um_s", self.cruise_speed_um_s)?;
+        positive("alloc_accel_um_s2", self.alloc_accel_um_s2)?;
+        if self.cruise_speed_um_s > self.limits.speed_um_s {
+            return Err(TrajectoryError::BadSetting {
+                key: "cruise_speed_um_s",
+                why: format!(
+                    "{} exceeds the speed limit {}",
+                    self.cruise_speed_um_s, self.limits.speed_um_s
+                ),
+            });
+        }
+        if self.alloc_accel_um_s2 > self.limits.accel_um_s2 {
+            return Err(TrajectoryError::BadSetting {
+                key: "alloc_accel_um_s2",
+                why: format!(
+                    "{} exceeds the acceleration limit {}",
+                    self.alloc_accel_um_s2, self.limits.accel_um_s2
+                ),
+            });
+        }
+        non_negative("growth_step_um", self.growth_step_um)?;
+        if !(5..=9).contains(&self.degree) {
+            return Err(TrajectoryError::BadSetting {
+                key: "degree",
+                why: format!("must be in 5..=9, got {}", self.degree),
+            });
+        }
+        non_negative("lambda", self.lambda)?;
+        if !(4..=64).contains(&self.polygon_sides) {
+            return Err(TrajectoryError::BadSetting {
+                key: "polygon_sides",
+                why: format!("must be in 4..=64, got {}", self.polygon_sides),
+            });
+        }
+        if self.constraint_points > 64 {
+            return Err(TrajectoryError::BadSetting {
+                key: "constraint_points",
+                why: format!("must be ≤ 64, got {}", self.constraint_points),
+            });
+        }
+        if !(self.retry_time_factor.is_finite() && self.retry_time_factor > 1.0) {
+            return Err(TrajectoryError::BadSetting {
+                key: "retry_time_factor",
+                why: format!(
+                    "must be a finite number > 1, got {}",
+                    self.retry_time_factor
+                ),
+            });
+        }
+        positive("verify_step_um", self.verify_step_um)?;
+        if self.verify_step_um > 1.0 {
+            return Err(TrajectoryError::BadSetting {
+                key: "verify_step_um",
+                why: format!(
+                    "must be ≤ 1 µm (verification samples at least every 1 µm), got {}",
+                    self.verify_step_um
+                ),
+            });
+        }
+        positive("min_segment_s", self.min_segment_s)?;
+        Ok(())
+    }
+
+    /// Clearance verification demands, µm: `inflation_radius_um − clearance_tolerance_um`.
+    pub fn required_clearance_um(&self) -> f64 {
+        self.inflation_radius_um - self.clearance_tolerance_um
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_limits_follow_the_robot_model() {
+        let s = TrajectorySettings::default();
+        s.validate().unwrap();
+        assert!((s.limits.speed_um_s - 25.0).abs() < 1e-12);
+        assert!((s.limits.accel_um_s2 - 25.0).abs() < 1e-12);
+        let l = Limits::from_robot(2.5, 20.0, 0.5);
+        assert!((l.speed_um_s - 50.0).abs() < 1e-12 && (l.accel_um_s2 - 25.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_settings_name_their_key() {
+        let s = TrajectorySettings {
+            lambda: f64::NAN,
+            ..Default::default()
+        };
+        match s.validate() {
+            Err(TrajectoryError::BadSetting { key, .. }) => assert_eq!(key, "lambda"),
+            other => panic!("{other:?}"),
+        }
+        let s = TrajectorySettings {
+            degree: 4,
+            ..Default::default()
+        };
+        assert!(matches!(
+            s.validate(),
+            Err(TrajectoryError::BadSetting { key: "degree", .. })
+        ));
+        let s = TrajectorySettings {
+            cruise_speed_um_s: 30.0,
+            ..Default::default()
+        };
+        assert!(s.validate().is_err());
+    }
+}

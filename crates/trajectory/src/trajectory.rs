@@ -1,0 +1,181 @@
+//! The piecewise-polynomial trajectory of eq. 5 and its evaluation.
+
+use crate::poly::{horner, horner_deriv};
+use helinav_core::Vec2;
+
+/// Position, velocity and acceleration at one instant (world µm, µm/s, µm/s²).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct State {
+    /// Position, µm.
+    pub p: Vec2,
+    /// Velocity, µm/s.
+    pub v: Vec2,
+    /// Acceleration, µm/s².
+    pub a: Vec2,
+}
+
+impl State {
+    /// At rest at `p`.
+    pub fn rest(p: Vec2) -> Self {
+        State {
+            p,
+            v: [0.0; 2],
+            a: [0.0; 2],
+        }
+    }
+
+    /// Speed |v|, µm/s.
+    pub fn speed(&self) -> f64 {
+        self.v[0].hypot(self.v[1])
+    }
+
+    /// |a|, µm/s².
+    pub fn accel(&self) -> f64 {
+        self.a[0].hypot(self.a[1])
+    }
+}
+
+/// One segment of eq. 5: for t ∈ [t0, t1], `x(t) = Σⱼ coef_x[j]·(t − t0)ʲ` and likewise y.
+///
+/// Coefficient order: ascending powers of the *local* time `t − t0` in seconds, so
+/// `coef_x[0]` is x(t0) in µm, `coef_x[1]` the x-velocity at t0 in µm/s, `2·coef_x[2]` the
+/// x-acceleration in µm/s², and `coef_x[j]` has units µm/sʲ (the paper's n_ij). SPEC.md §5's
+/// `plan --json` prints them in this order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// Start time, s.
+    pub t0: f64,
+    /// End time, s.
+    pub t1: f64,
+    /// x coefficients (µm/sʲ), ascending powers of `t − t0`.
+    pub coef_x: Vec<f64>,
+    /// y coefficients (µm/sʲ), ascending powers of `t − t0`.
+    pub coef_y: Vec<f64>,
+}
+
+impl Segment {
+    /// Duration, s.
+    pub fn duration(&self) -> f64 {
+        self.t1 - self.t0
+    }
+
+    /// State at absolute time `t` (not clamped to the segment).
+    pub fn eval(&self, t: f64) -> State {
+        let d = t - self.t0;
+        State {
+            p: [horner(&self.coef_x, d), horner(&self.coef_y, d)],
+            v: [
+                horner_deriv(&self.coef_x, 1, d),
+                horner_deriv(&self.coef_y, 1, d),
+            ],
+            a: [
+                horner_deriv(&self.coef_x, 2, d),
+                horner_deriv(&self.coef_y, 2, d),
+            ],
+        }
+    }
+
+    /// Jerk (third derivative) at absolute time `t`, µm/s³.
+    pub fn jerk(&self, t: f64) -> Vec2 {
+        let d = t - self.t0;
+        [
+            horner_deriv(&self.coef_x, 3, d),
+            horner_deriv(&self.coef_y, 3, d),
+        ]
+    }
+}
+
+/// A trajectory: consecutive segments, `segments[k].t1 == segments[k+1].t0`, starting at t = 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The segments in time order.
+    pub segments: Vec<Segment>,
+}
+
+impl Trajectory {
+    /// Total duration, s.
+    pub fn duration(&self) -> f64 {
+        self.segments.last().map_or(0.0, |s| s.t1)
+    }
+
+    /// Index of the segment holding time `t` (clamped to the trajectory).
+    pub fn segment_index(&self, t: f64) -> usize {
+        let n = self.segments.len();
+        if n == 0 {
+            return 0;
+        }
+        let k = self.segments.partition_point(|s| s.t1 <= t);
+        k.min(n - 1)
+    }
+
+    /// State at time `t`, s; clamped: before 0 the start state, after the end the final state
+    /// with zero velocity and acceleration beyond it.
+    pub fn eval(&self, t: f64) -> State {
+        let Some(last) = self.segments.last() else {
+            return State::default();
+        };
+        if t >= last.t1 {
+            return State::rest(last.eval(last.t1).p);
+        }
+        let t = t.max(0.0);
+        self.segments[self.segment_index(t)].eval(t)
+    }
+
+    /// Samples every `dt` s from 0 to the end (the end included), as
+    /// `[t, x, y, vx, vy, ax, ay]` (SPEC.md §5's `samples`). `dt` must be > 0.
+    pub fn samples(&self, dt: f64) -> Vec<[f64; 7]> {
+        let total = self.duration();
+        if !(dt.is_finite() && dt > 0.0) || self.segments.is_empty() {
+            return Vec::new();
+        }
+        let n = (total / dt).floor() as usize;
+        let mut out = Vec::with_capacity(n + 2);
+        for i in 0..=n {
+            let t = i as f64 * dt;
+            let s = self.segments[self.segment_index(t)].eval(t);
+            out.push([t, s.p[0], s.p[1], s.v[0], s.v[1], s.a[0], s.a[1]]);
+        }
+        if total - n as f64 * dt > 1e-9 {
+            let s = self.segments.last().unwrap().eval(total);
+            out.push([total, s.p[0], s.p[1], s.v[0], s.v[1], s.a[0], s.a[1]]);
+        }
+        out
+    }
+
+    /// Arc length of the trajectory, µm (numerically, 2000 points per segment).
+    pub fn length_um(&self) -> f64 {
+        let mut len = 0.0;
+        for seg in &self.segments {
+            let n = 2000;
+            let mut prev = seg.eval(seg.t0).p;
+            for i in 1..=n {
+                let t = seg.t0 + seg.duration() * i as f64 / n as f64;
+                let p = seg.eval(t).p;
+                len += (p[0] - prev[0]).hypot(p[1] - prev[1]);
+                prev = p;
+            }
+        }
+        len
+    }
+
+    /// ∫ |jerk|² dt over the trajectory (eq. 7's cost), µm²/s⁵, by exact polynomial
+    /// integration.
+    pub fn jerk_cost(&self) -> f64 {
+        let mut total = 0.0;
+        for seg in &self.segments {
+            let t = seg.duration();
+            for c in [&seg.coef_x, &seg.coef_y] {
+                let deg = c.len() - 1;
+                for i in 3..=deg {
+                    for j in 3..=deg {
+                        let fi = crate::poly::falling(i, 3) * c[i];
+                        let fj = crate::poly::falling(j, 3) * c[j];
+                        let p = (i + j - 5) as i32;
+                        total += fi * fj * t.powi(p) / p as f64;
+                    }
+                }
+            }
+        }
+        total
+    }
+}
