@@ -1,0 +1,274 @@
+//! One frame, no history: segment, label, split touching blobs, measure, classify
+//! (`helinav locate`, SPEC.md §5).
+
+use helinav_core::ImageFrame;
+
+use crate::blob::{Blob, measure};
+use crate::classify::{Obstacle, robot_score};
+use crate::components::label;
+use crate::error::VisionError;
+use crate::moments::Moments;
+use crate::params::VisionParams;
+use crate::region::{PixelRect, View};
+use crate::split::split_at_necks;
+use crate::threshold::{Levels, estimate_levels, histogram};
+
+/// Everything found in (a region of) one frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Detections {
+    /// The levels used.
+    pub levels: Levels,
+    /// The processed rectangle, full-frame px.
+    pub region: PixelRect,
+    /// Every measured blob (parts of split regions included).
+    pub blobs: Vec<Blob>,
+    /// Robot score of each blob (`None`: not robot-like), see [`robot_score`].
+    pub robot_scores: Vec<Option<f64>>,
+    /// For each blob: a merged region that could not be split and may hide the robot.
+    pub ambiguous: Vec<bool>,
+}
+
+/// The robot as one frame shows it (image frame, px; world from the calibration).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotBlob {
+    /// Sub-pixel centroid u, px.
+    pub u: f64,
+    /// Sub-pixel centroid v, px.
+    pub v: f64,
+    /// Centroid x in the world, µm.
+    pub x_um: f64,
+    /// Centroid y in the world, µm.
+    pub y_um: f64,
+    /// Body axis, rad, from +u toward −v, in (−π/2, π/2] (180° ambiguous).
+    pub axis_rad: f64,
+    /// Body length from the second moments, px.
+    pub length_px: f64,
+    /// Body width from the second moments, px.
+    pub width_px: f64,
+    /// Weighted area, px².
+    pub area_px: f64,
+    /// Match score in [0, 1], 0 = perfect (see [`robot_score`]).
+    pub score: f64,
+    /// It was separated from a blob it touched.
+    pub separated: bool,
+    /// It reaches the edge of the processed region.
+    pub clipped: bool,
+}
+
+/// The result of [`locate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Locate {
+    /// The best robot match, or `None`.
+    pub robot: Option<RobotBlob>,
+    /// The other dark blobs (robot-like ones that lost to a better match included).
+    pub obstacles: Vec<Obstacle>,
+    /// How many blobs matched the robot's size and elongation.
+    pub robot_candidates: usize,
+    /// Some blob could hide the robot (see [`Obstacle::ambiguous`]).
+    pub ambiguous: bool,
+    /// The levels used.
+    pub levels: Levels,
+}
+
+/// Checks that a frame's window lies inside its sensor and is not empty.
+pub fn check_frame(frame: &ImageFrame) -> Result<(), VisionError> {
+    let (ox, oy) = frame.origin_px;
+    let (w, h) = (frame.window.width(), frame.window.height());
+    if w == 0 || h == 0 {
+        return Err(VisionError::Corrupt("empty image window".into()));
+    }
+    if ox as u64 + w as u64 > frame.width_px as u64 || oy as u64 + h as u64 > frame.height_px as u64
+    {
+        return Err(VisionError::Corrupt(format!(
+            "window {w}×{h} at ({ox}, {oy}) exceeds the {}×{} sensor",
+            frame.width_px, frame.height_px
+        )));
+    }
+    if frame.window.as_raw().len() < w as usize * h as usize {
+        return Err(VisionError::Corrupt(
+            "image buffer shorter than its size".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// Estimates the levels of a view from a subsampled histogram (about 2·10⁵ samples) and
+/// rejects unusable frames (mostly dark, no clear background).
+pub fn frame_levels(view: &View, p: &VisionParams) -> Result<Levels, VisionError> {
+    let r = view.rect();
+    let step = ((r.area() as f64 / 2.0e5).sqrt().floor() as u32).max(1);
+    let h = histogram(view, step, step);
+    let levels = estimate_levels(&h, p.threshold, p.min_contrast, p.noise_sigmas);
+    if levels.dark_fraction > p.max_dark_fraction {
+        return Err(VisionError::Corrupt(format!(
+            "{:.0} % of the frame is dark (limit max_dark_fraction = {:.0} %)",
+            100.0 * levels.dark_fraction,
+            100.0 * p.max_dark_fraction
+        )));
+    }
+    if levels.background < p.min_contrast * 255.0 {
+        return Err(VisionError::Corrupt(format!(
+            "no bright background: level {:.1} is below min_contrast·255 = {:.1}",
+            levels.background,
+            p.min_contrast * 255.0
+        )));
+    }
+    if levels.noise_sigma > p.max_noise * 255.0 {
+        return Err(VisionError::Corrupt(format!(
+            "no clear background: noise σ = {:.1} gray levels (limit max_noise = {:.1})",
+            levels.noise_sigma,
+            p.max_noise * 255.0
+        )));
+    }
+    Ok(levels)
+}
+
+/// Segments and measures the blobs of `region` (full-frame px; `None` = the whole captured
+/// window) of a frame. `levels`: reuse known levels (e.g. a calibration from the last full
+/// frame) instead of estimating them from this region.
+pub fn detect(
+    frame: &ImageFrame,
+    region: Option<PixelRect>,
+    levels: Option<Levels>,
+    p: &VisionParams,
+) -> Result<Detections, VisionError> {
+    check_frame(frame)?;
+    let window = View::window(frame);
+    let view = match region {
+        Some(r) => window.sub(&r),
+        None => window,
+    };
+    let rect = view.rect();
+    let levels = match levels {
+        Some(l) => l,
+        None => frame_levels(&view, p)?,
+    };
+    let mut out = Detections {
+        levels,
+        region: rect,
+        blobs: Vec::new(),
+        robot_scores: Vec::new(),
+        ambiguous: Vec::new(),
+    };
+    let Some(t) = levels.threshold else {
+        return Ok(out);
+    };
+    if rect.is_empty() {
+        return Ok(out);
+    }
+    let comps = label(&view, t, p.min_blob_area_px);
+    // Split regions that are not robot-like but large enough to contain the robot.
+    let robot_area = p.robot_area_px();
+    let neck = p.split_neck_frac * p.robot_width_px();
+    let mut parts: Vec<(Vec<crate::components::Run>, bool, bool)> = Vec::new(); // runs, separated, border
+    let mut unsplit_candidates: Vec<bool> = Vec::new();
+    for c in comps {
+        let bm = Moments::of_runs(&c.runs);
+        let robot_like = bm
+            .axis_lengths(0.0)
+            .and_then(|(l, w)| robot_score(bm.m00, l, w, p))
+            .is_some();
+        if !robot_like && (c.pixel_count as f64) >= 0.5 * robot_area {
+            if let Some(split) = split_at_necks(&c.runs, neck, p.min_blob_area_px) {
+                for s in split {
+                    parts.push((s, true, c.touches_border));
+                    unsplit_candidates.push(false);
+                }
+                continue;
+            }
+            parts.push((c.runs, false, c.touches_border));
+            unsplit_candidates.push(true);
+        } else {
+            parts.push((c.runs, false, c.touches_border));
+            unsplit_candidates.push(false);
+        }
+    }
+    // Boxes for the neighbour search.
+    let boxes: Vec<PixelRect> = parts
+        .iter()
+        .map(|(runs, _, _)| {
+            let x0 = runs.iter().map(|r| r.x0).min().unwrap_or(0);
+            let x1 = runs.iter().map(|r| r.x1).max().unwrap_or(0);
+            let y0 = runs.first().map(|r| r.y).unwrap_or(0);
+            let y1 = runs.last().map(|r| r.y + 1).unwrap_or(0);
+            PixelRect::new(x0, y0, x1 - x0, y1 - y0)
+        })
+        .collect();
+    let reach = 2 * p.ring_px;
+    let blur_var = p.blur_sigma_px * p.blur_sigma_px;
+    for i in 0..parts.len() {
+        let zone = boxes[i].expand(reach + 1);
+        let others: Vec<&[crate::components::Run]> = (0..parts.len())
+            .filter(|&j| j != i && !zone.intersect(&boxes[j].expand(1)).is_empty())
+            .map(|j| parts[j].0.as_slice())
+            .collect();
+        let (runs, separated, border) = (&parts[i].0, parts[i].1, parts[i].2);
+        let Some(mut b) = measure(
+            &view,
+            runs.clone(),
+            &others,
+            &levels,
+            p.ring_px,
+            blur_var,
+            border,
+        ) else {
+            continue;
+        };
+        b.separated = separated;
+        let score = robot_score(b.area_px, b.length_px, b.width_px, p);
+        let ambiguous =
+            score.is_none() && unsplit_candidates[i] && b.solidity < p.ambiguous_solidity;
+        out.blobs.push(b);
+        out.robot_scores.push(score);
+        out.ambiguous.push(ambiguous);
+    }
+    Ok(out)
+}
+
+/// The robot's description from a blob and the calibration.
+pub fn robot_blob(b: &Blob, score: f64, frame_height_px: u32, p: &VisionParams) -> RobotBlob {
+    let cal = p.calibration(frame_height_px);
+    let [x_um, y_um] = cal.image_to_world(b.u, b.v);
+    RobotBlob {
+        u: b.u,
+        v: b.v,
+        x_um,
+        y_um,
+        axis_rad: b.axis_rad,
+        length_px: b.length_px,
+        width_px: b.width_px,
+        area_px: b.area_px,
+        score,
+        separated: b.separated,
+        clipped: b.touches_border,
+    }
+}
+
+/// Robot pose and obstacles in one frame, without history (SPEC.md §5 `locate`): the robot
+/// is the blob that best matches its size and elongation; every other blob is an obstacle.
+/// Errors: invalid parameters, or a corrupt frame.
+pub fn locate(frame: &ImageFrame, p: &VisionParams) -> Result<Locate, VisionError> {
+    p.validate()?;
+    let d = detect(frame, None, None, p)?;
+    let best = d
+        .robot_scores
+        .iter()
+        .enumerate()
+        .filter_map(|(i, s)| s.map(|s| (i, s)))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    let robot = best.map(|(i, s)| robot_blob(&d.blobs[i], s, frame.height_px, p));
+    let obstacles = d
+        .blobs
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| best.is_none_or(|(k, _)| k != *i))
+        .map(|(i, b)| Obstacle::from_blob(b, d.ambiguous[i]))
+        .collect();
+    Ok(Locate {
+        robot,
+        obstacles,
+        robot_candidates: d.robot_scores.iter().filter(|s| s.is_some()).count(),
+        ambiguous: d.ambiguous.iter().any(|&a| a),
+        levels: d.levels,
+    })
+}

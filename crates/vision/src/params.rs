@@ -1,0 +1,292 @@
+//! Vision parameters (the `[camera.vision]` table of a scenario file), with defaults from
+//! PHYSICS.md "Camera and vision" and validation that names the offending key.
+
+use crate::error::VisionError;
+use helinav_core::Calibration;
+use serde::{Deserialize, Serialize};
+
+/// How the dark/bright threshold of a frame is chosen.
+///
+/// In TOML: `threshold = "background"`, `threshold = "otsu"` or `threshold = { fixed = 120 }`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum ThresholdMode {
+    /// Calibrated background: the background level is the histogram's bright mode, the noise
+    /// its robust spread (MAD); the threshold is the midpoint between background and the dark
+    /// level (the half-coverage edge), never closer to the background than
+    /// `noise_sigmas`·σ or `min_contrast`. Robust when the blobs cover a tiny fraction of the
+    /// frame, where Otsu's method may split the background noise instead.
+    Background,
+    /// Otsu's method (maximal between-class variance) on the frame's histogram, rejected
+    /// (no foreground) when the two class means differ by less than `min_contrast`.
+    Otsu,
+    /// A fixed threshold: pixels ≤ this gray level (0–255) are dark.
+    Fixed(u8),
+}
+
+/// Parameters of segmentation, classification and tracking.
+///
+/// Lengths in µm unless the name says px; speeds in µm/s. Every field has a default
+/// (`VisionParams::default()`), and unknown keys are an error when deserialised.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VisionParams {
+    /// Size of one (square) pixel in the dish plane, µm/px (PHYSICS.md: 0.86).
+    pub pixel_um: f64,
+    /// World position of the image's lower-left corner, µm (see [`Calibration`]).
+    pub origin_um: [f64; 2],
+    /// Robot body length, µm (paper: 75).
+    pub robot_length_um: f64,
+    /// Robot body width, µm (paper: 31).
+    pub robot_width_um: f64,
+    /// Relative tolerance on the robot's blob area: accepted when
+    /// |ln(area / expected)| ≤ ln(1 + tol).
+    pub robot_area_tol: f64,
+    /// Relative tolerance on the robot's elongation (length / width), same form.
+    pub robot_elongation_tol: f64,
+    /// Threshold selection.
+    pub threshold: ThresholdMode,
+    /// Minimal background − dark contrast, as a fraction of full scale (0–1).
+    pub min_contrast: f64,
+    /// The threshold stays at least this many noise σ below the background level.
+    pub noise_sigmas: f64,
+    /// Blobs with fewer dark pixels than this are ignored (specks), px.
+    pub min_blob_area_px: usize,
+    /// Width of the ring of sub-threshold pixels around a blob that still counts in the
+    /// intensity-weighted moments (captures anti-aliased and blurred edges), px.
+    pub ring_px: u32,
+    /// Gaussian blur σ of the optics, px; subtracted (as a variance) from the second moments
+    /// when reporting axis lengths. 0 = no correction.
+    pub blur_sigma_px: f64,
+    /// Blobs are split at narrow necks (watershed on the distance transform) when the neck is
+    /// narrower than this fraction of the robot's width.
+    pub split_neck_frac: f64,
+    /// A blob that cannot be split but whose solidity (area / convex-hull area) is below this
+    /// is reported as ambiguous (possibly a robot touching an obstacle).
+    pub ambiguous_solidity: f64,
+    /// Frames more than this fraction dark are corrupt (0–1).
+    pub max_dark_fraction: f64,
+    /// Frames whose background noise σ exceeds this fraction of full scale are corrupt.
+    pub max_noise: f64,
+    /// Margin around the predicted robot footprint for region-of-interest processing, px.
+    pub roi_margin_px: u32,
+    /// Process the full frame every this many frames even while tracking (refreshes the
+    /// obstacles and the background calibration); 0 = only when the robot is lost.
+    pub full_frame_every: u32,
+    /// Largest speed the robot can reach, µm/s: a measurement further from the prediction
+    /// than `max_speed_um_s`·Δt + `gate_um` is an outlier.
+    pub max_speed_um_s: f64,
+    /// Constant part of the outlier gate (centroid noise, wobble), µm.
+    pub gate_um: f64,
+    /// After this many consecutive rejected or missing measurements the track is dropped
+    /// and the robot searched for again in the full frame without a gate.
+    pub max_missed: u32,
+    /// Number of recent accepted positions used for the velocity estimate (least squares).
+    pub velocity_window: usize,
+    /// Below this speed the motion does not resolve the 180° heading ambiguity, µm/s.
+    pub min_resolve_speed_um_s: f64,
+    /// Sensor height, px (PHYSICS.md camera.height_px): places pose-only measurements (the
+    /// twin's `ideal` sensor) in the image. Image frames carry their own size.
+    pub sensor_height_px: u32,
+}
+
+impl Default for VisionParams {
+    fn default() -> Self {
+        VisionParams {
+            pixel_um: 0.86,
+            origin_um: [0.0, 0.0],
+            robot_length_um: 75.0,
+            robot_width_um: 31.0,
+            robot_area_tol: 0.4,
+            robot_elongation_tol: 0.35,
+            threshold: ThresholdMode::Background,
+            min_contrast: 0.15,
+            noise_sigmas: 6.0,
+            min_blob_area_px: 20,
+            ring_px: 3,
+            blur_sigma_px: 0.0,
+            split_neck_frac: 0.8,
+            ambiguous_solidity: 0.95,
+            max_dark_fraction: 0.6,
+            max_noise: 0.15,
+            roi_margin_px: 24,
+            full_frame_every: 10,
+            max_speed_um_s: 100.0,
+            gate_um: 4.0,
+            max_missed: 5,
+            velocity_window: 10,
+            min_resolve_speed_um_s: 3.0,
+            sensor_height_px: 1536,
+        }
+    }
+}
+
+fn positive(key: &'static str, v: f64) -> Result<(), VisionError> {
+    if !v.is_finite() {
+        return Err(VisionError::InvalidParam {
+            key,
+            reason: format!("must be a finite number, got {v}"),
+        });
+    }
+    if v <= 0.0 {
+        return Err(VisionError::InvalidParam {
+            key,
+            reason: format!("must be > 0, got {v}"),
+        });
+    }
+    Ok(())
+}
+
+fn non_negative(key: &'static str, v: f64) -> Result<(), VisionError> {
+    if !v.is_finite() || v < 0.0 {
+        return Err(VisionError::InvalidParam {
+            key,
+            reason: format!("must be a finite number ≥ 0, got {v}"),
+        });
+    }
+    Ok(())
+}
+
+fn fraction(key: &'static str, v: f64) -> Result<(), VisionError> {
+    if !v.is_finite() || v <= 0.0 || v > 1.0 {
+        return Err(VisionError::InvalidParam {
+            key,
+            reason: format!("must be in (0, 1], got {v}"),
+        });
+    }
+    Ok(())
+}
+
+impl VisionParams {
+    /// Checks every field; the error names the first bad key.
+    pub fn validate(&self) -> Result<(), VisionError> {
+        positive("pixel_um", self.pixel_um)?;
+        if !self.origin_um.iter().all(|x| x.is_finite()) {
+            return Err(VisionError::InvalidParam {
+                key: "origin_um",
+                reason: format!("must be finite, got {:?}", self.origin_um),
+            });
+        }
+        positive("robot_length_um", self.robot_length_um)?;
+        positive("robot_width_um", self.robot_width_um)?;
+        if self.robot_width_um > self.robot_length_um {
+            return Err(VisionError::InvalidParam {
+                key: "robot_width_um",
+                reason: format!(
+                    "must not exceed robot_length_um ({} > {})",
+                    self.robot_width_um, self.robot_length_um
+                ),
+            });
+        }
+        positive("robot_area_tol", self.robot_area_tol)?;
+        positive("robot_elongation_tol", self.robot_elongation_tol)?;
+        fraction("min_contrast", self.min_contrast)?;
+        non_negative("noise_sigmas", self.noise_sigmas)?;
+        if self.min_blob_area_px == 0 {
+            return Err(VisionError::InvalidParam {
+                key: "min_blob_area_px",
+                reason: "must be ≥ 1".into(),
+            });
+        }
+        if self.ring_px > 16 {
+            return Err(VisionError::InvalidParam {
+                key: "ring_px",
+                reason: format!("must be ≤ 16, got {}", self.ring_px),
+            });
+        }
+        non_negative("blur_sigma_px", self.blur_sigma_px)?;
+        fraction("split_neck_frac", self.split_neck_frac)?;
+        fraction("ambiguous_solidity", self.ambiguous_solidity)?;
+        fraction("max_dark_fraction", self.max_dark_fraction)?;
+        fraction("max_noise", self.max_noise)?;
+        positive("max_speed_um_s", self.max_speed_um_s)?;
+        non_negative("gate_um", self.gate_um)?;
+        if self.velocity_window < 2 {
+            return Err(VisionError::InvalidParam {
+                key: "velocity_window",
+                reason: format!("must be ≥ 2, got {}", self.velocity_window),
+            });
+        }
+        non_negative("min_resolve_speed_um_s", self.min_resolve_speed_um_s)?;
+        if self.sensor_height_px == 0 {
+            return Err(VisionError::InvalidParam {
+                key: "sensor_height_px",
+                reason: "must be ≥ 1".into(),
+            });
+        }
+        let l = self.robot_length_px();
+        if l < 4.0 {
+            return Err(VisionError::InvalidParam {
+                key: "pixel_um",
+                reason: format!(
+                    "the robot would be only {l:.2} px long at {} µm/px: too small to measure",
+                    self.pixel_um
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// Robot length in pixels.
+    pub fn robot_length_px(&self) -> f64 {
+        self.robot_length_um / self.pixel_um
+    }
+
+    /// Robot width in pixels.
+    pub fn robot_width_px(&self) -> f64 {
+        self.robot_width_um / self.pixel_um
+    }
+
+    /// Expected robot blob area, px²: the ellipse π/4 · L · W.
+    pub fn robot_area_px(&self) -> f64 {
+        std::f64::consts::FRAC_PI_4 * self.robot_length_px() * self.robot_width_px()
+    }
+
+    /// The image ↔ world calibration for an image `height_px` rows high.
+    pub fn calibration(&self, height_px: u32) -> Calibration {
+        Calibration {
+            pixel_um: self.pixel_um,
+            height_px,
+            origin_um: self.origin_um,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_parse_from_toml() {
+        VisionParams::default().validate().unwrap();
+        let p: VisionParams =
+            toml::from_str("pixel_um = 1.5\nthreshold = { fixed = 100 }").unwrap();
+        assert_eq!(p.pixel_um, 1.5);
+        assert_eq!(p.threshold, ThresholdMode::Fixed(100));
+        assert_eq!(p.robot_length_um, 75.0);
+        let p: VisionParams = toml::from_str("threshold = \"otsu\"").unwrap();
+        assert_eq!(p.threshold, ThresholdMode::Otsu);
+        assert!(toml::from_str::<VisionParams>("pixel_size = 1.0").is_err());
+    }
+
+    #[test]
+    fn validation_names_the_key() {
+        let bad = |f: fn(&mut VisionParams), key: &str| {
+            let mut p = VisionParams::default();
+            f(&mut p);
+            match p.validate() {
+                Err(VisionError::InvalidParam { key: k, .. }) => assert_eq!(k, key),
+                other => panic!("expected error on {key}, got {other:?}"),
+            }
+        };
+        bad(|p| p.pixel_um = f64::NAN, "pixel_um");
+        bad(|p| p.pixel_um = -1.0, "pixel_um");
+        bad(|p| p.pixel_um = 100.0, "pixel_um");
+        bad(|p| p.robot_width_um = 80.0, "robot_width_um");
+        bad(|p| p.max_speed_um_s = f64::INFINITY, "max_speed_um_s");
+        bad(|p| p.min_contrast = 0.0, "min_contrast");
+        bad(|p| p.velocity_window = 1, "velocity_window");
+        bad(|p| p.origin_um = [0.0, f64::NAN], "origin_um");
+        bad(|p| p.min_blob_area_px = 0, "min_blob_area_px");
+    }
+}

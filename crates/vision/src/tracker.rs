@@ -1,0 +1,599 @@
+//! Tracking the robot across frames: predict (constant velocity), search a region of
+//! interest around the prediction (the full frame when lost, and every `full_frame_every`
+//! frames), reject outliers (a jump larger than the robot can make since the last accepted
+//! measurement), report lost and corrupt frames without inventing a pose, estimate the
+//! velocity (least squares over the last accepted positions) and resolve the body axis'
+//! 180° ambiguity from the motion direction (the robot swims forward along its axis).
+
+use std::collections::VecDeque;
+use std::f64::consts::PI;
+
+use helinav_core::{Frame, FrameContent, ImageFrame, wrap_angle};
+
+use crate::classify::Obstacle;
+use crate::error::VisionError;
+use crate::locate::{Detections, RobotBlob, detect, robot_blob};
+use crate::params::VisionParams;
+use crate::region::PixelRect;
+use crate::threshold::Levels;
+
+/// What happened to the robot in one frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrackStatus {
+    /// Found by a full-frame search without a prior track (first frame, or after a loss).
+    Acquired,
+    /// A measurement consistent with the track was accepted.
+    Tracked,
+    /// The frame was lost (no image): nothing measured.
+    FrameLost,
+    /// The frame is unusable (why): nothing measured.
+    Corrupt(String),
+    /// Robot-like blobs were seen, but the nearest is further from the prediction than the
+    /// robot can move: rejected.
+    Outlier {
+        /// Distance from the prediction to the nearest candidate, µm.
+        jump_um: f64,
+        /// The gate it exceeded, µm.
+        gate_um: f64,
+    },
+    /// The predicted position lies in a merged blob that could not be split (the robot
+    /// touching an obstacle): no pose reported.
+    Ambiguous,
+    /// No robot-like blob anywhere in the frame.
+    NotFound,
+}
+
+/// The robot's estimated state after a frame with an accepted measurement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotEstimate {
+    /// Measured centroid, world µm.
+    pub position_um: [f64; 2],
+    /// Body heading, rad, (−π, π] (world; equal to the image heading, SPEC.md §2).
+    pub heading_rad: f64,
+    /// The 180° ambiguity is resolved (from the motion, or carried from an earlier frame).
+    pub heading_resolved: bool,
+    /// Body axis, rad, (−π/2, π/2], as measured.
+    pub axis_rad: f64,
+    /// Velocity over ground, µm/s (least squares over the recent accepted positions).
+    pub velocity_um_s: [f64; 2],
+    /// The velocity rests on at least three positions.
+    pub velocity_valid: bool,
+    /// Centroid u, px.
+    pub u: f64,
+    /// Centroid v, px.
+    pub v: f64,
+    /// Body length, px (0 for a pose-only measurement).
+    pub length_px: f64,
+    /// Body width, px (0 for a pose-only measurement).
+    pub width_px: f64,
+    /// It was separated from a blob it touched.
+    pub separated: bool,
+}
+
+/// The tracker's answer for one frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackResult {
+    /// The frame's index.
+    pub index: u64,
+    /// The frame's capture time, s.
+    pub t_s: f64,
+    /// The robot, when this frame measured it (never a prediction).
+    pub robot: Option<RobotEstimate>,
+    /// Obstacles seen in the processed region.
+    pub obstacles: Vec<Obstacle>,
+    /// What happened.
+    pub status: TrackStatus,
+    /// The processed region, full-frame px (`None` for lost and pose-only frames).
+    pub region: Option<PixelRect>,
+    /// The whole captured window was processed (fresh obstacles everywhere).
+    pub full_frame: bool,
+    /// Where the track predicted the robot, world µm (before this frame's measurement).
+    pub predicted_um: Option<[f64; 2]>,
+    /// Consecutive frames without an accepted measurement, this one included.
+    pub missed: u32,
+}
+
+/// Counts over the tracker's life.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct TrackerStats {
+    /// Frames processed.
+    pub frames: u64,
+    /// Frames with an accepted measurement.
+    pub accepted: u64,
+    /// Lost frames.
+    pub lost: u64,
+    /// Corrupt frames.
+    pub corrupt: u64,
+    /// Rejected outliers.
+    pub outliers: u64,
+    /// Frames where the robot was not found or was ambiguous.
+    pub not_found: u64,
+    /// Frames processed in full (not a region of interest).
+    pub full_frames: u64,
+    /// Tracks dropped after `max_missed` misses.
+    pub tracks_dropped: u64,
+}
+
+#[derive(Debug, Clone)]
+struct Track {
+    history: VecDeque<(f64, [f64; 2])>,
+    heading_rad: f64,
+    heading_resolved: bool,
+    velocity_um_s: [f64; 2],
+    velocity_valid: bool,
+}
+
+impl Track {
+    fn last(&self) -> (f64, [f64; 2]) {
+        *self.history.back().expect("a track has a position")
+    }
+
+    fn predict(&self, t_s: f64) -> [f64; 2] {
+        let (t0, p) = self.last();
+        let dt = (t_s - t0).max(0.0);
+        if self.velocity_valid {
+            [
+                p[0] + self.velocity_um_s[0] * dt,
+                p[1] + self.velocity_um_s[1] * dt,
+            ]
+        } else {
+            p
+        }
+    }
+}
+
+/// Least-squares slope of x(t) and y(t); `None` with fewer than two distinct times.
+fn fit_velocity(h: &VecDeque<(f64, [f64; 2])>) -> Option<[f64; 2]> {
+    let n = h.len() as f64;
+    if h.len() < 2 {
+        return None;
+    }
+    let tm = h.iter().map(|e| e.0).sum::<f64>() / n;
+    let xm = h.iter().map(|e| e.1[0]).sum::<f64>() / n;
+    let ym = h.iter().map(|e| e.1[1]).sum::<f64>() / n;
+    let (mut stt, mut stx, mut sty) = (0.0, 0.0, 0.0);
+    for (t, p) in h {
+        let dt = t - tm;
+        stt += dt * dt;
+        stx += dt * (p[0] - xm);
+        sty += dt * (p[1] - ym);
+    }
+    if stt <= 1e-12 {
+        None
+    } else {
+        Some([stx / stt, sty / stt])
+    }
+}
+
+/// Of the two headings of an axis (a and a + π), the one closest to `reference`.
+fn closest_heading(axis_rad: f64, reference: f64) -> f64 {
+    let a = wrap_angle(axis_rad);
+    let b = wrap_angle(axis_rad + PI);
+    if wrap_angle(a - reference).abs() <= wrap_angle(b - reference).abs() {
+        a
+    } else {
+        b
+    }
+}
+
+/// A measurement before acceptance: world position, axis and the image description.
+#[derive(Debug, Clone, Copy)]
+struct Measurement {
+    position_um: [f64; 2],
+    axis_rad: f64,
+    /// Heading already resolved by the sensor (pose frames).
+    heading_rad: Option<f64>,
+    blob: Option<RobotBlob>,
+}
+
+/// The robot tracker (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct Tracker {
+    params: VisionParams,
+    track: Option<Track>,
+    missed: u32,
+    since_full: u32,
+    levels: Option<Levels>,
+    stats: TrackerStats,
+}
+
+impl Tracker {
+    /// A tracker with validated parameters.
+    pub fn new(params: VisionParams) -> Result<Tracker, VisionError> {
+        params.validate()?;
+        Ok(Tracker {
+            params,
+            track: None,
+            missed: 0,
+            since_full: 0,
+            levels: None,
+            stats: TrackerStats::default(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &VisionParams {
+        &self.params
+    }
+
+    /// Counts so far.
+    pub fn stats(&self) -> TrackerStats {
+        self.stats
+    }
+
+    /// True while a track is held.
+    pub fn is_tracking(&self) -> bool {
+        self.track.is_some()
+    }
+
+    /// Forgets the track and the background calibration.
+    pub fn reset(&mut self) {
+        self.track = None;
+        self.missed = 0;
+        self.since_full = 0;
+        self.levels = None;
+    }
+
+    fn gate_um(&self, t_s: f64) -> f64 {
+        let dt = match &self.track {
+            Some(tr) => (t_s - tr.last().0).max(0.0),
+            None => 0.0,
+        };
+        self.params.max_speed_um_s * dt + self.params.gate_um
+    }
+
+    /// Processes one frame.
+    pub fn update(&mut self, frame: &Frame) -> TrackResult {
+        self.stats.frames += 1;
+        let predicted_um = self.track.as_ref().map(|tr| tr.predict(frame.t_s));
+        let mut res = TrackResult {
+            index: frame.index,
+            t_s: frame.t_s,
+            robot: None,
+            obstacles: Vec::new(),
+            status: TrackStatus::NotFound,
+            region: None,
+            full_frame: false,
+            predicted_um,
+            missed: 0,
+        };
+        if !frame.t_s.is_finite() {
+            res.status = TrackStatus::Corrupt("non-finite time stamp".into());
+            self.stats.corrupt += 1;
+            return self.miss(res);
+        }
+        if let Some(tr) = &self.track
+            && frame.t_s <= tr.last().0
+        {
+            res.status = TrackStatus::Corrupt(format!(
+                "time stamp {} s not after the last accepted frame's {} s",
+                frame.t_s,
+                tr.last().0
+            ));
+            self.stats.corrupt += 1;
+            return self.miss(res);
+        }
+        match &frame.content {
+            FrameContent::Lost => {
+                res.status = TrackStatus::FrameLost;
+                self.stats.lost += 1;
+                self.miss(res)
+            }
+            FrameContent::Pose(pm) => {
+                let finite =
+                    pm.x_um.is_finite() && pm.y_um.is_finite() && pm.heading_rad.is_finite();
+                if !finite {
+                    res.status = TrackStatus::Corrupt("non-finite pose measurement".into());
+                    self.stats.corrupt += 1;
+                    return self.miss(res);
+                }
+                let m = Measurement {
+                    position_um: [pm.x_um, pm.y_um],
+                    axis_rad: axis_of(pm.heading_rad),
+                    heading_rad: Some(wrap_angle(pm.heading_rad)),
+                    blob: None,
+                };
+                self.gate_and_accept(frame.t_s, m, 1, res)
+            }
+            FrameContent::Image(img) => self.update_image(frame.t_s, img, res),
+        }
+    }
+
+    fn update_image(&mut self, t_s: f64, img: &ImageFrame, mut res: TrackResult) -> TrackResult {
+        let p = &self.params;
+        let roi = match (&self.track, self.levels, res.predicted_um) {
+            (Some(_), Some(_), Some(pred))
+                if p.full_frame_every == 0 || self.since_full + 1 < p.full_frame_every =>
+            {
+                let cal = p.calibration(img.height_px);
+                let (pu, pv) = cal.world_to_image(pred);
+                let jump_px = self.gate_um(t_s) / p.pixel_um;
+                let half = 0.5 * p.robot_length_px() + p.roi_margin_px as f64 + jump_px;
+                let window = PixelRect::new(
+                    img.origin_px.0,
+                    img.origin_px.1,
+                    img.window.width(),
+                    img.window.height(),
+                );
+                Some(PixelRect::around(pu, pv, half, half, &window))
+            }
+            _ => None,
+        };
+        let mut full = roi.is_none();
+        let mut det = match roi {
+            Some(r) => detect(img, Some(r), self.levels, &self.params),
+            None => detect(img, None, None, &self.params),
+        };
+        // In a region of interest: fall back to the full frame when the robot is not there
+        // whole (not found, or clipped by the region's edge).
+        if let (Some(_), Ok(d)) = (roi, &det) {
+            let whole = self
+                .pick(d, res.predicted_um, t_s, img.height_px)
+                .is_some_and(|(i, _)| !d.blobs[i].touches_border);
+            if !whole {
+                full = true;
+                det = detect(img, None, None, &self.params);
+            }
+        }
+        let det = match det {
+            Ok(d) => d,
+            Err(e) => {
+                res.status = TrackStatus::Corrupt(e.to_string());
+                self.stats.corrupt += 1;
+                return self.miss(res);
+            }
+        };
+        res.region = Some(det.region);
+        res.full_frame = full;
+        if full {
+            self.levels = Some(det.levels);
+            self.since_full = 0;
+            self.stats.full_frames += 1;
+        } else {
+            self.since_full += 1;
+        }
+        let picked = self.pick(&det, res.predicted_um, t_s, img.height_px);
+        res.obstacles = det
+            .blobs
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| picked.is_none_or(|(k, _)| k != *i))
+            .map(|(i, b)| Obstacle::from_blob(b, det.ambiguous[i]))
+            .collect();
+        let Some((i, score)) = picked else {
+            // Why nothing: candidates beyond the gate, an ambiguous merge, or nothing.
+            res.status = self.explain_miss(&det, res.predicted_um, t_s, img.height_px);
+            match res.status {
+                TrackStatus::Outlier { .. } => self.stats.outliers += 1,
+                _ => self.stats.not_found += 1,
+            }
+            return self.miss(res);
+        };
+        let rb = robot_blob(&det.blobs[i], score, img.height_px, &self.params);
+        let m = Measurement {
+            position_um: [rb.x_um, rb.y_um],
+            axis_rad: rb.axis_rad,
+            heading_rad: None,
+            blob: Some(rb),
+        };
+        let acquired = self.track.is_none();
+        let mut res = self.accept(t_s, m, res);
+        if acquired {
+            res.status = TrackStatus::Acquired;
+        }
+        res
+    }
+
+    /// The candidate to accept: with a track, the robot-like blob nearest to the prediction
+    /// within the gate; without one, the best match. Returns (blob index, score).
+    fn pick(
+        &self,
+        d: &Detections,
+        predicted_um: Option<[f64; 2]>,
+        t_s: f64,
+        height_px: u32,
+    ) -> Option<(usize, f64)> {
+        let cal = self.params.calibration(height_px);
+        let cands = d
+            .robot_scores
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| s.map(|s| (i, s)));
+        match predicted_um {
+            Some(pred) => {
+                let gate = self.gate_um(t_s);
+                cands
+                    .map(|(i, s)| {
+                        let w = cal.image_to_world(d.blobs[i].u, d.blobs[i].v);
+                        (i, s, (w[0] - pred[0]).hypot(w[1] - pred[1]))
+                    })
+                    .filter(|c| c.2 <= gate)
+                    .min_by(|a, b| a.2.total_cmp(&b.2))
+                    .map(|(i, s, _)| (i, s))
+            }
+            None => cands.min_by(|a, b| a.1.total_cmp(&b.1)),
+        }
+    }
+
+    fn explain_miss(
+        &self,
+        d: &Detections,
+        predicted_um: Option<[f64; 2]>,
+        t_s: f64,
+        height_px: u32,
+    ) -> TrackStatus {
+        let cal = self.params.calibration(height_px);
+        if let Some(pred) = predicted_um {
+            let nearest = d
+                .robot_scores
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.is_some())
+                .map(|(i, _)| {
+                    let w = cal.image_to_world(d.blobs[i].u, d.blobs[i].v);
+                    (w[0] - pred[0]).hypot(w[1] - pred[1])
+                })
+                .fold(f64::INFINITY, f64::min);
+            let (pu, pv) = cal.world_to_image(pred);
+            let reach = 0.5 * self.params.robot_length_px();
+            let in_merge = d.blobs.iter().zip(&d.ambiguous).any(|(b, &amb)| {
+                amb && ((b.u - pu).hypot(b.v - pv) <= b.length_px * 0.5 + reach
+                    || crate::blob::contains_pixel(b, pu, pv))
+            });
+            if in_merge {
+                return TrackStatus::Ambiguous;
+            }
+            if nearest.is_finite() {
+                return TrackStatus::Outlier {
+                    jump_um: nearest,
+                    gate_um: self.gate_um(t_s),
+                };
+            }
+        } else if d.ambiguous.iter().any(|&a| a) {
+            return TrackStatus::Ambiguous;
+        }
+        TrackStatus::NotFound
+    }
+
+    fn gate_and_accept(
+        &mut self,
+        t_s: f64,
+        m: Measurement,
+        _n: usize,
+        mut res: TrackResult,
+    ) -> TrackResult {
+        if let Some(pred) = res.predicted_um {
+            let jump = (m.position_um[0] - pred[0]).hypot(m.position_um[1] - pred[1]);
+            let gate = self.gate_um(t_s);
+            if jump > gate {
+                res.status = TrackStatus::Outlier {
+                    jump_um: jump,
+                    gate_um: gate,
+                };
+                self.stats.outliers += 1;
+                return self.miss(res);
+            }
+        }
+        let acquired = self.track.is_none();
+        let mut res = self.accept(t_s, m, res);
+        if acquired {
+            res.status = TrackStatus::Acquired;
+        }
+        res
+    }
+
+    fn accept(&mut self, t_s: f64, m: Measurement, mut res: TrackResult) -> TrackResult {
+        let p = &self.params;
+        let track = self.track.get_or_insert_with(|| Track {
+            history: VecDeque::new(),
+            heading_rad: m.heading_rad.unwrap_or(m.axis_rad),
+            heading_resolved: m.heading_rad.is_some(),
+            velocity_um_s: [0.0, 0.0],
+            velocity_valid: false,
+        });
+        track.history.push_back((t_s, m.position_um));
+        while track.history.len() > p.velocity_window {
+            track.history.pop_front();
+        }
+        match fit_velocity(&track.history) {
+            Some(v) => {
+                track.velocity_um_s = v;
+                track.velocity_valid = track.history.len() >= 3;
+            }
+            None => {
+                track.velocity_um_s = [0.0, 0.0];
+                track.velocity_valid = false;
+            }
+        }
+        let speed = track.velocity_um_s[0].hypot(track.velocity_um_s[1]);
+        let (heading, resolved) = match m.heading_rad {
+            Some(h) => (h, true),
+            None if track.velocity_valid && speed >= p.min_resolve_speed_um_s => {
+                let course = track.velocity_um_s[1].atan2(track.velocity_um_s[0]);
+                (closest_heading(m.axis_rad, course), true)
+            }
+            None => (
+                closest_heading(m.axis_rad, track.heading_rad),
+                track.heading_resolved,
+            ),
+        };
+        track.heading_rad = heading;
+        track.heading_resolved = resolved;
+        let (u, v, length_px, width_px, separated) = match m.blob {
+            Some(b) => (b.u, b.v, b.length_px, b.width_px, b.separated),
+            None => {
+                let (u, v) = p
+                    .calibration(p.sensor_height_px)
+                    .world_to_image(m.position_um);
+                (u, v, 0.0, 0.0, false)
+            }
+        };
+        res.robot = Some(RobotEstimate {
+            position_um: m.position_um,
+            heading_rad: heading,
+            heading_resolved: resolved,
+            axis_rad: m.axis_rad,
+            velocity_um_s: track.velocity_um_s,
+            velocity_valid: track.velocity_valid,
+            u,
+            v,
+            length_px,
+            width_px,
+            separated,
+        });
+        res.status = TrackStatus::Tracked;
+        self.missed = 0;
+        self.stats.accepted += 1;
+        res.missed = 0;
+        res
+    }
+
+    fn miss(&mut self, mut res: TrackResult) -> TrackResult {
+        self.missed += 1;
+        res.missed = self.missed;
+        if self.missed > self.params.max_missed && self.track.is_some() {
+            self.track = None;
+            self.stats.tracks_dropped += 1;
+        }
+        res
+    }
+}
+
+/// The body axis (−π/2, π/2] of a heading.
+fn axis_of(heading_rad: f64) -> f64 {
+    let a = wrap_angle(heading_rad);
+    if a > PI / 2.0 {
+        a - PI
+    } else if a <= -PI / 2.0 {
+        a + PI
+    } else {
+        a
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn velocity_fit_is_exact_on_a_line() {
+        let h: VecDeque<_> = (0..6)
+            .map(|k| {
+                (
+                    k as f64 / 30.0,
+                    [1.0 + 20.0 * k as f64 / 30.0, 5.0 - 3.0 * k as f64 / 30.0],
+                )
+            })
+            .collect();
+        let v = fit_velocity(&h).unwrap();
+        assert!((v[0] - 20.0).abs() < 1e-9 && (v[1] + 3.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn heading_choice_and_axis() {
+        assert!((closest_heading(0.2, 3.0) - (0.2 - PI)).abs() < 1e-12);
+        assert!((closest_heading(0.2, 0.0) - 0.2).abs() < 1e-12);
+        assert!((axis_of(3.0) - (3.0 - PI)).abs() < 1e-12);
+        assert!((axis_of(-PI / 2.0) - PI / 2.0).abs() < 1e-12);
+    }
+}
