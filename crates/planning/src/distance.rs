@@ -1,0 +1,273 @@
+//! Exact Euclidean distance transform of an occupancy grid and inflation built on it
+//! (SPEC.md §3.1; the paper's Section III-A-1 grows every obstacle point by a fixed volume).
+//!
+//! **What the distance is:** for every cell, the Euclidean distance in µm from the cell's
+//! centre to the centre of the nearest blocked cell (0 on a blocked cell, +∞ when the grid has
+//! no blocked cell). It is computed exactly (Felzenszwalb & Huttenlocher 2012, "Distance
+//! Transforms of Sampled Functions": two passes of the 1-D lower envelope of parabolas), in
+//! O(width·height). Since a blocked cell's square reaches at most `cell_um/√2` from its centre,
+//! the true distance from a cell centre to the blocked squares is at least
+//! `distance_um − cell_um/√2` ([`DistanceField::clearance_lower_bound_um`]).
+
+use crate::grid::OccupancyGrid;
+
+/// Default inflation radius, µm: half the 75 µm robot length plus a 7.5 µm margin
+/// (SPEC.md §3.1, PHYSICS.md).
+pub const DEFAULT_INFLATION_UM: f64 = 45.0;
+
+/// Exact squared distances (in cells²) from each cell centre to the nearest blocked cell centre.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DistanceField {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Cell side, µm.
+    pub cell_um: f64,
+    /// Squared distance in cells², row-major (`r * width + c`); `f64::INFINITY` without obstacles.
+    pub dist2_cells: Vec<f64>,
+}
+
+/// 1-D squared distance transform of a sampled function `f` (Felzenszwalb & Huttenlocher):
+/// `d[q] = min_p (q − p)² + f[p]`. `v`, `z` are scratch buffers of length n and n + 1.
+fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+    let n = f.len();
+    // Skip leading infinite samples: they never form part of the envelope.
+    let Some(first) = f.iter().position(|x| x.is_finite()) else {
+        d.iter_mut().for_each(|x| *x = f64::INFINITY);
+        return;
+    };
+    let mut k = 0usize;
+    v[0] = first;
+    z[0] = f64::NEG_INFINITY;
+    z[1] = f64::INFINITY;
+    for q in first + 1..n {
+        if !f[q].is_finite() {
+            continue;
+        }
+        let fq = f[q] + (q * q) as f64;
+        loop {
+            let p = v[k];
+            let s = (fq - (f[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
+            if s <= z[k] {
+                if k == 0 {
+                    // Replace the only parabola.
+                    v[0] = q;
+                    z[0] = f64::NEG_INFINITY;
+                    z[1] = f64::INFINITY;
+                    break;
+                }
+                k -= 1;
+                continue;
+            }
+            k += 1;
+            v[k] = q;
+            z[k] = s;
+            z[k + 1] = f64::INFINITY;
+            break;
+        }
+    }
+    let mut k = 0usize;
+    for (q, out) in d.iter_mut().enumerate() {
+        while z[k + 1] < q as f64 {
+            k += 1;
+        }
+        let p = v[k];
+        let dq = q as f64 - p as f64;
+        *out = dq * dq + f[p];
+    }
+}
+
+impl DistanceField {
+    /// The exact distance transform of `grid` (see the module docs for what it measures).
+    pub fn compute(grid: &OccupancyGrid) -> Self {
+        let (w, h) = (grid.width as usize, grid.height as usize);
+        let mut out = vec![f64::INFINITY; w * h];
+        let n = w.max(h);
+        let mut f = vec![0.0; n];
+        let mut d = vec![0.0; n];
+        let mut v = vec![0usize; n];
+        let mut z = vec![0.0; n + 1];
+        // Columns first (distance along y), then rows.
+        for c in 0..w {
+            for (r, fr) in f[..h].iter_mut().enumerate() {
+                *fr = if grid.bit(c as i64, r as i64) {
+                    0.0
+                } else {
+                    f64::INFINITY
+                };
+            }
+            edt_1d(&f[..h], &mut d[..h], &mut v[..h], &mut z[..h + 1]);
+            for r in 0..h {
+                out[r * w + c] = d[r];
+            }
+        }
+        for r in 0..h {
+            f[..w].copy_from_slice(&out[r * w..(r + 1) * w]);
+            edt_1d(&f[..w], &mut d[..w], &mut v[..w], &mut z[..w + 1]);
+            out[r * w..(r + 1) * w].copy_from_slice(&d[..w]);
+        }
+        DistanceField {
+            width: grid.width,
+            height: grid.height,
+            cell_um: grid.cell_um,
+            dist2_cells: out,
+        }
+    }
+
+    /// Distance in µm from the centre of cell (c, r) to the nearest blocked cell centre: 0 on a
+    /// blocked cell and for a cell outside the grid (treated as blocked), +∞ when the grid has
+    /// no blocked cell.
+    pub fn distance_um(&self, c: u32, r: u32) -> f64 {
+        if c >= self.width || r >= self.height {
+            return 0.0;
+        }
+        self.dist2_cells[r as usize * self.width as usize + c as usize].sqrt() * self.cell_um
+    }
+
+    /// A lower bound, µm, on the distance from the centre of cell (c, r) to the union of the
+    /// blocked cells' squares: `distance_um − cell_um/√2`, clamped at 0.
+    pub fn clearance_lower_bound_um(&self, c: u32, r: u32) -> f64 {
+        (self.distance_um(c, r) - self.cell_um * std::f64::consts::FRAC_1_SQRT_2).max(0.0)
+    }
+
+    /// Distance (µm, as [`Self::distance_um`]) at the cell containing world point `p`, or
+    /// `None` outside the grid. Uses the same cell convention as
+    /// [`OccupancyGrid::cell_of_world`].
+    pub fn distance_at_world_um(&self, p: [f64; 2]) -> Option<f64> {
+        let [x, y] = p;
+        let (wu, hu) = (
+            self.width as f64 * self.cell_um,
+            self.height as f64 * self.cell_um,
+        );
+        if !(x.is_finite() && y.is_finite()) || x < 0.0 || y < 0.0 || x > wu || y > hu {
+            return None;
+        }
+        let c = ((x / self.cell_um).floor() as u32).min(self.width - 1);
+        let r = (((hu - y) / self.cell_um).floor() as u32).min(self.height - 1);
+        Some(self.distance_um(c, r))
+    }
+
+    /// The grid with every cell whose distance is `≤ radius_um` blocked (see [`inflate`]).
+    pub fn inflated(&self, radius_um: f64) -> OccupancyGrid {
+        let mut g = OccupancyGrid::new(self.width, self.height, self.cell_um)
+            .expect("a distance field has the valid dimensions of its grid");
+        // Compare in squared cells with a tiny relative slack so that exact lattice distances
+        // (e.g. radius 3 cells, a cell 3 cells away) count as within the radius.
+        let rc = radius_um / self.cell_um;
+        let lim = rc * rc * (1.0 + 1e-12);
+        let w = self.width as usize;
+        for (i, &d2) in self.dist2_cells.iter().enumerate() {
+            if d2 <= lim {
+                g.set_blocked((i % w) as u32, (i / w) as u32, true);
+            }
+        }
+        g
+    }
+}
+
+/// Inflates the obstacles of `grid` by `radius_um` µm: a cell becomes blocked when its centre is
+/// within `radius_um` (inclusive) of the centre of a blocked cell, by the exact Euclidean
+/// distance transform ([`DistanceField`]). Blocked cells stay blocked; `radius_um = 0` returns
+/// the grid unchanged. A negative or non-finite radius is treated as 0 — validate user input
+/// before calling (the CLI does).
+pub fn inflate(grid: &OccupancyGrid, radius_um: f64) -> OccupancyGrid {
+    let r = if radius_um.is_finite() && radius_um > 0.0 {
+        radius_um
+    } else {
+        0.0
+    };
+    if r == 0.0 {
+        return grid.clone();
+    }
+    DistanceField::compute(grid).inflated(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute(grid: &OccupancyGrid) -> Vec<f64> {
+        let blocked: Vec<_> = grid.blocked_cells().collect();
+        let mut out = Vec::new();
+        for r in 0..grid.height {
+            for c in 0..grid.width {
+                let mut best = f64::INFINITY;
+                for &(bc, br) in &blocked {
+                    let dx = c as f64 - bc as f64;
+                    let dy = r as f64 - br as f64;
+                    best = best.min(dx * dx + dy * dy);
+                }
+                out.push(best);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn edt_matches_brute_force_on_pseudo_random_grids() {
+        let mut s = 12345u64;
+        for trial in 0..20 {
+            let (w, h) = (7 + trial % 13, 5 + (trial * 7) % 17);
+            let mut g = OccupancyGrid::new(w, h, 2.5).unwrap();
+            for r in 0..h {
+                for c in 0..w {
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    if (s >> 33) % 100 < (trial as u64 * 4) % 40 + 1 {
+                        g.set_blocked(c, r, true);
+                    }
+                }
+            }
+            let df = DistanceField::compute(&g);
+            let b = brute(&g);
+            for (x, y) in df.dist2_cells.iter().zip(&b) {
+                assert!(x == y || (x - y).abs() < 1e-9, "{x} vs {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn matches_imageproc_edt() {
+        use image::{GrayImage, Luma};
+        let mut g = OccupancyGrid::new(40, 30, 1.0).unwrap();
+        let mut img = GrayImage::new(40, 30);
+        for &(c, r) in &[(3u32, 4u32), (20, 20), (39, 0), (10, 29), (25, 5)] {
+            g.set_blocked(c, r, true);
+            img.put_pixel(c, r, Luma([255]));
+        }
+        let ip = imageproc::distance_transform::euclidean_squared_distance_transform(&img);
+        let df = DistanceField::compute(&g);
+        for r in 0..30 {
+            for c in 0..40 {
+                let a = ip.get_pixel(c, r)[0];
+                assert_eq!(df.dist2_cells[(r * 40 + c) as usize], a);
+            }
+        }
+    }
+
+    #[test]
+    fn single_obstacle_gives_closed_form_distances_and_disc_inflation() {
+        let mut g = OccupancyGrid::new(21, 21, 10.0).unwrap();
+        g.set_blocked(10, 10, true);
+        let df = DistanceField::compute(&g);
+        assert_eq!(df.distance_um(10, 10), 0.0);
+        assert!((df.distance_um(13, 14) - 50.0).abs() < 1e-12);
+        let inf = df.inflated(50.0);
+        for r in 0..21i64 {
+            for c in 0..21i64 {
+                let d2 = (c - 10).pow(2) + (r - 10).pow(2);
+                assert_eq!(inf.is_blocked(c as u32, r as u32), d2 <= 25, "{c},{r}");
+            }
+        }
+        assert_eq!(inflate(&g, 0.0), g);
+        let empty = OccupancyGrid::new(3, 3, 1.0).unwrap();
+        assert!(
+            DistanceField::compute(&empty)
+                .distance_um(1, 1)
+                .is_infinite()
+        );
+        assert_eq!(inflate(&empty, 10.0).count_blocked(), 0);
+    }
+}

@@ -1,0 +1,100 @@
+//! The stage boundary for global planners (in the spirit of Nav2's `GlobalPlanner`): a planner
+//! turns a grid, a start cell and a goal cell into a [`GridPath`]. Each planner owns a reusable
+//! [`SearchContext`], so repeated queries allocate nothing.
+
+use crate::grid::OccupancyGrid;
+use crate::path::{GridPath, PlanError};
+use crate::search::SearchContext;
+
+/// A global grid planner.
+pub trait GlobalPlanner {
+    /// The planner's name as the CLI spells it (`astar`, `jps`, `jps-block`).
+    fn name(&self) -> &'static str;
+    /// An optimal path from `start` to `goal` (cells, (column, row)) on `grid`.
+    fn plan(
+        &mut self,
+        grid: &OccupancyGrid,
+        start: (u32, u32),
+        goal: (u32, u32),
+    ) -> Result<GridPath, PlanError>;
+}
+
+/// Which planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PlannerKind {
+    /// A* with the octile heuristic.
+    AStar,
+    /// Jump Point Search, cell-by-cell jumps (Harabor & Grastien 2011).
+    Jps,
+    /// Block-based JPS, 64 cells per word (Harabor & Grastien 2014).
+    JpsBlock,
+}
+
+impl PlannerKind {
+    /// Every planner, in the order the benchmark reports them.
+    pub const ALL: [PlannerKind; 3] = [PlannerKind::AStar, PlannerKind::Jps, PlannerKind::JpsBlock];
+
+    /// The CLI spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::AStar => "astar",
+            PlannerKind::Jps => "jps",
+            PlannerKind::JpsBlock => "jps-block",
+        }
+    }
+
+    /// A fresh planner of this kind.
+    pub fn planner(self) -> Planner {
+        Planner {
+            kind: self,
+            ctx: SearchContext::new(),
+        }
+    }
+}
+
+impl std::fmt::Display for PlannerKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for PlannerKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "astar" | "a*" => Ok(PlannerKind::AStar),
+            "jps" => Ok(PlannerKind::Jps),
+            "jps-block" | "jps_block" | "bjps" => Ok(PlannerKind::JpsBlock),
+            _ => Err(format!(
+                "unknown planner `{s}` (expected astar, jps or jps-block)"
+            )),
+        }
+    }
+}
+
+/// A planner of a given kind with its own reusable search memory.
+#[derive(Debug, Clone)]
+pub struct Planner {
+    /// Which algorithm.
+    pub kind: PlannerKind,
+    ctx: SearchContext,
+}
+
+impl GlobalPlanner for Planner {
+    fn name(&self) -> &'static str {
+        self.kind.name()
+    }
+
+    fn plan(
+        &mut self,
+        grid: &OccupancyGrid,
+        start: (u32, u32),
+        goal: (u32, u32),
+    ) -> Result<GridPath, PlanError> {
+        match self.kind {
+            PlannerKind::AStar => self.ctx.astar(grid, start, goal),
+            PlannerKind::Jps => self.ctx.jps(grid, start, goal),
+            PlannerKind::JpsBlock => self.ctx.jps_block(grid, start, goal),
+        }
+    }
+}
