@@ -6,16 +6,30 @@
 
 use crate::follower::Command;
 use helinav_core::robot::{
-    ParamError, RobotParams, forward_speed_um_s, frequency_for_speed_hz, step_out_hz, top_speed,
+    ParamError, RobotParams, forward_speed_um_s, rotation_rate_hz, step_out_hz, top_speed,
+    wobble_angle_for_step_out_rad,
 };
 
+/// Grid intervals of the inverse table on [0, max frequency].
+const GRID: usize = 2048;
+
 /// The robot model the controller inverts: speed ↔ frequency at one field amplitude.
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// The inverse of F is precomputed as a table of the running maximum of F on a grid of
+/// [`GRID`] intervals over [0, f_max] (f_max ≤ step-out); a query finds the first grid interval
+/// whose running maximum reaches the speed (binary search) and bisects F inside it to machine
+/// precision. This is the lowest frequency giving the speed, like
+/// [`helinav_core::robot::frequency_for_speed_hz`] (to which the tests compare it), at a cost of
+/// ≈ 60 evaluations of F instead of a full scan per frame.
+#[derive(Debug, Clone, PartialEq)]
 pub struct SpeedMap {
     robot: RobotParams,
     field_mt: f64,
+    step_out_hz: f64,
     max_hz: f64,
+    top_hz: f64,
     top_speed_um_s: f64,
+    running_max_um_s: Vec<f64>,
 }
 
 impl SpeedMap {
@@ -35,12 +49,30 @@ impl SpeedMap {
             helinav_core::robot::check_positive("controller.max_frequency_hz", m)?;
             max_hz = max_hz.min(m);
         }
-        let top = forward_speed_um_s(robot, max_hz, field_mt);
+        if max_hz.is_nan() || max_hz <= 0.0 {
+            return Err(ParamError::new(
+                "actuation.field_mt",
+                format!("gives no step-out frequency ({f_so} Hz) for this robot"),
+            ));
+        }
+        let mut running = Vec::with_capacity(GRID + 1);
+        let mut best = (0.0, f64::NEG_INFINITY);
+        for i in 0..=GRID {
+            let f = max_hz * i as f64 / GRID as f64;
+            let v = forward_speed_um_s(robot, f, field_mt);
+            if v > best.1 {
+                best = (f, v);
+            }
+            running.push(best.1);
+        }
         Ok(SpeedMap {
             robot: *robot,
             field_mt,
+            step_out_hz: f_so,
             max_hz,
-            top_speed_um_s: top,
+            top_hz: best.0,
+            top_speed_um_s: best.1,
+            running_max_um_s: running,
         })
     }
 
@@ -49,7 +81,7 @@ impl SpeedMap {
         self.max_hz
     }
 
-    /// The in-plane speed at [`SpeedMap::max_frequency_hz`], µm/s.
+    /// The highest in-plane speed at or below [`SpeedMap::max_frequency_hz`], µm/s.
     pub fn top_speed_um_s(&self) -> f64 {
         self.top_speed_um_s
     }
@@ -59,22 +91,45 @@ impl SpeedMap {
         self.field_mt
     }
 
-    /// In-plane speed g = F(f, α)·cos α at frequency `f_hz` (eq. 1), µm/s.
+    /// In-plane speed g = F(f, α)·cos α at frequency `f_hz` (eq. 1), µm/s: the same formula as
+    /// [`helinav_core::robot::forward_speed_um_s`] with the step-out frequency computed once.
     pub fn speed_um_s(&self, f_hz: f64) -> f64 {
-        forward_speed_um_s(&self.robot, f_hz, self.field_mt)
+        let r = &self.robot;
+        r.advance_per_rev_um
+            * rotation_rate_hz(f_hz, self.step_out_hz)
+            * wobble_angle_for_step_out_rad(r, f_hz, self.step_out_hz).cos()
+            * r.pitch_rad().cos()
     }
 
-    /// The lowest frequency giving `speed_um_s`, capped at [`SpeedMap::max_frequency_hz`]
-    /// (so never above step-out), Hz; and whether the cap bit (the speed was not reachable).
+    /// The lowest frequency giving `speed_um_s`, never above [`SpeedMap::max_frequency_hz`]
+    /// (so never above step-out), Hz; and whether the speed was beyond reach (then the
+    /// frequency of the top speed). Speeds ≤ 0 or NaN give 0 Hz.
     pub fn frequency_hz(&self, speed_um_s: f64) -> (f64, bool) {
         if speed_um_s.is_nan() || speed_um_s <= 0.0 {
             return (0.0, false);
         }
         if speed_um_s >= self.top_speed_um_s {
-            return (self.max_hz, speed_um_s > self.top_speed_um_s * (1.0 + 1e-9));
+            return (self.top_hz, speed_um_s > self.top_speed_um_s * (1.0 + 1e-9));
         }
-        let f = frequency_for_speed_hz(&self.robot, speed_um_s, self.field_mt);
-        (f.min(self.max_hz), false)
+        // First grid index whose running maximum reaches the speed (index 0 has F(0) = 0).
+        let i = self
+            .running_max_um_s
+            .partition_point(|&m| m < speed_um_s)
+            .clamp(1, GRID);
+        let step = self.max_hz / GRID as f64;
+        let (mut a, mut b) = ((i - 1) as f64 * step, i as f64 * step);
+        for _ in 0..64 {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            if self.speed_um_s(m) >= speed_um_s {
+                b = m;
+            } else {
+                a = m;
+            }
+        }
+        (b.min(self.max_hz), false)
     }
 
     /// The command for desired velocity `v_um_s` (µm/s, world frame): θ_C = atan2(v), f from |v|
@@ -128,6 +183,41 @@ mod tests {
             c.speed_um_s * c.heading_rad.sin() + d[1],
         ];
         assert!((net[0] - 20.0).abs() < 1e-6 && net[1].abs() < 1e-6);
+    }
+
+    #[test]
+    fn cached_speed_equals_the_model() {
+        let robot = RobotParams {
+            pitch_deg: 20.0,
+            ..Default::default()
+        };
+        let map = SpeedMap::new(&robot, 7.0, None).unwrap();
+        for i in 0..100 {
+            let f = 0.1 * i as f64;
+            assert_eq!(map.speed_um_s(f), forward_speed_um_s(&robot, f, 7.0));
+        }
+    }
+
+    #[test]
+    fn table_inverse_equals_the_model_inverse() {
+        for robot in [
+            RobotParams::default(),
+            RobotParams {
+                wobble_deg_at_2hz: 60.0,
+                wobble_max_deg: 80.0,
+                ..Default::default()
+            },
+        ] {
+            let map = SpeedMap::new(&robot, 10.0, None).unwrap();
+            for i in 1..200 {
+                let v = map.top_speed_um_s() * i as f64 / 200.0;
+                let (f, sat) = map.frequency_hz(v);
+                assert!(!sat);
+                let g = helinav_core::robot::frequency_for_speed_hz(&robot, v, 10.0);
+                assert!((f - g).abs() < 1e-9, "{v}: {f} vs {g}");
+                assert!((map.speed_um_s(f) - v).abs() < 1e-9);
+            }
+        }
     }
 
     #[test]
