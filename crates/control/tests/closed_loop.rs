@@ -30,7 +30,7 @@ fn simulate(
     let mut prog = PathProgress::new(path.clone());
     let mut truth = PathProgress::new(path.clone());
     let mut p = start;
-    let mut past = vec![p; LATENCY + 1];
+    let mut past = [p; LATENCY + 1];
     let mut out = Run {
         e_d: vec![],
         commands: vec![],
@@ -207,7 +207,7 @@ fn every_controller_converges_from_30_um_off_and_stops_at_the_end() {
             // ...and the robot stopped after passing the end (1200 µm at ≈ 19.7 µm/s ≈ 61 s).
             let last = r.commands.last().unwrap();
             assert_eq!(last.frequency_hz, 0.0, "{kind}");
-            assert_eq!(c.info().at_end, true);
+            assert!(c.info().at_end);
         }
     }
 }
