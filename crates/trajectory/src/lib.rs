@@ -4,9 +4,11 @@
 // Numerical code indexes several parallel arrays with one loop index; iterators would hide it.
 #![allow(clippy::needless_range_loop)]
 
+pub mod corridor;
 pub mod error;
 pub mod grid_view;
 pub mod obstacles;
+pub mod planner;
 pub mod poly;
 pub mod profile;
 pub mod qp;
@@ -14,10 +16,14 @@ pub mod reference;
 pub mod safe_box;
 pub mod settings;
 pub mod trajectory;
+pub mod verify;
 
+pub use corridor::{Corridor, build_corridor};
 pub use error::TrajectoryError;
 pub use grid_view::{CellGrid, GridView};
 pub use obstacles::ObstacleIndex;
+pub use planner::{PlanReport, PlannedTrajectory, TrajectoryPlanner};
 pub use safe_box::SafeBox;
 pub use settings::{CorridorMode, Limits, TrajectorySettings};
 pub use trajectory::{Segment, State, Trajectory};
+pub use verify::{VerifyReport, Violation, ViolationKind, verify};

@@ -21,7 +21,7 @@
 //! Hessian diagonal. Speed rows are divided by v_max, acceleration rows by a_max.
 //!
 //! # Inequalities (at constraint points τ of each segment)
-//! - box: `x_min + δ ≤ x(τ) ≤ x_max − δ` (δ = 1 nm, a margin for the solver's tolerance);
+//! - box: `x_min + δ ≤ x(τ) ≤ x_max − δ` (δ = 0.1 nm, a margin for the solver's tolerance);
 //! - speed: the regular n-gon inscribed in |v| ≤ v_max, `u_i·v(τ) ≤ v_max·cos(π/n)`;
 //! - acceleration: the same polygon for |a| ≤ a_max.
 //!
@@ -161,7 +161,6 @@ struct Rows {
     ci: Vec<usize>,
     v: Vec<f64>,
     b: Vec<f64>,
-    infeasible_const: bool,
     scratch: Vec<(usize, f64)>,
 }
 
@@ -182,9 +181,10 @@ impl Rows {
             }
         }
         if self.scratch.is_empty() {
-            if cst > rhs + 1e-9 * rhs.abs().max(1.0) {
-                self.infeasible_const = true;
-            }
+            // A row on fixed states only (start or goal): nothing to optimise. Start and goal
+            // lie in their boxes by construction (possibly on an edge, inside the margin δ) and
+            // their speed and acceleration are validated by the planner; verification checks
+            // them again.
             return;
         }
         let row = self.b.len();
@@ -270,7 +270,6 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         ci: Vec::new(),
         v: Vec::new(),
         b: Vec::new(),
-        infeasible_const: false,
         scratch: Vec::new(),
     };
     let ns = inp.polygon_sides;
@@ -279,6 +278,24 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         .map(|i| {
             let a = 2.0 * std::f64::consts::PI * i as f64 / ns as f64;
             (a.cos(), a.sin())
+        })
+        .collect();
+    // Margin δ per box and axis: 0.1 nm, but never more than a quarter of the box's width or
+    // of its overlap with a neighbour (so a thin overlap stays feasible).
+    let margins: Vec<[f64; 2]> = (0..m)
+        .map(|k| {
+            let b = &inp.boxes[k];
+            let mut w = [b.width(), b.height()];
+            for nb in [k.checked_sub(1), (k + 1 < m).then_some(k + 1)]
+                .into_iter()
+                .flatten()
+            {
+                if let Some(x) = b.intersection(&inp.boxes[nb]) {
+                    w[0] = w[0].min(x.width());
+                    w[1] = w[1].min(x.height());
+                }
+            }
+            [(1e-4f64).min(0.25 * w[0]), (1e-4f64).min(0.25 * w[1])]
         })
         .collect();
     for k in 0..m {
@@ -290,8 +307,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
             if mask & BOX != 0 {
                 let r = row_times(&basis_row(deg, 0, tau), &bmat);
                 for axis in 0..2 {
-                    let width = hi[axis] - lo[axis];
-                    let delta = (1e-3f64).min(0.25 * width);
+                    let delta = margins[k][axis];
                     let up = (hi[axis] - delta - inp.origin[axis]) / l;
                     let dn = (lo[axis] + delta - inp.origin[axis]) / l;
                     rows.push(&[(&ents[k][axis], &r, 1.0)], up);
@@ -312,9 +328,6 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                 }
             }
         }
-    }
-    if rows.infeasible_const {
-        return Err(QpFailure::Infeasible);
     }
     let mrows = rows.b.len();
 

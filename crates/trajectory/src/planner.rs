@@ -1,0 +1,361 @@
+//! The pipeline after the global path: corridors → time allocation → QP → dense verification,
+//! with constraint refinement and bounded time lengthening. Never returns an unverified
+//! trajectory.
+
+use crate::corridor::{Corridor, build_corridor};
+use crate::error::TrajectoryError;
+use crate::grid_view::GridView;
+use crate::obstacles::ObstacleIndex;
+use crate::profile::SpeedProfile;
+use crate::qp::{self, ACCEL, BOX, QpFailure, QpInput, SPEED};
+use crate::reference::segment_moments;
+use crate::safe_box::SafeBox;
+use crate::settings::{Limits, TrajectorySettings};
+use crate::trajectory::{Segment, State, Trajectory};
+use crate::verify::{VerifyReport, ViolationKind, verify};
+use helinav_core::{Shape, Vec2};
+use std::time::Instant;
+
+/// How a plan was obtained (for logs, benchmarks and the README's figures).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PlanReport {
+    /// QP solves run (all retries and refinements included).
+    pub solves: usize,
+    /// Refinement rounds that added constraint points.
+    pub refinements: usize,
+    /// Times all durations were lengthened.
+    pub time_retries: usize,
+    /// Final factor on the allocated durations.
+    pub time_scale: f64,
+    /// Decision variables of the last QP.
+    pub variables: usize,
+    /// Inequality rows of the last QP.
+    pub constraints: usize,
+    /// Clarabel iterations of the last QP.
+    pub iterations: u32,
+    /// Time spent building corridors, s.
+    pub corridor_s: f64,
+    /// Time spent inside Clarabel (all solves), s.
+    pub solver_s: f64,
+    /// Time spent assembling QPs outside Clarabel (all solves), s.
+    pub assembly_s: f64,
+    /// Time spent verifying (all passes), s.
+    pub verify_s: f64,
+    /// The final verification.
+    pub verification: VerifyReport,
+}
+
+/// A verified trajectory and what it was built from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedTrajectory {
+    /// The global path the corridor covers, µm (start first, goal last).
+    pub waypoints_um: Vec<Vec2>,
+    /// One box per segment, µm.
+    pub boxes: Vec<SafeBox>,
+    /// Clearance each box keeps from the true obstacles, µm.
+    pub box_clearance_um: Vec<f64>,
+    /// The trajectory (eq. 5), starting at t = 0.
+    pub trajectory: Trajectory,
+    /// The limits it satisfies.
+    pub limits: Limits,
+    /// Clearance it was verified to keep, µm (inflation radius − tolerance).
+    pub required_clearance_um: f64,
+    /// Statistics.
+    pub report: PlanReport,
+}
+
+impl PlannedTrajectory {
+    /// The segments (coefficient order: see [`Segment`]).
+    pub fn segments(&self) -> &[Segment] {
+        &self.trajectory.segments
+    }
+
+    /// State at time `t` (s), clamped to the trajectory.
+    pub fn eval(&self, t: f64) -> State {
+        self.trajectory.eval(t)
+    }
+
+    /// Samples every `dt` s as `[t, x, y, vx, vy, ax, ay]`.
+    pub fn samples(&self, dt: f64) -> Vec<[f64; 7]> {
+        self.trajectory.samples(dt)
+    }
+
+    /// Total duration, s.
+    pub fn duration(&self) -> f64 {
+        self.trajectory.duration()
+    }
+}
+
+/// Plans trajectories on one map: holds the exact obstacle index (built once) and the settings.
+/// The supervisor keeps one and calls [`TrajectoryPlanner::plan_path`] or, while moving,
+/// [`TrajectoryPlanner::plan_path_from`].
+#[derive(Debug, Clone)]
+pub struct TrajectoryPlanner {
+    index: ObstacleIndex,
+    settings: TrajectorySettings,
+}
+
+impl TrajectoryPlanner {
+    /// Indexes the *un-inflated* `grid` and `shapes` (the true obstacle geometry).
+    pub fn new<G: GridView + ?Sized>(
+        grid: &G,
+        shapes: &[Shape],
+        settings: TrajectorySettings,
+    ) -> Result<Self, TrajectoryError> {
+        settings.validate()?;
+        Ok(TrajectoryPlanner {
+            index: ObstacleIndex::new(grid, shapes)?,
+            settings,
+        })
+    }
+
+    /// The obstacle index.
+    pub fn index(&self) -> &ObstacleIndex {
+        &self.index
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &TrajectorySettings {
+        &self.settings
+    }
+
+    /// Rest-to-rest trajectory along `path_um` (start first, goal last, µm).
+    pub fn plan_path(&self, path_um: &[Vec2]) -> Result<PlannedTrajectory, TrajectoryError> {
+        let start = path_um
+            .first()
+            .ok_or_else(|| TrajectoryError::BadInput("empty path".into()))?;
+        self.plan_path_from(State::rest(*start), path_um)
+    }
+
+    /// Trajectory from a mid-course state (position, velocity, acceleration) to rest at the
+    /// path's end. `path_um[0]` is replaced by `start.p`. For replanning while moving.
+    pub fn plan_path_from(
+        &self,
+        start: State,
+        path_um: &[Vec2],
+    ) -> Result<PlannedTrajectory, TrajectoryError> {
+        let s = &self.settings;
+        let fin = |v: Vec2| v[0].is_finite() && v[1].is_finite();
+        if !(fin(start.p) && fin(start.v) && fin(start.a)) {
+            return Err(TrajectoryError::BadInput(
+                "start state has a non-finite component".into(),
+            ));
+        }
+        if start.speed() > s.limits.speed_um_s * (1.0 + 1e-9) {
+            return Err(TrajectoryError::BadInput(format!(
+                "start speed {:.3} µm/s exceeds the limit {} µm/s",
+                start.speed(),
+                s.limits.speed_um_s
+            )));
+        }
+        if start.accel() > s.limits.accel_um_s2 * (1.0 + 1e-9) {
+            return Err(TrajectoryError::BadInput(format!(
+                "start acceleration {:.3} µm/s² exceeds the limit {} µm/s²",
+                start.accel(),
+                s.limits.accel_um_s2
+            )));
+        }
+        if path_um.len() < 2 {
+            return Err(TrajectoryError::BadInput(
+                "path needs a start and a goal".into(),
+            ));
+        }
+        let mut path = path_um.to_vec();
+        path[0] = start.p;
+        let goal = *path.last().unwrap();
+        if (goal[0] - start.p[0]).hypot(goal[1] - start.p[1]) < 1e-9 && start.speed() == 0.0 {
+            return Err(TrajectoryError::BadInput("start and goal coincide".into()));
+        }
+        let t0 = Instant::now();
+        let corridor = build_corridor(&self.index, &path, s)?;
+        let corridor_s = t0.elapsed().as_secs_f64();
+        let mut out = self.optimise(&corridor, start)?;
+        out.report.corridor_s = corridor_s;
+        Ok(out)
+    }
+
+    /// QP + verification on a given corridor.
+    pub fn optimise(
+        &self,
+        corridor: &Corridor,
+        start: State,
+    ) -> Result<PlannedTrajectory, TrajectoryError> {
+        let s = &self.settings;
+        let m = corridor.boxes.len();
+        let path = &corridor.path;
+        let goal = State::rest(*path.points.last().unwrap());
+        let profile = SpeedProfile::trapezoid(
+            path.length(),
+            start.speed(),
+            s.cruise_speed_um_s,
+            s.alloc_accel_um_s2,
+        );
+        let mut tj = vec![0.0];
+        tj.extend(corridor.joint_arclen_um.iter().map(|&a| profile.t_at(a)));
+        tj.push(profile.duration());
+        let base: Vec<f64> = (0..m)
+            .map(|k| (tj[k + 1] - tj[k]).max(s.min_segment_s))
+            .collect();
+        // Scaled coordinates.
+        let origin = start.p;
+        let mut ext: f64 = 1.0;
+        for p in &path.points {
+            ext = ext
+                .max((p[0] - origin[0]).abs())
+                .max((p[1] - origin[1]).abs());
+        }
+        let scale = ext;
+        let moments: Vec<[Vec<f64>; 2]> = (0..m)
+            .map(|k| segment_moments(path, &profile, tj[k], tj[k + 1], s.degree, origin, scale))
+            .collect();
+        let all = BOX | SPEED | ACCEL;
+        let kpts = s.constraint_points;
+        let mut points: Vec<Vec<(f64, u8)>> = (0..m)
+            .map(|_| {
+                let mut v = vec![(0.0, all)];
+                v.extend((1..=kpts).map(|i| (i as f64 / (kpts + 1) as f64, all)));
+                v.push((1.0, BOX));
+                v
+            })
+            .collect();
+        let required = s.required_clearance_um();
+        let mut rep = PlanReport {
+            time_scale: 1.0,
+            ..Default::default()
+        };
+        let mut time_scale = 1.0;
+        let mut last_failure;
+        loop {
+            let durations: Vec<f64> = base.iter().map(|t| t * time_scale).collect();
+            last_failure = None;
+            for round in 0..=s.max_refinements {
+                let inp = QpInput {
+                    degree: s.degree,
+                    boxes: &corridor.boxes,
+                    durations: &durations,
+                    start,
+                    goal,
+                    lambda: s.lambda,
+                    moments: &moments,
+                    origin,
+                    scale,
+                    limits: s.limits,
+                    polygon_sides: s.polygon_sides,
+                    points: &points,
+                };
+                let ta = Instant::now();
+                let res = qp::solve(&inp);
+                let total = ta.elapsed().as_secs_f64();
+                rep.solves += 1;
+                let sol = match res {
+                    Ok(sol) => sol,
+                    Err(QpFailure::Infeasible) => {
+                        last_failure = Some(Err(()));
+                        rep.assembly_s += total;
+                        break;
+                    }
+                    Err(QpFailure::Solver(msg)) => {
+                        rep.assembly_s += total;
+                        last_failure = Some(Ok(format!("solver: {msg}")));
+                        break;
+                    }
+                };
+                rep.solver_s += sol.solver_s;
+                rep.assembly_s += total - sol.solver_s;
+                rep.variables = sol.variables;
+                rep.constraints = sol.constraints;
+                rep.iterations = sol.iterations;
+                let tv = Instant::now();
+                let ver = verify(
+                    &sol.trajectory,
+                    &corridor.boxes,
+                    &self.index,
+                    &s.limits,
+                    required,
+                    s.verify_step_um,
+                );
+                rep.verify_s += tv.elapsed().as_secs_f64();
+                if ver.passed() {
+                    rep.time_scale = time_scale;
+                    rep.verification = ver;
+                    return Ok(PlannedTrajectory {
+                        waypoints_um: path.points.clone(),
+                        boxes: corridor.boxes.clone(),
+                        box_clearance_um: corridor.clearance_um.clone(),
+                        trajectory: sol.trajectory,
+                        limits: s.limits,
+                        required_clearance_um: required,
+                        report: rep,
+                    });
+                }
+                if let Some(v) = ver
+                    .violations
+                    .iter()
+                    .find(|v| v.kind == ViolationKind::Clearance && v.inside_box)
+                {
+                    return Err(TrajectoryError::VerificationFailed(format!(
+                        "segment {} at τ = {:.4} lies in its box but only {:.3} µm from an \
+                         obstacle ({required:.3} µm required): the box is not safe",
+                        v.segment,
+                        v.tau,
+                        required - v.amount
+                    )));
+                }
+                let worst = ver
+                    .violations
+                    .iter()
+                    .max_by(|a, b| a.amount.partial_cmp(&b.amount).unwrap())
+                    .copied()
+                    .unwrap();
+                last_failure = Some(Ok(format!(
+                    "{} violation(s); worst {:?} by {:.3e} in segment {} at τ = {:.4}",
+                    ver.violations.len(),
+                    worst.kind,
+                    worst.amount,
+                    worst.segment,
+                    worst.tau
+                )));
+                if round == s.max_refinements {
+                    break;
+                }
+                let mut added = false;
+                for v in &ver.violations {
+                    let bit = match v.kind {
+                        ViolationKind::OutsideBox | ViolationKind::Clearance => BOX,
+                        ViolationKind::Speed => SPEED,
+                        ViolationKind::Accel => ACCEL,
+                    };
+                    let pts = &mut points[v.segment];
+                    if let Some(p) = pts.iter_mut().find(|(t, _)| (t - v.tau).abs() < 1e-9) {
+                        if p.1 & bit == 0 {
+                            p.1 |= bit;
+                            added = true;
+                        }
+                    } else {
+                        pts.push((v.tau, bit));
+                        added = true;
+                    }
+                }
+                if !added {
+                    break;
+                }
+                rep.refinements += 1;
+            }
+            if rep.time_retries >= s.max_time_retries {
+                break;
+            }
+            rep.time_retries += 1;
+            time_scale *= s.retry_time_factor;
+        }
+        Err(match last_failure {
+            Some(Err(())) | None => TrajectoryError::Infeasible {
+                retries: rep.time_retries,
+                time_scale,
+            },
+            Some(Ok(msg)) => TrajectoryError::VerificationFailed(format!(
+                "{msg} (after {} refinements, {} time lengthenings, time scale {time_scale:.2})",
+                rep.refinements, rep.time_retries
+            )),
+        })
+    }
+}

@@ -1,0 +1,209 @@
+//! Test helpers independent of the crate under test: brute-force inflation, clearance and a
+//! grid A* (the `pathfinding` crate), so that the planner is checked against separate truth.
+#![allow(dead_code)]
+
+use helinav_trajectory::{CellGrid, GridView, PlannedTrajectory, SafeBox};
+
+/// World square of cell (c, r).
+pub fn cell_square(g: &CellGrid, c: u32, r: u32) -> SafeBox {
+    let s = g.cell_um;
+    SafeBox {
+        x_min: c as f64 * s,
+        x_max: (c + 1) as f64 * s,
+        y_min: (g.height - 1 - r) as f64 * s,
+        y_max: (g.height - r) as f64 * s,
+    }
+}
+
+pub fn blocked_squares(g: &CellGrid) -> Vec<SafeBox> {
+    let mut v = Vec::new();
+    for r in 0..g.height {
+        for c in 0..g.width {
+            if g.is_blocked(c, r) {
+                v.push(cell_square(g, c, r));
+            }
+        }
+    }
+    v
+}
+
+pub fn point_box(p: [f64; 2], b: &SafeBox) -> f64 {
+    let dx = (b.x_min - p[0]).max(p[0] - b.x_max).max(0.0);
+    let dy = (b.y_min - p[1]).max(p[1] - b.y_max).max(0.0);
+    dx.hypot(dy)
+}
+
+pub fn box_box(a: &SafeBox, b: &SafeBox) -> f64 {
+    let dx = (a.x_min - b.x_max).max(b.x_min - a.x_max).max(0.0);
+    let dy = (a.y_min - b.y_max).max(b.y_min - a.y_max).max(0.0);
+    dx.hypot(dy)
+}
+
+/// Brute-force clearance of `p` to a set of squares.
+pub fn clearance(squares: &[SafeBox], p: [f64; 2]) -> f64 {
+    squares
+        .iter()
+        .map(|b| point_box(p, b))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Centre-to-centre inflation (as an EDT-based inflation does): a cell is blocked when its
+/// centre is within `radius` of a blocked cell's centre.
+pub fn inflate_centres(g: &CellGrid, radius: f64) -> CellGrid {
+    let mut out = g.clone();
+    let rc = (radius / g.cell_um).ceil() as i64;
+    let lim = (radius / g.cell_um).powi(2) * (1.0 + 1e-12);
+    for r in 0..g.height as i64 {
+        for c in 0..g.width as i64 {
+            if !g.is_blocked(c as u32, r as u32) {
+                continue;
+            }
+            for dr in -rc..=rc {
+                for dc in -rc..=rc {
+                    let (cc, rr) = (c + dc, r + dr);
+                    if cc < 0 || rr < 0 || cc >= g.width as i64 || rr >= g.height as i64 {
+                        continue;
+                    }
+                    if ((dc * dc + dr * dr) as f64) <= lim {
+                        out.set(cc as u32, rr as u32, true);
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Octile A* on the 8-connected grid without corner cutting; returns turning points as world
+/// cell centres.
+pub fn grid_path(g: &CellGrid, start: (u32, u32), goal: (u32, u32)) -> Option<Vec<[f64; 2]>> {
+    let free = |c: i64, r: i64| {
+        c >= 0
+            && r >= 0
+            && c < g.width as i64
+            && r < g.height as i64
+            && !g.is_blocked(c as u32, r as u32)
+    };
+    let h = |p: &(i64, i64)| {
+        let (dx, dy) = ((p.0 - goal.0 as i64).abs(), (p.1 - goal.1 as i64).abs());
+        let (a, b) = (dx.max(dy), dx.min(dy));
+        ((a - b) * 1000 + b * 1414) as u64
+    };
+    let (path, _) = pathfinding::prelude::astar(
+        &(start.0 as i64, start.1 as i64),
+        |&(c, r)| {
+            let mut v = Vec::with_capacity(8);
+            for (dc, dr) in [
+                (1, 0),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+            ] {
+                let (nc, nr) = (c + dc, r + dr);
+                if !free(nc, nr) {
+                    continue;
+                }
+                if dc != 0 && dr != 0 && !(free(c + dc, r) && free(c, r + dr)) {
+                    continue;
+                }
+                v.push(((nc, nr), if dc != 0 && dr != 0 { 1414u64 } else { 1000 }));
+            }
+            v
+        },
+        h,
+        |&p| p == (goal.0 as i64, goal.1 as i64),
+    )?;
+    let s = g.cell_um;
+    let centre = |&(c, r): &(i64, i64)| {
+        [
+            (c as f64 + 0.5) * s,
+            (g.height as f64 - 1.0 - r as f64 + 0.5) * s,
+        ]
+    };
+    let mut pts = vec![centre(&path[0])];
+    for w in 1..path.len() - 1 {
+        let d0 = (path[w].0 - path[w - 1].0, path[w].1 - path[w - 1].1);
+        let d1 = (path[w + 1].0 - path[w].0, path[w + 1].1 - path[w].1);
+        if d0 != d1 {
+            pts.push(centre(&path[w]));
+        }
+    }
+    pts.push(centre(path.last().unwrap()));
+    Some(pts)
+}
+
+/// Independent checks of a plan: dense samples (≤ 0.5 µm apart at the speed limit) inside
+/// their boxes, within limits, clear of the squares by `required`; joints continuous to 1e-6;
+/// rest at both ends; consecutive boxes overlapping; every box clear by its own clearance.
+pub fn check_plan(plan: &PlannedTrajectory, squares: &[SafeBox], required: f64) {
+    let tr = &plan.trajectory;
+    assert!(plan.report.verification.passed());
+    assert_eq!(plan.boxes.len(), tr.segments.len());
+    for (k, b) in plan.boxes.iter().enumerate() {
+        let near = squares
+            .iter()
+            .map(|q| box_box(b, q))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            near >= plan.box_clearance_um[k] - 1e-6,
+            "box {k} {b:?} only {near} from an obstacle"
+        );
+        assert!(plan.box_clearance_um[k] >= required - 1e-9);
+        if k > 0 {
+            assert!(
+                b.intersection(&plan.boxes[k - 1]).is_some(),
+                "boxes {} and {k} do not overlap",
+                k - 1
+            );
+        }
+    }
+    for w in tr.segments.windows(2) {
+        let (a, b) = (w[0].eval(w[0].t1), w[1].eval(w[1].t0));
+        for (x, y) in [(a.p, b.p), (a.v, b.v), (a.a, b.a)] {
+            assert!(
+                (x[0] - y[0]).abs() < 1e-6 && (x[1] - y[1]).abs() < 1e-6,
+                "joint at {}: {x:?} vs {y:?}",
+                w[0].t1
+            );
+        }
+    }
+    let s0 = tr.segments[0].eval(0.0);
+    let last = tr.segments.last().unwrap();
+    let s1 = last.eval(last.t1);
+    assert!(s0.speed() < 1e-9 && s0.accel() < 1e-9 && s1.speed() < 1e-6 && s1.accel() < 1e-6);
+    assert!((s0.p[0] - plan.waypoints_um[0][0]).abs() < 1e-9);
+    let goal = plan.waypoints_um.last().unwrap();
+    assert!((s1.p[0] - goal[0]).abs() < 1e-6 && (s1.p[1] - goal[1]).abs() < 1e-6);
+    let lim = plan.limits;
+    for (k, seg) in tr.segments.iter().enumerate() {
+        let n = ((seg.duration() * lim.speed_um_s / 0.5).ceil() as usize).max(4);
+        for i in 0..=n {
+            let t = seg.t0 + seg.duration() * i as f64 / n as f64;
+            let st = seg.eval(t);
+            assert!(
+                plan.boxes[k].contains(st.p, 1e-6),
+                "segment {k} leaves its box at t = {t}"
+            );
+            assert!(
+                st.speed() <= lim.speed_um_s * (1.0 + 1e-6),
+                "speed {} at t = {t}",
+                st.speed()
+            );
+            assert!(
+                st.accel() <= lim.accel_um_s2 * (1.0 + 1e-6),
+                "accel {} at t = {t}",
+                st.accel()
+            );
+            let cl = clearance(squares, st.p);
+            assert!(
+                cl >= required - 1e-9,
+                "clearance {cl} < {required} at t = {t}, p = {:?}",
+                st.p
+            );
+        }
+    }
+}
