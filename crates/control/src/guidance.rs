@@ -102,6 +102,7 @@ mod tests {
             derivative_tau_s: 0.0,
             integral_limit: 0.0,
             output_limit: 1.0,
+            integral_band: f64::INFINITY,
         };
         let mut law = PidLaw::new(gains);
         // Left of the path, heading along it: e_la = 10 → deviation −0.2 (turn right).

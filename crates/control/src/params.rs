@@ -111,6 +111,8 @@ pub struct ControllerParams {
     pub kd_rad_s_per_um: f64,
     /// Anti-windup: bound on |K_i ∫e_la|, rad.
     pub integral_limit_rad: f64,
+    /// Integral separation: the PID integrates only while |e_la| ≤ this, µm.
+    pub integral_band_um: f64,
     /// Time constant of the PID's derivative filter, s.
     pub derivative_tau_s: f64,
     /// Bound on every law's deviation |ψ − γ| from the path direction, rad.
@@ -149,12 +151,13 @@ impl Default for ControllerParams {
             kind: ControllerKind::PlosPidEso,
             nominal_hz: 8.0,
             lookahead_factor: 2.0,
-            k_los_per_um: 0.02,
+            k_los_per_um: 0.09,
             plos_pursuit: false,
-            kp_rad_per_um: 0.05,
-            ki_rad_per_um_s: 0.01,
+            kp_rad_per_um: 0.03,
+            ki_rad_per_um_s: 0.003,
             kd_rad_s_per_um: 0.0,
             integral_limit_rad: 0.3,
+            integral_band_um: 5.0,
             derivative_tau_s: 0.2,
             max_deviation_rad: 1.2,
             mu: 1.0,
@@ -293,6 +296,7 @@ pub fn make_controller(
         derivative_tau_s: p.derivative_tau_s,
         integral_limit: p.integral_limit_rad,
         output_limit: p.max_deviation_rad,
+        integral_band: p.integral_band_um,
     });
     Ok(match kind {
         ControllerKind::Plos => Box::new(Follower::new(settings, plos)),

@@ -4,7 +4,9 @@
 //! first-order low-pass of time constant τ_d (the "filtered derivative"; no derivative kick on
 //! the first sample). Anti-windup: the integral contribution K_i ∫e is clamped to
 //! ±`integral_limit`, and the integrator does not integrate while the output is saturated at
-//! ±`output_limit` in the direction the error would push it further (conditional integration).
+//! ±`output_limit` in the direction the error would push it further (conditional integration),
+//! nor while |e| exceeds `integral_band` (integral separation: a large transient error, such as
+//! the initial offset, is left to the proportional action instead of winding up the integral).
 
 use crate::lowpass::LowPass;
 
@@ -23,6 +25,8 @@ pub struct PidGains {
     pub integral_limit: f64,
     /// Bound on |u|, in units of u.
     pub output_limit: f64,
+    /// The integrator runs only while |e| ≤ this, in units of e (∞: always).
+    pub integral_band: f64,
 }
 
 /// A PID controller (eq. 19).
@@ -87,7 +91,7 @@ impl Pid {
         // limit in the direction this error drives it.
         let trial = p_d + g.ki * (self.integral + e * dt_s);
         let pushing_out = trial.abs() > g.output_limit && trial.signum() == (g.ki * e).signum();
-        if !pushing_out {
+        if !pushing_out && e.abs() <= g.integral_band {
             self.integral += e * dt_s;
         }
         if g.ki != 0.0 {
@@ -112,6 +116,7 @@ mod tests {
             derivative_tau_s: 0.0,
             integral_limit: 0.3,
             output_limit: 1.0,
+            integral_band: f64::INFINITY,
         }
     }
 
@@ -159,6 +164,18 @@ mod tests {
     }
 
     #[test]
+    fn integral_separation() {
+        let mut pid = Pid::new(PidGains {
+            integral_band: 0.5,
+            ..gains()
+        });
+        pid.step(2.0, 0.1);
+        assert_eq!(pid.integral_term(), 0.0);
+        pid.step(0.4, 0.1);
+        assert!((pid.integral_term() - 0.5 * 0.04).abs() < 1e-15);
+    }
+
+    #[test]
     fn filtered_derivative_of_a_ramp() {
         // e = t: derivative 1; the filtered derivative approaches 1 as 1 − e^(−t/τ).
         let mut pid = Pid::new(PidGains {
@@ -168,6 +185,7 @@ mod tests {
             derivative_tau_s: 0.2,
             integral_limit: 1.0,
             output_limit: 10.0,
+            integral_band: f64::INFINITY,
         });
         let dt = 0.01;
         assert_eq!(pid.step(0.0, dt), 0.0); // no kick on the first sample
@@ -185,6 +203,7 @@ mod tests {
             derivative_tau_s: 0.2,
             integral_limit: 1.0,
             output_limit: 1e9,
+            integral_band: f64::INFINITY,
         });
         pid.step(0.0, dt);
         pid.step(0.0, dt);

@@ -137,7 +137,11 @@ fn integral_action_also_removes_it_but_plos_alone_does_not() {
     let robot = RobotParams::default();
     let d = [0.0, -2.0];
     let frames = 120 * 30;
-    let p = ControllerParams::default();
+    // Explicit integral gain (the defaults keep it small: there the ESO rejects disturbances).
+    let p = ControllerParams {
+        ki_rad_per_um_s: 0.01,
+        ..Default::default()
+    };
     let v = p.nominal_speed_um_s(&robot, 10.0).unwrap();
     let l = p.lookahead_um(&robot, 10.0).unwrap();
     // PLOS: atan(d/L) + K d = asin(D/v).
