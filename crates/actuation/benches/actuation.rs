@@ -2,7 +2,9 @@
 //! control cycle (eq. 23 + allocation), and the coil-bank step of the twin.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use helinav_actuation::{ActuationParams, CoilBank, CoilSystem, rotating_field};
+use helinav_actuation::{
+    ActuationParams, CoilBank, CoilSystem, allocate_field_and_force, rotating_field,
+};
 use nalgebra::Vector3;
 use std::hint::black_box;
 
@@ -33,6 +35,12 @@ fn benches(c: &mut Criterion) {
             let a = sys.allocate(&p, &bd).expect("allocation");
             sys.field(&p, &a.currents_a)
         })
+    });
+    c.bench_function("allocate_field_and_zero_force", |bch| {
+        let m = b.normalize() * 1.3e-12;
+        let f = Vector3::zeros();
+        let en = sys.enabled();
+        bch.iter(|| allocate_field_and_force(&sys, black_box(&p), black_box(&b), &f, &m, &en))
     });
     c.bench_function("coil_bank_step_1ms", |bch| {
         let mut bank = CoilBank::new(&params).expect("bank");

@@ -4,7 +4,10 @@
 use crate::COIL_COUNT;
 use crate::error::ActuationError;
 use crate::system::CoilSystem;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SMatrix, Vector3};
+
+/// The 8 × 3 allocation matrix P(p), A/mT: the minimum-norm currents for a field B are P·B.
+pub type AllocationMatrix = SMatrix<f64, COIL_COUNT, 3>;
 
 /// Smallest accepted ratio of the smallest to the largest eigenvalue of M·Mᵀ (the squared
 /// condition number of M). Below it the enabled coils cannot make an arbitrary 3-D field.
@@ -49,6 +52,40 @@ pub fn allocate(
             what: "desired field",
         });
     }
+    let i = allocation_matrix(system, p_m, enabled)? * desired_b_mt;
+    let limit = system.max_current_a();
+    let peak = i.amax();
+    let scale = if peak > limit { limit / peak } else { 1.0 };
+    let mut currents_a = [0.0; COIL_COUNT];
+    for (k, out) in currents_a.iter_mut().enumerate() {
+        if enabled[k] {
+            *out = (i[k] * scale).clamp(-limit, limit);
+        }
+    }
+    Ok(Allocation {
+        currents_a,
+        scale,
+        saturated: scale < 1.0,
+        field_mt: desired_b_mt * scale,
+    })
+}
+
+/// The allocation matrix P(p) = M_eᵀ (M_e M_eᵀ)⁻¹ (8 × 3, A/mT) over the `enabled` coils at
+/// `p_m` (m): rows of disabled coils are 0, and M(p)·P(p) = 1 (3 × 3). The minimum-norm
+/// currents of any field B are P·B before scaling to the limit; because they are linear in B,
+/// the currents of a rotating field are a sinusoid per coil (I(φ) = cos φ·P·B_ini + sin φ·P·
+/// (A × B_ini), times the amplitude), which a waveform generator can play between frames.
+///
+/// Errors: a non-finite position; [`ActuationError::RankDeficient`] when the enabled coils
+/// cannot make a 3-D field at `p_m`.
+pub fn allocation_matrix(
+    system: &CoilSystem,
+    p_m: &Vector3<f64>,
+    enabled: &[bool; COIL_COUNT],
+) -> Result<AllocationMatrix, ActuationError> {
+    if !p_m.iter().all(|v| v.is_finite()) {
+        return Err(ActuationError::NonFinite { what: "position" });
+    }
     let mut m = system.actuation_matrix(p_m);
     for (k, &on) in enabled.iter().enumerate() {
         if !on {
@@ -68,21 +105,5 @@ pub fn allocate(
         return Err(rank_error());
     }
     let chol = g.cholesky().ok_or_else(rank_error)?;
-    let y = chol.solve(desired_b_mt);
-    let i = m.transpose() * y;
-    let limit = system.max_current_a();
-    let peak = i.amax();
-    let scale = if peak > limit { limit / peak } else { 1.0 };
-    let mut currents_a = [0.0; COIL_COUNT];
-    for (k, out) in currents_a.iter_mut().enumerate() {
-        if enabled[k] {
-            *out = (i[k] * scale).clamp(-limit, limit);
-        }
-    }
-    Ok(Allocation {
-        currents_a,
-        scale,
-        saturated: scale < 1.0,
-        field_mt: desired_b_mt * scale,
-    })
+    Ok(m.transpose() * chol.inverse())
 }

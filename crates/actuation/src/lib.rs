@@ -18,6 +18,8 @@
 //! - [`rotating`]: eq. 23, B = R(A, φ)·B_ini.
 //! - [`allocation::allocate`]: minimum-norm currents, uniform scaling to the limit, failed
 //!   coils dropped.
+//! - [`field_force::allocate_field_and_force`]: field and gradient force at once (e.g. a
+//!   rotating field with zero gradient pull).
 //! - [`bank::CoilBank`]: lag, slew, saturation ([`saturation`], with [`erf`]) and hysteresis
 //!   ([`hysteresis`]).
 //!
@@ -59,6 +61,10 @@
 //!    the set-point held (zero-order hold).
 //! 8. **Failed coils**: an open circuit — zero current, no field — known to the allocator,
 //!    which re-allocates over the other coils.
+//! 9. **Field + force allocation** (beyond the paper): the robot's moment is supplied by the
+//!    caller (PHYSICS.md: m ≈ 1.3·10⁻¹² A·m², aligned with the field); the 6 × 8 system is
+//!    solved for the minimum-norm currents, and needs at least six working coils in general
+//!    position.
 #![warn(missing_docs)]
 
 pub mod allocation;
@@ -66,6 +72,7 @@ pub mod bank;
 pub mod dipole;
 pub mod erf;
 pub mod error;
+pub mod field_force;
 pub mod hysteresis;
 pub mod layout;
 pub mod params;
@@ -76,9 +83,10 @@ pub mod system;
 /// Number of coils of the Table I system.
 pub const COIL_COUNT: usize = 8;
 
-pub use allocation::{Allocation, allocate};
+pub use allocation::{Allocation, AllocationMatrix, allocate, allocation_matrix};
 pub use bank::CoilBank;
 pub use error::ActuationError;
+pub use field_force::{FieldForceAllocation, allocate_field_and_force};
 pub use layout::{Coil, world_um_to_m};
 pub use params::ActuationParams;
 pub use rotating::{

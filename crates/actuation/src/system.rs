@@ -2,7 +2,7 @@
 //! on a magnetic moment.
 
 use crate::COIL_COUNT;
-use crate::allocation::{Allocation, allocate};
+use crate::allocation::{Allocation, AllocationMatrix, allocate, allocation_matrix};
 use crate::dipole::{dipole_field_mt, dipole_gradient_mt_per_m};
 use crate::error::ActuationError;
 use crate::layout::{Coil, table_i_layout};
@@ -162,5 +162,14 @@ impl CoilSystem {
         desired_b_mt: &Vector3<f64>,
     ) -> Result<Allocation, ActuationError> {
         allocate(self, p_m, desired_b_mt, &self.enabled)
+    }
+
+    /// The allocation matrix P(p) (8 × 3, A/mT) with this system's enabled coils (see
+    /// [`crate::allocation::allocation_matrix`]).
+    pub fn allocation_matrix(
+        &self,
+        p_m: &Vector3<f64>,
+    ) -> Result<AllocationMatrix, ActuationError> {
+        allocation_matrix(self, p_m, &self.enabled)
     }
 }
