@@ -141,6 +141,9 @@ pub struct ControllerParams {
     pub ilos_integral_limit_um: f64,
     /// Optional cap on the commanded frequency below step-out, Hz.
     pub max_frequency_hz: Option<f64>,
+    /// Step-out margin: the commanded frequency never exceeds this fraction of the step-out
+    /// frequency at the nominal field (the real field may be weaker: core saturation, coil lag).
+    pub step_out_fraction: f64,
     /// Stop the robot (f = 0) once it has passed the end of the path.
     pub stop_at_end: bool,
 }
@@ -172,6 +175,7 @@ impl Default for ControllerParams {
             ilos_sigma: 0.25,
             ilos_integral_limit_um: 40.0,
             max_frequency_hz: None,
+            step_out_fraction: 0.95,
             stop_at_end: true,
         }
     }
@@ -226,6 +230,12 @@ impl ControllerParams {
             0.0,
             1e6,
         )?;
+        check_range(
+            "controller.step_out_fraction",
+            self.step_out_fraction,
+            0.05,
+            1.0,
+        )?;
         if let Some(m) = self.max_frequency_hz {
             check_positive("controller.max_frequency_hz", m)?;
         }
@@ -239,8 +249,17 @@ impl ControllerParams {
         robot: &RobotParams,
         field_mt: f64,
     ) -> Result<f64, ParamError> {
-        let map = SpeedMap::new(robot, field_mt, self.max_frequency_hz)?;
+        let map = self.speed_map(robot, field_mt)?;
         Ok(map.speed_um_s(self.nominal_hz.min(map.max_frequency_hz())))
+    }
+
+    /// The speed ↔ frequency map the controller uses: capped at `step_out_fraction`·f_so and
+    /// at `max_frequency_hz`.
+    pub fn speed_map(&self, robot: &RobotParams, field_mt: f64) -> Result<SpeedMap, ParamError> {
+        let f_so = helinav_core::robot::step_out_hz(robot, field_mt);
+        let cap = self.step_out_fraction * f_so;
+        let cap = self.max_frequency_hz.map_or(cap, |m| m.min(cap));
+        SpeedMap::new(robot, field_mt, Some(cap).filter(|c| *c > 0.0))
     }
 
     /// The look-ahead distance L = lookahead_factor·R_min(v) (eq. 17), µm.
@@ -258,7 +277,7 @@ pub fn make_controller(
     field_mt: f64,
 ) -> Result<Box<dyn PathFollower>, ParamError> {
     params.validate()?;
-    let map = SpeedMap::new(robot, field_mt, params.max_frequency_hz)?;
+    let map = params.speed_map(robot, field_mt)?;
     let speed = params.nominal_speed_um_s(robot, field_mt)?;
     if speed.is_nan() || speed <= 0.0 {
         return Err(ParamError::new(

@@ -41,7 +41,8 @@ proptest! {
             for k in 0..5 {
                 let obs = Observation { t_s: k as f64 / 30.0, position_um: [x + k as f64, y], heading_rad: Some(0.3) };
                 let cmd = c.step(&mut prog, &obs, 1.0 / 30.0);
-                prop_assert!(cmd.frequency_hz <= step_out_hz(&robot, field) * (1.0 + 1e-12),
+                let f_so = step_out_hz(&robot, field);
+                prop_assert!(cmd.frequency_hz <= params.step_out_fraction * f_so * (1.0 + 1e-12),
                     "{kind}: {cmd:?}");
                 prop_assert!(cmd.heading_rad.is_finite() && cmd.speed_um_s.is_finite());
             }
