@@ -111,7 +111,7 @@ impl PathGeometry {
 /// (−π, π]. `None` when the robot does not move (the angle is undefined).
 pub fn course_error_rad(gamma_rad: f64, course_um_s: Vec2) -> Option<f64> {
     let speed = course_um_s[0].hypot(course_um_s[1]);
-    if !(speed > 1e-9) {
+    if speed.is_nan() || speed <= 1e-9 {
         return None;
     }
     Some(helinav_core::wrap_angle(

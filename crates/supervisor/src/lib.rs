@@ -6,6 +6,12 @@ pub mod locate;
 pub mod scenario;
 
 pub use scenario::{Scenario, ScenarioError};
+pub mod field;
+pub mod follow;
 pub mod geometry;
 pub mod log;
 pub mod metrics;
+pub mod run;
+pub mod twin_rig;
+
+pub use run::{RunError, RunOptions, RunResult, run_scenario};

@@ -15,8 +15,13 @@
 //! Relative map paths are resolved against the scenario file's folder.
 
 use crate::locate::KeyIndex;
+use helinav_actuation::ActuationError;
+use helinav_actuation::params::ActuationParams;
+use helinav_control::ControllerParams;
 use helinav_core::Vec2;
 use helinav_core::robot::{ParamError, RobotParams, check_positive, check_range};
+use helinav_twin::{CameraParams, DisturbanceParams};
+use helinav_vision::{VisionError, VisionParams};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -286,6 +291,26 @@ impl Default for SupervisorSpec {
     }
 }
 
+/// An actuation error as a key-naming parameter error.
+fn actuation_key(e: ActuationError) -> ParamError {
+    match e {
+        ActuationError::InvalidParam { key, reason } => {
+            ParamError::new(format!("actuation.{key}"), reason)
+        }
+        other => ParamError::new("actuation", other.to_string()),
+    }
+}
+
+/// A vision error as a key-naming parameter error.
+fn vision_key(e: VisionError) -> ParamError {
+    match e {
+        VisionError::InvalidParam { key, reason } => {
+            ParamError::new(format!("vision.{key}"), reason)
+        }
+        other => ParamError::new("vision", other.to_string()),
+    }
+}
+
 fn default_name() -> String {
     "scenario".to_string()
 }
@@ -321,6 +346,23 @@ pub struct Scenario {
     /// Robot model (PHYSICS.md "Robot and propulsion").
     #[serde(default)]
     pub robot: RobotParams,
+    /// Coils and field (PHYSICS.md "Electromagnetic actuation").
+    #[serde(default)]
+    pub actuation: ActuationParams,
+    /// Disturbances (PHYSICS.md "Disturbances").
+    #[serde(default)]
+    pub disturbance: DisturbanceParams,
+    /// Camera and sensor mode (PHYSICS.md "Camera and vision").
+    #[serde(default)]
+    pub camera: CameraParams,
+    /// Controller kind and gains (`helinav_control::ControllerParams`).
+    #[serde(default)]
+    pub controller: ControllerParams,
+    /// Vision pipeline (`helinav_vision::VisionParams`); `pixel_um`, `origin_um`,
+    /// `robot_length_um`, `robot_width_um`, `sensor_height_px` default to the camera's and the
+    /// robot's values (write them to model a miscalibrated pipeline).
+    #[serde(default)]
+    pub vision: VisionParams,
     /// Nominal frequency.
     #[serde(default)]
     pub planner: PlannerSpec,
@@ -332,7 +374,47 @@ pub struct Scenario {
     pub base_dir: PathBuf,
 }
 
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario {
+            name: default_name(),
+            seed: default_seed(),
+            duration_s: default_duration(),
+            mode: Mode::Follow,
+            world: WorldSpec::default(),
+            task: TaskSpec::default(),
+            robot: RobotParams::default(),
+            actuation: ActuationParams::default(),
+            disturbance: DisturbanceParams::default(),
+            camera: CameraParams::default(),
+            controller: ControllerParams::default(),
+            vision: VisionParams::default(),
+            planner: PlannerSpec::default(),
+            supervisor: SupervisorSpec::default(),
+            base_dir: PathBuf::from("."),
+        }
+    }
+}
+
 impl Scenario {
+    /// Every key with its default value, as one TOML document (`helinav scenarios
+    /// --defaults`). Generated from the `Default` impls that the loader applies, so it cannot
+    /// drift from the code.
+    pub fn defaults_toml() -> Result<String, String> {
+        let body = toml::to_string_pretty(&Scenario::default()).map_err(|e| e.to_string())?;
+        Ok(format!(
+            "# helinav scenario keys and their defaults (PHYSICS.md reference conditions).\n\
+             # Every key is optional. Not shown because they have no default: world.width_um /\n\
+             # height_um (default: the camera's field of view), world.map = {{ file, cell_um,\n\
+             # threshold = 128 }}, task.goal (navigate mode), task.reference (follow mode:\n\
+             # {{ polyline = [[x, y], ...] }} or {{ sine = {{ from, to, amplitude_um, periods }} }}).\n\
+             # vision.pixel_um, sensor_height_px, robot_length_um, robot_width_um default to\n\
+             # camera.pixel_um, camera.height_px, robot.length_um, robot.width_um;\n\
+             # controller.latency_frames to camera.latency_frames; controller.nominal_hz is\n\
+             # planner.nominal_hz.\n\n{body}"
+        ))
+    }
+
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let file = path.display().to_string();
@@ -374,6 +456,8 @@ impl Scenario {
             ));
         }
         sc.base_dir = base_dir.to_path_buf();
+        sc.derive_shared_keys(&idx)
+            .map_err(|p| err_at(Some(p.key.clone()), idx.line_of_key(&p.key), p.message))?;
         sc.validate().map_err(|p| {
             let line = idx.line_of_key(&p.key).or_else(|| {
                 // A key inside an array item, e.g. `world.obstacles[1]`: the item's own line.
@@ -391,6 +475,47 @@ impl Scenario {
         Ok(sc)
     }
 
+    /// Keys that two sections share take one value: `planner.nominal_hz` (PHYSICS.md) is the
+    /// controllers' nominal frequency (`controller.nominal_hz` is accepted as a synonym; both
+    /// written with different values is an error); `controller.latency_frames` defaults to
+    /// `camera.latency_frames`; the vision pipeline's calibration and robot size default to
+    /// the camera's and the robot's.
+    fn derive_shared_keys(&mut self, idx: &KeyIndex) -> Result<(), ParamError> {
+        let written = |k: &str| idx.line_of_key(k).is_some();
+        match (
+            written("planner.nominal_hz"),
+            written("controller.nominal_hz"),
+        ) {
+            (true, true) if self.planner.nominal_hz != self.controller.nominal_hz => {
+                return Err(ParamError::new(
+                    "controller.nominal_hz",
+                    format!(
+                        "conflicts with planner.nominal_hz = {} (set one of them)",
+                        self.planner.nominal_hz
+                    ),
+                ));
+            }
+            (false, true) => self.planner.nominal_hz = self.controller.nominal_hz,
+            _ => self.controller.nominal_hz = self.planner.nominal_hz,
+        }
+        if !written("controller.latency_frames") {
+            self.controller.latency_frames = self.camera.latency_frames;
+        }
+        if !written("vision.pixel_um") {
+            self.vision.pixel_um = self.camera.pixel_um;
+        }
+        if !written("vision.sensor_height_px") {
+            self.vision.sensor_height_px = self.camera.height_px;
+        }
+        if !written("vision.robot_length_um") {
+            self.vision.robot_length_um = self.robot.length_um;
+        }
+        if !written("vision.robot_width_um") {
+            self.vision.robot_width_um = self.robot.width_um;
+        }
+        Ok(())
+    }
+
     /// The workspace size, µm: `world.width_um`/`height_um`, else the camera's field of view.
     pub fn workspace_um(&self) -> [f64; 2] {
         let fov = self.camera_fov_um();
@@ -402,8 +527,7 @@ impl Scenario {
 
     /// The camera's field of view, µm.
     pub fn camera_fov_um(&self) -> [f64; 2] {
-        // PHYSICS.md camera defaults: 2048 × 1536 px at 0.86 µm/px.
-        [2048.0 * 0.86, 1536.0 * 0.86]
+        self.camera.field_of_view_um()
     }
 
     /// The map file's path, resolved against the scenario file's folder.
@@ -435,6 +559,11 @@ impl Scenario {
         check_positive("duration_s", self.duration_s)?;
         check_range("duration_s", self.duration_s, 0.0, 86_400.0)?;
         self.robot.validate()?;
+        self.actuation.validate().map_err(actuation_key)?;
+        self.disturbance.validate()?;
+        self.camera.validate()?;
+        self.controller.validate()?;
+        self.vision.validate().map_err(vision_key)?;
         check_range("planner.nominal_hz", self.planner.nominal_hz, 1e-3, 1e3)?;
         check_positive("supervisor.watchdog_s", self.supervisor.watchdog_s)?;
         check_positive(

@@ -1,0 +1,297 @@
+//! Follow mode (SPEC.md §3.9, issue 6 item 4): the closed loop at the camera rate.
+//!
+//! ```text
+//! plant frame ─► tracker (vision, or the ideal pose) ─► watchdog ─► controller ─► field
+//!   program (eq. 23, phase advancing at 2πf) ─► allocation ─► plant command ─► next frame
+//! ```
+//!
+//! Nothing in this loop reads ground truth except the metrics probe ([`TruthProbe`]), whose
+//! samples go only into [`MetricsAccumulator`] and the log's `true_*` columns.
+//!
+//! Per frame:
+//! 1. the plant delivers the next frame (it advanced one camera period under the last
+//!    program);
+//! 2. the tracker turns it into a pose or reports why not (lost, corrupt, outlier, not found);
+//! 3. the watchdog: when no valid pose has arrived for `supervisor.watchdog_s`, the currents
+//!    are zeroed (mode `watchdog`) until a pose arrives again; before that, a frame without a
+//!    pose lets the controller coast (observer prediction or last command; mode `coast`);
+//! 4. the controller steps (O(1)) and returns θ_C and f;
+//! 5. the field generator builds the program for the next frame at the estimated position,
+//!    scaled when a coil would saturate (counted);
+//! 6. the plant is commanded; the frame's compute time (2–6) is recorded;
+//! 7. the metrics probe samples the truth.
+//!
+//! The run ends when the controller reports the end of the path from the estimated pose
+//! (then the currents are zeroed: mode `arrived`), or at `duration_s`.
+
+use crate::field::{FieldProgram, program_for};
+use crate::geometry::{PathGeometry, course_error_rad};
+use crate::log::{LogRow, LoopMode};
+use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
+use helinav_actuation::layout::world_um_to_m;
+use helinav_actuation::system::CoilSystem;
+use helinav_control::{Command, Observation, PathFollower, PathProgress};
+use helinav_core::{Plant, PlantError, Vec2};
+use helinav_vision::{TrackStatus, Tracker};
+use std::time::Instant;
+
+/// A rig the loop can drive: a [`Plant`] that can also hold a rotating-field program between
+/// frames (a real rig's waveform generator; the twin plays it at its physics rate).
+pub trait Rig: Plant {
+    /// Plays `program` until the next command.
+    fn command_program(&mut self, program: &FieldProgram) -> Result<(), PlantError>;
+}
+
+/// Ground truth for the metrics only (SPEC.md §1: nothing else above the plant reads it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TruthSample {
+    /// Plant time, s.
+    pub t_s: f64,
+    /// True centroid, µm.
+    pub position_um: Vec2,
+    /// True body heading, rad.
+    pub heading_rad: f64,
+    /// True course velocity averaged over one field rotation period, µm/s.
+    pub course_um_s: Vec2,
+    /// The true footprint overlaps a true obstacle.
+    pub collision: bool,
+    /// True clearance, µm (∞ without obstacles).
+    pub clearance_um: f64,
+}
+
+/// Reads the truth of a rig (for the metrics), once per control frame.
+pub trait TruthProbe<R: ?Sized> {
+    /// The truth now.
+    fn sample(&mut self, rig: &R) -> TruthSample;
+}
+
+/// The loop's settings (from the scenario).
+#[derive(Debug, Clone)]
+pub struct FollowSettings {
+    /// Longest run, s.
+    pub duration_s: f64,
+    /// Camera period, s.
+    pub frame_period_s: f64,
+    /// Watchdog timeout, s.
+    pub watchdog_s: f64,
+    /// Field amplitude, mT.
+    pub field_mt: f64,
+    /// Coil current time constant the field generator pre-compensates, s.
+    pub coil_tau_s: f64,
+    /// Propulsion-axis pitch α, rad.
+    pub pitch_rad: f64,
+    /// Where the dish centre is in the world, µm (actuation frame origin).
+    pub dish_centre_um: Vec2,
+    /// Success: the true centroid within this distance of the path's end, µm.
+    pub arrive_tolerance_um: f64,
+    /// The metrics' header.
+    pub info: RunInfo,
+    /// Keep the per-frame log.
+    pub keep_log: bool,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub struct FollowOutcome {
+    /// The metrics.
+    pub metrics: Metrics,
+    /// Per-frame log (empty unless `keep_log`).
+    pub log: Vec<LogRow>,
+}
+
+/// Why a run could not be carried out at all (not a task failure).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FollowError {
+    /// The plant failed.
+    #[error("plant: {0}")]
+    Plant(#[from] PlantError),
+}
+
+/// Runs the loop on `rig` until the path's end or the duration.
+#[allow(clippy::too_many_arguments)]
+pub fn run_follow<R: Rig + ?Sized>(
+    rig: &mut R,
+    probe: &mut dyn TruthProbe<R>,
+    tracker: &mut Tracker,
+    controller: &mut dyn PathFollower,
+    progress: &mut PathProgress,
+    coils: &CoilSystem,
+    metrics_path: &PathGeometry,
+    s: &FollowSettings,
+) -> Result<FollowOutcome, FollowError> {
+    let mut acc = MetricsAccumulator::new();
+    let mut counts = EventCounts::default();
+    let mut log = Vec::new();
+    let mut phase = 0.0_f64;
+    let mut last_pose_t: Option<f64> = None;
+    let mut last_t: Option<f64> = None;
+    let mut metric_seg = 0usize;
+    let mut last_cmd = Command::stop(0.0);
+    let mut watchdog_on = false;
+    let mut arrived = false;
+    let mut last_est: Option<Vec2> = None;
+    // Start with the coils off until the first frame is seen.
+    rig.command_program(&FieldProgram::off(rig.time_s()))?;
+    let _ = probe.sample(rig);
+    let max_frames = (s.duration_s / s.frame_period_s).ceil() as u64 + 1;
+    for _ in 0..max_frames {
+        let frame = rig.next_frame()?;
+        let t_start = Instant::now();
+        let t = frame.t_s;
+        let dt = last_t.map_or(s.frame_period_s, |t0| (t - t0).max(1e-6));
+        last_t = Some(t);
+        // 2. Perception.
+        let tr = tracker.update(&frame);
+        let pose = tr
+            .robot
+            .filter(|_| matches!(tr.status, TrackStatus::Tracked | TrackStatus::Acquired));
+        match &tr.status {
+            TrackStatus::FrameLost => counts.lost_frames += 1,
+            TrackStatus::Outlier { .. } => counts.outliers += 1,
+            _ => {}
+        }
+        if pose.is_none() {
+            counts.no_pose_frames += 1;
+        }
+        // 3. Watchdog.
+        if pose.is_some() {
+            last_pose_t = Some(t);
+            watchdog_on = false;
+        } else {
+            let since = last_pose_t.map_or(f64::INFINITY, |t0| t - t0);
+            if since > s.watchdog_s && !watchdog_on {
+                watchdog_on = true;
+                counts.watchdog_trips += 1;
+            }
+        }
+        // 4. Control.
+        let (mode, cmd) = if arrived {
+            (LoopMode::Arrived, Command::stop(last_cmd.heading_rad))
+        } else if let Some(p) = pose {
+            let obs = Observation {
+                t_s: tr.t_s,
+                position_um: p.position_um,
+                heading_rad: p.heading_resolved.then_some(p.heading_rad),
+            };
+            last_est = Some(p.position_um);
+            (LoopMode::Track, controller.step(progress, &obs, dt))
+        } else if watchdog_on {
+            counts.watchdog_frames += 1;
+            (LoopMode::Watchdog, Command::stop(last_cmd.heading_rad))
+        } else {
+            (LoopMode::Coast, controller.coast(progress, dt))
+        };
+        if mode == LoopMode::Track && controller.info().at_end {
+            arrived = true;
+        }
+        last_cmd = cmd;
+        // 5. Field program for the coming frame, allocated at the estimated position.
+        let est_p = controller_position(controller, last_est, s.dish_centre_um);
+        let p_m = world_um_to_m(est_p, s.dish_centre_um, 0.0);
+        let off = matches!(mode, LoopMode::Watchdog | LoopMode::Arrived) || arrived;
+        let now = rig.time_s();
+        let (program, scale, saturated) =
+            if off || cmd.frequency_hz.is_nan() || cmd.frequency_hz <= 0.0 {
+                (FieldProgram::off(now), 1.0, false)
+            } else {
+                match program_for(
+                    coils,
+                    &p_m,
+                    cmd.heading_rad,
+                    s.pitch_rad,
+                    s.field_mt,
+                    cmd.frequency_hz,
+                    now,
+                    phase,
+                    s.coil_tau_s,
+                ) {
+                    Ok(c) => (c.program, c.scale, c.saturated),
+                    // The coils cannot make the field here (failed coils, rank loss): off, and
+                    // counted as saturated: never a silently wrong command.
+                    Err(_) => (FieldProgram::off(now), 0.0, true),
+                }
+            };
+        // The commanded (uncompensated) field phase advances at 2πf over the coming period.
+        phase = (phase + std::f64::consts::TAU * program.frequency_hz * s.frame_period_s)
+            .rem_euclid(std::f64::consts::TAU);
+        // 6. Command.
+        rig.command_program(&program)?;
+        let compute_ms = t_start.elapsed().as_secs_f64() * 1e3;
+        // 7. Metrics from the truth.
+        let truth = probe.sample(rig);
+        let proj = metrics_path.project(truth.position_um, metric_seg, 150.0);
+        metric_seg = proj.segment;
+        let e_theta = course_error_rad(proj.gamma_rad, truth.course_um_s);
+        let course_speed = truth.course_um_s[0].hypot(truth.course_um_s[1]);
+        acc.push(FrameSample {
+            t_s: truth.t_s,
+            e_d_um: proj.e_d_um,
+            e_theta_rad: e_theta,
+            tracking: mode == LoopMode::Track,
+            collision: truth.collision,
+            clearance_um: truth.clearance_um,
+            saturated,
+            course_speed_um_s: course_speed,
+            compute_ms,
+        });
+        if s.keep_log {
+            log.push(LogRow {
+                t_s: truth.t_s,
+                true_um: truth.position_um,
+                true_heading_rad: truth.heading_rad,
+                true_course_rad: if course_speed > 1e-9 {
+                    truth.course_um_s[1].atan2(truth.course_um_s[0])
+                } else {
+                    f64::NAN
+                },
+                est_um: pose.map(|p| p.position_um),
+                est_heading_rad: pose.map(|p| p.heading_rad),
+                ref_um: proj.point,
+                e_d_um: proj.e_d_um,
+                e_theta_rad: e_theta.unwrap_or(f64::NAN),
+                mode,
+                cmd_heading_rad: cmd.heading_rad,
+                cmd_speed_um_s: cmd.speed_um_s,
+                cmd_frequency_hz: cmd.frequency_hz,
+                field_scale: scale,
+                currents_a: program.currents_at(now).to_vec(),
+                compute_ms,
+            });
+        }
+        if arrived {
+            break;
+        }
+    }
+    let truth = probe.sample(rig);
+    let end = metrics_path.end();
+    let dist_end = (truth.position_um[0] - end[0]).hypot(truth.position_um[1] - end[1]);
+    let collisions = acc.samples().iter().filter(|x| x.collision).count();
+    let reached = arrived && dist_end <= s.arrive_tolerance_um;
+    let failure = if collisions > 0 {
+        Some(format!("collision in {collisions} frames"))
+    } else if !arrived {
+        Some(format!(
+            "the end of the path was not reached within {:.1} s ({:.1} µm short)",
+            s.duration_s, dist_end
+        ))
+    } else if !reached {
+        Some(format!(
+            "stopped {dist_end:.1} µm from the end of the path (tolerance {:.1} µm)",
+            s.arrive_tolerance_um
+        ))
+    } else {
+        None
+    };
+    let metrics = acc.finish(&s.info, &counts, reached && collisions == 0, failure);
+    Ok(FollowOutcome { metrics, log })
+}
+
+/// The position to allocate at: the controller's own estimate (observer or measurement).
+fn controller_position(c: &dyn PathFollower, last: Option<Vec2>, centre: Vec2) -> Vec2 {
+    let p = c.info().position_um;
+    if p[0].is_finite() && p[1].is_finite() && (p[0] != 0.0 || p[1] != 0.0) {
+        p
+    } else {
+        last.unwrap_or(centre)
+    }
+}

@@ -1,0 +1,148 @@
+//! One scenario run on the digital twin: scenario → twin, tracker, controller, coil model →
+//! [`crate::follow::run_follow`] → metrics and log.
+
+use crate::follow::{FollowOutcome, FollowSettings, run_follow};
+use crate::geometry::PathGeometry;
+use crate::metrics::RunInfo;
+use crate::scenario::{Mode, ReferenceSpec, Scenario};
+use crate::twin_rig::{TwinTruth, twin_config};
+use helinav_actuation::system::CoilSystem;
+use helinav_control::{ControllerKind, PathProgress, ReferencePath, make_controller};
+use helinav_twin::{SensorKind, Twin};
+use helinav_vision::Tracker;
+
+/// Overrides of a scenario for one run (the CLI's flags).
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Controller kind instead of `controller.kind`.
+    pub controller: Option<ControllerKind>,
+    /// Seed instead of `seed`.
+    pub seed: Option<u64>,
+    /// Sensor instead of `camera.sensor`.
+    pub sensor: Option<SensorKind>,
+    /// Duration instead of `duration_s`.
+    pub duration_s: Option<f64>,
+    /// Disturbance scale instead of `disturbance.scale`.
+    pub disturbance_scale: Option<f64>,
+    /// Keep the per-frame log.
+    pub keep_log: bool,
+}
+
+/// Why a run could not be carried out.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// Bad input: a parameter combination the components reject (names the key).
+    #[error("{0}")]
+    BadInput(String),
+    /// The run broke down (a plant error).
+    #[error("{0}")]
+    Failed(String),
+}
+
+/// A finished run: the metrics, the log and what the plots need.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// Metrics and log.
+    pub outcome: FollowOutcome,
+    /// The reference path, µm.
+    pub reference: Vec<[f64; 2]>,
+    /// The scenario as run (overrides applied).
+    pub scenario: Scenario,
+}
+
+/// The scenario with the options applied (and re-validated).
+pub fn apply_options(sc: &Scenario, opts: &RunOptions) -> Result<Scenario, RunError> {
+    let mut s = sc.clone();
+    if let Some(k) = opts.controller {
+        s.controller.kind = k;
+    }
+    if let Some(seed) = opts.seed {
+        s.seed = seed;
+    }
+    if let Some(sensor) = opts.sensor {
+        s.camera.sensor = sensor;
+    }
+    if let Some(d) = opts.duration_s {
+        s.duration_s = d;
+    }
+    if let Some(x) = opts.disturbance_scale {
+        s.disturbance.scale = x;
+    }
+    s.validate()
+        .map_err(|e| RunError::BadInput(e.to_string()))?;
+    Ok(s)
+}
+
+/// Runs a follow-mode scenario on the twin.
+pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
+    let sc = apply_options(sc, opts)?;
+    if sc.mode == Mode::Navigate {
+        return Err(RunError::BadInput(
+            "mode: `navigate` is not built yet (planning → trajectory → follow is a later \
+             capability); use mode = \"follow\" with task.reference"
+                .into(),
+        ));
+    }
+    let bad = |e: &dyn std::fmt::Display| RunError::BadInput(e.to_string());
+    let cfg = twin_config(&sc, sc.seed).map_err(|e| bad(&e))?;
+    let mut twin = Twin::new(cfg).map_err(|e| bad(&e))?;
+    // The supervisor's own coil model (a real rig's calibrated model; here the same params).
+    let coils = CoilSystem::new(&sc.actuation).map_err(|e| bad(&e))?;
+    let mut tracker = Tracker::new(sc.vision.clone()).map_err(|e| bad(&e))?;
+    let mut controller =
+        make_controller(&sc.controller, &sc.robot, sc.actuation.field_mt).map_err(|e| bad(&e))?;
+    let path = match sc.task.reference.as_ref() {
+        Some(ReferenceSpec::Polyline(p)) => ReferencePath::polyline(p),
+        Some(ReferenceSpec::Sine(s)) => {
+            ReferencePath::sine(s.from, s.to, s.amplitude_um, s.periods)
+        }
+        None => return Err(RunError::BadInput("task.reference: missing".into())),
+    }
+    .map_err(|e| RunError::BadInput(format!("task.reference: {e}")))?;
+    let mut progress = PathProgress::new(path);
+    let reference = sc.reference_polyline();
+    let geometry = PathGeometry::new(reference.clone())
+        .ok_or_else(|| RunError::BadInput("task.reference: needs two distinct points".into()))?;
+    let settings = FollowSettings {
+        duration_s: sc.duration_s,
+        frame_period_s: sc.camera.period_s(),
+        watchdog_s: sc.supervisor.watchdog_s,
+        field_mt: sc.actuation.field_mt,
+        coil_tau_s: sc.actuation.coil_tau_ms * 1e-3,
+        pitch_rad: sc.robot.pitch_deg.to_radians(),
+        dish_centre_um: {
+            let [w, h] = sc.workspace_um();
+            [0.5 * w, 0.5 * h]
+        },
+        arrive_tolerance_um: sc.supervisor.arrive_tolerance_um,
+        info: RunInfo {
+            scenario: sc.name.clone(),
+            controller: sc.controller.kind.as_str().to_string(),
+            sensor: match sc.camera.sensor {
+                SensorKind::Vision => "vision".into(),
+                SensorKind::Ideal => "ideal".into(),
+            },
+            seed: sc.seed,
+            reference_length_um: geometry.length_um(),
+            settle_band_um: sc.supervisor.settle_band_um,
+        },
+        keep_log: opts.keep_log,
+    };
+    let mut probe = TwinTruth::new();
+    let outcome = run_follow(
+        &mut twin,
+        &mut probe,
+        &mut tracker,
+        controller.as_mut(),
+        &mut progress,
+        &coils,
+        &geometry,
+        &settings,
+    )
+    .map_err(|e| RunError::Failed(e.to_string()))?;
+    Ok(RunResult {
+        outcome,
+        reference,
+        scenario: sc,
+    })
+}

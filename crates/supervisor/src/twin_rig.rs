@@ -1,0 +1,149 @@
+//! The digital twin as the loop's [`Rig`], its truth probe for the metrics, and the
+//! scenario → [`TwinConfig`] mapping.
+
+use crate::field::FieldProgram;
+use crate::follow::{Rig, TruthProbe, TruthSample};
+use crate::scenario::Scenario;
+use helinav_core::robot::ParamError;
+use helinav_core::{PlantError, Vec2};
+use helinav_twin::{CoilWaveform, Event, MapGrid, Twin, TwinConfig, World};
+use std::collections::VecDeque;
+
+impl Rig for Twin {
+    fn command_program(&mut self, p: &FieldProgram) -> Result<(), PlantError> {
+        // The twin's waveform starts at the moment of the command, which is `p.t0_s` here.
+        let lead = self.time_s_now() - p.t0_s;
+        let w = CoilWaveform {
+            offset_a: [0.0; helinav_actuation::COIL_COUNT],
+            cos_a: p.cos_a,
+            sin_a: p.sin_a,
+            frequency_hz: p.frequency_hz,
+            phase_rad: p.phase_at(p.t0_s + lead),
+        };
+        self.command_waveform(&w)
+    }
+}
+
+/// The twin's clock through the `Plant` trait (a helper to keep the impl above readable).
+trait TimeNow {
+    fn time_s_now(&self) -> f64;
+}
+
+impl TimeNow for Twin {
+    fn time_s_now(&self) -> f64 {
+        helinav_core::Plant::time_s(self)
+    }
+}
+
+/// The twin's ground truth, reduced to what the metrics need. The course is the velocity of
+/// the true centroid averaged over one rotation period of the real field (PHYSICS.md "Metrics
+/// use ground truth"): the wobble is periodic in the rotation phase and cancels over a period,
+/// so the average equals the displacement of the wobble-free body centre over that period,
+/// which is interpolated linearly between camera-period samples.
+#[derive(Debug, Clone, Default)]
+pub struct TwinTruth {
+    history: VecDeque<(f64, Vec2)>,
+}
+
+impl TwinTruth {
+    /// An empty probe.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn centre_at(&self, t: f64) -> Option<Vec2> {
+        let h = &self.history;
+        if h.is_empty() || t < h[0].0 {
+            return None;
+        }
+        for w in h.iter().collect::<Vec<_>>().windows(2) {
+            let ((t0, p0), (t1, p1)) = (*w[0], *w[1]);
+            if t >= t0 && t <= t1 {
+                let a = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+                return Some([p0[0] + a * (p1[0] - p0[0]), p0[1] + a * (p1[1] - p0[1])]);
+            }
+        }
+        h.back().map(|x| x.1)
+    }
+}
+
+impl TruthProbe<Twin> for TwinTruth {
+    fn sample(&mut self, rig: &Twin) -> TruthSample {
+        let tr = rig.truth();
+        self.history.push_back((tr.t_s, tr.body_center_um));
+        while self.history.len() > 64 {
+            self.history.pop_front();
+        }
+        let f = tr.field_rotation_hz.abs();
+        let period = if f > 0.5 { 1.0 / f } else { 0.0 };
+        let course = match (period > 0.0)
+            .then(|| self.centre_at(tr.t_s - period))
+            .flatten()
+        {
+            Some(p0) => [
+                (tr.body_center_um[0] - p0[0]) / period,
+                (tr.body_center_um[1] - p0[1]) / period,
+            ],
+            None => tr.velocity_um_s,
+        };
+        TruthSample {
+            t_s: tr.t_s,
+            position_um: tr.position_um,
+            heading_rad: tr.heading_rad,
+            course_um_s: course,
+            collision: tr.collision,
+            clearance_um: tr.clearance_um,
+        }
+    }
+}
+
+/// The twin's configuration for a scenario (and a seed).
+pub fn twin_config(sc: &Scenario, seed: u64) -> Result<TwinConfig, ParamError> {
+    let [w, h] = sc.workspace_um();
+    let mut world = World::empty(w, h);
+    world.obstacles = sc.world.obstacles.clone();
+    for (i, ev) in sc.world.events.iter().enumerate() {
+        let shape = ev.shape().ok_or_else(|| {
+            ParamError::new(
+                format!("world.events[{i}]"),
+                "needs exactly one of `circle`, `rect`, `polygon`",
+            )
+        })?;
+        world.events.push(Event {
+            at_s: ev.at_s,
+            shape,
+            velocity_um_s: ev.velocity_um_s,
+        });
+    }
+    if let (Some(spec), Some(path)) = (&sc.world.map, sc.map_path()) {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        let grid = if ext == "map" {
+            helinav_planning::read_movingai_map(&path, spec.cell_um)
+        } else {
+            helinav_planning::read_image_map(&path, spec.threshold, spec.cell_um)
+        }
+        .map_err(|e| ParamError::new("world.map.file", e.to_string()))?;
+        let (cols, rows) = (grid.width as usize, grid.height as usize);
+        let mut blocked = Vec::with_capacity(cols * rows);
+        for r in 0..rows {
+            for c in 0..cols {
+                blocked.push(grid.is_blocked(c as u32, r as u32));
+            }
+        }
+        world.map = Some(MapGrid::new(spec.cell_um, cols, rows, [0.0, 0.0], blocked)?);
+    }
+    Ok(TwinConfig {
+        robot: sc.robot,
+        actuation: sc.actuation.clone(),
+        disturbance: sc.disturbance,
+        camera: sc.camera,
+        world,
+        start: sc.task.start,
+        start_heading_rad: sc.task.start_heading_rad,
+        seed,
+    })
+}

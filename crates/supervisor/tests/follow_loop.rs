@@ -1,0 +1,104 @@
+//! The closed loop on the twin: a short straight-line run with the ideal sensor (kept short for
+//! CI), determinism, and the watchdog.
+
+use helinav_control::ControllerKind;
+use helinav_supervisor::scenario::Scenario;
+use helinav_supervisor::{RunOptions, run_scenario};
+use helinav_twin::SensorKind;
+use std::path::Path;
+
+/// A 300 µm line, start 30 µm right of it (E_d = −30 µm), ideal sensor, default disturbances.
+const SHORT_LINE: &str = r#"name = "short-line"
+seed = 7
+duration_s = 30.0
+
+[task]
+start = [200.0, 630.0]
+reference = { polyline = [[200.0, 660.0], [700.0, 660.0]] }
+
+[camera]
+sensor = "ideal"
+"#;
+
+fn short_line() -> Scenario {
+    Scenario::parse(SHORT_LINE, "short-line.toml", Path::new(".")).unwrap()
+}
+
+#[test]
+fn short_line_run_converges_without_collision() {
+    let r = run_scenario(
+        &short_line(),
+        &RunOptions {
+            keep_log: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let m = &r.outcome.metrics;
+    eprintln!("{}", serde_json_like(m));
+    assert_eq!(m.collisions, 0);
+    // The initial offset is 30 µm; the error never grows beyond it by more than the overshoot
+    // a 75 µm robot at 20 µm/s could plausibly make, and it converges.
+    assert!(m.max_error_um < 40.0, "max {}", m.max_error_um);
+    assert!(m.steady_error_um < 5.0, "steady {}", m.steady_error_um);
+    assert!(m.settling_time_s.is_some());
+    // The robot actually travelled: 500 µm of path at ≈ 20 µm/s in ≤ 30 s, or it reached the end.
+    assert!(m.path_length_um > 300.0, "travelled {}", m.path_length_um);
+    assert_eq!(r.outcome.log.len() as u64, m.frames);
+}
+
+#[test]
+fn same_seed_same_metrics() {
+    let opts = RunOptions {
+        duration_s: Some(8.0),
+        controller: Some(ControllerKind::PlosPidEso),
+        ..Default::default()
+    };
+    let a = run_scenario(&short_line(), &opts).unwrap().outcome.metrics;
+    let b = run_scenario(&short_line(), &opts).unwrap().outcome.metrics;
+    assert_eq!(a.without_timing(), b.without_timing());
+    let c = run_scenario(
+        &short_line(),
+        &RunOptions {
+            seed: Some(8),
+            ..opts.clone()
+        },
+    )
+    .unwrap()
+    .outcome
+    .metrics;
+    assert_ne!(a.without_timing(), c.without_timing());
+}
+
+#[test]
+fn watchdog_zeroes_the_currents_when_every_frame_is_lost() {
+    let mut sc = short_line();
+    sc.camera.frame_drop_prob = 1.0;
+    sc.duration_s = 3.0;
+    let r = run_scenario(
+        &sc,
+        &RunOptions {
+            keep_log: true,
+            sensor: Some(SensorKind::Ideal),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let m = &r.outcome.metrics;
+    assert_eq!(m.tracking_frames, 0);
+    assert_eq!(m.watchdog_trips, 1);
+    assert!(m.watchdog_frames > 0);
+    assert!(!m.reached_goal);
+    for row in r
+        .outcome
+        .log
+        .iter()
+        .filter(|row| row.mode.as_str() == "watchdog")
+    {
+        assert!(row.currents_a.iter().all(|&i| i == 0.0));
+    }
+}
+
+fn serde_json_like(m: &helinav_supervisor::metrics::Metrics) -> String {
+    format!("{m:?}")
+}
