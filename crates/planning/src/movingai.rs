@@ -13,7 +13,8 @@ use std::path::Path;
 /// One benchmark problem of a `.map.scen` file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
-    /// The problem's index: its line number counted from 0 after the `version` line.
+    /// The problem's index: its line number counted from 0 after the `version` line (so the
+    /// file line is `index + 2`).
     pub index: usize,
     /// Length bucket (grouping only).
     pub bucket: u32,
@@ -264,7 +265,7 @@ pub fn parse_movingai_scen_named(text: &str, file: &str) -> Result<Vec<Scenario>
             }
         }
         out.push(Scenario {
-            index: out.len(),
+            index: lineno - 2,
             bucket,
             map: f[1].to_string(),
             width,

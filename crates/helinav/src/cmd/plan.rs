@@ -1,12 +1,489 @@
-//! `helinav plan` (SPEC.md §5). Not built yet: its issue replaces this module.
+//! `helinav plan` (SPEC.md §5): plan a path on a map.
+//!
+//! Pipeline, one function per stage so that later stages (corridors, the minimum-jerk QP) slot
+//! in between `search` and `output`:
+//! `parse_args` → `load_grid` → `inflate_grid` → `locate_endpoints` → `search` → `output`.
+//!
+//! Until the trajectory stage exists, the JSON's `boxes`, `segments` and `samples` are empty
+//! arrays; `limits` come from PHYSICS.md (see [`default_limits`]).
 
 use crate::error::CliError;
+use helinav_planning::{
+    DEFAULT_INFLATION_UM, GlobalPlanner, GridError, GridPath, OccupancyGrid, PlanError,
+    PlannerKind, inflate, read_image_map, read_movingai_map,
+};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `helinav plan`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Map file: Moving AI `.map`, or a grayscale `.png` / `.pgm` (dark = obstacle).
+    #[arg(long)]
+    pub map: PathBuf,
+    /// Size of one map cell or pixel, µm.
+    #[arg(long, default_value_t = 1.0)]
+    pub cell_um: f64,
+    /// Start position `X,Y` in world µm (x right, y up, origin at the lower-left corner).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: String,
+    /// Goal position `X,Y` in world µm.
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: String,
+    /// Global planner: `jps-block` (block-based JPS, default), `jps` or `astar`. All are optimal.
+    #[arg(long, default_value = "jps-block")]
+    pub planner: String,
+    /// Inflation radius, µm (default: half the 75 µm robot length plus 7.5 µm).
+    #[arg(long, default_value_t = DEFAULT_INFLATION_UM, allow_hyphen_values = true)]
+    pub inflate_um: f64,
+    /// Image maps: pixels darker than this gray level (0–255) are obstacles.
+    #[arg(long, default_value_t = 128)]
+    pub threshold: u8,
+    /// Write `plan.png` and `plan.svg` into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON document on stdout (SPEC.md §5).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Validated inputs of a plan request.
+#[derive(Debug, Clone)]
+pub struct PlanRequest {
+    /// Map file.
+    pub map: PathBuf,
+    /// Cell size, µm.
+    pub cell_um: f64,
+    /// Start, world µm.
+    pub start_um: [f64; 2],
+    /// Goal, world µm.
+    pub goal_um: [f64; 2],
+    /// Planner.
+    pub planner: PlannerKind,
+    /// Inflation radius, µm.
+    pub inflate_um: f64,
+    /// Image threshold.
+    pub threshold: u8,
+}
+
+/// Kinematic limits of the robot (PHYSICS.md), µm/s and µm/s².
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Limits {
+    /// Top speed: κ·f_so = 2.5 µm × 10 Hz = 25 µm/s (no speed above step-out).
+    pub speed_um_s: f64,
+    /// Acceleration bound: the centripetal acceleration of a turn at top speed and the maximum
+    /// yaw rate, v·ω_max = 25 µm/s × 1 rad/s = 25 µm/s².
+    pub accel_um_s2: f64,
+}
+
+/// Limits from PHYSICS.md's defaults: κ = 2.5 µm/rev, f_so = 10 Hz, ω_max = 1 rad/s.
+pub fn default_limits() -> Limits {
+    let kappa_um = 2.5;
+    let f_so_hz = 10.0;
+    let max_yaw_rate_rad_s = 1.0;
+    let v = kappa_um * f_so_hz;
+    Limits {
+        speed_um_s: v,
+        accel_um_s2: v * max_yaw_rate_rad_s,
+    }
+}
+
+/// One polynomial segment of the trajectory (filled by the trajectory stage).
+#[derive(Debug, Clone, Serialize)]
+pub struct SegmentOut {
+    /// Segment start time, s.
+    pub t0: f64,
+    /// Segment end time, s.
+    pub t1: f64,
+    /// x(t) coefficients, µm, in powers of (t − t0).
+    pub coef_x: Vec<f64>,
+    /// y(t) coefficients, µm, in powers of (t − t0).
+    pub coef_y: Vec<f64>,
+}
+
+/// The JSON document of `plan --json` (SPEC.md §5), world µm.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanOutput {
+    /// Start, interior turning points (cell centres) and goal, µm.
+    pub waypoints: Vec<[f64; 2]>,
+    /// Safe boxes `[x_min, y_min, x_max, y_max]`, µm (empty until the corridor stage exists).
+    pub boxes: Vec<[f64; 4]>,
+    /// Trajectory segments (empty until the trajectory stage exists).
+    pub segments: Vec<SegmentOut>,
+    /// Samples `[t, x, y, vx, vy, ax, ay]` (empty until the trajectory stage exists).
+    pub samples: Vec<[f64; 7]>,
+    /// Kinematic limits.
+    pub limits: Limits,
+}
 
 /// Runs `helinav plan`.
-pub fn run(_args: Args) -> Result<(), CliError> {
-    Err(CliError::failed("`helinav plan` is not built yet"))
+pub fn run(args: Args) -> Result<(), CliError> {
+    let req = parse_args(&args)?;
+    let grid = load_grid(&req)?;
+    let inflated = inflate_grid(&grid, &req);
+    let (start, goal) = locate_endpoints(&grid, &inflated, &req)?;
+    let path = search(&inflated, start, goal, &req)?;
+    let out = output(&inflated, &path, &req);
+    if let Some(dir) = &args.out {
+        draw(dir, &grid, &inflated, &out, &req)?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string(&out).map_err(|e| CliError::failed(format!("JSON: {e}")))?
+        );
+    } else {
+        println!(
+            "{}: {} planner, {} × {} cells of {} µm, inflation {} µm",
+            req.map.display(),
+            req.planner,
+            grid.width,
+            grid.height,
+            req.cell_um,
+            req.inflate_um
+        );
+        println!(
+            "path: {:.1} µm ({:.3} cells), {} waypoints, {} nodes expanded",
+            path.length_um(&inflated),
+            path.cost,
+            out.waypoints.len(),
+            path.expanded
+        );
+        for w in &out.waypoints {
+            println!("  {:.1}, {:.1}", w[0], w[1]);
+        }
+        if let Some(dir) = &args.out {
+            println!("wrote {0}/plan.png and {0}/plan.svg", dir.display());
+        }
+    }
+    Ok(())
+}
+
+/// Parses `X,Y` (µm): two finite numbers.
+pub fn parse_point(key: &str, s: &str) -> Result<[f64; 2], CliError> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 2 {
+        return Err(CliError::bad(format!(
+            "--{key}: expected X,Y in µm, got `{s}`"
+        )));
+    }
+    let mut p = [0.0; 2];
+    for (i, t) in parts.iter().enumerate() {
+        let v: f64 = t.parse().map_err(|_| {
+            CliError::bad(format!(
+                "--{key}: `{t}` is not a number (expected X,Y in µm)"
+            ))
+        })?;
+        if !v.is_finite() {
+            return Err(CliError::bad(format!("--{key}: `{t}` is not finite")));
+        }
+        p[i] = v;
+    }
+    Ok(p)
+}
+
+/// Stage 1: validate the arguments.
+pub fn parse_args(args: &Args) -> Result<PlanRequest, CliError> {
+    if !(args.cell_um.is_finite() && args.cell_um > 0.0) {
+        return Err(CliError::bad(format!(
+            "--cell-um must be a positive finite number, got {}",
+            args.cell_um
+        )));
+    }
+    if !(args.inflate_um.is_finite() && args.inflate_um >= 0.0) {
+        return Err(CliError::bad(format!(
+            "--inflate-um must be a finite number ≥ 0, got {}",
+            args.inflate_um
+        )));
+    }
+    let planner: PlannerKind = args
+        .planner
+        .parse()
+        .map_err(|e: String| CliError::bad(format!("--planner: {e}")))?;
+    Ok(PlanRequest {
+        map: args.map.clone(),
+        cell_um: args.cell_um,
+        start_um: parse_point("start", &args.start)?,
+        goal_um: parse_point("goal", &args.goal)?,
+        planner,
+        inflate_um: args.inflate_um,
+        threshold: args.threshold,
+    })
+}
+
+fn grid_error(e: GridError) -> CliError {
+    CliError::bad(e)
+}
+
+/// Stage 2: read the map (`.map` → Moving AI; `.png`/`.pgm` → image).
+pub fn load_grid(req: &PlanRequest) -> Result<OccupancyGrid, CliError> {
+    let ext = req
+        .map
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    match ext.as_str() {
+        "map" => read_movingai_map(&req.map, req.cell_um).map_err(grid_error),
+        "png" | "pgm" => read_image_map(&req.map, req.threshold, req.cell_um).map_err(grid_error),
+        _ => Err(CliError::bad(format!(
+            "{}: unknown map format (expected .map, .png or .pgm)",
+            req.map.display()
+        ))),
+    }
+}
+
+/// Stage 3: inflate the obstacles by the robot's size (exact Euclidean distance transform).
+pub fn inflate_grid(grid: &OccupancyGrid, req: &PlanRequest) -> OccupancyGrid {
+    inflate(grid, req.inflate_um)
+}
+
+/// Stage 4: the start and goal cells; exit 2 naming which when off the map, in an obstacle or
+/// within the inflation radius of one.
+pub fn locate_endpoints(
+    grid: &OccupancyGrid,
+    inflated: &OccupancyGrid,
+    req: &PlanRequest,
+) -> Result<((u32, u32), (u32, u32)), CliError> {
+    let mut cells = [(0, 0); 2];
+    for (k, (name, p)) in [("start", req.start_um), ("goal", req.goal_um)]
+        .into_iter()
+        .enumerate()
+    {
+        let cell = grid.cell_of_world(p).ok_or_else(|| {
+            CliError::bad(format!(
+                "--{name} ({}, {}) µm is outside the map {} (0..{} × 0..{} µm at --cell-um {})",
+                p[0],
+                p[1],
+                req.map.display(),
+                grid.width_um(),
+                grid.height_um(),
+                req.cell_um
+            ))
+        })?;
+        if grid.is_blocked(cell.0, cell.1) {
+            return Err(CliError::bad(format!(
+                "--{name} ({}, {}) µm is inside an obstacle (cell {}, {} of {})",
+                p[0],
+                p[1],
+                cell.0,
+                cell.1,
+                req.map.display()
+            )));
+        }
+        if inflated.is_blocked(cell.0, cell.1) {
+            return Err(CliError::bad(format!(
+                "--{name} ({}, {}) µm is within the inflation radius ({} µm) of an obstacle",
+                p[0], p[1], req.inflate_um
+            )));
+        }
+        cells[k] = cell;
+    }
+    Ok((cells[0], cells[1]))
+}
+
+/// Stage 5: the global search on the inflated grid; exit 1 "no path" when unreachable.
+pub fn search(
+    inflated: &OccupancyGrid,
+    start: (u32, u32),
+    goal: (u32, u32),
+    req: &PlanRequest,
+) -> Result<GridPath, CliError> {
+    let mut planner = req.planner.planner();
+    planner.plan(inflated, start, goal).map_err(|e| match e {
+        PlanError::NoPath { .. } => CliError::failed(format!(
+            "no path from ({}, {}) µm to ({}, {}) µm on the inflated map {}",
+            req.start_um[0],
+            req.start_um[1],
+            req.goal_um[0],
+            req.goal_um[1],
+            req.map.display()
+        )),
+        e => CliError::bad(e),
+    })
+}
+
+/// Stage 6: the JSON document. Waypoints are the exact start, the interior turning points
+/// (cell centres) and the exact goal.
+pub fn output(inflated: &OccupancyGrid, path: &GridPath, req: &PlanRequest) -> PlanOutput {
+    let mut waypoints = path.waypoints_world(inflated);
+    if let Some(first) = waypoints.first_mut() {
+        *first = req.start_um;
+    }
+    if waypoints.len() == 1 {
+        if req.goal_um != req.start_um {
+            waypoints.push(req.goal_um);
+        }
+    } else if let Some(last) = waypoints.last_mut() {
+        *last = req.goal_um;
+    }
+    PlanOutput {
+        waypoints,
+        boxes: Vec::new(),
+        segments: Vec::new(),
+        samples: Vec::new(),
+        limits: default_limits(),
+    }
+}
+
+/// Axis-aligned rectangles (in cells: c0, r0, c1, r1 inclusive) covering the cells where `pred`
+/// holds: horizontal runs merged with identical runs of the rows below.
+fn cell_rects(w: u32, h: u32, pred: impl Fn(u32, u32) -> bool) -> Vec<(u32, u32, u32, u32)> {
+    let mut open: std::collections::HashMap<(u32, u32), u32> = std::collections::HashMap::new();
+    let mut out = Vec::new();
+    for r in 0..=h {
+        let mut runs = Vec::new();
+        if r < h {
+            let mut c = 0;
+            while c < w {
+                if pred(c, r) {
+                    let c0 = c;
+                    while c < w && pred(c, r) {
+                        c += 1;
+                    }
+                    runs.push((c0, c - 1));
+                } else {
+                    c += 1;
+                }
+            }
+        }
+        let mut next = std::collections::HashMap::new();
+        for run in &runs {
+            let r0 = open.remove(run).unwrap_or(r);
+            next.insert(*run, r0);
+        }
+        for ((c0, c1), r0) in open.drain() {
+            out.push((c0, r0, c1, r - 1));
+        }
+        open = next;
+    }
+    out
+}
+
+/// Draws map, inflated cells, path, start and goal into `plan.png` and `plan.svg`.
+fn draw(
+    dir: &Path,
+    grid: &OccupancyGrid,
+    inflated: &OccupancyGrid,
+    out: &PlanOutput,
+    req: &PlanRequest,
+) -> Result<(), CliError> {
+    use plotters::prelude::*;
+    crate::plot::init_fonts();
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::failed(format!("{}: cannot create: {e}", dir.display())))?;
+    let (wu, hu) = (grid.width_um(), grid.height_um());
+    let pw = 1000u32;
+    let ph = ((pw as f64 - 90.0) * hu / wu + 110.0).clamp(200.0, 2400.0) as u32;
+    let obstacle = cell_rects(grid.width, grid.height, |c, r| grid.is_blocked(c, r));
+    let margin = cell_rects(grid.width, grid.height, |c, r| {
+        inflated.is_blocked(c, r) && !grid.is_blocked(c, r)
+    });
+    let rect_um = |&(c0, r0, c1, r1): &(u32, u32, u32, u32)| {
+        let a = grid.cell_bounds_world(c0, r1);
+        let b = grid.cell_bounds_world(c1, r0);
+        [(a[0], a[1]), (b[2], b[3])]
+    };
+    let title = format!(
+        "{} — {} path {:.0} µm, inflation {} µm",
+        req.map
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or("map"),
+        req.planner,
+        path_length(&out.waypoints),
+        req.inflate_um
+    );
+    macro_rules! render {
+        ($root:expr) => {{
+            let root = $root;
+            root.fill(&WHITE).map_err(plot_err)?;
+            let mut chart = ChartBuilder::on(&root)
+                .caption(&title, ("sans-serif", 18))
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(50)
+                .build_cartesian_2d(0.0..wu, 0.0..hu)
+                .map_err(plot_err)?;
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_desc("x (µm)")
+                .y_desc("y (µm)")
+                .draw()
+                .map_err(plot_err)?;
+            let margin_color = RGBColor(255, 200, 170);
+            chart
+                .draw_series(
+                    margin
+                        .iter()
+                        .map(|r| Rectangle::new(rect_um(r), margin_color.filled())),
+                )
+                .map_err(plot_err)?
+                .label("inflation margin")
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 10, y + 5)], margin_color.filled())
+                });
+            chart
+                .draw_series(
+                    obstacle
+                        .iter()
+                        .map(|r| Rectangle::new(rect_um(r), BLACK.filled())),
+                )
+                .map_err(plot_err)?
+                .label("obstacle")
+                .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 10, y + 5)], BLACK.filled()));
+            let pts: Vec<(f64, f64)> = out.waypoints.iter().map(|p| (p[0], p[1])).collect();
+            chart
+                .draw_series(LineSeries::new(pts.clone(), BLUE.stroke_width(2)))
+                .map_err(plot_err)?
+                .label("path (waypoints)")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLUE.stroke_width(2)));
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, BLUE.filled())))
+                .map_err(plot_err)?;
+            let s = (req.start_um[0], req.start_um[1]);
+            let g = (req.goal_um[0], req.goal_um[1]);
+            let green = RGBColor(0, 160, 0);
+            chart
+                .draw_series(std::iter::once(Circle::new(s, 7, green.filled())))
+                .map_err(plot_err)?
+                .label("start")
+                .legend(move |(x, y)| Circle::new((x + 5, y), 5, green.filled()));
+            chart
+                .draw_series(std::iter::once(Cross::new(g, 8, RED.stroke_width(3))))
+                .map_err(plot_err)?
+                .label("goal")
+                .legend(|(x, y)| Cross::new((x + 5, y), 5, RED.stroke_width(2)));
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 13))
+                .draw()
+                .map_err(plot_err)?;
+            root.present().map_err(plot_err)?;
+        }};
+    }
+    let svg_path = dir.join("plan.svg");
+    render!(SVGBackend::new(&svg_path, (pw, ph)).into_drawing_area());
+    let mut buf = vec![0u8; (pw * ph * 3) as usize];
+    render!(BitMapBackend::with_buffer(&mut buf, (pw, ph)).into_drawing_area());
+    let img = image::RgbImage::from_raw(pw, ph, buf)
+        .ok_or_else(|| CliError::failed("plot buffer has the wrong size"))?;
+    let png_path = dir.join("plan.png");
+    img.save(&png_path)
+        .map_err(|e| CliError::failed(format!("{}: cannot write: {e}", png_path.display())))?;
+    Ok(())
+}
+
+fn path_length(w: &[[f64; 2]]) -> f64 {
+    w.windows(2)
+        .map(|p| ((p[1][0] - p[0][0]).powi(2) + (p[1][1] - p[0][1]).powi(2)).sqrt())
+        .sum()
+}
+
+fn plot_err(e: impl std::fmt::Display) -> CliError {
+    CliError::failed(format!("plot: {e}"))
 }
