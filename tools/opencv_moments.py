@@ -28,7 +28,7 @@ import cv2
 import numpy as np
 
 MIN_AREA = 20  # VisionParams::min_blob_area_px default
-RING = 3  # VisionParams::ring_px default
+RING = 4  # VisionParams::ring_px default
 
 
 def axis(mu20, mu11, mu02):

@@ -7,6 +7,7 @@ use crate::blob::{Blob, measure};
 use crate::classify::{Obstacle, robot_score};
 use crate::components::label;
 use crate::error::VisionError;
+use crate::hull::{polygon_area, runs_hull};
 use crate::moments::Moments;
 use crate::params::VisionParams;
 use crate::region::{PixelRect, View};
@@ -169,7 +170,20 @@ pub fn detect(
             .and_then(|(l, w)| robot_score(bm.m00, l, w, p))
             .is_some();
         if !robot_like && (c.pixel_count as f64) >= 0.5 * robot_area {
-            if let Some(split) = split_at_necks(&c.runs, neck, p.min_blob_area_px) {
+            // Only a non-convex region can be two touching blobs: a convex one (a lone disc,
+            // a rectangle) skips the distance transform.
+            let hull_area = polygon_area(&runs_hull(&c.runs));
+            let solidity = if hull_area > 0.0 {
+                c.pixel_count as f64 / hull_area
+            } else {
+                1.0
+            };
+            let split = if solidity < p.ambiguous_solidity {
+                split_at_necks(&c.runs, neck, p.min_blob_area_px)
+            } else {
+                None
+            };
+            if let Some(split) = split {
                 for s in split {
                     parts.push((s, true, c.touches_border));
                     unsplit_candidates.push(false);

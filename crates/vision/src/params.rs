@@ -53,10 +53,12 @@ pub struct VisionParams {
     /// Blobs with fewer dark pixels than this are ignored (specks), px.
     pub min_blob_area_px: usize,
     /// Width of the ring of sub-threshold pixels around a blob that still counts in the
-    /// intensity-weighted moments (captures anti-aliased and blurred edges), px.
+    /// intensity-weighted moments (captures anti-aliased and blurred edges), px. Default 4
+    /// (> 3σ of the default blur).
     pub ring_px: u32,
     /// Gaussian blur σ of the optics, px; subtracted (as a variance) from the second moments
-    /// when reporting axis lengths. 0 = no correction.
+    /// when reporting axis lengths. 0 = no correction. Default 1.2, the twin camera's
+    /// `blur_sigma_px` (4× objective at NA 0.1).
     pub blur_sigma_px: f64,
     /// Blobs are split at narrow necks (watershed on the distance transform) when the neck is
     /// narrower than this fraction of the robot's width.
@@ -103,8 +105,8 @@ impl Default for VisionParams {
             min_contrast: 0.15,
             noise_sigmas: 6.0,
             min_blob_area_px: 20,
-            ring_px: 3,
-            blur_sigma_px: 0.0,
+            ring_px: 4,
+            blur_sigma_px: 1.2,
             split_neck_frac: 0.8,
             ambiguous_solidity: 0.95,
             max_dark_fraction: 0.6,

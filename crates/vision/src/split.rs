@@ -40,35 +40,36 @@ impl LocalMask {
 /// enough; any distance this large means "no zero cell on this line").
 const FAR: f64 = 1e20;
 
-/// 1-D squared distance transform of a sampled function (lower envelope of parabolas).
+/// 1-D squared distance transform of a sampled function (lower envelope of parabolas,
+/// Felzenszwalb & Huttenlocher). Samples ≥ `FAR` carry no parabola; when every sample does,
+/// the output is `FAR` everywhere.
 fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     let n = f.len();
-    if n == 0 {
+    let Some(first) = f.iter().position(|&x| x < FAR) else {
+        d[..n].fill(FAR);
         return;
-    }
+    };
     let mut k = 0usize;
-    v[0] = 0;
+    v[0] = first;
     z[0] = f64::NEG_INFINITY;
     z[1] = f64::INFINITY;
-    for q in 1..n {
+    for q in first + 1..n {
+        if f[q] >= FAR {
+            continue;
+        }
+        let fq = f[q] + (q * q) as f64;
         loop {
             let p = v[k];
-            let s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q - p) as f64);
-            if s <= z[k] && k > 0 {
+            let s = (fq - (f[p] + (p * p) as f64)) / (2.0 * (q - p) as f64);
+            if s <= z[k] {
+                // z[0] = −∞, so k > 0 here.
                 k -= 1;
                 continue;
             }
-            if s <= z[k] {
-                // k == 0: the new parabola replaces the first one.
-                v[0] = q;
-                z[0] = f64::NEG_INFINITY;
-                z[1] = f64::INFINITY;
-            } else {
-                k += 1;
-                v[k] = q;
-                z[k] = s;
-                z[k + 1] = f64::INFINITY;
-            }
+            k += 1;
+            v[k] = q;
+            z[k] = s;
+            z[k + 1] = f64::INFINITY;
             break;
         }
     }

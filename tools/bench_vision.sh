@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Per-frame vision time on 2048×1536 frames, helinav-vision (criterion) beside OpenCV
+# (threshold + findContours + moments) on the same frames, in the same run (issue 5).
+#
+#   python3 -m venv /tmp/cv && /tmp/cv/bin/pip install opencv-python-headless numpy
+#   tools/bench_vision.sh [FRAME_DIR]        # PYTHON=/tmp/cv/bin/python by default
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+cd "$ROOT"
+TD=${CARGO_TARGET_DIR:-$ROOT/target}
+FR=${1:-/tmp/helinav-bench-frames}
+PY=${PYTHON:-/tmp/cv/bin/python}
+cargo run --release -q -p helinav-vision --example gen_frames -- bench "$FR"
+HELINAV_BENCH_FRAMES="$FR" cargo bench -q -p helinav-vision --bench vision 2>&1 | tee "$FR/criterion.log" >&2
+HALF=$(grep -o 'ROI [0-9]*' "$FR/criterion.log" | head -1 | awk '{print ($2 - 1) / 2}')
+"$PY" tools/opencv_bench.py "$FR" "$HALF" > "$FR/opencv.json"
+"$PY" - "$TD/criterion/vision" "$FR/opencv.json" <<'PYEOF'
+import json, sys, os
+crit, cv = sys.argv[1], json.load(open(sys.argv[2]))
+def est(name):
+    e = json.load(open(os.path.join(crit, name, "new", "estimates.json")))
+    return e["median"]["point_estimate"] / 1e6, e["mean"]["point_estimate"] / 1e6
+rows = [
+    ("full frame 2048x1536", est("full_frame_locate"), (cv["full_frame_ms"]["median"], cv["full_frame_ms"]["mean"])),
+    ("ROI %dx%d" % tuple(cv["roi_px"]), est("roi_detect"), (cv["roi_ms"]["median"], cv["roi_ms"]["mean"])),
+]
+print("| per frame (ms, median / mean) | helinav-vision | OpenCV %s (%d threads) |" % (cv["opencv"], cv["threads"]))
+print("|---|---|---|")
+for name, h, o in rows:
+    print("| %s | %.3f / %.3f | %.3f / %.3f |" % (name, h[0], h[1], o[0], o[1]))
+t = est("tracker_roi_update")
+print("| tracker update (ROI, incl. tracking) | %.3f / %.3f | - |" % t)
+PYEOF
