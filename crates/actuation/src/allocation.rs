@@ -93,8 +93,7 @@ pub fn allocation_matrix(
         }
     }
     let g: Matrix3<f64> = m * m.transpose();
-    let ev = g.symmetric_eigenvalues();
-    let (lo, hi) = (ev.min(), ev.max());
+    let (lo, hi) = sym3_eigen_range(&g);
     let ratio = if hi > 0.0 { lo / hi } else { 0.0 };
     let rank_error = || ActuationError::RankDeficient {
         enabled: (1..=COIL_COUNT).filter(|&c| enabled[c - 1]).collect(),
@@ -106,4 +105,52 @@ pub fn allocation_matrix(
     }
     let chol = g.cholesky().ok_or_else(rank_error)?;
     Ok(m.transpose() * chol.inverse())
+}
+
+/// Smallest and largest eigenvalue of a symmetric 3 × 3 matrix, in closed form (the
+/// trigonometric solution of the characteristic cubic, O. K. Smith, CACM 4(4), 1961); the
+/// absolute error is a few ulp of the largest eigenvalue, enough for the rank test.
+fn sym3_eigen_range(a: &Matrix3<f64>) -> (f64, f64) {
+    let p1 = a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2);
+    let q = a.trace() / 3.0;
+    let p2 = (a[(0, 0)] - q).powi(2) + (a[(1, 1)] - q).powi(2) + (a[(2, 2)] - q).powi(2) + 2.0 * p1;
+    if p2 == 0.0 {
+        return (q, q);
+    }
+    let p = (p2 / 6.0).sqrt();
+    let b = (a - Matrix3::identity() * q) / p;
+    let r = (b.determinant() / 2.0).clamp(-1.0, 1.0);
+    let phi = r.acos() / 3.0;
+    let hi = q + 2.0 * p * phi.cos();
+    let lo = q + 2.0 * p * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+    (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closed_form_eigenvalues_match_the_iterative_solver() {
+        let mats = [
+            Matrix3::new(4.0, 1.0, 0.5, 1.0, 3.0, -0.2, 0.5, -0.2, 2.0),
+            Matrix3::new(2.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 2.0),
+            Matrix3::new(1.0, 0.0, 0.0, 0.0, 1e-12, 0.0, 0.0, 0.0, 5.0),
+            Matrix3::new(6.0, 2.0, 1.0, 2.0, 5.0, 2.0, 1.0, 2.0, 4.0),
+        ];
+        for m in mats {
+            let ev = m.symmetric_eigenvalues();
+            let (lo, hi) = sym3_eigen_range(&m);
+            assert!(
+                (lo - ev.min()).abs() < 1e-14 * ev.max(),
+                "{lo} vs {}",
+                ev.min()
+            );
+            assert!(
+                (hi - ev.max()).abs() < 1e-14 * ev.max(),
+                "{hi} vs {}",
+                ev.max()
+            );
+        }
+    }
 }
