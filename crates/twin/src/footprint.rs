@@ -144,6 +144,55 @@ impl Footprint {
             || point_in_polygon(self.center, v)
     }
 
+    /// Overlap and clearance together (cheaper than [`Footprint::overlaps`] then
+    /// [`Footprint::clearance`]): `(overlaps, clearance_um)`.
+    pub fn contact(&self, shape: &Shape) -> (bool, f64) {
+        match shape {
+            Shape::Circle { center, radius } => {
+                let d = self.signed_distance(*center) - radius;
+                (d <= 0.0, d)
+            }
+            Shape::Rect { min, max } => {
+                let v = rect_vertices(min, max);
+                if self.overlaps_polygon(&v) {
+                    (true, self.overlap_depth(shape))
+                } else {
+                    (false, self.polygon_gap(&v))
+                }
+            }
+            Shape::Polygon { vertices } => {
+                if self.overlaps_polygon(vertices) {
+                    (true, self.overlap_depth(shape))
+                } else {
+                    (false, self.polygon_gap(vertices))
+                }
+            }
+        }
+    }
+
+    /// Gap to a polygon known not to overlap: each vertex's exact distance once, and each
+    /// edge's interior through the support points with tangent parallel to it.
+    fn polygon_gap(&self, v: &[Vec2]) -> f64 {
+        let n = v.len();
+        let local: Vec<Vec2> = v.iter().map(|p| self.to_local(*p)).collect();
+        let (aa, bb) = (self.semi_major_um, self.semi_minor_um);
+        let mut d = f64::INFINITY;
+        for q in &local {
+            d = d.min(point_ellipse_distance(aa, bb, q[0], q[1]));
+        }
+        for i in 0..n {
+            let (la, lb) = (local[i], local[(i + 1) % n]);
+            let (dx, dy) = (lb[0] - la[0], lb[1] - la[1]);
+            let t = (-(bb * dx)).atan2(aa * dy);
+            let (s, c) = t.sin_cos();
+            // The two support points ±(A cos t, B sin t).
+            for q in [[aa * c, bb * s], [-aa * c, -bb * s]] {
+                d = d.min(distance_point_segment(q, la, lb));
+            }
+        }
+        d
+    }
+
     /// Clearance between the footprint and `shape`, µm: the gap when apart (exact), ≤ 0 when
     /// they overlap (minus the approximate depth of the deepest boundary point, or 0 when the
     /// shape lies inside the footprint).
@@ -159,10 +208,7 @@ impl Footprint {
         if self.overlaps_polygon(v) {
             return self.overlap_depth(shape);
         }
-        let n = v.len();
-        (0..n)
-            .map(|i| self.distance_to_segment(v[i], v[(i + 1) % n]))
-            .fold(f64::INFINITY, f64::min)
+        self.polygon_gap(v)
     }
 
     /// Minus the largest depth of a sampled boundary point inside `shape` (≤ 0).
@@ -345,6 +391,47 @@ mod tests {
         };
         assert!(fp.overlaps(&big));
         assert!(fp.clearance(&big) < -60.0);
+    }
+
+    #[test]
+    fn contact_agrees_with_overlaps_and_clearance() {
+        let shapes = [
+            Shape::Circle {
+                center: [30.0, 25.0],
+                radius: 8.0,
+            },
+            Shape::Rect {
+                min: [20.0, -60.0],
+                max: [35.0, -10.0],
+            },
+            Shape::Polygon {
+                vertices: vec![[-60.0, 0.0], [-45.0, 5.0], [-50.0, 30.0]],
+            },
+        ];
+        for i in 0..50 {
+            let fp = Footprint::new(
+                [i as f64 * 0.7 - 15.0, (i % 7) as f64 * 3.0 - 9.0],
+                0.13 * i as f64,
+                75.0,
+                31.0,
+            );
+            for s in &shapes {
+                let (hit, cl) = fp.contact(s);
+                assert_eq!(hit, fp.overlaps(s));
+                if hit {
+                    assert!(cl <= 0.0);
+                } else {
+                    // Against a brute-force sampled boundary distance.
+                    let n = 20_000;
+                    let mut b = f64::INFINITY;
+                    for k in 0..n {
+                        let q = fp.boundary_point(2.0 * std::f64::consts::PI * k as f64 / n as f64);
+                        b = b.min(s.signed_distance(q));
+                    }
+                    assert!(cl > 0.0 && (cl - b).abs() < 1e-3, "{cl} vs {b}");
+                }
+            }
+        }
     }
 
     #[test]

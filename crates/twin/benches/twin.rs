@@ -1,0 +1,93 @@
+//! Simulated seconds per wall-clock second of a 120-s twin run (issue 4 targets: ≥ 50× with
+//! the full camera renderer, ≥ 2000× with the ideal sensor). Prints one line per sensor.
+//!
+//! The run: PHYSICS.md defaults (all disturbances on), the robot driven by a rotating field at
+//! 8 Hz, 10 mT whose heading turns at 0.1 rad/s (a 200-µm circle), one waveform command per
+//! camera frame (as the supervisor does), three obstacles in view.
+//! Run: `cargo bench -p helinav-twin --bench twin`.
+
+use helinav_actuation::world_um_to_m;
+use helinav_core::{FrameContent, Plant, Shape};
+use helinav_twin::{CameraParams, SensorKind, Twin, TwinConfig, World, rotating_field_waveform};
+use std::f64::consts::TAU;
+use std::time::Instant;
+
+/// Runs `seconds` of simulated time; returns (speed-up over the whole loop, speed-up of the
+/// twin's own calls (`command_waveform` + `next_frame`) only, mean window pixels).
+fn run(sensor: SensorKind, seconds: f64) -> (f64, f64, usize) {
+    let cfg = TwinConfig {
+        camera: CameraParams {
+            sensor,
+            ..CameraParams::default()
+        },
+        world: World {
+            obstacles: vec![
+                Shape::Circle {
+                    center: [500.0, 500.0],
+                    radius: 60.0,
+                },
+                Shape::Rect {
+                    min: [1200.0, 300.0],
+                    max: [1300.0, 900.0],
+                },
+                Shape::Polygon {
+                    vertices: vec![[300.0, 1000.0], [450.0, 1050.0], [350.0, 1200.0]],
+                },
+            ],
+            ..World::default()
+        },
+        start: [880.0, 460.0],
+        seed: 3,
+        ..TwinConfig::default()
+    };
+    let mut twin = Twin::new(cfg).unwrap();
+    let centre = twin.config().world.center_um();
+    let tau = twin.config().actuation.coil_tau_ms * 1e-3;
+    let frames = (seconds * twin.config().camera.fps).round() as usize;
+    let (mut phase, f_hz) = (0.0f64, 8.0);
+    let per = twin.frame_period_s();
+    let mut pixels = 0usize;
+    let t0 = Instant::now();
+    let mut in_twin = 0.0;
+    for k in 0..frames {
+        let t = k as f64 * per;
+        let heading = 0.1 * t;
+        // The supervisor would use its estimate; the bench uses the truth for simplicity.
+        let p = world_um_to_m(twin.truth().body_center_um, centre, 0.0);
+        let (w, _) =
+            rotating_field_waveform(twin.coil_system(), &p, heading, 0.0, f_hz, 10.0, phase, tau)
+                .unwrap();
+        let t1 = Instant::now();
+        twin.command_waveform(&w).unwrap();
+        let f = twin.next_frame().unwrap();
+        in_twin += t1.elapsed().as_secs_f64();
+        phase = (phase + TAU * f_hz * per).rem_euclid(TAU);
+        if let FrameContent::Image(im) = &f.content {
+            pixels += (im.window.width() * im.window.height()) as usize;
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    (seconds / wall, seconds / in_twin, pixels / frames.max(1))
+}
+
+fn main() {
+    let secs = 120.0;
+    // `HELINAV_TWIN_BENCH=ideal|vision` runs one sensor only (for profiling).
+    let only = std::env::var("HELINAV_TWIN_BENCH").unwrap_or_default();
+    // Warm-up (page faults, caches).
+    run(SensorKind::Ideal, 5.0);
+    if only != "vision" {
+        let (all, twin, _) = run(SensorKind::Ideal, secs);
+        println!(
+            "twin 120 s run, ideal sensor : {twin:8.0}x real time in the twin, {all:8.0}x with the \
+             per-frame field allocation (target >= 2000x)"
+        );
+    }
+    if only != "ideal" {
+        let (all, twin, px) = run(SensorKind::Vision, secs);
+        println!(
+            "twin 120 s run, vision camera: {twin:8.1}x real time in the twin, {all:8.1}x with the \
+             per-frame field allocation (target >= 50x), mean window {px} px"
+        );
+    }
+}

@@ -1,0 +1,657 @@
+//! The digital twin behind the `Plant` boundary (SPEC.md §1, §3.8; issue 4 items 5–9).
+//!
+//! # One physics step (h ≤ 1 ms; `n = ceil(T/1 ms)` steps per camera period T)
+//! 1. Coil set-points: the held `Plant::command` currents, or the commanded
+//!    [`CoilWaveform`] sampled at the step's start (a DAQ at the physics rate).
+//! 2. [`CoilBank`] dynamics → effective currents I_eff (lag, slew, erf saturation, hysteresis).
+//! 3. The real field at the robot B = M(p)·I_eff (mT). M(p) and the per-coil gradients are
+//!    re-evaluated at the start of every camera period at the robot's position (the robot
+//!    moves < 1 µm per period; the field varies ≈ 1 % per mm, so this is exact to ≈ 1e-5).
+//!    The world (µm) maps onto the actuation frame (m) with the workspace centre at the dish
+//!    centre, on the dish floor (z = 0).
+//! 4. The real rotation of B between consecutive steps: axis n̂ = B₋ × B / |B₋ × B|, rate
+//!    f = ∠(B₋, B)/(2π·h). (B × dB/dt, discretised exactly for a uniform rotation.) The robot
+//!    feels the field the coils make, never the commanded one.
+//! 5. Body axis: a 3-D unit vector e (the robot's nose; heading = its azimuth, pitch = its
+//!    elevation). Its long axis aligns with the line of n̂: the target is +n̂ when e·n̂ ≥ 0
+//!    (the robot swims nose first) and −n̂ otherwise (it swims backwards, as a helix does when
+//!    the field's sense reverses). The azimuth turns toward the target with the exact
+//!    first-order lag `heading_tau_s` and the yaw-rate bound `max_yaw_rate_rad_s`; the pitch
+//!    follows with the same lag. When the field does not rotate (f < 0.05 Hz) the body holds.
+//! 6. Propulsion: f_so(|B|) and Ω(f) (step-out law) give the axial speed
+//!    F = κ·Ω(f)·cos ψ(f)·|e·n̂| (the last factor: only the part of the field's rotation about
+//!    the body axis screws it forward; 1 once aligned), and the in-plane velocity
+//!    F·cos(pitch) along the direction of travel (eq. 1).
+//! 7. Disturbances, each × `disturbance.scale` (see [`crate::params::DisturbanceParams`]):
+//!    wall-induced lateral drift (ratio × propulsion speed, to the right of travel),
+//!    Ornstein–Uhlenbeck drift flow (exact update), field-gradient drift v = μ·∇(m·B) with
+//!    m = |m|·B̂ (the moment follows the field) and the Einstein mobility μ = D_t·f_wall/kT,
+//!    and one Gaussian random-walk draw that carries both the Brownian motion (variance
+//!    2·D·h per axis, D = scale²·D_t·f_wall) and the white velocity noise (σ_w²·h).
+//! 8. The workspace edges are walls: the body centre is clamped so that the footprint (plus
+//!    the wobble amplitude) stays inside.
+//! 9. The body's rotation phase advances at 2π·Ω; the true centroid is the body centre plus
+//!    the wobble offset `wobble_um`·sin(phase) along the body's lateral normal (continuous in
+//!    time, so a 10 Hz wobble aliases at 30 fps as a real one does).
+//!
+//! # Frames
+//! Every camera period the twin captures the truth; the frame delivered by
+//! `next_frame` is the capture `latency_frames` periods old (its `t_s` is its capture time).
+//! With the `vision` sensor it is rendered ([`crate::render`]): the region around the robot
+//! (plus any moving obstacle), the full frame for the first frame, whenever an obstacle
+//! appears, and every `full_frame_every` frames. With the `ideal` sensor it is the true pose
+//! plus Gaussian noise. A frame is lost with probability `frame_drop_prob`.
+//!
+//! # Randomness
+//! Three independent PCG-64 streams derived from `seed`: physics (disturbances), camera
+//! (pixel / pose noise, frame drops). Same configuration and seed → bit-identical run.
+
+use crate::disturbance::{
+    OuProcess, normal, ou_coefficients, random_walk_sigma_um, wall_drift_um_s, wobble_offset_um,
+};
+use crate::footprint::Footprint;
+use crate::params::{CameraParams, DisturbanceParams, SensorKind};
+use crate::render::{Region, RobotPose, Scene, render};
+use crate::waveform::CoilWaveform;
+use crate::world::{Contact, World};
+use helinav_actuation::{
+    ActuationError, ActuationMatrix, ActuationParams, COIL_COUNT, CoilBank, CoilSystem,
+    world_um_to_m,
+};
+use helinav_core::robot::{
+    ParamError, RobotParams, axial_speed_um_s, rotation_rate_hz, step_out_hz,
+};
+use helinav_core::{
+    Frame, FrameContent, Plant, PlantError, PoseMeasurement, Shape, Vec2, wrap_angle,
+};
+use nalgebra::{Matrix3, SVector, Vector3};
+use rand_pcg::Pcg64;
+use std::collections::VecDeque;
+use std::f64::consts::TAU;
+
+/// Longest physics step, s (issue 4: ≤ 1 ms).
+pub const MAX_PHYSICS_STEP_S: f64 = 1e-3;
+
+/// Below this real field rotation rate the body holds its heading, Hz.
+pub const MIN_ROTATION_HZ: f64 = 0.05;
+
+/// Why a twin could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TwinError {
+    /// A parameter is invalid (the key is named).
+    #[error("{0}")]
+    Param(#[from] ParamError),
+    /// The actuation parameters are invalid.
+    #[error("{0}")]
+    Actuation(#[from] ActuationError),
+}
+
+/// Everything the twin needs (SPEC.md §4 sections `robot`, `actuation`, `disturbance`,
+/// `camera`, `world`, `task.start`, `seed`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TwinConfig {
+    /// Robot geometry and propulsion.
+    pub robot: RobotParams,
+    /// The eight-coil system.
+    pub actuation: ActuationParams,
+    /// Disturbances.
+    pub disturbance: DisturbanceParams,
+    /// The camera.
+    pub camera: CameraParams,
+    /// Workspace, obstacles, map, events.
+    pub world: World,
+    /// Start position of the robot's centre, µm.
+    pub start: Vec2,
+    /// Start heading of the body axis, rad.
+    pub start_heading_rad: f64,
+    /// Seed of every random draw.
+    pub seed: u64,
+}
+
+impl Default for TwinConfig {
+    fn default() -> Self {
+        TwinConfig {
+            robot: RobotParams::default(),
+            actuation: ActuationParams::default(),
+            disturbance: DisturbanceParams::default(),
+            camera: CameraParams::default(),
+            world: World::default(),
+            start: [150.0, 150.0],
+            start_heading_rad: 0.0,
+            seed: 1,
+        }
+    }
+}
+
+/// The twin's ground truth at one instant. **For metrics only**: nothing above the `Plant`
+/// boundary (vision, control, supervisor logic) may read it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Truth {
+    /// Time, s.
+    pub t_s: f64,
+    /// True centroid (body centre plus wobble), µm.
+    pub position_um: Vec2,
+    /// Body centre without the wobble, µm.
+    pub body_center_um: Vec2,
+    /// Heading of the body axis (the nose), rad, (−π, π].
+    pub heading_rad: f64,
+    /// Pitch of the body axis, rad.
+    pub pitch_rad: f64,
+    /// Mean velocity of the true centroid over the last camera period, µm/s (the course over
+    /// ground, wobble included: average over a field rotation to remove it).
+    pub velocity_um_s: Vec2,
+    /// Propulsion velocity at the last physics step (no disturbance), µm/s.
+    pub propulsion_um_s: Vec2,
+    /// Real field at the robot, mT (actuation frame: x, y in the dish plane, z up).
+    pub field_mt: [f64; 3],
+    /// Real rotation rate of the field at the robot, Hz.
+    pub field_rotation_hz: f64,
+    /// Real rotation axis of the field (unit; zero before the field first rotates).
+    pub field_axis: [f64; 3],
+    /// Step-out frequency at the real |B|, Hz.
+    pub step_out_hz: f64,
+    /// Mean body rotation rate Ω, Hz.
+    pub body_rotation_hz: f64,
+    /// Coil set-points applied at the last step, A.
+    pub setpoints_a: [f64; COIL_COUNT],
+    /// Coil currents (after lag and slew), A.
+    pub currents_a: [f64; COIL_COUNT],
+    /// Effective currents (after saturation and hysteresis), A.
+    pub effective_currents_a: [f64; COIL_COUNT],
+    /// True when the footprint overlaps an obstacle (checked every camera period).
+    pub collision: bool,
+    /// Gap between the footprint and the nearest obstacle, µm (∞ with none; ≤ 0 overlapping).
+    pub clearance_um: f64,
+    /// Gap between the footprint's bounding box and the nearest workspace edge, µm.
+    pub wall_clearance_um: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Snapshot {
+    t_s: f64,
+    position_um: Vec2,
+    heading_rad: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Command {
+    Constant([f64; COIL_COUNT]),
+    Wave(CoilWaveform, f64),
+}
+
+/// The digital twin. Implements [`Plant`]; see the module docs for the physics.
+#[derive(Debug, Clone)]
+pub struct Twin {
+    cfg: TwinConfig,
+    system: CoilSystem,
+    bank: CoilBank,
+    command: Command,
+    rng_physics: Pcg64,
+    rng_camera: Pcg64,
+    t_s: f64,
+    steps_per_frame: usize,
+    step_s: f64,
+    // Robot state.
+    center_um: Vec2,
+    heading_rad: f64,
+    pitch_rad: f64,
+    body_phase_rad: f64,
+    ou: OuProcess,
+    ou_a: f64,
+    ou_b: f64,
+    walk_sigma_um: f64,
+    // Field state.
+    m_cache: ActuationMatrix,
+    g_cache: [Matrix3<f64>; COIL_COUNT],
+    b_prev: Vector3<f64>,
+    axis: Vector3<f64>,
+    truth: Truth,
+    frame_start_pos: Vec2,
+    // Camera.
+    captures: VecDeque<Snapshot>,
+    delivered: u64,
+    last_events: Option<usize>,
+    last_obstacles: Vec<Shape>,
+}
+
+impl Twin {
+    /// A twin at rest at `config.start` (currents zero). Validates every parameter, naming
+    /// the bad key; the start must keep the robot's footprint inside the workspace.
+    pub fn new(config: TwinConfig) -> Result<Twin, TwinError> {
+        let c = &config;
+        c.robot.validate()?;
+        c.disturbance.validate()?;
+        c.camera.validate()?;
+        c.world.validate()?;
+        if !(c.start[0].is_finite() && c.start[1].is_finite()) {
+            return Err(ParamError::new("task.start", "must be finite").into());
+        }
+        if !c.start_heading_rad.is_finite() {
+            return Err(ParamError::new("task.start_heading_rad", "must be finite").into());
+        }
+        let fp = Footprint::new(
+            c.start,
+            c.start_heading_rad,
+            c.robot.length_um,
+            c.robot.width_um,
+        );
+        let bb = fp.bbox();
+        if bb[0] < 0.0 || bb[1] < 0.0 || bb[2] > c.world.width_um || bb[3] > c.world.height_um {
+            return Err(ParamError::new(
+                "task.start",
+                format!(
+                    "the robot at {:?} does not fit inside the {} × {} µm workspace",
+                    c.start, c.world.width_um, c.world.height_um
+                ),
+            )
+            .into());
+        }
+        let system = CoilSystem::new(&c.actuation)?;
+        let bank = CoilBank::new(&c.actuation)?;
+        let period = c.camera.period_s();
+        let steps_per_frame = (period / MAX_PHYSICS_STEP_S).ceil().max(1.0) as usize;
+        let step_s = period / steps_per_frame as f64;
+        let mut rng_physics = Pcg64::new(
+            0xcafe_f00d_d15e_a5e5_u128 ^ ((c.seed as u128) << 64),
+            0x0a02_bdbf_7bb3_c0a7_u128,
+        );
+        let rng_camera = Pcg64::new(
+            0xcafe_f00d_d15e_a5e5_u128 ^ ((c.seed as u128) << 64) ^ c.seed as u128,
+            0x1b03_7387_12fa_dc35_u128,
+        );
+        let d = &c.disturbance;
+        let sigma_ou = d.scale * d.drift_sigma_um_s;
+        let ou = OuProcess::stationary(sigma_ou, d.drift_tau_s, &mut rng_physics);
+        let (ou_a, ou_b) = ou_coefficients(sigma_ou, d.drift_tau_s, step_s);
+        let walk_sigma_um = random_walk_sigma_um(
+            d.brownian_effective_d_um2_s(),
+            d.scale * d.white_noise_um_s,
+            step_s,
+        );
+        let heading = wrap_angle(c.start_heading_rad);
+        let mut twin = Twin {
+            system,
+            bank,
+            command: Command::Constant([0.0; COIL_COUNT]),
+            rng_physics,
+            rng_camera,
+            t_s: 0.0,
+            steps_per_frame,
+            step_s,
+            center_um: c.start,
+            heading_rad: heading,
+            pitch_rad: 0.0,
+            body_phase_rad: 0.0,
+            ou,
+            ou_a,
+            ou_b,
+            walk_sigma_um,
+            m_cache: ActuationMatrix::zeros(),
+            g_cache: [Matrix3::zeros(); COIL_COUNT],
+            b_prev: Vector3::zeros(),
+            axis: Vector3::zeros(),
+            truth: Truth {
+                t_s: 0.0,
+                position_um: c.start,
+                body_center_um: c.start,
+                heading_rad: heading,
+                pitch_rad: 0.0,
+                velocity_um_s: [0.0; 2],
+                propulsion_um_s: [0.0; 2],
+                field_mt: [0.0; 3],
+                field_rotation_hz: 0.0,
+                field_axis: [0.0; 3],
+                step_out_hz: 0.0,
+                body_rotation_hz: 0.0,
+                setpoints_a: [0.0; COIL_COUNT],
+                currents_a: [0.0; COIL_COUNT],
+                effective_currents_a: [0.0; COIL_COUNT],
+                collision: false,
+                clearance_um: f64::INFINITY,
+                wall_clearance_um: 0.0,
+            },
+            frame_start_pos: c.start,
+            captures: VecDeque::new(),
+            delivered: 0,
+            last_events: None,
+            last_obstacles: Vec::new(),
+            cfg: config,
+        };
+        twin.refresh_field_model();
+        twin.update_contact();
+        twin.capture();
+        Ok(twin)
+    }
+
+    /// The configuration this twin was built from.
+    pub fn config(&self) -> &TwinConfig {
+        &self.cfg
+    }
+
+    /// The coil system (field model) the twin uses.
+    pub fn coil_system(&self) -> &CoilSystem {
+        &self.system
+    }
+
+    /// The physics step, s (camera period / steps per frame, ≤ 1 ms).
+    pub fn physics_step_s(&self) -> f64 {
+        self.step_s
+    }
+
+    /// The camera period, s.
+    pub fn frame_period_s(&self) -> f64 {
+        self.cfg.camera.period_s()
+    }
+
+    /// Ground truth now. **For metrics only** (see [`Truth`]).
+    pub fn truth(&self) -> Truth {
+        self.truth
+    }
+
+    /// The ideal sensor's obstacle channel: the obstacle shapes present at the capture time of
+    /// the last delivered frame (what a perfect detector would report from it). Empty before
+    /// the first frame. For use with the `ideal` sensor instead of image-based detection.
+    pub fn ideal_obstacles(&self) -> &[Shape] {
+        &self.last_obstacles
+    }
+
+    /// Commands a current waveform (e.g. a rotating field, [`crate::waveform`]): from now on
+    /// the set-points follow it, sampled every physics step, until the next command.
+    pub fn command_waveform(&mut self, w: &CoilWaveform) -> Result<(), PlantError> {
+        if !w.is_finite() {
+            return Err(PlantError::BadCommand(
+                "waveform has a non-finite number".into(),
+            ));
+        }
+        self.command = Command::Wave(*w, self.t_s);
+        Ok(())
+    }
+
+    /// Marks coil `number` (1–8) failed or repaired from now on (a fault injection).
+    pub fn set_coil_failed(&mut self, number: usize, failed: bool) -> Result<(), PlantError> {
+        self.bank
+            .set_failed(number, failed)
+            .map_err(|e| PlantError::BadCommand(e.to_string()))
+    }
+
+    /// Advances the physics by one camera period (without delivering a frame).
+    pub fn advance_period(&mut self) {
+        self.refresh_field_model();
+        self.frame_start_pos = self.truth.position_um;
+        for _ in 0..self.steps_per_frame {
+            self.physics_step();
+        }
+        let p = self.frame_start_pos;
+        let q = self.truth.position_um;
+        let period = self.frame_period_s();
+        self.truth.velocity_um_s = [(q[0] - p[0]) / period, (q[1] - p[1]) / period];
+        self.update_contact();
+        self.capture();
+    }
+
+    fn refresh_field_model(&mut self) {
+        let p = world_um_to_m(self.center_um, self.cfg.world.center_um(), 0.0);
+        self.m_cache = self.system.actuation_matrix(&p);
+        if self.cfg.disturbance.gradient_drift && self.cfg.disturbance.scale > 0.0 {
+            self.g_cache = self.system.gradient_matrices(&p);
+        }
+    }
+
+    fn update_contact(&mut self) {
+        let r = &self.cfg.robot;
+        let fp = Footprint::new(
+            self.truth.position_um,
+            self.heading_rad,
+            r.length_um,
+            r.width_um,
+        );
+        let c: Contact = self.cfg.world.contact(&fp, self.t_s);
+        self.truth.collision = c.collision;
+        self.truth.clearance_um = c.clearance_um;
+        self.truth.wall_clearance_um = self.cfg.world.wall_clearance_um(&fp);
+    }
+
+    fn capture(&mut self) {
+        self.captures.push_back(Snapshot {
+            t_s: self.t_s,
+            position_um: self.truth.position_um,
+            heading_rad: self.heading_rad,
+        });
+        let keep = self.cfg.camera.latency_frames as usize + 1;
+        while self.captures.len() > keep {
+            self.captures.pop_front();
+        }
+    }
+
+    fn physics_step(&mut self) {
+        let h = self.step_s;
+        let setpoints = match &self.command {
+            Command::Constant(i) => *i,
+            Command::Wave(w, t0) => w.currents_at(self.t_s - t0),
+        };
+        // Coil dynamics (inputs are validated at command time; the step is positive).
+        let ieff = self
+            .bank
+            .step(&setpoints, h)
+            .unwrap_or_else(|_| self.bank.effective_currents_a());
+        let iv = SVector::<f64, COIL_COUNT>::from_column_slice(&ieff);
+        let b: Vector3<f64> = self.m_cache * iv;
+        let bmag = b.norm();
+        // Real rotation of the field over the step.
+        let cross = self.b_prev.cross(&b);
+        let cn = cross.norm();
+        let angle = cn.atan2(self.b_prev.dot(&b));
+        let mut f_field = 0.0;
+        if cn > 1e-12 * (self.b_prev.norm() * bmag).max(1e-300) && angle.is_finite() {
+            self.axis = cross / cn;
+            f_field = angle / (TAU * h);
+        }
+        self.b_prev = b;
+        let r = self.cfg.robot;
+        // Body axis toward the line of the rotation axis.
+        let (sh, ch) = self.heading_rad.sin_cos();
+        let (sp, cp) = self.pitch_rad.sin_cos();
+        let e = Vector3::new(ch * cp, sh * cp, sp);
+        let align = e.dot(&self.axis);
+        let sign = if align >= 0.0 { 1.0 } else { -1.0 };
+        let mut speed_axial = 0.0;
+        let mut omega = 0.0;
+        let fso = step_out_hz(&r, bmag);
+        if f_field >= MIN_ROTATION_HZ {
+            let target = self.axis * sign;
+            let gain = if r.heading_tau_s > 0.0 {
+                -(-h / r.heading_tau_s).exp_m1()
+            } else {
+                1.0
+            };
+            let horiz = target.x.hypot(target.y);
+            if horiz > 1e-9 {
+                let az = target.y.atan2(target.x);
+                let d = wrap_angle(az - self.heading_rad);
+                let max_turn = r.max_yaw_rate_rad_s * h;
+                self.heading_rad =
+                    wrap_angle(self.heading_rad + (d * gain).clamp(-max_turn, max_turn));
+            }
+            let el = target.z.clamp(-1.0, 1.0).asin();
+            self.pitch_rad += (el - self.pitch_rad) * gain;
+            omega = rotation_rate_hz(f_field, fso);
+            speed_axial = axial_speed_um_s(&r, f_field, bmag) * align.abs();
+        }
+        let (sh, ch) = self.heading_rad.sin_cos();
+        let travel = [sign * ch, sign * sh];
+        let v_plane = speed_axial * self.pitch_rad.cos();
+        let v_prop = [v_plane * travel[0], v_plane * travel[1]];
+        // Disturbances.
+        let d = self.cfg.disturbance;
+        let mut v = v_prop;
+        if d.scale > 0.0 {
+            let w = wall_drift_um_s(d.scale * d.wall_drift_ratio, v_plane, travel);
+            let ou = self
+                .ou
+                .step_with(self.ou_a, self.ou_b, &mut self.rng_physics);
+            v[0] += w[0] + ou[0];
+            v[1] += w[1] + ou[1];
+            if d.gradient_drift && bmag > 0.0 {
+                let mut g = Matrix3::zeros();
+                for (k, gk) in self.g_cache.iter().enumerate() {
+                    if ieff[k] != 0.0 {
+                        g += gk * ieff[k];
+                    }
+                }
+                // F = Gᵀ·m with G in T/m (mT/m × 1e-3), m = |m|·B̂, N → pN (× 1e12).
+                let m = b * (d.moment_a_m2 / bmag);
+                let f_pn = g.transpose() * m * 1e-3 * 1e12;
+                let mu = d.mobility_um_s_per_pn() * d.scale;
+                v[0] += mu * f_pn.x;
+                v[1] += mu * f_pn.y;
+            }
+        }
+        let mut c = [self.center_um[0] + v[0] * h, self.center_um[1] + v[1] * h];
+        if self.walk_sigma_um > 0.0 {
+            c[0] += self.walk_sigma_um * normal(&mut self.rng_physics);
+            c[1] += self.walk_sigma_um * normal(&mut self.rng_physics);
+        }
+        // Walls.
+        let wob = d.scale * d.wobble_um;
+        let fp = Footprint::new(c, self.heading_rad, r.length_um, r.width_um);
+        let he = fp.half_extents();
+        self.center_um = self.cfg.world.keep_inside(c, [he[0] + wob, he[1] + wob]);
+        // Wobble at the body's rotation phase.
+        self.body_phase_rad = (self.body_phase_rad + TAU * omega * h).rem_euclid(TAU);
+        let off = wobble_offset_um(wob, self.body_phase_rad, [-sh, ch]);
+        self.t_s += h;
+        let t = &mut self.truth;
+        t.t_s = self.t_s;
+        t.body_center_um = self.center_um;
+        t.position_um = [self.center_um[0] + off[0], self.center_um[1] + off[1]];
+        t.heading_rad = self.heading_rad;
+        t.pitch_rad = self.pitch_rad;
+        t.propulsion_um_s = v_prop;
+        t.field_mt = [b.x, b.y, b.z];
+        t.field_rotation_hz = f_field;
+        t.field_axis = [self.axis.x, self.axis.y, self.axis.z];
+        t.step_out_hz = fso;
+        t.body_rotation_hz = omega;
+        t.setpoints_a = setpoints;
+        t.currents_a = self.bank.currents_a();
+        t.effective_currents_a = ieff;
+    }
+
+    fn deliver(&mut self) -> Frame {
+        let snap = *self.captures.front().expect("at least one capture");
+        let index = self.delivered;
+        self.delivered += 1;
+        let world = &self.cfg.world;
+        self.last_obstacles = world.obstacles_at(snap.t_s);
+        let events = world.events_appeared(snap.t_s);
+        let changed = self.last_events != Some(events);
+        self.last_events = Some(events);
+        let cam = self.cfg.camera;
+        use rand::RngExt;
+        if cam.frame_drop_prob > 0.0 && self.rng_camera.random::<f64>() < cam.frame_drop_prob {
+            return Frame {
+                index,
+                t_s: snap.t_s,
+                content: FrameContent::Lost,
+            };
+        }
+        let content = match cam.sensor {
+            SensorKind::Ideal => {
+                let s = cam.centroid_noise_px * cam.pixel_um;
+                let nx = normal(&mut self.rng_camera);
+                let ny = normal(&mut self.rng_camera);
+                let nh = normal(&mut self.rng_camera);
+                FrameContent::Pose(PoseMeasurement {
+                    x_um: snap.position_um[0] + s * nx,
+                    y_um: snap.position_um[1] + s * ny,
+                    heading_rad: wrap_angle(snap.heading_rad + cam.heading_noise_rad * nh),
+                })
+            }
+            SensorKind::Vision => {
+                let full = changed
+                    || (cam.full_frame_every > 0
+                        && index.is_multiple_of(cam.full_frame_every as u64));
+                let r = &self.cfg.robot;
+                let pose = RobotPose {
+                    center_um: snap.position_um,
+                    heading_rad: snap.heading_rad,
+                    length_um: r.length_um,
+                    width_um: r.width_um,
+                };
+                let calib = cam.calibration();
+                let region = if full {
+                    Region::Full
+                } else {
+                    let fp = Footprint::new(
+                        pose.center_um,
+                        pose.heading_rad,
+                        pose.length_um,
+                        pose.width_um,
+                    );
+                    let mut bb = fp.bbox();
+                    for s in world.moving_at(snap.t_s) {
+                        let sb = s.bbox();
+                        bb = [
+                            bb[0].min(sb[0]),
+                            bb[1].min(sb[1]),
+                            bb[2].max(sb[2]),
+                            bb[3].max(sb[3]),
+                        ];
+                    }
+                    let m = cam.roi_margin_um;
+                    Region::around_world_box(
+                        &cam,
+                        &calib,
+                        [bb[0] - m, bb[1] - m, bb[2] + m, bb[3] + m],
+                    )
+                };
+                let scene = Scene {
+                    robot: Some(pose),
+                    obstacles: &self.last_obstacles,
+                    map: world.map.as_ref(),
+                };
+                FrameContent::Image(render(&cam, &calib, &scene, region, &mut self.rng_camera))
+            }
+        };
+        Frame {
+            index,
+            t_s: snap.t_s,
+            content,
+        }
+    }
+}
+
+impl Plant for Twin {
+    fn coil_count(&self) -> usize {
+        COIL_COUNT
+    }
+
+    fn command(&mut self, currents_a: &[f64]) -> Result<(), PlantError> {
+        if currents_a.len() != COIL_COUNT {
+            return Err(PlantError::BadCommand(format!(
+                "expected {COIL_COUNT} currents, got {}",
+                currents_a.len()
+            )));
+        }
+        if let Some(k) = currents_a.iter().position(|v| !v.is_finite()) {
+            return Err(PlantError::BadCommand(format!(
+                "current of coil {} is {}",
+                k + 1,
+                currents_a[k]
+            )));
+        }
+        let mut i = [0.0; COIL_COUNT];
+        i.copy_from_slice(currents_a);
+        self.command = Command::Constant(i);
+        Ok(())
+    }
+
+    fn next_frame(&mut self) -> Result<Frame, PlantError> {
+        self.advance_period();
+        Ok(self.deliver())
+    }
+
+    fn time_s(&self) -> f64 {
+        self.t_s
+    }
+}

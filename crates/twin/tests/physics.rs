@@ -1,0 +1,467 @@
+//! The twin's physics against independent truth: the step-out law against a direct
+//! integration of the lag equation, the OU drift's stationary statistics, Brownian and white
+//! noise mean-squared displacements, straight-line propulsion at F(f), the yaw-rate bound,
+//! collisions on known geometry, latency and determinism.
+
+use helinav_actuation::{ActuationParams, COIL_COUNT, world_um_to_m};
+use helinav_core::robot::{RobotParams, forward_speed_um_s, rotation_rate_hz};
+use helinav_core::{FrameContent, Plant, Shape, wrap_angle};
+use helinav_twin::disturbance::OuProcess;
+use helinav_twin::{
+    CameraParams, DisturbanceParams, SensorKind, Twin, TwinConfig, World, rotating_field_waveform,
+};
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+use std::f64::consts::{PI, TAU};
+
+fn quiet_config() -> TwinConfig {
+    TwinConfig {
+        disturbance: DisturbanceParams::none(),
+        camera: CameraParams {
+            sensor: SensorKind::Ideal,
+            centroid_noise_px: 0.0,
+            heading_noise_rad: 0.0,
+            ..CameraParams::default()
+        },
+        start: [880.0, 660.0],
+        ..TwinConfig::default()
+    }
+}
+
+/// Ideal coils: no saturation, no hysteresis (the lag is pre-compensated by the waveform).
+fn ideal_coils() -> ActuationParams {
+    ActuationParams {
+        saturation: false,
+        hysteresis_frac: 0.0,
+        ..ActuationParams::default()
+    }
+}
+
+/// Commands a rotating field at `heading`, `f_hz`, `amp_mt` at the twin's true position
+/// (tests only: a supervisor with perfect state), with the lag pre-compensated and the phase
+/// continuous (φ = 2πf·t).
+fn drive(twin: &mut Twin, heading: f64, f_hz: f64, amp_mt: f64) {
+    let phase = (TAU * f_hz * twin.time_s()).rem_euclid(TAU);
+    let t = twin.truth();
+    let c = twin.config().world.center_um();
+    let p = world_um_to_m(t.body_center_um, c, 0.0);
+    let tau = twin.config().actuation.coil_tau_ms * 1e-3;
+    let (w, _) = rotating_field_waveform(
+        twin.coil_system(),
+        &p,
+        heading,
+        0.0,
+        f_hz,
+        amp_mt,
+        phase,
+        tau,
+    )
+    .unwrap();
+    twin.command_waveform(&w).unwrap();
+}
+
+#[test]
+fn step_out_law_matches_direct_integration() {
+    // dφ/dt = ω − ω_so·sin φ (φ: lag of the body behind the field); body rate = ω − dφ/dt.
+    let f_so: f64 = 10.0;
+    let w_so = TAU * f_so;
+    for &f in &[2.0, 7.5, 9.9, 10.5, 12.0, 15.0, 25.0, 60.0] {
+        let w = TAU * f;
+        let rhs = |phi: f64| w - w_so * phi.sin();
+        let dt = 2e-5;
+        let t_end = 12.0;
+        let n = (t_end / dt) as usize;
+        // Skip a 2-s transient; then time the slips (φ passing π/2 + 2πk upward) so the mean
+        // slip rate is taken over whole slip cycles.
+        let n0 = (2.0 / dt) as usize;
+        let mut phi: f64 = 0.0;
+        let mut phi_n0 = 0.0;
+        let mut crossings: Vec<f64> = Vec::new();
+        let mut next = PI / 2.0;
+        for i in 0..n {
+            if i == n0 {
+                phi_n0 = phi;
+                next = PI / 2.0 + TAU * ((phi - PI / 2.0) / TAU).floor() + TAU;
+            }
+            let k1 = rhs(phi);
+            let k2 = rhs(phi + 0.5 * dt * k1);
+            let k3 = rhs(phi + 0.5 * dt * k2);
+            let k4 = rhs(phi + dt * k3);
+            let new = phi + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            if i >= n0 && new >= next {
+                // Linear interpolation of the crossing time.
+                let t = (i as f64 + (next - phi) / (new - phi)) * dt;
+                crossings.push(t);
+                next += TAU;
+            }
+            phi = new;
+        }
+        let slip = if crossings.len() >= 2 {
+            let k = crossings.len() - 1;
+            TAU * k as f64 / (crossings[k] - crossings[0])
+        } else {
+            (phi - phi_n0) / ((n - n0) as f64 * dt)
+        };
+        let body_hz = (w - slip) / TAU;
+        let law = rotation_rate_hz(f, f_so);
+        assert!(
+            (body_hz - law).abs() < 1e-4 * f,
+            "f = {f}: integrated {body_hz}, law {law}"
+        );
+    }
+}
+
+#[test]
+fn ou_drift_stationary_variance_and_correlation_time() {
+    let (sigma, tau, dt) = (0.5, 0.2, 0.01);
+    let mut rng = Pcg64::seed_from_u64(11);
+    let mut ou = OuProcess::stationary(sigma, tau, &mut rng);
+    let n = 1_000_000;
+    let mut xs = Vec::with_capacity(n);
+    for _ in 0..n {
+        xs.push(ou.step(dt, &mut rng)[0]);
+    }
+    let mean = xs.iter().sum::<f64>() / n as f64;
+    let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+    // T/τ = 5e4 correlation times: relative s.e. of the variance ≈ sqrt(2τ/T)·… ≈ 0.6 %.
+    assert!(
+        (var - sigma * sigma).abs() < 0.03 * sigma * sigma,
+        "variance {var} vs {}",
+        sigma * sigma
+    );
+    // Autocorrelation at lag τ must be e^{-1}: estimate τ from it.
+    let lag = (tau / dt).round() as usize;
+    let c: f64 = (0..n - lag)
+        .map(|i| (xs[i] - mean) * (xs[i + lag] - mean))
+        .sum::<f64>()
+        / (n - lag) as f64;
+    let rho = c / var;
+    let tau_hat = -(lag as f64 * dt) / rho.ln();
+    assert!(
+        (tau_hat - tau).abs() < 0.05 * tau,
+        "τ estimate {tau_hat} vs {tau}"
+    );
+}
+
+/// Runs a quiet twin (no field) with only the random-walk terms and returns the MSD at `lag_s`
+/// from non-overlapping windows of the true centroid.
+fn msd(dist: DisturbanceParams, seconds: f64, lag_s: f64) -> f64 {
+    let mut cfg = quiet_config();
+    cfg.disturbance = dist;
+    let mut twin = Twin::new(cfg).unwrap();
+    let per = twin.frame_period_s();
+    let frames = (seconds / per).round() as usize;
+    let lag = (lag_s / per).round() as usize;
+    let mut pos = vec![twin.truth().position_um];
+    for _ in 0..frames {
+        twin.advance_period();
+        pos.push(twin.truth().position_um);
+    }
+    let mut sum = 0.0;
+    let mut cnt = 0;
+    let mut i = 0;
+    while i + lag < pos.len() {
+        let (a, b) = (pos[i], pos[i + lag]);
+        sum += (b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2);
+        cnt += 1;
+        i += lag;
+    }
+    sum / cnt as f64
+}
+
+fn only_walk(brownian: bool, white: f64, scale: f64) -> DisturbanceParams {
+    DisturbanceParams {
+        scale,
+        brownian,
+        drift_sigma_um_s: 0.0,
+        wall_drift_ratio: 0.0,
+        wobble_um: 0.0,
+        gradient_drift: false,
+        white_noise_um_s: white,
+        ..DisturbanceParams::default()
+    }
+}
+
+#[test]
+fn brownian_msd_is_4dt() {
+    // scale 10 → D = 100 · 0.016 · 0.5 = 0.8 µm²/s.
+    let d = only_walk(true, 0.0, 10.0);
+    let d_eff = d.brownian_effective_d_um2_s();
+    assert!((d_eff - 0.8).abs() < 1e-12);
+    // 600 s at lag 0.5 s: 1200 χ²₂ samples → relative s.e. ≈ 2.9 %.
+    let m = msd(d, 600.0, 0.5);
+    assert!(
+        (m - 4.0 * d_eff * 0.5).abs() < 0.12 * 4.0 * d_eff * 0.5,
+        "MSD {m}"
+    );
+}
+
+#[test]
+fn white_velocity_noise_msd() {
+    // σ_w = 1 µm/s (1-s average) → per axis variance σ²·t → 2-D MSD 2σ²t.
+    let d = only_walk(false, 1.0, 1.0);
+    // 400 s at lag 1 s: 400 samples → relative s.e. ≈ 5 %.
+    let m = msd(d, 400.0, 1.0);
+    assert!((m - 2.0).abs() < 0.2 * 2.0, "MSD {m}");
+}
+
+#[test]
+fn follows_a_constant_rotating_field_in_a_straight_line_at_f() {
+    let mut cfg = quiet_config();
+    cfg.actuation = ideal_coils();
+    let heading = 0.4;
+    cfg.start_heading_rad = heading;
+    let mut twin = Twin::new(cfg).unwrap();
+    let f = 6.0;
+    drive(&mut twin, heading, f, 10.0);
+    // Let the coil transient (10 ms) pass.
+    for _ in 0..6 {
+        twin.advance_period();
+        drive(&mut twin, heading, f, 10.0);
+    }
+    let p0 = twin.truth().position_um;
+    let t0 = twin.time_s();
+    let mut bsum = 0.0;
+    let mut n = 0.0;
+    for _ in 0..300 {
+        twin.advance_period();
+        drive(&mut twin, heading, f, 10.0);
+        let t = twin.truth();
+        bsum += (t.field_mt[0].powi(2) + t.field_mt[1].powi(2) + t.field_mt[2].powi(2)).sqrt();
+        n += 1.0;
+        assert!(
+            (t.field_rotation_hz - f).abs() < 0.01 * f,
+            "{}",
+            t.field_rotation_hz
+        );
+        assert!(
+            wrap_angle(t.heading_rad - heading).abs() < 1e-6,
+            "{}",
+            t.heading_rad
+        );
+    }
+    let p1 = twin.truth().position_um;
+    let dt = twin.time_s() - t0;
+    let (dx, dy) = (p1[0] - p0[0], p1[1] - p0[1]);
+    let b_mean = bsum / n;
+    // The field at the robot (≈ 100 µm moved off centre) is the commanded 10 mT to < 0.1 %.
+    assert!((b_mean - 10.0).abs() < 0.01, "|B| {b_mean}");
+    let expect = forward_speed_um_s(&RobotParams::default(), f, b_mean);
+    let speed = dx.hypot(dy) / dt;
+    assert!(
+        (speed - expect).abs() < 2e-3 * expect,
+        "{speed} vs {expect}"
+    );
+    // Straight along the commanded heading.
+    let dir = dy.atan2(dx);
+    assert!(wrap_angle(dir - heading).abs() < 1e-5, "direction {dir}");
+}
+
+#[test]
+fn default_coils_without_lag_compensation_lose_field_and_step_out() {
+    // The real field is what the coils make: with the 10 ms lag uncompensated, an 8 Hz field
+    // commanded at 10 mT arrives at ≈ 0.89 × 0.99 × 10 mT, f_so drops below 8 Hz, and the robot
+    // slows by the step-out law. The twin must show it (the robot feels the real field).
+    let mut twin = Twin::new(quiet_config()).unwrap();
+    let c = twin.config().world.center_um();
+    let p = world_um_to_m(twin.truth().body_center_um, c, 0.0);
+    let (w, _) =
+        rotating_field_waveform(twin.coil_system(), &p, 0.0, 0.0, 8.0, 10.0, 0.0, 0.0).unwrap();
+    twin.command_waveform(&w).unwrap();
+    for _ in 0..10 {
+        twin.advance_period();
+    }
+    let mut bsum = 0.0;
+    let x0 = twin.truth().position_um[0];
+    let t0 = twin.time_s();
+    for _ in 0..150 {
+        twin.advance_period();
+        let b = twin.truth().field_mt;
+        bsum += (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
+    }
+    let b_mean = bsum / 150.0;
+    let lag_gain = 1.0 / (1.0 + (TAU * 8.0 * 0.01f64).powi(2)).sqrt();
+    assert!(
+        b_mean < 10.0 * lag_gain * 1.005 && b_mean > 10.0 * lag_gain * 0.95,
+        "{b_mean}"
+    );
+    let speed = (twin.truth().position_um[0] - x0) / (twin.time_s() - t0);
+    let r = RobotParams::default();
+    // Within 3 % of the model at the mean real field (the field is not perfectly circular).
+    let expect = forward_speed_um_s(&r, 8.0, b_mean);
+    assert!(
+        (speed - expect).abs() < 0.03 * expect,
+        "{speed} vs {expect}"
+    );
+    assert!(speed < 0.9 * forward_speed_um_s(&r, 8.0, 10.0));
+}
+
+#[test]
+fn heading_turns_at_the_bounded_yaw_rate() {
+    let mut cfg = quiet_config();
+    cfg.actuation = ideal_coils();
+    let mut twin = Twin::new(cfg).unwrap();
+    drive(&mut twin, PI / 2.0 * 0.9, 6.0, 10.0);
+    let h0 = twin.truth().heading_rad;
+    let t0 = twin.time_s();
+    for _ in 0..15 {
+        twin.advance_period();
+        drive(&mut twin, PI / 2.0 * 0.9, 6.0, 10.0);
+    }
+    let dh = twin.truth().heading_rad - h0;
+    let dt = twin.time_s() - t0;
+    // Far from the target the lag asks for ≫ 1 rad/s: the bound holds it at exactly 1 rad/s
+    // (less the first coil-transient millisecond).
+    assert!(dh <= 1.0 * dt + 1e-9, "{dh} in {dt}");
+    assert!(dh > 0.97 * dt, "{dh} in {dt}");
+    for _ in 0..120 {
+        twin.advance_period();
+        drive(&mut twin, PI / 2.0 * 0.9, 6.0, 10.0);
+    }
+    assert!((twin.truth().heading_rad - PI / 2.0 * 0.9).abs() < 1e-6);
+}
+
+#[test]
+fn collision_with_a_wall_ahead_is_detected_at_the_right_place() {
+    let mut cfg = quiet_config();
+    cfg.actuation = ideal_coils();
+    let wall_x = 980.0;
+    cfg.world = World {
+        obstacles: vec![Shape::Rect {
+            min: [wall_x, 500.0],
+            max: [wall_x + 50.0, 800.0],
+        }],
+        ..World::default()
+    };
+    let mut twin = Twin::new(cfg).unwrap();
+    drive(&mut twin, 0.0, 8.0, 10.0);
+    let mut hit_at = None;
+    for _ in 0..600 {
+        twin.advance_period();
+        let t = twin.truth();
+        let gap = wall_x - (t.position_um[0] + 37.5);
+        if t.collision {
+            hit_at = Some(t.position_um[0]);
+            assert!(gap <= 0.0 && t.clearance_um <= 0.0);
+            break;
+        }
+        assert!(
+            (t.clearance_um - gap).abs() < 1e-6,
+            "{} vs {gap}",
+            t.clearance_um
+        );
+    }
+    let x = hit_at.expect("the robot reaches the wall");
+    // Detected within one frame's travel (< 1 µm) of first contact.
+    assert!(x + 37.5 - wall_x < 1.0, "hit at {x}");
+}
+
+#[test]
+fn walls_keep_the_robot_inside() {
+    let mut cfg = quiet_config();
+    cfg.actuation = ideal_coils();
+    cfg.start = [1700.0, 660.0];
+    let mut twin = Twin::new(cfg).unwrap();
+    drive(&mut twin, 0.0, 8.0, 10.0);
+    for _ in 0..200 {
+        twin.advance_period();
+    }
+    let t = twin.truth();
+    let w = twin.config().world.width_um;
+    assert!(
+        (t.position_um[0] - (w - 37.5)).abs() < 1e-6,
+        "{:?}",
+        t.position_um
+    );
+    assert!(t.wall_clearance_um.abs() < 1e-6);
+}
+
+#[test]
+fn ideal_frames_are_one_frame_late() {
+    let mut cfg = quiet_config();
+    cfg.actuation = ideal_coils();
+    let mut twin = Twin::new(cfg).unwrap();
+    drive(&mut twin, 0.0, 8.0, 10.0);
+    let mut prev = twin.truth();
+    for _ in 0..20 {
+        let f = twin.next_frame().unwrap();
+        match f.content {
+            FrameContent::Pose(p) => {
+                assert_eq!(f.t_s, prev.t_s);
+                assert_eq!([p.x_um, p.y_um], prev.position_um);
+                assert_eq!(p.heading_rad, prev.heading_rad);
+            }
+            _ => panic!("ideal sensor gives poses"),
+        }
+        prev = twin.truth();
+    }
+    assert!(twin.time_s() > prev.t_s - 1e-12 && (twin.time_s() - 20.0 / 30.0).abs() < 1e-9);
+}
+
+fn run_frames(seed: u64, frames: usize) -> (Vec<Vec<u8>>, Vec<[f64; 2]>) {
+    let cfg = TwinConfig {
+        seed,
+        start: [880.0, 660.0],
+        world: World {
+            obstacles: vec![Shape::Circle {
+                center: [1000.0, 700.0],
+                radius: 40.0,
+            }],
+            ..World::default()
+        },
+        ..TwinConfig::default()
+    };
+    let mut twin = Twin::new(cfg).unwrap();
+    drive(&mut twin, 0.2, 8.0, 10.0);
+    let mut imgs = Vec::new();
+    let mut pos = Vec::new();
+    for i in 0..frames {
+        if i == 5 {
+            twin.command(&[0.5; COIL_COUNT]).unwrap();
+        }
+        let f = twin.next_frame().unwrap();
+        if let FrameContent::Image(im) = f.content {
+            imgs.push(im.window.into_raw());
+        }
+        pos.push(twin.truth().position_um);
+    }
+    (imgs, pos)
+}
+
+#[test]
+fn same_seed_same_run_bit_for_bit() {
+    let a = run_frames(7, 12);
+    let b = run_frames(7, 12);
+    assert_eq!(a.0, b.0);
+    assert_eq!(
+        a.1.iter().map(|p| p.map(f64::to_bits)).collect::<Vec<_>>(),
+        b.1.iter().map(|p| p.map(f64::to_bits)).collect::<Vec<_>>()
+    );
+    let c = run_frames(8, 12);
+    assert_ne!(a.1, c.1);
+}
+
+#[test]
+fn bad_configuration_is_named() {
+    let mut cfg = TwinConfig::default();
+    cfg.robot.max_yaw_rate_rad_s = -1.0;
+    let e = Twin::new(cfg).unwrap_err().to_string();
+    assert!(e.contains("robot.max_yaw_rate_rad_s"), "{e}");
+    let cfg = TwinConfig {
+        start: [5.0, 5.0],
+        ..TwinConfig::default()
+    };
+    let e = Twin::new(cfg).unwrap_err().to_string();
+    assert!(e.contains("task.start"), "{e}");
+    let mut cfg = TwinConfig::default();
+    cfg.camera.fps = f64::NAN;
+    assert!(
+        Twin::new(cfg)
+            .unwrap_err()
+            .to_string()
+            .contains("camera.fps")
+    );
+    let mut twin = Twin::new(TwinConfig::default()).unwrap();
+    assert!(twin.command(&[0.0; 3]).is_err());
+    assert!(twin.command(&[f64::NAN; 8]).is_err());
+}
