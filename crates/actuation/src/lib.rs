@@ -24,8 +24,8 @@
 //!   ([`hysteresis`]).
 //!
 //! # Modelling assumptions (all of them)
-//! 1. **Layout** [assume, after ETH's OctoMag; Table I fits it: a = 2R, c ≈ 2R·cos 45°,
-//!    r = b/√2]: coils 1–4 in the dish plane at azimuths 0°, 90°, 180°, 270° (+x, +y, −x, −y),
+//! 1. **Layout** \[assume, after ETH's OctoMag; Table I fits it: a = 2R, c ≈ 2R·cos 45°,
+//!    r = b/√2\]: coils 1–4 in the dish plane at azimuths 0°, 90°, 180°, 270° (+x, +y, −x, −y),
 //!    axes horizontal through the centre, pole faces at R = 73.5 mm; coils 5–8 above the dish
 //!    at azimuths 45°, 135°, 225°, 315°, axes through the centre tilted 45° down, pole faces at
 //!    horizontal radius b = 52.5 mm and height 52.5 mm. Table I's d = 42 mm is not used.
@@ -36,7 +36,7 @@
 //!    core shapes the near field; 74–94 mm away over a 15 mm dish, the dipole term dominates
 //!    and the model is accurate to a few per cent, which calibration absorbs at the centre.
 //! 3. **Calibration**: every coil's moment is set so that 1 A gives `mt_per_a` = 1.5 mT at the
-//!    centre [assume; a published 8-coil system gives 2.07 mT/A at 65 mm]. 10 mT in plane then
+//!    centre \[assume; a published 8-coil system gives 2.07 mT/A at 65 mm\]. 10 mT in plane then
 //!    needs ≈ 2.2 A per coil.
 //! 4. **Gradient and force**: the dipole gradient G = ∂B_i/∂x_j is exact for the model;
 //!    the force on a moment m is F = ∇(m·B) = Gᵀm (m treated as fixed — a hard or saturated
@@ -53,10 +53,10 @@
 //!    enabled coils' M·Mᵀ has eigenvalue ratio < 1e-10 it errors instead of returning huge
 //!    currents.
 //! 7. **Coil dynamics** (twin): per coil, a supply clipping set-points to ±I_max; a first-order
-//!    lag τ = L/R = 10 ms [assume] (at 10 Hz: amplitude 0.85, phase lag 32°); a slew limit of
-//!    0.5 A/ms [assume: 10 V of headroom on L = 20 mH]; core saturation I_s = a·erf(b·I),
+//!    lag τ = L/R = 10 ms \[assume\] (at 10 Hz: amplitude 0.85, phase lag 32°); a slew limit of
+//!    0.5 A/ms \[assume: 10 V of headroom on L = 20 mH\]; core saturation I_s = a·erf(b·I),
 //!    a = 2·I_max, a·b = √π/2 (gain 1 at 0, I_s(I_max) ≈ 0.938·I_max); play-operator
-//!    hysteresis of full width 0.03·I_max on the saturated current [assume], rate-independent.
+//!    hysteresis of full width 0.03·I_max on the saturated current \[assume\], rate-independent.
 //!    Coils are independent (no mutual inductance). Integrated exactly per ≤ 1 ms sub-step with
 //!    the set-point held (zero-order hold).
 //! 8. **Failed coils**: an open circuit — zero current, no field — known to the allocator,

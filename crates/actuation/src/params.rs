@@ -12,16 +12,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ActuationParams {
-    /// Amplitude of the rotating field (eq. 23), mT. Default 10 [assume].
+    /// Amplitude of the rotating field (eq. 23), mT. Default 10 \[assume\].
     pub field_mt: f64,
-    /// Field per ampere of each coil at the workspace centre, mT/A. Default 1.5 [assume].
+    /// Field per ampere of each coil at the workspace centre, mT/A. Default 1.5 \[assume\].
     pub mt_per_a: f64,
     /// Current limit of every coil's supply, A (set-points are clipped to ±this). Default 5.
     pub max_current_a: f64,
     /// Time constant τ = L/R of each coil's first-order current lag, ms. Default 10.
     /// 0 means the current follows its set-point instantly (the slew limit still applies).
     pub coil_tau_ms: f64,
-    /// Maximum rate of change of a coil current, A/ms. Default 0.5 [assume]: a supply with
+    /// Maximum rate of change of a coil current, A/ms. Default 0.5 \[assume\]: a supply with
     /// 10 V of voltage headroom above the I·R drop on a coil of L = 20 mH (τ = L/R = 10 ms with
     /// R = 2 Ω) slews at V/L = 500 A/s. It never binds on the nominal rotating field
     /// (5 A at 10 Hz needs at most 2π·10·5 A/s = 0.31 A/ms) but limits large reversals.
@@ -43,7 +43,7 @@ pub struct ActuationParams {
     pub tilted_face_radius_mm: f64,
     /// Downward tilt of the axes of coils 5–8, deg (45).
     pub tilt_deg: f64,
-    /// Distance δ from a pole face back to the coil's equivalent point dipole, mm (20) [assume].
+    /// Distance δ from a pole face back to the coil's equivalent point dipole, mm (20) \[assume\].
     pub dipole_setback_mm: f64,
 }
 
