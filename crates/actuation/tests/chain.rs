@@ -65,7 +65,7 @@ fn linear_chain_matches_first_order_theory() {
     // Zero-order hold adds half a step of delay: lag = atan(ωτ) + ω·h/2.
     let expect_lag = wt.atan() + TAU * 8.0 * 0.5e-3;
     assert!(
-        (lo - gain * 10.0).abs() < 0.01 && (hi - gain * 10.0).abs() < 0.01,
+        (lo - gain * 10.0).abs() < 0.005 && (hi - gain * 10.0).abs() < 0.005,
         "|B| in [{lo}, {hi}], theory {}",
         gain * 10.0
     );
