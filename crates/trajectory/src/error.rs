@@ -44,9 +44,10 @@ pub enum TrajectoryError {
         /// Inflation radius minus tolerance, µm.
         required_um: f64,
     },
-    /// The global planner found no path (or failed).
+    /// The global planner (JPS on the inflated grid) failed: endpoint blocked or out of bounds
+    /// (bad input), or no path (the task failed).
     #[error("global path: {0}")]
-    NoPath(String),
+    Global(helinav_planning::PlanError),
     /// No safe box could be grown along the path near `at`.
     #[error(
         "no safe corridor near {at:?} µm: the path passes {clearance_um:.3} µm from an obstacle, \

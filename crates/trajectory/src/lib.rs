@@ -6,6 +6,7 @@
 
 pub mod corridor;
 pub mod error;
+pub mod global;
 pub mod grid_view;
 pub mod obstacles;
 pub mod planner;
@@ -20,6 +21,7 @@ pub mod verify;
 
 pub use corridor::{Corridor, build_corridor};
 pub use error::TrajectoryError;
+pub use global::{global_path, plan_trajectory};
 pub use grid_view::{CellGrid, GridView};
 pub use obstacles::ObstacleIndex;
 pub use planner::{PlanReport, PlannedTrajectory, TrajectoryPlanner};

@@ -1,8 +1,11 @@
 //! Dense verification of a trajectory in continuous world coordinates.
 //!
 //! Each segment is sampled so that consecutive samples are at most `step_um` (≤ 1 µm) of travel
-//! apart (checked on the samples themselves; the sampling is refined until it holds). At every
-//! sample:
+//! apart (checked on the samples themselves; the sampling is refined until it holds) and at most
+//! Δt = √(8·ε/a_max) apart in time, ε = [`BETWEEN_SAMPLES_UM`] = 1 nm: with |a| ≤ a_max a
+//! coordinate cannot move more than a_max·Δt²/8 = ε beyond the larger of two neighbouring
+//! samples, so the whole curve, not only the samples, is within ε of what the samples show. At
+//! every sample:
 //! - the position lies in the segment's box (tolerance 1 pm, float rounding);
 //! - |v| ≤ v_max and |a| ≤ a_max (relative tolerance 1e-6);
 //! - the clearance to the true obstacle geometry (blocked cells as squares, shapes) is at least
@@ -71,6 +74,8 @@ impl VerifyReport {
 }
 
 const BOX_TOL_UM: f64 = 1e-6;
+/// Largest excursion of the curve between two verification samples, µm (sets the time step).
+pub const BETWEEN_SAMPLES_UM: f64 = 1e-3;
 const LIMIT_REL_TOL: f64 = 1e-6;
 
 /// Verifies `traj` (segment k in `boxes[k]`) against the obstacles, limits and required
@@ -97,7 +102,10 @@ pub fn verify(
         for i in 0..=64 {
             vmax = vmax.max(seg.eval(seg.t0 + t_len * i as f64 / 64.0).speed());
         }
-        let mut n = ((t_len * vmax * 1.25 / step).ceil() as usize).max(8);
+        let dt_max = (8.0 * BETWEEN_SAMPLES_UM / limits.accel_um_s2).sqrt();
+        let mut n = ((t_len * vmax * 1.25 / step).ceil() as usize)
+            .max((t_len / dt_max).ceil() as usize)
+            .max(8);
         let bx = boxes[k];
         let mut runs: Vec<Violation> = Vec::new();
         for _attempt in 0..6 {

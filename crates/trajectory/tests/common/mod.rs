@@ -47,6 +47,35 @@ pub fn clearance(squares: &[SafeBox], p: [f64; 2]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Brute-force distance from box `b` to the blocked cells of `g` within `reach` µm of it
+/// (`reach` when none is nearer).
+pub fn window_distance<G: GridView>(g: &G, b: &SafeBox, reach: f64) -> f64 {
+    let s = g.cell_um();
+    let h = g.height() as f64;
+    let c0 = ((b.x_min - reach) / s).floor().max(0.0) as u32;
+    let c1 = (((b.x_max + reach) / s).floor() as i64).min(g.width() as i64 - 1);
+    let r0 = ((h - (b.y_max + reach) / s).floor()).max(0.0) as u32;
+    let r1 = ((h - (b.y_min - reach) / s).floor() as i64).min(g.height() as i64 - 1);
+    let mut d = reach;
+    if c1 < 0 || r1 < 0 {
+        return d;
+    }
+    for r in r0..=r1 as u32 {
+        for c in c0..=c1 as u32 {
+            if g.is_blocked(c, r) {
+                let q = SafeBox {
+                    x_min: c as f64 * s,
+                    x_max: (c + 1) as f64 * s,
+                    y_min: (h - 1.0 - r as f64) * s,
+                    y_max: (h - r as f64) * s,
+                };
+                d = d.min(box_box(b, &q));
+            }
+        }
+    }
+    d
+}
+
 /// Centre-to-centre inflation (as an EDT-based inflation does): a cell is blocked when its
 /// centre is within `radius` of a blocked cell's centre.
 pub fn inflate_centres(g: &CellGrid, radius: f64) -> CellGrid {
@@ -140,14 +169,42 @@ pub fn grid_path(g: &CellGrid, start: (u32, u32), goal: (u32, u32)) -> Option<Ve
 /// their boxes, within limits, clear of the squares by `required`; joints continuous to 1e-6;
 /// rest at both ends; consecutive boxes overlapping; every box clear by its own clearance.
 pub fn check_plan(plan: &PlannedTrajectory, squares: &[SafeBox], required: f64) {
+    check_plan_with(
+        plan,
+        &|p| clearance(squares, p),
+        &|b| {
+            squares
+                .iter()
+                .map(|q| box_box(b, q))
+                .fold(f64::INFINITY, f64::min)
+        },
+        required,
+    );
+}
+
+/// [`check_plan`] on a grid, with windowed brute-force distances.
+pub fn check_plan_grid<G: GridView>(plan: &PlannedTrajectory, g: &G, required: f64) {
+    let reach = required + 2.0 * g.cell_um();
+    check_plan_with(
+        plan,
+        &|p| window_distance(g, &SafeBox::point(p), reach),
+        &|b| window_distance(g, b, reach),
+        required,
+    );
+}
+
+/// The checks of [`check_plan`] with given point and box clearance functions.
+pub fn check_plan_with(
+    plan: &PlannedTrajectory,
+    point_clear: &dyn Fn([f64; 2]) -> f64,
+    box_clear: &dyn Fn(&SafeBox) -> f64,
+    required: f64,
+) {
     let tr = &plan.trajectory;
     assert!(plan.report.verification.passed());
     assert_eq!(plan.boxes.len(), tr.segments.len());
     for (k, b) in plan.boxes.iter().enumerate() {
-        let near = squares
-            .iter()
-            .map(|q| box_box(b, q))
-            .fold(f64::INFINITY, f64::min);
+        let near = box_clear(b);
         assert!(
             near >= plan.box_clearance_um[k] - 1e-6,
             "box {k} {b:?} only {near} from an obstacle"
@@ -185,7 +242,7 @@ pub fn check_plan(plan: &PlannedTrajectory, squares: &[SafeBox], required: f64) 
             let t = seg.t0 + seg.duration() * i as f64 / n as f64;
             let st = seg.eval(t);
             assert!(
-                plan.boxes[k].contains(st.p, 1e-6),
+                plan.boxes[k].contains(st.p, 1e-3),
                 "segment {k} leaves its box at t = {t}"
             );
             assert!(
@@ -198,9 +255,9 @@ pub fn check_plan(plan: &PlannedTrajectory, squares: &[SafeBox], required: f64) 
                 "accel {} at t = {t}",
                 st.accel()
             );
-            let cl = clearance(squares, st.p);
+            let cl = point_clear(st.p);
             assert!(
-                cl >= required - 1e-9,
+                cl >= required - 1e-3,
                 "clearance {cl} < {required} at t = {t}, p = {:?}",
                 st.p
             );

@@ -1,0 +1,107 @@
+//! The whole plan on an occupancy grid: JPS on the inflated grid → corridors → QP →
+//! verification, and the adapter that lets `helinav_planning::OccupancyGrid` serve as a
+//! [`GridView`].
+
+use crate::error::TrajectoryError;
+use crate::grid_view::GridView;
+use crate::planner::{PlannedTrajectory, TrajectoryPlanner};
+use crate::settings::TrajectorySettings;
+use crate::trajectory::State;
+use helinav_core::{Shape, Vec2};
+use helinav_planning::{OccupancyGrid, jps};
+
+impl GridView for OccupancyGrid {
+    fn width(&self) -> u32 {
+        self.width
+    }
+    fn height(&self) -> u32 {
+        self.height
+    }
+    fn cell_um(&self) -> f64 {
+        self.cell_um
+    }
+    fn is_blocked(&self, c: u32, r: u32) -> bool {
+        OccupancyGrid::is_blocked(self, c, r)
+    }
+}
+
+/// The global path in world µm: JPS on `inflated` from the cell holding `start_um` to the cell
+/// holding `goal_um`, its turning points as cell centres, with the exact start and goal as
+/// first and last points.
+pub fn global_path(
+    inflated: &OccupancyGrid,
+    start_um: Vec2,
+    goal_um: Vec2,
+) -> Result<Vec<Vec2>, TrajectoryError> {
+    let mut cells = [(0u32, 0u32); 2];
+    for (k, (what, p)) in [("start", start_um), ("goal", goal_um)]
+        .into_iter()
+        .enumerate()
+    {
+        cells[k] = inflated
+            .cell_of_world(p)
+            .ok_or(TrajectoryError::OutsideMap {
+                what,
+                point: p,
+                width_um: inflated.width_um(),
+                height_um: inflated.height_um(),
+            })?;
+    }
+    let gp = jps(inflated, cells[0], cells[1]).map_err(TrajectoryError::Global)?;
+    let mut pts = vec![start_um];
+    let n = gp.waypoints.len();
+    for &(c, r) in gp.waypoints.iter().take(n.saturating_sub(1)).skip(1) {
+        pts.push(inflated.cell_center_world(c, r));
+    }
+    pts.push(goal_um);
+    Ok(pts)
+}
+
+/// Plans a verified rest-to-rest trajectory from `start_um` to `goal_um` (world µm).
+///
+/// `grid` is the un-inflated map (the true obstacles, as squares), `inflated` the same map
+/// inflated by `settings.inflation_radius_um` (the JPS search space), `shapes` any true obstacle
+/// shapes (already rasterised into `grid`; checked exactly as well). Builds the obstacle index
+/// each call: for repeated plans on one map keep a [`TrajectoryPlanner`] and call
+/// [`TrajectoryPlanner::plan_on`].
+pub fn plan_trajectory(
+    grid: &OccupancyGrid,
+    inflated: &OccupancyGrid,
+    shapes: &[Shape],
+    start_um: Vec2,
+    goal_um: Vec2,
+    settings: &TrajectorySettings,
+) -> Result<PlannedTrajectory, TrajectoryError> {
+    TrajectoryPlanner::new(grid, shapes, settings.clone())?.plan_on(
+        inflated,
+        State::rest(start_um),
+        goal_um,
+    )
+}
+
+impl TrajectoryPlanner {
+    /// JPS on `inflated` from `start.p` to `goal_um`, then the corridor, QP and verification.
+    /// `start` may be a moving state (replanning mid-course).
+    pub fn plan_on(
+        &self,
+        inflated: &OccupancyGrid,
+        start: State,
+        goal_um: Vec2,
+    ) -> Result<PlannedTrajectory, TrajectoryError> {
+        let fin = |v: Vec2| v[0].is_finite() && v[1].is_finite();
+        if !fin(start.p) || !fin(goal_um) {
+            return Err(TrajectoryError::BadInput(
+                "start or goal is not a finite point".into(),
+            ));
+        }
+        if (inflated.cell_um - self.index().cell_um()).abs() > 1e-12 * inflated.cell_um {
+            return Err(TrajectoryError::BadInput(format!(
+                "inflated grid has {} µm cells, the map {} µm",
+                inflated.cell_um,
+                self.index().cell_um()
+            )));
+        }
+        let path = global_path(inflated, start.p, goal_um)?;
+        self.plan_path_from(start, &path)
+    }
+}

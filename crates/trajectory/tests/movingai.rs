@@ -1,0 +1,99 @@
+//! The shipped Moving AI maps, at a cell larger than the robot (150 µm) and a small one (5 µm):
+//! JPS on the inflated grid (helinav-planning) → corridors → QP; every plan passes the
+//! independent verification of `common::check_plan_grid`.
+
+mod common;
+use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
+use helinav_trajectory::{TrajectoryError, TrajectoryPlanner, TrajectorySettings};
+
+const DATA: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../../shared/data/movingai/"
+);
+
+/// Plans up to `count` scenarios of `name` whose optimal length lies in `len` cells, at
+/// `cell_um`; returns (planned, tried, segments seen).
+fn run(name: &str, cell_um: f64, len: (f64, f64), count: usize) -> (usize, usize, usize) {
+    let grid = read_movingai_map(format!("{DATA}{name}.map"), cell_um).unwrap();
+    let scen = read_movingai_scen(format!("{DATA}{name}.map.scen")).unwrap();
+    let settings = TrajectorySettings::default();
+    let inflated = inflate(&grid, settings.inflation_radius_um);
+    let planner = TrajectoryPlanner::new(&grid, &[], settings.clone()).unwrap();
+    let required = settings.required_clearance_um();
+    let (mut ok, mut tried, mut segs) = (0, 0, 0);
+    for sc in scen
+        .iter()
+        .filter(|s| s.optimal_length >= len.0 && s.optimal_length <= len.1)
+    {
+        if tried == count {
+            break;
+        }
+        let (sc_, sr) = sc.start;
+        let (gc, gr) = sc.goal;
+        if inflated.is_blocked(sc_, sr) || inflated.is_blocked(gc, gr) {
+            continue;
+        }
+        let start = inflated.cell_center_world(sc_, sr);
+        let goal = inflated.cell_center_world(gc, gr);
+        tried += 1;
+        match planner.plan_on(&inflated, helinav_trajectory::State::rest(start), goal) {
+            Ok(plan) => {
+                common::check_plan_grid(&plan, &grid, required);
+                segs += plan.boxes.len();
+                ok += 1;
+            }
+            Err(TrajectoryError::TooClose { clearance_um, .. }) => {
+                eprintln!(
+                    "{name} scenario {}: endpoint too close ({clearance_um:.2} µm)",
+                    sc.index
+                );
+                // Centre-based inflation: a free cell centre may lie within r − s/√2.
+                assert!(clearance_um < required);
+            }
+            Err(TrajectoryError::CorridorBlocked {
+                clearance_um, at, ..
+            }) => {
+                eprintln!(
+                    "{name} scenario {}: corridor blocked at {at:?} ({clearance_um:.2} µm)",
+                    sc.index
+                );
+                assert!(
+                    clearance_um < settings.inflation_radius_um + cell_um,
+                    "{name} blocked at {at:?}"
+                );
+            }
+            Err(TrajectoryError::Global(_)) => tried -= 1, // disconnected after inflation
+            Err(e) => panic!("{name} scenario {}: {e}", sc.index),
+        }
+    }
+    eprintln!("{name} @ {cell_um} µm: {ok}/{tried} planned and verified, {segs} segments");
+    (ok, tried, segs)
+}
+
+#[test]
+fn coarse_cells_150um() {
+    for (name, n) in [
+        ("arena", 6),
+        ("den520d", 4),
+        ("32room_000", 3),
+        ("random512-10-0", 3),
+        ("maze512-32-0", 2),
+    ] {
+        let (ok, tried, _) = run(name, 150.0, (10.0, 400.0), n);
+        assert!(tried > 0 && ok == tried, "{name}: {ok}/{tried}");
+    }
+}
+
+#[test]
+fn small_cells_5um() {
+    for (name, n) in [
+        ("den520d", 4),
+        ("AR0011SR", 4),
+        ("maze512-32-0", 3),
+        ("Berlin_0_256", 3),
+        ("Boston_0_512", 3),
+    ] {
+        let (ok, tried, _) = run(name, 5.0, (20.0, 400.0), n);
+        assert!(tried > 0 && ok * 4 >= tried * 3, "{name}: {ok}/{tried}");
+    }
+}
