@@ -49,7 +49,7 @@
 //!    coils, scaled uniformly when any |I_k| would exceed `max_current_a`, which keeps the
 //!    field's direction and reduces its magnitude (reported). It inverts the linear model: it
 //!    does not compensate lag, saturation or hysteresis (a controller may pre-compensate
-//!    saturation with [`saturation::Saturation::inverse`]). It is rank-checked: when the
+//!    saturation with [`saturation::Saturation::precompensate`]). It is rank-checked: when the
 //!    enabled coils' M·Mᵀ has eigenvalue ratio < 1e-10 it errors instead of returning huge
 //!    currents.
 //! 7. **Coil dynamics** (twin): per coil, a supply clipping set-points to ±I_max; a first-order

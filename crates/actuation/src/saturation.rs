@@ -3,6 +3,7 @@
 //! is 1 and I_eff → ±a for large |I|. At the current limit I_eff(I_max) = 2·erf(√π/4)·I_max
 //! ≈ 0.938·I_max: a full-current coil gives 6 % less field than the linear model.
 
+use crate::COIL_COUNT;
 use crate::erf::{erf, erf_inv};
 
 /// The saturation curve I_eff = a·erf(b·I).
@@ -44,5 +45,24 @@ impl Saturation {
             return f64::NAN;
         }
         erf_inv(y) / self.b
+    }
+
+    /// Coil set-points that make the effective currents `effective_a` despite saturation
+    /// (I = [`Self::inverse`] of each), clipped to ±`max_current_a`: an effective current
+    /// beyond `apply(max_current_a)` (≈ 0.938·I_max) is out of reach and gets the limit.
+    /// Lag and hysteresis are not compensated.
+    pub fn precompensate(
+        &self,
+        effective_a: &[f64; COIL_COUNT],
+        max_current_a: f64,
+    ) -> [f64; COIL_COUNT] {
+        effective_a.map(|e| {
+            let reach = self.apply(max_current_a);
+            if e.abs() >= reach {
+                max_current_a.copysign(e)
+            } else {
+                self.inverse(e).clamp(-max_current_a, max_current_a)
+            }
+        })
     }
 }

@@ -317,3 +317,35 @@ fn bad_steps_and_set_points_are_errors_and_leave_the_state() {
     ));
     assert_eq!(bank, before);
 }
+
+#[test]
+fn saturation_precompensation_restores_the_effective_currents() {
+    // No lag, no hysteresis: the bank applies only the saturation curve.
+    let mut bank = CoilBank::new(&params(0.0, 1e6, true, 0.0)).unwrap();
+    let sat = Saturation::for_max_current(5.0);
+    let want = [2.2, -2.2, 4.6, -1.0, 0.0, 0.3, -4.6, 3.9];
+    let set = sat.precompensate(&want, 5.0);
+    let eff = bank.step(&set, 1e-3).unwrap();
+    for k in 0..8 {
+        assert!(
+            (eff[k] - want[k]).abs() < 1e-12,
+            "coil {}: {} vs {}",
+            k + 1,
+            eff[k],
+            want[k]
+        );
+        assert!(
+            set[k].abs() >= want[k].abs(),
+            "saturation needs more current, never less"
+        );
+    }
+    // Without compensation 2.2 A gives 1.3 % less.
+    let raw = CoilBank::new(&params(0.0, 1e6, true, 0.0))
+        .unwrap()
+        .step(&[2.2; 8], 1e-3)
+        .unwrap()[0];
+    assert!((raw / 2.2 - 1.0 + 0.0127).abs() < 5e-4, "{}", raw / 2.2);
+    // Out of reach: clipped to the limit.
+    let far = sat.precompensate(&[6.0, -4.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 5.0);
+    assert_eq!((far[0], far[1]), (5.0, -5.0));
+}
