@@ -181,7 +181,16 @@ pub fn step_out_hz(p: &RobotParams, field_mt: f64) -> f64 {
     if !(field_mt.is_finite() && field_mt > 0.0) {
         return 0.0;
     }
-    p.step_out_hz * (field_mt / p.step_out_field_mt).powf(p.step_out_exponent)
+    let x = field_mt / p.step_out_field_mt;
+    // Integer exponents (the physical cases 1 and 2) without a pow call.
+    let xn = if p.step_out_exponent == 2.0 {
+        x * x
+    } else if p.step_out_exponent == 1.0 {
+        x
+    } else {
+        x.powf(p.step_out_exponent)
+    };
+    p.step_out_hz * xn
 }
 
 /// Wobble angle ψ(f) for step-out frequency `step_out_hz`, rad (see the module docs).
@@ -208,9 +217,13 @@ pub fn wobble_angle_rad(p: &RobotParams, f_hz: f64) -> f64 {
 /// Speed along the body axis F(f, α) = κ·Ω(f)·cos ψ(f) (eq. 1), µm/s, at field magnitude
 /// `field_mt`. Signed like f.
 pub fn axial_speed_um_s(p: &RobotParams, f_hz: f64, field_mt: f64) -> f64 {
-    let fso = step_out_hz(p, field_mt);
-    let omega = rotation_rate_hz(f_hz, fso);
-    p.advance_per_rev_um * omega * wobble_angle_for_step_out_rad(p, f_hz, fso).cos()
+    axial_speed_for_step_out_um_s(p, f_hz, step_out_hz(p, field_mt))
+}
+
+/// [`axial_speed_um_s`] for a known step-out frequency `step_out_hz` (Hz), µm/s.
+pub fn axial_speed_for_step_out_um_s(p: &RobotParams, f_hz: f64, step_out_hz: f64) -> f64 {
+    let omega = rotation_rate_hz(f_hz, step_out_hz);
+    p.advance_per_rev_um * omega * wobble_angle_for_step_out_rad(p, f_hz, step_out_hz).cos()
 }
 
 /// In-plane forward speed g = F(f, α)·cos α (eq. 1), µm/s, for a field of `field_mt` rotating
@@ -354,6 +367,16 @@ mod tests {
         let p = RobotParams::default();
         assert!((step_out_hz(&p, 10.0) - 10.0).abs() < 1e-12);
         assert!((step_out_hz(&p, 5.0) - 2.5).abs() < 1e-12);
+        let hard = RobotParams {
+            step_out_exponent: 1.0,
+            ..p
+        };
+        assert!((step_out_hz(&hard, 5.0) - 5.0).abs() < 1e-12);
+        let odd = RobotParams {
+            step_out_exponent: 1.5,
+            ..p
+        };
+        assert!((step_out_hz(&odd, 40.0) - 80.0).abs() < 1e-9);
         assert_eq!(step_out_hz(&p, 0.0), 0.0);
         assert_eq!(step_out_hz(&p, f64::NAN), 0.0);
     }

@@ -12,9 +12,18 @@ use helinav_twin::{CameraParams, SensorKind, Twin, TwinConfig, World, rotating_f
 use std::f64::consts::TAU;
 use std::time::Instant;
 
+/// CPU time of the calling thread, s (Linux `/proc/thread-self/schedstat`, ns on CPU); `None`
+/// elsewhere. The machine is shared, so CPU time is the fairer measure of the twin's cost.
+fn thread_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 /// Runs `seconds` of simulated time; returns (speed-up over the whole loop, speed-up of the
-/// twin's own calls (`command_waveform` + `next_frame`) only, mean window pixels).
-fn run(sensor: SensorKind, seconds: f64) -> (f64, f64, usize) {
+/// twin's own calls (`command_waveform` + `next_frame`) only, speed-up per CPU second of the
+/// whole loop, mean window pixels).
+fn run(sensor: SensorKind, seconds: f64) -> (f64, f64, f64, usize) {
     let cfg = TwinConfig {
         camera: CameraParams {
             sensor,
@@ -48,6 +57,7 @@ fn run(sensor: SensorKind, seconds: f64) -> (f64, f64, usize) {
     let per = twin.frame_period_s();
     let mut pixels = 0usize;
     let t0 = Instant::now();
+    let cpu0 = thread_cpu_s();
     let mut in_twin = 0.0;
     for k in 0..frames {
         let t = k as f64 * per;
@@ -67,7 +77,16 @@ fn run(sensor: SensorKind, seconds: f64) -> (f64, f64, usize) {
         }
     }
     let wall = t0.elapsed().as_secs_f64();
-    (seconds / wall, seconds / in_twin, pixels / frames.max(1))
+    let cpu = match (cpu0, thread_cpu_s()) {
+        (Some(a), Some(b)) if b > a => b - a,
+        _ => f64::NAN,
+    };
+    (
+        seconds / wall,
+        seconds / in_twin,
+        seconds / cpu,
+        pixels / frames.max(1),
+    )
 }
 
 fn main() {
@@ -77,17 +96,18 @@ fn main() {
     // Warm-up (page faults, caches).
     run(SensorKind::Ideal, 5.0);
     if only != "vision" {
-        let (all, twin, _) = run(SensorKind::Ideal, secs);
+        let (all, twin, cpu, _) = run(SensorKind::Ideal, secs);
         println!(
             "twin 120 s run, ideal sensor : {twin:8.0}x real time in the twin, {all:8.0}x with the \
-             per-frame field allocation (target >= 2000x)"
+             per-frame field allocation, {cpu:8.0}x per CPU second (target >= 2000x)"
         );
     }
     if only != "ideal" {
-        let (all, twin, px) = run(SensorKind::Vision, secs);
+        let (all, twin, cpu, px) = run(SensorKind::Vision, secs);
         println!(
             "twin 120 s run, vision camera: {twin:8.1}x real time in the twin, {all:8.1}x with the \
-             per-frame field allocation (target >= 50x), mean window {px} px"
+             per-frame field allocation, {cpu:8.1}x per CPU second (target >= 50x), mean window \
+             {px} px"
         );
     }
 }

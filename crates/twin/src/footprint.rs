@@ -249,27 +249,29 @@ pub fn point_in_polygon(p: Vec2, v: &[Vec2]) -> bool {
     inside
 }
 
-/// Eberly's root of the secular equation for the point–ellipse distance.
+/// Eberly's root of the secular equation G(s) = (r0·z0/(s + r0))² + (z1/(s + 1))² − 1 = 0 for
+/// the point–ellipse distance. G is convex and decreasing on (−1, ∞), so Newton's method
+/// started at the lower bracket s0 = z1 − 1 (where G ≥ 0) rises monotonically to the root
+/// without overshooting; the upper bracket s1 caps each step. Converges to machine precision
+/// in a handful of iterations (Eberly's reference bisection needs ≈ 60).
 fn get_root(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
     let n0 = r0 * z0;
-    let mut s0 = z1 - 1.0;
-    let mut s1 = if g < 0.0 { 0.0 } else { n0.hypot(z1) - 1.0 };
-    let mut s = 0.0;
-    for _ in 0..200 {
-        s = 0.5 * (s0 + s1);
-        if s == s0 || s == s1 {
+    let s1 = if g < 0.0 { 0.0 } else { n0.hypot(z1) - 1.0 };
+    // G ≥ 0 wherever either term alone is ≥ 1: s ≤ z1 − 1 or s ≤ n0 − r0.
+    let mut s = (z1 - 1.0).max(n0 - r0).min(s1);
+    for _ in 0..100 {
+        let a = n0 / (s + r0);
+        let b = z1 / (s + 1.0);
+        let gg = a * a + b * b - 1.0;
+        if gg <= 0.0 {
             break;
         }
-        let ratio0 = n0 / (s + r0);
-        let ratio1 = z1 / (s + 1.0);
-        let gg = ratio0 * ratio0 + ratio1 * ratio1 - 1.0;
-        if gg > 0.0 {
-            s0 = s;
-        } else if gg < 0.0 {
-            s1 = s;
-        } else {
+        let dg = -2.0 * (a * a / (s + r0) + b * b / (s + 1.0));
+        let next = (s - gg / dg).min(s1);
+        if next <= s {
             break;
         }
+        s = next;
     }
     s
 }

@@ -325,7 +325,23 @@ fn rasterize(
             b[2] >= wu0 && b[0] <= wu1
         })
         .collect();
-    for row in 0..cov.h {
+    // Rows that any shape (or the map) can touch.
+    let (mut r0, mut r1) = (0usize, cov.h);
+    if map.is_none() {
+        let (mut vlo, mut vhi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for s in &active {
+            let b = s.bbox();
+            vlo = vlo.min(b[1]);
+            vhi = vhi.max(b[3]);
+        }
+        if vlo > vhi {
+            return;
+        }
+        let lo = ((vlo + 0.5).floor() as i64 - cov.v0).clamp(0, cov.h as i64) as usize;
+        let hi = ((vhi + 0.5).floor() as i64 + 1 - cov.v0).clamp(0, cov.h as i64) as usize;
+        (r0, r1) = (lo, hi);
+    }
+    for row in r0..r1 {
         let j = cov.v0 + row as i64;
         let mut any = false;
         for k in 0..ss {
@@ -450,7 +466,18 @@ pub fn render<R: Rng + ?Sized>(
             *d += contrast * c.clamp(0.0, 1.0);
         }
     }
-    let obs: Vec<PxShape> = scene.obstacles.iter().map(|s| shape_px(calib, s)).collect();
+    // Only the obstacles that reach the padded window.
+    let (wu0, wv0) = (pu0 as f64 - 0.5, pv0 as f64 - 0.5);
+    let (wu1, wv1) = (wu0 + pw as f64, wv0 + ph as f64);
+    let obs: Vec<PxShape> = scene
+        .obstacles
+        .iter()
+        .map(|s| shape_px(calib, s))
+        .filter(|s| {
+            let b = s.bbox();
+            b[2] >= wu0 && b[0] <= wu1 && b[3] >= wv0 && b[1] <= wv1
+        })
+        .collect();
     let map_in_view = scene.map.filter(|m| m.any_blocked());
     if !obs.is_empty() || map_in_view.is_some() {
         for o in &obs {
@@ -517,12 +544,13 @@ pub fn render<R: Rng + ?Sized>(
         if sigma > 0.0 {
             for &d in row {
                 let val = (bg - d) * 255.0 + sigma * normal(rng) as f32;
-                raw.push((val + 0.5).floor().clamp(0.0, 255.0) as u8);
+                // Round half up; the cast truncates the non-negative clamped value.
+                raw.push((val + 0.5).clamp(0.0, 255.0) as u8);
             }
         } else {
             for &d in row {
                 let val = (bg - d) * 255.0;
-                raw.push((val + 0.5).floor().clamp(0.0, 255.0) as u8);
+                raw.push((val + 0.5).clamp(0.0, 255.0) as u8);
             }
         }
     }

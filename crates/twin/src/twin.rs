@@ -59,7 +59,7 @@ use helinav_actuation::{
     world_um_to_m,
 };
 use helinav_core::robot::{
-    ParamError, RobotParams, axial_speed_um_s, rotation_rate_hz, step_out_hz,
+    ParamError, RobotParams, axial_speed_for_step_out_um_s, rotation_rate_hz, step_out_hz,
 };
 use helinav_core::{
     Frame, FrameContent, Plant, PlantError, PoseMeasurement, Shape, Vec2, wrap_angle,
@@ -166,6 +166,36 @@ pub struct Truth {
     pub wall_clearance_um: f64,
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_trig_is_exact_to_rounding() {
+        for i in -2000..=2000 {
+            let y = i as f64 * 6.0e-5;
+            let a = fast_atan2(y, 1.0);
+            assert!(
+                (a - y.atan2(1.0)).abs() <= 4e-16 * y.abs().max(1e-300),
+                "{y}"
+            );
+            let b = fast_atan2(3.0 * y, 3.0);
+            assert!((b - (3.0 * y).atan2(3.0)).abs() <= 4e-16 * y.abs().max(1e-300));
+        }
+        assert_eq!(fast_atan2(1.0, -1.0), 1f64.atan2(-1.0));
+        for i in -100..=100 {
+            let t = i as f64 * 1e-4;
+            let (s, c) = small_sin_cos(t);
+            assert!(
+                (s - t.sin()).abs() <= 2.5e-16 * t.abs() && (c - t.cos()).abs() <= 2.3e-16,
+                "{t}: {} {}",
+                s - t.sin(),
+                c - t.cos()
+            );
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy)]
 struct Snapshot {
     t_s: f64,
@@ -194,8 +224,15 @@ pub struct Twin {
     // Robot state.
     center_um: Vec2,
     heading_rad: f64,
+    heading_cs: [f64; 2],
     pitch_rad: f64,
+    pitch_cs: [f64; 2],
+    heading_gain: f64,
     body_phase_rad: f64,
+    wobble_um: f64,
+    mobility_um_s_per_pn: f64,
+    wave_cs: [f64; 2],
+    wave_step_cs: [f64; 2],
     ou: OuProcess,
     ou_a: f64,
     ou_b: f64,
@@ -280,8 +317,19 @@ impl Twin {
             step_s,
             center_um: c.start,
             heading_rad: heading,
+            heading_cs: [heading.cos(), heading.sin()],
             pitch_rad: 0.0,
+            pitch_cs: [1.0, 0.0],
+            heading_gain: if c.robot.heading_tau_s > 0.0 {
+                -(-step_s / c.robot.heading_tau_s).exp_m1()
+            } else {
+                1.0
+            },
             body_phase_rad: 0.0,
+            wobble_um: d.scale * d.wobble_um,
+            mobility_um_s_per_pn: d.mobility_um_s_per_pn() * d.scale,
+            wave_cs: [1.0, 0.0],
+            wave_step_cs: [1.0, 0.0],
             ou,
             ou_a,
             ou_b,
@@ -364,6 +412,7 @@ impl Twin {
             ));
         }
         self.command = Command::Wave(*w, self.t_s);
+        self.reset_wave_phase();
         Ok(())
     }
 
@@ -377,10 +426,12 @@ impl Twin {
     /// Advances the physics by one camera period (without delivering a frame).
     pub fn advance_period(&mut self) {
         self.refresh_field_model();
+        self.reset_wave_phase();
         self.frame_start_pos = self.truth.position_um;
         for _ in 0..self.steps_per_frame {
             self.physics_step();
         }
+        self.finish_truth();
         let p = self.frame_start_pos;
         let q = self.truth.position_um;
         let period = self.frame_period_s();
@@ -390,6 +441,8 @@ impl Twin {
     }
 
     fn refresh_field_model(&mut self) {
+        let (s, c) = self.heading_rad.sin_cos();
+        self.heading_cs = [c, s];
         let p = world_um_to_m(self.center_um, self.cfg.world.center_um(), 0.0);
         self.m_cache = self.system.actuation_matrix(&p);
         if self.cfg.disturbance.gradient_drift && self.cfg.disturbance.scale > 0.0 {
@@ -423,12 +476,35 @@ impl Twin {
         }
     }
 
+    /// Set-points at the start of the next step. For a waveform, the phase's (cos, sin) is
+    /// computed exactly at each frame start and advanced by an exact rotation per step
+    /// (one complex multiplication instead of a sin/cos; drift ≈ 1e-15 per frame).
+    fn setpoints(&mut self) -> [f64; COIL_COUNT] {
+        match &self.command {
+            Command::Constant(i) => *i,
+            Command::Wave(w, _) => {
+                let (c, s) = (self.wave_cs[0], self.wave_cs[1]);
+                let (dc, ds) = (self.wave_step_cs[0], self.wave_step_cs[1]);
+                self.wave_cs = [c * dc - s * ds, s * dc + c * ds];
+                std::array::from_fn(|k| w.offset_a[k] + c * w.cos_a[k] + s * w.sin_a[k])
+            }
+        }
+    }
+
+    /// Exact (cos, sin) of the waveform phase now, and of its per-step increment.
+    fn reset_wave_phase(&mut self) {
+        if let Command::Wave(w, t0) = &self.command {
+            let ph = w.phase_rad + TAU * w.frequency_hz * (self.t_s - t0);
+            let (s, c) = ph.sin_cos();
+            self.wave_cs = [c, s];
+            let (ds, dc) = (TAU * w.frequency_hz * self.step_s).sin_cos();
+            self.wave_step_cs = [dc, ds];
+        }
+    }
+
     fn physics_step(&mut self) {
         let h = self.step_s;
-        let setpoints = match &self.command {
-            Command::Constant(i) => *i,
-            Command::Wave(w, t0) => w.currents_at(self.t_s - t0),
-        };
+        let setpoints = self.setpoints();
         // Coil dynamics (inputs are validated at command time; the step is positive).
         let ieff = self
             .bank
@@ -440,49 +516,57 @@ impl Twin {
         // Real rotation of the field over the step.
         let cross = self.b_prev.cross(&b);
         let cn = cross.norm();
-        let angle = cn.atan2(self.b_prev.dot(&b));
         let mut f_field = 0.0;
-        if cn > 1e-12 * (self.b_prev.norm() * bmag).max(1e-300) && angle.is_finite() {
-            self.axis = cross / cn;
-            f_field = angle / (TAU * h);
+        if cn > 1e-12 * (self.b_prev.norm() * bmag).max(1e-300) {
+            let angle = fast_atan2(cn, self.b_prev.dot(&b));
+            if angle.is_finite() {
+                self.axis = cross / cn;
+                f_field = angle / (TAU * h);
+            }
         }
         self.b_prev = b;
-        let r = self.cfg.robot;
+        let r = &self.cfg.robot;
         // Body axis toward the line of the rotation axis.
-        let (sh, ch) = self.heading_rad.sin_cos();
-        let (sp, cp) = self.pitch_rad.sin_cos();
+        let [ch, sh] = self.heading_cs;
+        let [cp, sp] = self.pitch_cs;
         let e = Vector3::new(ch * cp, sh * cp, sp);
         let align = e.dot(&self.axis);
         let sign = if align >= 0.0 { 1.0 } else { -1.0 };
         let mut speed_axial = 0.0;
         let mut omega = 0.0;
-        let fso = step_out_hz(&r, bmag);
+        let fso = step_out_hz(r, bmag);
         if f_field >= MIN_ROTATION_HZ {
             let target = self.axis * sign;
-            let gain = if r.heading_tau_s > 0.0 {
-                -(-h / r.heading_tau_s).exp_m1()
-            } else {
-                1.0
-            };
-            let horiz = target.x.hypot(target.y);
-            if horiz > 1e-9 {
-                let az = target.y.atan2(target.x);
-                let d = wrap_angle(az - self.heading_rad);
+            let gain = self.heading_gain;
+            // Signed azimuth error from the cross and dot products (no wrap needed).
+            let (tx, ty) = (target.x, target.y);
+            if tx * tx + ty * ty > 1e-18 {
+                let d = fast_atan2(ch * ty - sh * tx, ch * tx + sh * ty);
                 let max_turn = r.max_yaw_rate_rad_s * h;
-                self.heading_rad =
-                    wrap_angle(self.heading_rad + (d * gain).clamp(-max_turn, max_turn));
+                let turn = (d * gain).clamp(-max_turn, max_turn);
+                if turn != 0.0 {
+                    self.heading_rad = wrap_angle(self.heading_rad + turn);
+                    // Rotate (cos, sin) by the small turn (re-synchronised every frame).
+                    let (st, ct) = small_sin_cos(turn);
+                    self.heading_cs = [ch * ct - sh * st, sh * ct + ch * st];
+                }
             }
             let el = target.z.clamp(-1.0, 1.0).asin();
-            self.pitch_rad += (el - self.pitch_rad) * gain;
+            let dp = (el - self.pitch_rad) * gain;
+            if dp != 0.0 {
+                self.pitch_rad += dp;
+                let (s, c) = self.pitch_rad.sin_cos();
+                self.pitch_cs = [c, s];
+            }
             omega = rotation_rate_hz(f_field, fso);
-            speed_axial = axial_speed_um_s(&r, f_field, bmag) * align.abs();
+            speed_axial = axial_speed_for_step_out_um_s(r, f_field, fso) * align.abs();
         }
-        let (sh, ch) = self.heading_rad.sin_cos();
+        let [ch, sh] = self.heading_cs;
         let travel = [sign * ch, sign * sh];
-        let v_plane = speed_axial * self.pitch_rad.cos();
+        let v_plane = speed_axial * self.pitch_cs[0];
         let v_prop = [v_plane * travel[0], v_plane * travel[1]];
         // Disturbances.
-        let d = self.cfg.disturbance;
+        let d = &self.cfg.disturbance;
         let mut v = v_prop;
         if d.scale > 0.0 {
             let w = wall_drift_um_s(d.scale * d.wall_drift_ratio, v_plane, travel);
@@ -501,7 +585,7 @@ impl Twin {
                 // F = Gᵀ·m with G in T/m (mT/m × 1e-3), m = |m|·B̂, N → pN (× 1e12).
                 let m = b * (d.moment_a_m2 / bmag);
                 let f_pn = g.transpose() * m * 1e-3 * 1e12;
-                let mu = d.mobility_um_s_per_pn() * d.scale;
+                let mu = self.mobility_um_s_per_pn;
                 v[0] += mu * f_pn.x;
                 v[1] += mu * f_pn.y;
             }
@@ -511,30 +595,50 @@ impl Twin {
             c[0] += self.walk_sigma_um * normal(&mut self.rng_physics);
             c[1] += self.walk_sigma_um * normal(&mut self.rng_physics);
         }
-        // Walls.
-        let wob = d.scale * d.wobble_um;
-        let fp = Footprint::new(c, self.heading_rad, r.length_um, r.width_um);
-        let he = fp.half_extents();
-        self.center_um = self.cfg.world.keep_inside(c, [he[0] + wob, he[1] + wob]);
-        // Wobble at the body's rotation phase.
-        self.body_phase_rad = (self.body_phase_rad + TAU * omega * h).rem_euclid(TAU);
-        let off = wobble_offset_um(wob, self.body_phase_rad, [-sh, ch]);
+        // Walls: the footprint's half-extents (plus the wobble) stay inside.
+        let (a, bb) = (0.5 * r.length_um, 0.5 * r.width_um);
+        let wob = self.wobble_um;
+        let he = [
+            (a * a * ch * ch + bb * bb * sh * sh).sqrt() + wob,
+            (a * a * sh * sh + bb * bb * ch * ch).sqrt() + wob,
+        ];
+        let world = &self.cfg.world;
+        if c[0] < he[0]
+            || c[1] < he[1]
+            || c[0] > world.width_um - he[0]
+            || c[1] > world.height_um - he[1]
+        {
+            c = world.keep_inside(c, he);
+        }
+        self.center_um = c;
+        // The body's rotation phase (the wobble is evaluated at the frame's end).
+        self.body_phase_rad += TAU * omega * h;
+        if self.body_phase_rad >= TAU || self.body_phase_rad < 0.0 {
+            self.body_phase_rad = self.body_phase_rad.rem_euclid(TAU);
+        }
         self.t_s += h;
+        let t = &mut self.truth;
+        t.propulsion_um_s = v_prop;
+        t.field_mt = [b.x, b.y, b.z];
+        t.field_rotation_hz = f_field;
+        t.step_out_hz = fso;
+        t.body_rotation_hz = omega;
+        t.setpoints_a = setpoints;
+        t.effective_currents_a = ieff;
+    }
+
+    /// Fills the truth's state fields at the end of a frame (the wobble offset included).
+    fn finish_truth(&mut self) {
+        let [ch, sh] = self.heading_cs;
+        let off = wobble_offset_um(self.wobble_um, self.body_phase_rad, [-sh, ch]);
         let t = &mut self.truth;
         t.t_s = self.t_s;
         t.body_center_um = self.center_um;
         t.position_um = [self.center_um[0] + off[0], self.center_um[1] + off[1]];
         t.heading_rad = self.heading_rad;
         t.pitch_rad = self.pitch_rad;
-        t.propulsion_um_s = v_prop;
-        t.field_mt = [b.x, b.y, b.z];
-        t.field_rotation_hz = f_field;
         t.field_axis = [self.axis.x, self.axis.y, self.axis.z];
-        t.step_out_hz = fso;
-        t.body_rotation_hz = omega;
-        t.setpoints_a = setpoints;
         t.currents_a = self.bank.currents_a();
-        t.effective_currents_a = ieff;
     }
 
     fn deliver(&mut self) -> Frame {
@@ -618,6 +722,41 @@ impl Twin {
             t_s: snap.t_s,
             content,
         }
+    }
+}
+
+/// atan2 with a series fast path for small angles in the right half-plane (|y| < x/8: the
+/// per-step field rotation and heading error), exact to double rounding (the first omitted
+/// term is below 8⁻¹⁷/17 ≈ 3e-17 relative); atan2 otherwise.
+fn fast_atan2(y: f64, x: f64) -> f64 {
+    if x > 0.0 && y.abs() < 0.125 * x {
+        let t = y / x;
+        let t2 = t * t;
+        // atan t = t − t³/3 + t⁵/5 − … − t¹⁵/15.
+        let mut p = -1.0 / 15.0;
+        for k in [13.0, 11.0, 9.0, 7.0, 5.0, 3.0] {
+            p = p * t2
+                + if (k as i32 / 2) % 2 == 0 {
+                    1.0 / k
+                } else {
+                    -1.0 / k
+                };
+        }
+        t * (1.0 + t2 * p)
+    } else {
+        y.atan2(x)
+    }
+}
+
+/// (sin t, cos t) by Taylor series for |t| ≤ 0.01 (error < t⁹/9! ≈ 3e-24), sin_cos otherwise.
+fn small_sin_cos(t: f64) -> (f64, f64) {
+    if t.abs() <= 0.01 {
+        let t2 = t * t;
+        let s = t * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0)));
+        let c = 1.0 - t2 / 2.0 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+        (s, c)
+    } else {
+        t.sin_cos()
     }
 }
 
