@@ -19,12 +19,14 @@ import json, sys, os
 crit, cv = sys.argv[1], json.load(open(sys.argv[2]))
 def est(name):
     e = json.load(open(os.path.join(crit, name, "new", "estimates.json")))
-    return e["median"]["point_estimate"] / 1e6, e["mean"]["point_estimate"] / 1e6
+    smp = json.load(open(os.path.join(crit, name, "new", "sample.json")))
+    fastest = min(t / n for t, n in zip(smp["times"], smp["iters"]))
+    return e["median"]["point_estimate"] / 1e6, fastest / 1e6
 rows = [
-    ("full frame 2048x1536", est("full_frame_locate"), (cv["full_frame_ms"]["median"], cv["full_frame_ms"]["mean"])),
-    ("ROI %dx%d" % tuple(cv["roi_px"]), est("roi_detect"), (cv["roi_ms"]["median"], cv["roi_ms"]["mean"])),
+    ("full frame 2048x1536", est("full_frame_locate"), (cv["full_frame_ms"]["median"], cv["full_frame_ms"]["min"])),
+    ("ROI %dx%d" % tuple(cv["roi_px"]), est("roi_detect"), (cv["roi_ms"]["median"], cv["roi_ms"]["min"])),
 ]
-print("| per frame (ms, median / mean) | helinav-vision | OpenCV %s (%d threads) |" % (cv["opencv"], cv["threads"]))
+print("| per frame, ms (median / fastest sample) | helinav-vision | OpenCV %s threshold+findContours+moments (%d threads) |" % (cv["opencv"], cv["threads"]))
 print("|---|---|---|")
 for name, h, o in rows:
     print("| %s | %.3f / %.3f | %.3f / %.3f |" % (name, h[0], h[1], o[0], o[1]))

@@ -27,7 +27,7 @@ def timeit(fn, reps):
         t0 = time.perf_counter()
         fn()
         ts.append(time.perf_counter() - t0)
-    return statistics.median(ts) * 1e3, statistics.mean(ts) * 1e3
+    return statistics.median(ts) * 1e3, min(ts) * 1e3
 
 
 def main():
@@ -45,8 +45,8 @@ def main():
     out = {
         "opencv": cv2.__version__,
         "threads": cv2.getNumThreads(),
-        "full_frame_ms": {"median": statistics.median(f[0] for f in full), "mean": statistics.mean(f[1] for f in full)},
-        "roi_ms": {"median": statistics.median(r[0] for r in roi), "mean": statistics.mean(r[1] for r in roi)},
+        "full_frame_ms": {"median": statistics.median(f[0] for f in full), "min": min(f[1] for f in full)},
+        "roi_ms": {"median": statistics.median(r[0] for r in roi), "min": min(r[1] for r in roi)},
         "roi_px": [v1 - v0, u1 - u0],
     }
     json.dump(out, sys.stdout, indent=1)

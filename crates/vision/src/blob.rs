@@ -63,12 +63,14 @@ fn paint(mask: &mut [u8], area: &PixelRect, runs: &[Run], bit: u8) {
     }
 }
 
-/// Square (Chebyshev) dilation by `r` of the pixels having `bit`, written as `out_bit`.
+/// Square (Chebyshev) dilation by `r` of the pixels having `bit`, written as `out_bit`:
+/// a horizontal then a vertical running-count pass, both row-major.
 fn dilate(mask: &mut [u8], w: usize, h: usize, r: usize, bit: u8, out_bit: u8) {
-    let mut tmp = vec![false; w * h];
+    // Horizontal: tmp[x] = 1 when some pixel of [x − r, x + r] in the row has `bit`.
+    let mut tmp = vec![0u8; w * h];
     for y in 0..h {
         let row = &mask[y * w..(y + 1) * w];
-        // Running count of `bit` pixels in the window [x − r, x + r].
+        let out = &mut tmp[y * w..(y + 1) * w];
         let mut count = 0usize;
         for &m in row.iter().take(r.min(w)) {
             count += (m & bit != 0) as usize;
@@ -80,23 +82,30 @@ fn dilate(mask: &mut [u8], w: usize, h: usize, r: usize, bit: u8, out_bit: u8) {
             if x > r {
                 count -= (row[x - r - 1] & bit != 0) as usize;
             }
-            tmp[y * w + x] = count > 0;
+            out[x] = (count > 0) as u8;
         }
     }
-    for x in 0..w {
-        let mut count = 0usize;
-        for y in 0..r.min(h) {
-            count += tmp[y * w + x] as usize;
+    // Vertical: a running count per column over rows [y − r, y + r].
+    let mut count = vec![0u16; w];
+    for y in 0..r.min(h) {
+        for (c, &t) in count.iter_mut().zip(&tmp[y * w..(y + 1) * w]) {
+            *c += t as u16;
         }
-        for y in 0..h {
-            if y + r < h {
-                count += tmp[(y + r) * w + x] as usize;
+    }
+    for y in 0..h {
+        if y + r < h {
+            for (c, &t) in count.iter_mut().zip(&tmp[(y + r) * w..(y + r + 1) * w]) {
+                *c += t as u16;
             }
-            if y > r {
-                count -= tmp[(y - r - 1) * w + x] as usize;
+        }
+        if y > r {
+            for (c, &t) in count.iter_mut().zip(&tmp[(y - r - 1) * w..(y - r) * w]) {
+                *c -= t as u16;
             }
-            if count > 0 {
-                mask[y * w + x] |= out_bit;
+        }
+        for (m, &c) in mask[y * w..(y + 1) * w].iter_mut().zip(&count) {
+            if c > 0 {
+                *m |= out_bit;
             }
         }
     }
@@ -137,31 +146,51 @@ pub fn measure(
     let (w, h) = (area.width as usize, area.height as usize);
     let mut mask = vec![0u8; w * h];
     paint(&mut mask, &area, &runs, OWN);
+    let mut any_other = false;
     for o in others {
         paint(&mut mask, &area, o, OTHER);
+    }
+    if !others.is_empty() {
+        any_other = mask.iter().any(|&m| m & OTHER != 0);
     }
     let r = ring_px as usize;
     if r > 0 {
         dilate(&mut mask, w, h, r, OWN, OWN_NEAR);
-        dilate(&mut mask, w, h, r, OTHER, OTHER_NEAR);
+        if any_other {
+            dilate(&mut mask, w, h, r, OTHER, OTHER_NEAR);
+        }
     }
     let mut m = Moments::new(first.x0 as f64, first.y as f64);
     let mut own_hist = [0u32; 256];
+    let lut: [f64; 256] = std::array::from_fn(|i| levels.weight(i as u8));
+    let row_off = (area.x0 - view.rect().x0) as usize;
     for yy in 0..h {
         let y = area.y0 + yy as u32;
-        let row = view.row(y);
-        let row_off = (area.x0 - view.rect().x0) as usize;
+        let row = &view.row(y)[row_off..row_off + w];
         let mrow = &mask[yy * w..(yy + 1) * w];
-        for (xx, &mk) in mrow.iter().enumerate() {
+        // Row sums Σw, Σw·du, Σw·du² (du from the reference column), folded in per row.
+        let (mut s0, mut s1, mut s2) = (0.0f64, 0.0f64, 0.0f64);
+        let du0 = area.x0 as f64 - m.ref_u;
+        for (xx, (&mk, &i)) in mrow.iter().zip(row).enumerate() {
             let counted = mk & OWN != 0 || (mk & OWN_NEAR != 0 && mk & (OTHER | OTHER_NEAR) == 0);
             if counted {
-                let i = row[row_off + xx];
-                m.add((area.x0 + xx as u32) as f64, y as f64, levels.weight(i));
+                let wgt = lut[i as usize];
+                let du = du0 + xx as f64;
+                s0 += wgt;
+                s1 += wgt * du;
+                s2 += wgt * du * du;
                 if mk & OWN != 0 {
                     own_hist[i as usize] += 1;
                 }
             }
         }
+        let dv = y as f64 - m.ref_v;
+        m.m00 += s0;
+        m.m10 += s1;
+        m.m01 += s0 * dv;
+        m.m20 += s2;
+        m.m11 += s1 * dv;
+        m.m02 += s0 * dv * dv;
     }
     // Normalise the area to the blob's own dark level (the median of its dark pixels), so
     // that a blob darker or lighter than the frame's typical dark level still reports its

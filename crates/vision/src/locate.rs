@@ -93,12 +93,14 @@ pub fn check_frame(frame: &ImageFrame) -> Result<(), VisionError> {
     Ok(())
 }
 
-/// Estimates the levels of a view from a subsampled histogram (about 2·10⁵ samples) and
+/// Estimates the levels of a view from a histogram of every k-th row (k ≤ 16, about 2·10⁵
+/// samples or all rows of a small view) and
 /// rejects unusable frames (mostly dark, no clear background).
 pub fn frame_levels(view: &View, p: &VisionParams) -> Result<Levels, VisionError> {
     let r = view.rect();
-    let step = ((r.area() as f64 / 2.0e5).sqrt().floor() as u32).max(1);
-    let h = histogram(view, step, step);
+    // Whole rows (contiguous, fast), every `step`-th: any blob ≥ `step` rows tall is sampled.
+    let step = ((r.area() as f64 / 2.0e5).floor() as u32).clamp(1, 16);
+    let h = histogram(view, step, 1);
     let levels = estimate_levels(&h, p.threshold, p.min_contrast, p.noise_sigmas);
     if levels.dark_fraction > p.max_dark_fraction {
         return Err(VisionError::Corrupt(format!(
