@@ -1,12 +1,106 @@
-//! `helinav compare` (SPEC.md §5). Not built yet: its issue replaces this module.
+//! `helinav compare SCENARIO.toml [--out DIR] [--json]` (SPEC.md §5): every controller (the
+//! paper's four and the outside baseline, integral LOS) on one scenario, same seed; one plot
+//! with every trajectory and error curve overlaid, and a table.
+//!
+//! Writes `DIR/compare.json`, `DIR/compare.md` (the table), `DIR/trajectory.*`,
+//! `DIR/errors.*`, and each controller's `metrics.json` and `log.csv` in `DIR/KIND/`.
 
+use super::simulate::{load, parse_sensor, plot_runs, run_err, write_run};
 use crate::error::CliError;
+use helinav_control::ControllerKind;
+use helinav_supervisor::metrics::Metrics;
+use helinav_supervisor::{RunOptions, RunResult, run_scenario};
+use std::path::PathBuf;
 
 /// Arguments of `helinav compare`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// The scenario file (TOML, SPEC.md §4).
+    pub scenario: PathBuf,
+    /// Seed instead of the scenario's.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Sensor instead of the scenario's `camera.sensor` (vision | ideal).
+    #[arg(long)]
+    pub sensor: Option<String>,
+    /// Disturbance scale instead of the scenario's `disturbance.scale`.
+    #[arg(long)]
+    pub disturbance_scale: Option<f64>,
+    /// Output folder (default `runs/NAME-compare/`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print `{ "scenario", "results": [metrics, ...] }` as one JSON document on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The comparison table (Markdown).
+pub fn table(results: &[&Metrics]) -> String {
+    let mut s = String::from(
+        "| controller | mean |E_d| µm | steady |E_d| µm | steady |E_θ| rad | max |E_d| µm | overshoot µm | settling s | collisions | reached | p99 ms |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for m in results {
+        s.push_str(&format!(
+            "| {} | {:.2} | {:.2} | {:.4} | {:.1} | {:.2} | {} | {} | {} | {:.3} |\n",
+            m.controller,
+            m.mean_error_um,
+            m.steady_error_um,
+            m.steady_heading_error_rad,
+            m.max_error_um,
+            m.overshoot_um,
+            m.settling_time_s
+                .map_or("never".into(), |t| format!("{t:.1}")),
+            m.collisions,
+            if m.reached_goal { "yes" } else { "no" },
+            m.frame_compute_p99_ms
+        ));
+    }
+    s
+}
 
 /// Runs `helinav compare`.
-pub fn run(_args: Args) -> Result<(), CliError> {
-    Err(CliError::failed("`helinav compare` is not built yet"))
+pub fn run(args: Args) -> Result<(), CliError> {
+    let sc = load(&args.scenario)?;
+    if let Some(x) = args.disturbance_scale
+        && !(x.is_finite() && x >= 0.0)
+    {
+        return Err(CliError::bad(format!(
+            "--disturbance-scale: must be a finite number ≥ 0, got {x}"
+        )));
+    }
+    let sensor = args.sensor.as_deref().map(parse_sensor).transpose()?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", sc.name)));
+    let mut runs: Vec<RunResult> = Vec::new();
+    for kind in ControllerKind::ALL {
+        eprintln!("helinav compare: {} with {kind} …", sc.name);
+        let opts = RunOptions {
+            controller: Some(kind),
+            seed: args.seed,
+            sensor,
+            disturbance_scale: args.disturbance_scale,
+            duration_s: None,
+            keep_log: true,
+        };
+        let r = run_scenario(&sc, &opts).map_err(run_err)?;
+        write_run(&out.join(kind.as_str()), &r)?;
+        runs.push(r);
+    }
+    let refs: Vec<&RunResult> = runs.iter().collect();
+    plot_runs(&out, &refs, &sc.name)?;
+    let metrics: Vec<&Metrics> = runs.iter().map(|r| &r.outcome.metrics).collect();
+    let doc = serde_json::json!({ "scenario": sc.name, "results": metrics });
+    let text = serde_json::to_string_pretty(&doc).map_err(CliError::failed)?;
+    std::fs::write(out.join("compare.json"), text.clone() + "\n")?;
+    let tab = table(&metrics);
+    std::fs::write(out.join("compare.md"), &tab)?;
+    if args.json {
+        println!("{text}");
+    } else {
+        print!("{tab}");
+        println!("outputs in {}/", out.display());
+    }
+    Ok(())
 }
