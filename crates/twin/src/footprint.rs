@@ -22,6 +22,8 @@ pub struct Footprint {
     pub semi_major_um: f64,
     /// Semi-minor axis (half the body width), µm.
     pub semi_minor_um: f64,
+    /// (cos, sin) of the heading, cached.
+    cs: [f64; 2],
 }
 
 /// Number of boundary samples used for overlap depths.
@@ -30,24 +32,26 @@ const DEPTH_SAMPLES: usize = 64;
 impl Footprint {
     /// The footprint of a body `length_um` × `width_um` at `center` pointing along `heading_rad`.
     pub fn new(center: Vec2, heading_rad: f64, length_um: f64, width_um: f64) -> Self {
+        let (s, c) = heading_rad.sin_cos();
         Footprint {
             center,
             heading_rad,
             semi_major_um: 0.5 * length_um,
             semi_minor_um: 0.5 * width_um,
+            cs: [c, s],
         }
     }
 
     /// World point → ellipse frame (x along the major axis), µm.
     pub fn to_local(&self, p: Vec2) -> Vec2 {
-        let (s, c) = self.heading_rad.sin_cos();
+        let [c, s] = self.cs;
         let (dx, dy) = (p[0] - self.center[0], p[1] - self.center[1]);
         [c * dx + s * dy, -s * dx + c * dy]
     }
 
     /// Ellipse frame → world point, µm.
     pub fn to_world(&self, q: Vec2) -> Vec2 {
-        let (s, c) = self.heading_rad.sin_cos();
+        let [c, s] = self.cs;
         [
             self.center[0] + c * q[0] - s * q[1],
             self.center[1] + s * q[0] + c * q[1],
@@ -69,7 +73,7 @@ impl Footprint {
 
     /// Half-extents of the axis-aligned bounding box, µm.
     pub fn half_extents(&self) -> Vec2 {
-        let (s, c) = self.heading_rad.sin_cos();
+        let [c, s] = self.cs;
         let (a, b) = (self.semi_major_um, self.semi_minor_um);
         [
             (a * a * c * c + b * b * s * s).sqrt(),
@@ -111,17 +115,16 @@ impl Footprint {
             return 0.0;
         }
         let mut d = self.signed_distance(a).min(self.signed_distance(b));
-        // Support points with tangent parallel to the segment: in the local frame the tangent at
-        // t is (−A sin t, B cos t); parallel to (dx, dy) when A·dy·sin t + B·dx·cos t = 0.
+        // The ellipse's support points whose tangent is parallel to the segment (normal n).
         let la = self.to_local(a);
         let lb = self.to_local(b);
-        let (dx, dy) = (lb[0] - la[0], lb[1] - la[1]);
         let (aa, bb) = (self.semi_major_um, self.semi_minor_um);
-        let t = (-(bb * dx)).atan2(aa * dy);
-        for tt in [t, t + std::f64::consts::PI] {
-            let (s, c) = tt.sin_cos();
-            let q = [aa * c, bb * s];
+        let (nx, ny) = (la[1] - lb[1], lb[0] - la[0]);
+        let k = (aa * aa * nx * nx + bb * bb * ny * ny).sqrt();
+        if k > 0.0 {
+            let q = [aa * aa * nx / k, bb * bb * ny / k];
             d = d.min(distance_point_segment(q, la, lb));
+            d = d.min(distance_point_segment([-q[0], -q[1]], la, lb));
         }
         d
     }
@@ -182,12 +185,14 @@ impl Footprint {
         }
         for i in 0..n {
             let (la, lb) = (local[i], local[(i + 1) % n]);
-            let (dx, dy) = (lb[0] - la[0], lb[1] - la[1]);
-            let t = (-(bb * dx)).atan2(aa * dy);
-            let (s, c) = t.sin_cos();
-            // The two support points ±(A cos t, B sin t).
-            for q in [[aa * c, bb * s], [-aa * c, -bb * s]] {
+            // Support points ±(A²·n_x, B²·n_y)/sqrt(A²n_x² + B²n_y²) for the edge normal
+            // n = (−dy, dx): there the ellipse's tangent is parallel to the edge.
+            let (nx, ny) = (la[1] - lb[1], lb[0] - la[0]);
+            let k = (aa * aa * nx * nx + bb * bb * ny * ny).sqrt();
+            if k > 0.0 {
+                let q = [aa * aa * nx / k, bb * bb * ny / k];
                 d = d.min(distance_point_segment(q, la, lb));
+                d = d.min(distance_point_segment([-q[0], -q[1]], la, lb));
             }
         }
         d
@@ -256,7 +261,11 @@ pub fn point_in_polygon(p: Vec2, v: &[Vec2]) -> bool {
 /// in a handful of iterations (Eberly's reference bisection needs ≈ 60).
 fn get_root(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
     let n0 = r0 * z0;
-    let s1 = if g < 0.0 { 0.0 } else { n0.hypot(z1) - 1.0 };
+    let s1 = if g < 0.0 {
+        0.0
+    } else {
+        (n0 * n0 + z1 * z1).sqrt() - 1.0
+    };
     // G ≥ 0 wherever either term alone is ≥ 1: s ≤ z1 − 1 or s ≤ n0 − r0.
     let mut s = (z1 - 1.0).max(n0 - r0).min(s1);
     for _ in 0..100 {
@@ -295,7 +304,7 @@ pub fn point_ellipse_distance(a: f64, b: f64, x: f64, y: f64) -> f64 {
                 let sbar = get_root(r0, z0, z1, g);
                 let x0 = r0 * y0 / (sbar + r0);
                 let x1 = y1 / (sbar + 1.0);
-                (x0 - y0).hypot(x1 - y1)
+                ((x0 - y0) * (x0 - y0) + (x1 - y1) * (x1 - y1)).sqrt()
             } else {
                 0.0
             }
@@ -309,7 +318,7 @@ pub fn point_ellipse_distance(a: f64, b: f64, x: f64, y: f64) -> f64 {
             let xde0 = numer0 / denom0;
             let x0 = e0 * xde0;
             let x1 = e1 * (1.0 - xde0 * xde0).max(0.0).sqrt();
-            (x0 - y0).hypot(x1)
+            ((x0 - y0) * (x0 - y0) + x1 * x1).sqrt()
         } else {
             (y0 - e0).abs()
         }

@@ -428,11 +428,11 @@ impl World {
         let bb = fp.bbox();
         // Nearest bounding boxes first; a shape whose box is farther than the best clearance
         // so far cannot improve it (the box gap is a lower bound of the true gap).
-        let mut shapes: Vec<(f64, Shape)> = self
+        let moved: Vec<Shape> = self.events.iter().filter_map(|e| e.shape_at(t_s)).collect();
+        let mut shapes: Vec<(f64, &Shape)> = self
             .obstacles
             .iter()
-            .cloned()
-            .chain(self.events.iter().filter_map(|e| e.shape_at(t_s)))
+            .chain(moved.iter())
             .map(|s| {
                 let sb = s.bbox();
                 let gap_x = (sb[0] - bb[2]).max(bb[0] - sb[2]).max(0.0);
@@ -441,8 +441,8 @@ impl World {
             })
             .collect();
         shapes.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (gap, s) in &shapes {
-            if *gap > c.clearance_um && *gap > 0.0 {
+        for &(gap, s) in &shapes {
+            if gap > c.clearance_um && gap > 0.0 {
                 break;
             }
             let (hit, cl) = fp.contact(s);
