@@ -465,3 +465,112 @@ fn bad_configuration_is_named() {
     assert!(twin.command(&[0.0; 3]).is_err());
     assert!(twin.command(&[f64::NAN; 8]).is_err());
 }
+
+#[test]
+fn frames_are_windows_and_full_when_an_obstacle_appears() {
+    use helinav_twin::Event;
+    let cfg = TwinConfig {
+        world: World {
+            events: vec![
+                Event {
+                    at_s: 0.2,
+                    shape: Shape::Circle {
+                        center: [1200.0, 900.0],
+                        radius: 30.0,
+                    },
+                    velocity_um_s: [0.0, 0.0],
+                },
+                Event {
+                    at_s: 0.4,
+                    shape: Shape::Circle {
+                        center: [300.0, 300.0],
+                        radius: 20.0,
+                    },
+                    velocity_um_s: [5.0, 0.0],
+                },
+            ],
+            ..World::default()
+        },
+        start: [880.0, 660.0],
+        ..TwinConfig::default()
+    };
+    let mut twin = Twin::new(cfg).unwrap();
+    let mut kinds = Vec::new();
+    for _ in 0..20 {
+        let f = twin.next_frame().unwrap();
+        match f.content {
+            FrameContent::Image(im) => {
+                // The robot's centre pixel is dark in every frame.
+                let (u, v) = twin
+                    .config()
+                    .camera
+                    .calibration()
+                    .world_to_image([880.0, 660.0]);
+                assert!(im.get(u.round() as u32, v.round() as u32) < 100);
+                kinds.push((f.t_s, im.is_full(), im.window.width(), im.origin_px));
+            }
+            _ => panic!("vision sensor gives images"),
+        }
+    }
+    // Full: the first frame, the frame captured when the first event appeared (t ≥ 0.2 s) and
+    // when the second did (t ≥ 0.4 s); windows otherwise.
+    let full: Vec<f64> = kinds.iter().filter(|k| k.1).map(|k| k.0).collect();
+    assert_eq!(full.len(), 3, "{full:?}");
+    assert!(full[0] == 0.0 && (full[1] - 0.2).abs() < 0.034 && (full[2] - 0.4).abs() < 0.034);
+    // After the moving obstacle appears, the window stretches to include it (x ≈ 300 µm).
+    let last = kinds.last().unwrap();
+    assert!(!last.1);
+    let u_obstacle = (300.0 / 0.86) as u32;
+    assert!(last.3.0 <= u_obstacle && last.2 > 500, "{last:?}");
+    // Before it, the window is the robot's region only.
+    let early = kinds[3];
+    assert!(!early.1 && early.2 < 250, "{early:?}");
+}
+
+#[test]
+fn map_cells_collide_like_obstacles() {
+    use helinav_twin::MapGrid;
+    // A 10-µm map over the workspace with a blocked column band at x ∈ [1000, 1020].
+    let (cols, rows) = (176, 132);
+    let mut blocked = vec![false; cols * rows];
+    for r in 0..rows {
+        for c in 100..102 {
+            blocked[r * cols + c] = true;
+        }
+    }
+    let mut cfg = quiet_config();
+    cfg.actuation = ideal_coils();
+    cfg.world.map = Some(MapGrid::new(10.0, cols, rows, [0.0, 0.0], blocked).unwrap());
+    let mut twin = Twin::new(cfg).unwrap();
+    let mut hit = None;
+    for _ in 0..600 {
+        drive(&mut twin, 0.0, 8.0, 10.0);
+        twin.advance_period();
+        let t = twin.truth();
+        let gap = 1000.0 - (t.position_um[0] + 37.5);
+        if t.collision {
+            hit = Some(gap);
+            break;
+        }
+        assert!(
+            (t.clearance_um - gap).abs() < 1e-6,
+            "{} vs {gap}",
+            t.clearance_um
+        );
+    }
+    let gap = hit.expect("reaches the band");
+    assert!(gap <= 0.0 && gap > -1.0);
+}
+
+#[test]
+fn lost_frames_at_the_configured_rate() {
+    let mut cfg = quiet_config();
+    cfg.camera.frame_drop_prob = 0.25;
+    let mut twin = Twin::new(cfg).unwrap();
+    let n = 2000;
+    let lost = (0..n)
+        .filter(|_| matches!(twin.next_frame().unwrap().content, FrameContent::Lost))
+        .count();
+    // Binomial(2000, 0.25): σ ≈ 19.
+    assert!((lost as f64 - 500.0).abs() < 80.0, "{lost}");
+}
