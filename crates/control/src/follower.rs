@@ -109,6 +109,11 @@ pub struct FollowerSettings {
     pub course_window_frames: usize,
     /// Stop (f = 0) once past the end of the path.
     pub stop_at_end: bool,
+    /// Slew limit of the commanded heading θ_C, rad/s (∞: none). A helix follows its field's
+    /// rotation axis as a line: asked to turn by more than 90° at once it swims backwards
+    /// instead of turning, so θ_C turns no faster than the body can (≈ ω_max). The first
+    /// command starts from the measured body axis, or without one from the path direction.
+    pub max_turn_rate_rad_s: f64,
 }
 
 /// Diagnostics of the last step (for logs and plots; estimates, never ground truth).
@@ -352,7 +357,17 @@ impl<G: GuidanceLaw> Follower<G> {
             let dev = self.law.deviation_rad(&geom, dt);
             let psi = helinav_core::wrap_angle(proj.gamma_rad + dev);
             let v = compensate(self.s.speed_um_s, psi, d_hat);
-            let (c, sat) = self.s.speed_map.command(v, psi);
+            let (mut c, sat) = self.s.speed_map.command(v, psi);
+            // Slew limit from the last commanded heading; at the first step from the measured
+            // body axis, or without one from the path direction.
+            let prev = if self.history.is_empty() {
+                body.unwrap_or(proj.gamma_rad)
+            } else {
+                self.last.heading_rad
+            };
+            let max = self.s.max_turn_rate_rad_s * dt;
+            let turn = helinav_core::wrap_angle(c.heading_rad - prev).clamp(-max, max);
+            c.heading_rad = helinav_core::wrap_angle(prev + turn);
             (c, psi, sat)
         };
         // 5. Bookkeeping; with zero latency the observer predicts with this very command.

@@ -146,6 +146,10 @@ pub struct ControllerParams {
     pub step_out_fraction: f64,
     /// Stop the robot (f = 0) once it has passed the end of the path.
     pub stop_at_end: bool,
+    /// Slew limit of the commanded heading as a multiple of the robot's yaw-rate bound
+    /// ω_max (robot.max_yaw_rate_rad_s); 0 = no limit. A helix asked to turn by more than 90°
+    /// at once swims backwards instead of turning.
+    pub turn_rate_factor: f64,
 }
 
 impl Default for ControllerParams {
@@ -177,6 +181,7 @@ impl Default for ControllerParams {
             max_frequency_hz: None,
             step_out_fraction: 0.95,
             stop_at_end: true,
+            turn_rate_factor: 1.0,
         }
     }
 }
@@ -302,6 +307,11 @@ pub fn make_controller(
         heading_source: p.heading_source,
         course_window_frames: p.course_window_frames as usize,
         stop_at_end: p.stop_at_end,
+        max_turn_rate_rad_s: if p.turn_rate_factor > 0.0 {
+            p.turn_rate_factor * robot.max_yaw_rate_rad_s
+        } else {
+            f64::INFINITY
+        },
     };
     let plos = Plos {
         k_los_per_um: p.k_los_per_um,

@@ -18,8 +18,9 @@ pub const DEFAULT_WINDOW_UM: f64 = 100.0;
 pub struct Projection {
     /// Index K of the current segment P_K → P_K+1.
     pub segment: usize,
-    /// Arc length of the projection D_K (clamped to the segment, except past the path's end,
-    /// where the last segment is extended), µm.
+    /// Arc length of the projection D_K (clamped to the segment, except before the path's start
+    /// and past its end, where the first and last segments are extended: then negative or
+    /// beyond the length), µm.
     pub s_um: f64,
     /// The projection point D_K, µm.
     pub point_um: Vec2,
@@ -42,8 +43,9 @@ pub struct Projection {
 
 /// The projection of `p` onto segment `k` of `path` (no progress bookkeeping).
 ///
-/// Returns the projection with `s_um` clamped to the segment, except on the last segment past
-/// its end, where the segment's line is extended so that E_d stays the perpendicular distance.
+/// Returns the projection with `s_um` clamped to the segment, except on the first segment
+/// before its start and on the last segment past its end, where the segment's line is extended
+/// so that E_d stays the perpendicular distance.
 pub fn project_on_segment(path: &ReferencePath, k: usize, p: Vec2) -> Projection {
     let (a, b) = path.segment(k);
     let l = path.segment_length_um(k);
@@ -54,10 +56,17 @@ pub fn project_on_segment(path: &ReferencePath, k: usize, p: Vec2) -> Projection
     let cross = ux * ry - uy * rx;
     let last = k + 1 == path.segment_count();
     let at_end = last && along >= l;
-    let t = if at_end { along } else { along.clamp(0.0, l) };
+    // Before the first vertex the first segment's line is extended backwards too: a robot that
+    // starts behind the path sees its perpendicular offset, not its distance to the vertex.
+    let before_start = k == 0 && along < 0.0;
+    let t = if at_end || before_start {
+        along
+    } else {
+        along.clamp(0.0, l)
+    };
     let point = [a[0] + t * ux, a[1] + t * uy];
     let d = dist(point, p);
-    let signed = if t > 0.0 && t < l || at_end {
+    let signed = if t > 0.0 && t < l || at_end || before_start {
         cross
     } else {
         // Beside a vertex: distance to the vertex, signed by the side of the segment's line.
@@ -200,6 +209,18 @@ mod tests {
         let mut rev =
             PathProgress::new(ReferencePath::polyline(&[[100.0, 0.0], [0.0, 0.0]]).unwrap());
         assert_eq!(rev.update([30.0, 5.0]).cross_track_um, -5.0);
+    }
+
+    #[test]
+    fn behind_the_start_the_first_line_is_extended() {
+        let pr = PathProgress::new(line());
+        let p = pr.peek([-20.0, -3.0]);
+        assert_eq!(p.cross_track_um, -3.0);
+        assert_eq!(p.s_um, -20.0);
+        assert_eq!(p.point_um, [-20.0, 0.0]);
+        assert!(!p.at_end);
+        // The look-ahead point is then L ahead on the extended line.
+        assert_eq!(pr.lookahead(&p, 30.0), [10.0, 0.0]);
     }
 
     #[test]

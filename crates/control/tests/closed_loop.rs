@@ -220,7 +220,12 @@ fn every_controller_converges_from_30_um_off_and_stops_at_the_end() {
 fn the_eso_follower_coasts_through_lost_frames() {
     let robot = RobotParams::default();
     let d = [0.0, 2.0];
-    let mut c = make_controller(&ControllerParams::default(), &robot, 10.0).unwrap();
+    // No integral action: the observer alone must hold the path through the gaps.
+    let p = ControllerParams {
+        ki_rad_per_um_s: 0.0,
+        ..Default::default()
+    };
+    let mut c = make_controller(&p, &robot, 10.0).unwrap();
     // One frame in three lost after the first second.
     let r = simulate(c.as_mut(), &line(), [0.0, 10.0], d, 60 * 30, &|k| {
         k > 30 && k % 3 == 0
