@@ -15,6 +15,7 @@
 //! [`CoilWaveform`] is that description; [`crate::Twin::command_waveform`] accepts it, and a
 //! hardware driver would accept the same data.
 
+use helinav_actuation::allocation::allocation_matrix;
 use helinav_actuation::{
     ActuationError, COIL_COUNT, CoilSystem, initial_field_direction, propulsion_axis,
 };
@@ -99,13 +100,12 @@ pub fn rotating_field_waveform(
     let a = propulsion_axis(heading_rad, pitch_rad);
     let b0 = initial_field_direction(heading_rad, pitch_rad) * amplitude_mt;
     let b1 = a.cross(&b0);
-    let unscaled = |b: &Vector3<f64>| -> Result<[f64; COIL_COUNT], ActuationError> {
-        let al = system.allocate(p_m, b)?;
-        let k = if al.scale > 0.0 { 1.0 / al.scale } else { 0.0 };
-        Ok(al.currents_a.map(|i| i * k))
-    };
-    let ic = unscaled(&b0)?;
-    let is = unscaled(&b1)?;
+    // One pseudo-inverse P(p) serves both fields (the allocation is linear in B).
+    let pm = allocation_matrix(system, p_m, &system.enabled())?;
+    let vc = pm * b0;
+    let vs = pm * b1;
+    let ic: [f64; COIL_COUNT] = std::array::from_fn(|k| vc[k]);
+    let is: [f64; COIL_COUNT] = std::array::from_fn(|k| vs[k]);
     let (mut cos_a, mut sin_a) = (ic, is);
     if lag_tau_s > 0.0 && frequency_hz != 0.0 {
         let wt = TAU * frequency_hz * lag_tau_s;
@@ -140,6 +140,27 @@ pub fn rotating_field_waveform(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rotating_waveform_makes_eq_23() {
+        use helinav_actuation::{ActuationParams, rotating_field};
+        let sys = CoilSystem::new(&ActuationParams::default()).unwrap();
+        let p = Vector3::new(3e-4, -2e-4, 0.0);
+        let (w, scale) = rotating_field_waveform(&sys, &p, 0.7, 0.1, 8.0, 10.0, 0.4, 0.0).unwrap();
+        assert_eq!(scale, 1.0);
+        let m = sys.actuation_matrix(&p);
+        for k in 0..10 {
+            let t = k as f64 * 0.013;
+            let i = w.currents_at(t);
+            let b = m * nalgebra::SVector::<f64, COIL_COUNT>::from_column_slice(&i);
+            let want = rotating_field(0.7, 0.1, 0.4 + TAU * 8.0 * t, 10.0);
+            assert!((b - want).norm() < 1e-9, "{t}: {b} vs {want}");
+        }
+        // A field beyond the limit is scaled uniformly: peak = 5 A exactly.
+        let (w, scale) = rotating_field_waveform(&sys, &p, 0.7, 0.1, 8.0, 40.0, 0.4, 0.0).unwrap();
+        assert!(scale < 1.0);
+        assert!((w.peak_current_a() - 5.0).abs() < 1e-12);
+    }
 
     #[test]
     fn waveform_is_the_sinusoid() {
