@@ -10,6 +10,15 @@ use std::collections::BinaryHeap;
 
 const NO_PARENT: u32 = u32::MAX;
 
+/// Search state of one cell.
+#[derive(Debug, Default, Clone, Copy)]
+pub(crate) struct NodeState {
+    g: f64,
+    parent: u32,
+    /// `stamp == generation`: seen this query (g valid); `stamp == generation + 1`: closed.
+    stamp: u32,
+}
+
 /// An open-list entry: ordered so that `BinaryHeap` pops the lowest f, ties broken toward the
 /// larger g (deeper nodes first, which finishes equal-f plateaus sooner).
 #[derive(Clone, Copy, Debug)]
@@ -43,10 +52,8 @@ impl Ord for Entry {
 #[derive(Debug, Default, Clone)]
 pub struct SearchContext {
     pub(crate) width: u32,
-    pub(crate) g: Vec<f64>,
-    pub(crate) parent: Vec<u32>,
-    /// `stamp == gen`: seen this query (g valid); `stamp == gen + 1`: closed.
-    pub(crate) stamp: Vec<u32>,
+    /// Per-cell state, one 16-byte record per cell (one cache access per relaxation).
+    pub(crate) nodes: Vec<NodeState>,
     pub(crate) generation: u32,
     pub(crate) heap: BinaryHeap<Entry>,
     pub(crate) goal: (u32, u32),
@@ -68,13 +75,11 @@ impl SearchContext {
     ) -> Result<(), PlanError> {
         check_endpoints(grid, start, goal)?;
         let n = grid.len();
-        if self.stamp.len() < n {
-            self.g.resize(n, 0.0);
-            self.parent.resize(n, NO_PARENT);
-            self.stamp.resize(n, 0);
+        if self.nodes.len() < n {
+            self.nodes.resize(n, NodeState::default());
         }
         if self.generation >= u32::MAX - 4 || self.generation == 0 {
-            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.nodes.iter_mut().for_each(|s| s.stamp = 0);
             self.generation = 2;
         } else {
             self.generation += 2;
@@ -100,14 +105,17 @@ impl SearchContext {
     #[inline]
     pub(crate) fn relax(&mut self, n: (u32, u32), ng: f64, p: u32) {
         let i = self.idx(n.0, n.1) as usize;
-        let s = self.stamp[i];
-        if s == self.generation + 1 {
+        let gen_ = self.generation;
+        let node = &mut self.nodes[i];
+        if node.stamp == gen_ + 1 {
             return;
         }
-        if s != self.generation || ng < self.g[i] {
-            self.stamp[i] = self.generation;
-            self.g[i] = ng;
-            self.parent[i] = p;
+        if node.stamp != gen_ || ng < node.g {
+            *node = NodeState {
+                g: ng,
+                parent: p,
+                stamp: gen_,
+            };
             let f = ng + octile(n, self.goal);
             self.heap.push(Entry {
                 f,
@@ -122,10 +130,10 @@ impl SearchContext {
     pub(crate) fn pop(&mut self) -> Option<u32> {
         while let Some(e) = self.heap.pop() {
             let i = e.idx as usize;
-            if self.stamp[i] == self.generation + 1 {
+            if self.nodes[i].stamp == self.generation + 1 {
                 continue;
             }
-            self.stamp[i] = self.generation + 1;
+            self.nodes[i].stamp = self.generation + 1;
             self.expanded += 1;
             return Some(e.idx);
         }
@@ -136,8 +144,8 @@ impl SearchContext {
     pub(crate) fn chain_to(&self, idx: u32) -> Vec<(u32, u32)> {
         let mut out = vec![self.cell(idx)];
         let mut i = idx;
-        while self.parent[i as usize] != NO_PARENT {
-            i = self.parent[i as usize];
+        while self.nodes[i as usize].parent != NO_PARENT {
+            i = self.nodes[i as usize].parent;
             out.push(self.cell(i));
         }
         out.reverse();
@@ -147,9 +155,11 @@ impl SearchContext {
     /// Seeds the open list with the start.
     pub(crate) fn push_start(&mut self, start: (u32, u32)) -> u32 {
         let i = self.idx(start.0, start.1);
-        self.stamp[i as usize] = self.generation;
-        self.g[i as usize] = 0.0;
-        self.parent[i as usize] = NO_PARENT;
+        self.nodes[i as usize] = NodeState {
+            g: 0.0,
+            parent: NO_PARENT,
+            stamp: self.generation,
+        };
         self.heap.push(Entry {
             f: octile(start, self.goal),
             g: 0.0,
@@ -161,13 +171,13 @@ impl SearchContext {
     /// The g-cost of a closed or open cell of this query.
     #[inline]
     pub(crate) fn g_of(&self, idx: u32) -> f64 {
-        self.g[idx as usize]
+        self.nodes[idx as usize].g
     }
 
     /// Whether the node has a parent (false for the start).
     #[inline]
     pub(crate) fn parent_of(&self, idx: u32) -> Option<u32> {
-        let p = self.parent[idx as usize];
+        let p = self.nodes[idx as usize].parent;
         (p != NO_PARENT).then_some(p)
     }
 

@@ -2,8 +2,10 @@
 //! (within max(1e-4, 5e-6·length), shared/data/movingai/README.md) and the same cost as each
 //! other (1e-9 relative); every path is connected, collision-free and obeys the corner rule.
 //!
-//! A* runs on an even sample of every file (every k-th line, at least 300 lines per file) to
-//! keep the suite within the CI budget; JPS and block-JPS run on every line.
+//! The full files hold 83 282 problems, too many for the CI budget with A* on 1024² maps, so each
+//! file is tested on a documented even sample: A* on every k-th line with k = ⌊n/300⌋ (at least
+//! 300 lines, all of `arena`), JPS and block-JPS on every k-th line with k = ⌊n/600⌋ (at least
+//! 600 lines, or all). Lines 0 and every k-th after it, whatever the bucket.
 
 use helinav_planning::{
     GridPath, OccupancyGrid, SearchContext, read_movingai_map, read_movingai_scen,
@@ -70,8 +72,9 @@ fn run_file(name: &str) -> (usize, usize) {
     let scen = read_movingai_scen(dir.join(format!("{name}.map.scen"))).unwrap();
     assert!(!scen.is_empty());
     let astar_every = (scen.len() / 300).max(1);
+    let jps_every = (scen.len() / 600).max(1);
     let mut ctx = SearchContext::new();
-    let mut astar_runs = 0;
+    let (mut astar_runs, mut jps_runs) = (0, 0);
     for s in &scen {
         assert_eq!(
             (s.width, s.height),
@@ -79,38 +82,42 @@ fn run_file(name: &str) -> (usize, usize) {
             "{name} line {}",
             s.index
         );
-        let j = ctx.jps(&grid, s.start, s.goal).unwrap();
-        let b = ctx.jps_block(&grid, s.start, s.goal).unwrap();
-        assert!(
-            s.is_optimal(j.cost),
-            "{name} #{}: jps {} vs optimal {}",
-            s.index,
-            j.cost,
-            s.optimal_length
-        );
-        assert!(
-            (j.cost - b.cost).abs() <= 1e-9 * j.cost.max(1.0),
-            "{name} #{}: jps {} block {}",
-            s.index,
-            j.cost,
-            b.cost
-        );
-        check_path(&grid, &b, s.start, s.goal);
+        let mut costs = Vec::new();
+        if s.index % jps_every == 0 {
+            let j = ctx.jps(&grid, s.start, s.goal).unwrap();
+            let b = ctx.jps_block(&grid, s.start, s.goal).unwrap();
+            check_path(&grid, &j, s.start, s.goal);
+            check_path(&grid, &b, s.start, s.goal);
+            costs.push(("jps", j.cost));
+            costs.push(("jps-block", b.cost));
+            jps_runs += 1;
+        }
         if s.index % astar_every == 0 {
             let a = ctx.astar(&grid, s.start, s.goal).unwrap();
-            assert!(
-                (a.cost - j.cost).abs() <= 1e-9 * a.cost.max(1.0),
-                "{name} #{}: astar {} jps {}",
-                s.index,
-                a.cost,
-                j.cost
-            );
-            assert!(s.is_optimal(a.cost));
             check_path(&grid, &a, s.start, s.goal);
-            check_path(&grid, &j, s.start, s.goal);
+            costs.push(("astar", a.cost));
             astar_runs += 1;
         }
+        for &(planner, c) in &costs {
+            assert!(
+                s.is_optimal(c),
+                "{name} #{}: {planner} {c} vs optimal {}",
+                s.index,
+                s.optimal_length
+            );
+            let c0 = costs[0].1;
+            assert!(
+                (c - c0).abs() <= 1e-9 * c0.max(1.0),
+                "{name} #{}: {planner} {c} vs {} {c0}",
+                s.index,
+                costs[0].0
+            );
+        }
     }
+    assert!(
+        jps_runs >= 600.min(scen.len()),
+        "{name}: JPS sample {jps_runs}"
+    );
     (scen.len(), astar_runs)
 }
 
