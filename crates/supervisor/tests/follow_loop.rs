@@ -99,6 +99,56 @@ fn watchdog_zeroes_the_currents_when_every_frame_is_lost() {
     }
 }
 
+#[test]
+fn lost_frames_are_counted_and_survived() {
+    let mut sc = short_line();
+    sc.camera.frame_drop_prob = 0.2;
+    let r = run_scenario(&sc, &RunOptions::default()).unwrap();
+    let m = &r.outcome.metrics;
+    // 20 % of ≈ 780 frames lost: counted (binomial, ±5σ ≈ ±56).
+    assert!(
+        m.lost_frames > 100 && m.lost_frames < 220,
+        "{}",
+        m.lost_frames
+    );
+    assert!(m.no_pose_frames >= m.lost_frames);
+    assert_eq!(m.collisions, 0);
+    assert!(m.steady_error_um < 5.0, "steady {}", m.steady_error_um);
+}
+
+#[test]
+fn short_vision_run_tracks_the_rendered_robot() {
+    // The full loop with rendered frames and the vision tracker, 6 s.
+    let r = run_scenario(
+        &short_line(),
+        &RunOptions {
+            sensor: Some(SensorKind::Vision),
+            duration_s: Some(6.0),
+            keep_log: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let m = &r.outcome.metrics;
+    assert_eq!(m.sensor, "vision");
+    assert!(m.no_pose_frames <= 2, "{}", m.no_pose_frames);
+    // The estimate agrees with the truth to well under a micrometre after the first frames
+    // (one frame of latency at ≈ 20 µm/s is ≈ 0.7 µm; allow for it).
+    let worst = r
+        .outcome
+        .log
+        .iter()
+        .skip(5)
+        .filter_map(|row| {
+            row.est_um
+                .map(|e| (e[0] - row.true_um[0]).hypot(e[1] - row.true_um[1]))
+        })
+        .fold(0.0, f64::max);
+    assert!(worst < 3.0, "estimate vs truth {worst} µm");
+    // It converges from −30 µm.
+    assert!(r.outcome.log.last().unwrap().e_d_um.abs() < 10.0);
+}
+
 fn serde_json_like(m: &helinav_supervisor::metrics::Metrics) -> String {
     format!("{m:?}")
 }
