@@ -43,8 +43,9 @@
 //! plus Gaussian noise. A frame is lost with probability `frame_drop_prob`.
 //!
 //! # Randomness
-//! Three independent PCG-64 streams derived from `seed`: physics (disturbances), camera
-//! (pixel / pose noise, frame drops). Same configuration and seed → bit-identical run.
+//! Two independent PCG-64 streams derived from `seed`: physics (disturbances) and camera
+//! (pixel / pose noise, frame drops), so switching the sensor does not change the robot's
+//! trajectory. Same configuration and seed → bit-identical run.
 
 use crate::disturbance::{
     OuProcess, normal, ou_coefficients, random_walk_sigma_um, wall_drift_um_s, wobble_offset_um,

@@ -574,3 +574,25 @@ fn lost_frames_at_the_configured_rate() {
     // Binomial(2000, 0.25): σ ≈ 19.
     assert!((lost as f64 - 500.0).abs() < 80.0, "{lost}");
 }
+
+#[test]
+fn the_sensor_does_not_change_the_physics() {
+    let run = |sensor: SensorKind| {
+        let mut cfg = TwinConfig {
+            seed: 21,
+            start: [880.0, 660.0],
+            ..TwinConfig::default()
+        };
+        cfg.camera.sensor = sensor;
+        cfg.camera.frame_drop_prob = 0.3;
+        let mut twin = Twin::new(cfg).unwrap();
+        drive(&mut twin, 0.5, 8.0, 10.0);
+        (0..10)
+            .map(|_| {
+                twin.next_frame().unwrap();
+                twin.truth().position_um.map(f64::to_bits)
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(SensorKind::Ideal), run(SensorKind::Vision));
+}

@@ -105,6 +105,7 @@ fn ellipse_centroid_within_0_05_px_and_axes_from_moments() {
         assert!((l1 - expect).abs() < 0.01 * expect, "λ1 {l1} vs {expect}");
     }
     assert!(worst > 0.0);
+    eprintln!("worst rendered-centroid error over 40 poses: {worst:.5} px");
 }
 
 #[test]
