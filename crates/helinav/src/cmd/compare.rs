@@ -37,7 +37,7 @@ pub struct Args {
 /// The comparison table (Markdown).
 pub fn table(results: &[&Metrics]) -> String {
     let mut s = String::from(
-        "| controller | mean |E_d| µm | steady |E_d| µm | steady |E_θ| rad | max |E_d| µm | overshoot µm | settling s | collisions | reached | p99 ms |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| controller | mean \\|E_d\\| µm | steady \\|E_d\\| µm | steady \\|E_θ\\| rad | max \\|E_d\\| µm | overshoot µm | settling s | collisions | reached | p99 ms |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for m in results {
         s.push_str(&format!(
