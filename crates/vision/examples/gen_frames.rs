@@ -1,15 +1,34 @@
-//! Writes rendered test frames (the reference renderer of `tests/common`) as PNG.
+//! Writes frames rendered by the digital twin's camera (`helinav_twin::render`, default
+//! camera: 0.86 µm/px, blur σ 1.2 px, noise 0.02) as PNG, with the true robot centre.
 //!
 //! `cargo run --release -p helinav-vision --example gen_frames -- fixtures DIR`: the small
-//! frames of the OpenCV cross-check (committed under `tests/fixtures`).
-//! `cargo run --release -p helinav-vision --example gen_frames -- bench DIR`: three
-//! 2048×1536 frames for `tools/bench_vision.sh`, plus `DIR/truth.json` (robot centres).
+//! windows of the OpenCV cross-check (committed under `tests/fixtures`).
+//! `cargo run --release -p helinav-vision --example gen_frames -- bench DIR`: three full
+//! 2048×1536 frames for `tools/bench_vision.sh`.
+//! Both write `DIR/truth.json` (robot centre u, v in the written image's pixels, heading).
 
-#[path = "../tests/common/mod.rs"]
-mod common;
-
-use common::*;
 use std::path::Path;
+
+use helinav_core::{Calibration, Shape};
+use helinav_twin::{CameraParams, Region, RobotPose, Scene, render};
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+
+fn robot(x: f64, y: f64, h: f64) -> RobotPose {
+    RobotPose {
+        center_um: [x, y],
+        heading_rad: h,
+        length_um: 75.0,
+        width_um: 31.0,
+    }
+}
+
+fn disc(x: f64, y: f64, r: f64) -> Shape {
+    Shape::Circle {
+        center: [x, y],
+        radius: r,
+    }
+}
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -19,73 +38,88 @@ fn main() {
     }
     let dir = Path::new(&args[2]);
     std::fs::create_dir_all(dir).expect("create output dir");
-    let scenes: Vec<(String, Scene)> = if args[1] == "fixtures" {
+    let cam = CameraParams::default();
+    let cal = Calibration::new(cam.pixel_um, cam.height_px);
+    // (file, robot, obstacles, region)
+    type Shot = (String, RobotPose, Vec<Shape>, Region);
+    let win = |x: f64, y: f64, w: f64, h: f64| {
+        Region::around_world_box(
+            &cam,
+            &cal,
+            [x - w / 2.0, y - h / 2.0, x + w / 2.0, y + h / 2.0],
+        )
+    };
+    let shots: Vec<Shot> = if args[1] == "fixtures" {
         vec![
             (
                 "robot_alone.png".into(),
-                Scene::new(220, 170, vec![robot(108.37, 83.61, 0.61)], 501),
+                robot(412.37, 603.61, 0.61),
+                vec![],
+                win(412.0, 603.0, 180.0, 140.0),
             ),
             (
                 "robot_and_obstacles.png".into(),
-                Scene::new(
-                    320,
-                    240,
-                    vec![
-                        robot(110.2, 150.9, -1.31),
-                        disc(240.6, 80.3, 45.2),
-                        disc(250.1, 195.7, 18.4),
-                    ],
-                    502,
-                ),
+                robot(800.2, 500.9, -1.31),
+                vec![disc(905.0, 560.0, 40.0), disc(910.0, 440.0, 16.0)],
+                win(860.0, 500.0, 260.0, 200.0),
             ),
             (
                 "robot_vertical_near_obstacle.png".into(),
-                Scene::new(
-                    240,
-                    200,
-                    vec![robot(70.5, 100.25, 1.5608), disc(160.3, 110.8, 40.0)],
-                    503,
-                ),
+                robot(1200.5, 900.25, 1.5608),
+                vec![disc(1275.0, 890.0, 34.0)],
+                win(1240.0, 900.0, 200.0, 170.0),
             ),
         ]
     } else {
         (0..3u64)
             .map(|k| {
-                let mut shapes = vec![robot(
-                    700.0 + 311.7 * k as f64,
-                    500.0 + 201.3 * k as f64,
-                    0.4 + k as f64,
-                )];
+                let (rx, ry) = (600.0 + 270.0 * k as f64, 430.0 + 170.0 * k as f64);
+                let mut obstacles = Vec::new();
                 for j in 0..8u64 {
-                    let u = 150.0 + ((j * 523 + k * 97) % 1750) as f64;
-                    let v = 150.0 + ((j * 311 + k * 53) % 1230) as f64;
-                    let r = 25.0 + ((j * 37 + k * 11) % 70) as f64;
-                    let far =
-                        (u - (700.0 + 311.7 * k as f64)).hypot(v - (500.0 + 201.3 * k as f64));
-                    if far > r + 80.0 {
-                        shapes.push(disc(u, v, r));
+                    let x = 130.0 + ((j * 450 + k * 83) % 1500) as f64;
+                    let y = 130.0 + ((j * 267 + k * 45) % 1060) as f64;
+                    let r = 22.0 + ((j * 31 + k * 9) % 60) as f64;
+                    if (x - rx).hypot(y - ry) > r + 70.0 {
+                        obstacles.push(disc(x, y, r));
                     }
                 }
                 (
                     format!("frame{k}.png"),
-                    Scene::new(2048, 1536, shapes, 900 + k),
+                    robot(rx, ry, 0.4 + k as f64),
+                    obstacles,
+                    Region::Full,
                 )
             })
             .collect()
     };
     let mut truth = Vec::new();
-    for (name, scene) in &scenes {
-        let img = scene.render();
-        img.save(dir.join(name)).expect("write PNG");
-        if let Some(Shape::Ellipse {
-            cu, cv, heading, ..
-        }) = scene.shapes.first()
-        {
-            truth.push(format!(
-                "{{\"file\": \"{name}\", \"u\": {cu}, \"v\": {cv}, \"heading_rad\": {heading}}}"
-            ));
-        }
-        eprintln!("wrote {}", dir.join(name).display());
+    for (k, (name, pose, obstacles, region)) in shots.iter().enumerate() {
+        let scene = Scene {
+            robot: Some(*pose),
+            obstacles,
+            map: None,
+        };
+        let f = render(
+            &cam,
+            &cal,
+            &scene,
+            *region,
+            &mut Pcg64::seed_from_u64(500 + k as u64),
+        );
+        f.window.save(dir.join(name)).expect("write PNG");
+        let (u, v) = cal.world_to_image(pose.center_um);
+        // Truth in the saved window's own pixel coordinates.
+        let (u, v) = (u - f.origin_px.0 as f64, v - f.origin_px.1 as f64);
+        truth.push(format!(
+            "{{\"file\": \"{name}\", \"u\": {u}, \"v\": {v}, \"heading_rad\": {}}}",
+            pose.heading_rad
+        ));
+        eprintln!(
+            "wrote {} ({}×{})",
+            dir.join(name).display(),
+            f.window.width(),
+            f.window.height()
+        );
     }
     std::fs::write(
         dir.join("truth.json"),
