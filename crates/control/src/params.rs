@@ -158,7 +158,7 @@ impl Default for ControllerParams {
             kind: ControllerKind::PlosPidEso,
             nominal_hz: 8.0,
             lookahead_factor: 2.0,
-            k_los_per_um: 0.09,
+            k_los_per_um: 0.12,
             plos_pursuit: false,
             kp_rad_per_um: 0.03,
             ki_rad_per_um_s: 0.003,
@@ -169,7 +169,7 @@ impl Default for ControllerParams {
             max_deviation_rad: 1.2,
             mu: 1.0,
             lowpass_tau_s: 0.1,
-            eso_bandwidth_rad_s: 1.5,
+            eso_bandwidth_rad_s: 3.0,
             eso_discretisation: Discretisation::Exact,
             eso_input: EsoInput::Command,
             eso_predict_position: false,
@@ -181,7 +181,7 @@ impl Default for ControllerParams {
             max_frequency_hz: None,
             step_out_fraction: 0.95,
             stop_at_end: true,
-            turn_rate_factor: 1.0,
+            turn_rate_factor: 1.5,
         }
     }
 }
