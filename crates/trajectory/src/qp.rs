@@ -22,8 +22,11 @@
 //!
 //! # Inequalities (at constraint points τ of each segment)
 //! - box: `x_min + δ ≤ x(τ) ≤ x_max − δ` (δ = 0.1 nm, a margin for the solver's tolerance);
-//! - speed: the regular n-gon inscribed in |v| ≤ v_max, `u_i·v(τ) ≤ v_max·cos(π/n)`;
-//! - acceleration: the same polygon for |a| ≤ a_max.
+//! - speed: by default the exact disc |v(τ)| ≤ v_max as a second-order cone (Clarabel is a
+//!   conic solver: a quadratic objective with linear and second-order-cone constraints); or,
+//!   with `polygon_sides = n > 0`, the regular n-gon inscribed in the disc,
+//!   `u_i·v(τ) ≤ v_max·cos(π/n)` (loses up to 1 − cos(π/n) of the limit);
+//! - acceleration: the same for |a(τ)| ≤ a_max.
 //!
 //! Between constraint points nothing is assumed: [`crate::verify`] samples densely and the
 //! planner adds points where a check fails.
@@ -68,7 +71,8 @@ pub struct QpInput<'a> {
     pub scale: f64,
     /// Speed and acceleration limits.
     pub limits: Limits,
-    /// Sides of the inscribed limit polygons.
+    /// 0: speed and acceleration limits as exact second-order cones; n ≥ 4: as the inscribed
+    /// regular n-gon.
     pub polygon_sides: usize,
     /// Per segment: constraint points `(τ, kinds)`, kinds a mask of [`BOX`], [`SPEED`],
     /// [`ACCEL`].
@@ -155,7 +159,7 @@ fn entries(inp: &QpInput, lay: &Layout, k: usize, axis: usize) -> Vec<Entry> {
     e
 }
 
-/// Accumulates one inequality row `Σ coef·z ≤ rhs − const`.
+/// Accumulates inequality rows `Σ coef·z ≤ rhs − const`, or cone rows `s = b − A·z`.
 struct Rows {
     ri: Vec<usize>,
     ci: Vec<usize>,
@@ -194,6 +198,40 @@ impl Rows {
             self.v.push(c);
         }
         self.b.push(rhs - cst);
+    }
+
+    /// Pushes a second-order cone `‖(v_x, v_y)‖ ≤ 1` with `v_x`, `v_y` given as terms; skipped
+    /// (returns false) when both are constant.
+    fn push_cone(&mut self, vx: (&[Entry], &[f64], f64), vy: (&[Entry], &[f64], f64)) -> bool {
+        let has_var = |(ents, coefs, _): &(&[Entry], &[f64], f64)| {
+            ents.iter()
+                .zip(coefs.iter())
+                .any(|(e, c)| *c != 0.0 && matches!(e, Entry::Var(..)))
+        };
+        if !has_var(&vx) && !has_var(&vy) {
+            return false;
+        }
+        self.b.push(1.0);
+        for (ents, coefs, mult) in [vx, vy] {
+            let row = self.b.len();
+            let mut cst = 0.0;
+            for (e, c) in ents.iter().zip(coefs.iter()) {
+                let c = c * mult;
+                if c == 0.0 {
+                    continue;
+                }
+                match *e {
+                    Entry::Var(i, s) => {
+                        self.ri.push(row);
+                        self.ci.push(i);
+                        self.v.push(-c * s);
+                    }
+                    Entry::Const(v) => cst += c * v,
+                }
+            }
+            self.b.push(cst);
+        }
+        true
     }
 }
 
@@ -272,8 +310,16 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         b: Vec::new(),
         scratch: Vec::new(),
     };
+    let mut soc = Rows {
+        ri: Vec::new(),
+        ci: Vec::new(),
+        v: Vec::new(),
+        b: Vec::new(),
+        scratch: Vec::new(),
+    };
+    let mut n_cones = 0usize;
     let ns = inp.polygon_sides;
-    let h = (std::f64::consts::PI / ns as f64).cos() * (1.0 - 1e-7);
+    let h = (std::f64::consts::PI / ns.max(1) as f64).cos() * (1.0 - 1e-4);
     let dirs: Vec<(f64, f64)> = (0..ns)
         .map(|i| {
             let a = 2.0 * std::f64::consts::PI * i as f64 / ns as f64;
@@ -323,13 +369,27 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                 }
                 let r = row_times(&basis_row(deg, deriv, tau), &bmat);
                 let f = l / (tk.powi(deriv as i32) * limit);
-                for &(cx, cy) in &dirs {
-                    rows.push(&[(&ents[k][0], &r, f * cx), (&ents[k][1], &r, f * cy)], h);
+                if ns == 0 {
+                    // Exact disc, shrunk by 1e-4 (relative) so that the solver's tolerance and
+                    // the curve between constraint points stay inside the limit.
+                    let g = f / (1.0 - 1e-4);
+                    if soc.push_cone((&ents[k][0], &r, g), (&ents[k][1], &r, g)) {
+                        n_cones += 1;
+                    }
+                } else {
+                    for &(cx, cy) in &dirs {
+                        rows.push(&[(&ents[k][0], &r, f * cx), (&ents[k][1], &r, f * cy)], h);
+                    }
                 }
             }
         }
     }
-    let mrows = rows.b.len();
+    let m_lin = rows.b.len();
+    let mrows = m_lin + soc.b.len();
+    rows.ri.extend(soc.ri.iter().map(|r| r + m_lin));
+    rows.ci.extend(soc.ci);
+    rows.v.extend(soc.v);
+    rows.b.extend(soc.b);
 
     let mut x = vec![0.0; n];
     let mut iterations = 0;
@@ -337,11 +397,11 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
     if n > 0 {
         let p = CscMatrix::new_from_triplets(n, n, pi, pj, pv);
         let a = CscMatrix::new_from_triplets(mrows, n, rows.ri, rows.ci, rows.v);
-        let cones: Vec<SupportedConeT<f64>> = if mrows > 0 {
-            vec![SupportedConeT::NonnegativeConeT(mrows)]
-        } else {
-            Vec::new()
-        };
+        let mut cones: Vec<SupportedConeT<f64>> = Vec::with_capacity(1 + n_cones);
+        if m_lin > 0 {
+            cones.push(SupportedConeT::NonnegativeConeT(m_lin));
+        }
+        cones.extend((0..n_cones).map(|_| SupportedConeT::SecondOrderConeT(3)));
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .max_iter(200)

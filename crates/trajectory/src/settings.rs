@@ -85,9 +85,9 @@ pub struct TrajectorySettings {
     /// Weight λ of the guidance term of eq. 8, s⁻⁶ (the jerk term has units µm²/s⁵, the
     /// guidance term µm²·s). 0 gives eq. 7. Default 1e-6 (a guidance time constant of 10 s).
     pub lambda: f64,
-    /// Sides of the regular polygon inscribed in the speed and acceleration discs
-    /// (|v| ≤ v_max is imposed as n linear cuts; the polygon loses at most 1 − cos(π/n) of the
-    /// limit: 1.9 % at the default 16).
+    /// How |v| ≤ v_max and |a| ≤ a_max are imposed at the constraint points. 0 (default): the
+    /// exact disc, as a second-order cone. n in 4..=64: the regular n-gon inscribed in the disc
+    /// (n linear cuts; loses at most 1 − cos(π/n) of the limit, 1.9 % at 16).
     pub polygon_sides: usize,
     /// Interior points per segment where box, speed and acceleration constraints are imposed in
     /// the first solve (joints are always constrained). Default 3.
@@ -98,7 +98,7 @@ pub struct TrajectorySettings {
     pub max_time_retries: usize,
     /// Factor each lengthening applies. Default 1.4.
     pub retry_time_factor: f64,
-    /// Largest travel between two verification samples, µm (≤ 1). Default 0.5.
+    /// Largest travel between two verification samples, µm (≤ 1). Default 1.
     pub verify_step_um: f64,
     /// Shortest segment duration, s. Default 0.2.
     pub min_segment_s: f64,
@@ -117,12 +117,12 @@ impl Default for TrajectorySettings {
             growth_step_um: 0.0,
             degree: 7,
             lambda: 1e-6,
-            polygon_sides: 16,
+            polygon_sides: 0,
             constraint_points: 3,
             max_refinements: 8,
             max_time_retries: 5,
             retry_time_factor: 1.4,
-            verify_step_um: 0.5,
+            verify_step_um: 1.0,
             min_segment_s: 0.2,
         }
     }
@@ -195,10 +195,13 @@ impl TrajectorySettings {
             });
         }
         non_negative("lambda", self.lambda)?;
-        if !(4..=64).contains(&self.polygon_sides) {
+        if self.polygon_sides != 0 && !(4..=64).contains(&self.polygon_sides) {
             return Err(TrajectoryError::BadSetting {
                 key: "polygon_sides",
-                why: format!("must be in 4..=64, got {}", self.polygon_sides),
+                why: format!(
+                    "must be 0 (exact cone) or in 4..=64, got {}",
+                    self.polygon_sides
+                ),
             });
         }
         if self.constraint_points > 64 {

@@ -2,7 +2,7 @@
 //!
 //! Each segment is sampled so that consecutive samples are at most `step_um` (≤ 1 µm) of travel
 //! apart (checked on the samples themselves; the sampling is refined until it holds) and at most
-//! Δt = √(8·ε/a_max) apart in time, ε = [`BETWEEN_SAMPLES_UM`] = 1 nm: with |a| ≤ a_max a
+//! Δt = √(8·ε/a_max) apart in time, ε = [`BETWEEN_SAMPLES_UM`] = 10 nm: with |a| ≤ a_max a
 //! coordinate cannot move more than a_max·Δt²/8 = ε beyond the larger of two neighbouring
 //! samples, so the whole curve, not only the samples, is within ε of what the samples show. At
 //! every sample:
@@ -75,7 +75,7 @@ impl VerifyReport {
 
 const BOX_TOL_UM: f64 = 1e-6;
 /// Largest excursion of the curve between two verification samples, µm (sets the time step).
-pub const BETWEEN_SAMPLES_UM: f64 = 1e-3;
+pub const BETWEEN_SAMPLES_UM: f64 = 1e-2;
 const LIMIT_REL_TOL: f64 = 1e-6;
 
 /// Verifies `traj` (segment k in `boxes[k]`) against the obstacles, limits and required

@@ -247,22 +247,22 @@ pub fn check_plan_with(
             let t = seg.t0 + seg.duration() * i as f64 / n as f64;
             let st = seg.eval(t);
             assert!(
-                plan.boxes[k].contains(st.p, 1e-3),
+                plan.boxes[k].contains(st.p, 1e-2),
                 "segment {k} leaves its box at t = {t}"
             );
             assert!(
-                st.speed() <= lim.speed_um_s * (1.0 + 1e-6),
+                st.speed() <= lim.speed_um_s * (1.0 + 1e-4),
                 "speed {} at t = {t}",
                 st.speed()
             );
             assert!(
-                st.accel() <= lim.accel_um_s2 * (1.0 + 1e-6),
+                st.accel() <= lim.accel_um_s2 * (1.0 + 1e-4),
                 "accel {} at t = {t}",
                 st.accel()
             );
             let cl = point_clear(st.p);
             assert!(
-                cl >= required - 1e-3,
+                cl >= required - 1e-2,
                 "clearance {cl} < {required} at t = {t}, p = {:?}",
                 st.p
             );

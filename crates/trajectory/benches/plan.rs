@@ -1,0 +1,96 @@
+//! JPS + corridors + QP (+ verification) on a 512 × 512 Moving AI map, for a path of 20–60
+//! segments. Prints the segment count and the time breakdown (solver share) once, then lets
+//! criterion time the whole plan.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
+use helinav_trajectory::{State, TrajectoryPlanner, TrajectorySettings, global_path};
+use std::hint::black_box;
+use std::time::Instant;
+
+const DATA: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../../shared/data/movingai/"
+);
+
+fn bench(c: &mut Criterion) {
+    let map = std::env::var("TRAJ_BENCH_MAP").unwrap_or_else(|_| "maze512-32-0".into());
+    let cell: f64 = std::env::var("TRAJ_BENCH_CELL_UM")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10.0);
+    let grid = read_movingai_map(format!("{DATA}{map}.map"), cell).unwrap();
+    let scen = read_movingai_scen(format!("{DATA}{map}.map.scen")).unwrap();
+    let settings = TrajectorySettings::default();
+    let t_inf = Instant::now();
+    let inflated = inflate(&grid, settings.inflation_radius_um);
+    let inflate_ms = t_inf.elapsed().as_secs_f64() * 1e3;
+    let t_idx = Instant::now();
+    let planner = TrajectoryPlanner::new(&grid, &[], settings).unwrap();
+    let index_ms = t_idx.elapsed().as_secs_f64() * 1e3;
+    // The first scenario (longest first) whose plan has 20–60 segments.
+    let mut chosen = None;
+    for sc in scen.iter().rev() {
+        let (s, g) = (sc.start, sc.goal);
+        if inflated.is_blocked(s.0, s.1) || inflated.is_blocked(g.0, g.1) {
+            continue;
+        }
+        let (a, b) = (
+            inflated.cell_center_world(s.0, s.1),
+            inflated.cell_center_world(g.0, g.1),
+        );
+        if let Ok(p) = planner.plan_on(&inflated, State::rest(a), b) {
+            if (20..=60).contains(&p.boxes.len()) {
+                chosen = Some((sc.index, a, b, p));
+                break;
+            }
+        }
+    }
+    let (index, a, b, plan) = chosen.expect("no scenario with 20–60 segments");
+    // One instrumented run for the breakdown.
+    let t0 = Instant::now();
+    let path = global_path(&inflated, a, b).unwrap();
+    let jps_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let t1 = Instant::now();
+    let p = planner.plan_path(&path).unwrap();
+    let rest_ms = t1.elapsed().as_secs_f64() * 1e3;
+    let r = &p.report;
+    let total = jps_ms + rest_ms;
+    eprintln!(
+        "{map} @ {cell} µm/cell, scenario {index}: {} segments, {:.0} µm path, {:.1} s trajectory; \
+         {} QP variables, {} rows, {} solves, {} refinements, {} time retries",
+        plan.boxes.len(),
+        helinav_trajectory::reference::Polyline::new(&path).length(),
+        p.duration(),
+        r.variables,
+        r.constraints,
+        r.solves,
+        r.refinements,
+        r.time_retries
+    );
+    eprintln!(
+        "one plan: {total:.2} ms = JPS {jps_ms:.2} + corridors {:.2} + QP assembly {:.2} + Clarabel {:.2} ({:.0} % of the plan) + verification {:.2} ms; \
+         per map: inflation {inflate_ms:.1} ms, obstacle index {index_ms:.1} ms",
+        r.corridor_s * 1e3,
+        r.assembly_s * 1e3,
+        r.solver_s * 1e3,
+        100.0 * r.solver_s * 1e3 / total,
+        r.verify_s * 1e3
+    );
+    c.bench_function(&format!("plan_{map}_{}seg", plan.boxes.len()), |bch| {
+        bch.iter(|| {
+            black_box(
+                planner
+                    .plan_on(&inflated, State::rest(black_box(a)), black_box(b))
+                    .unwrap(),
+            )
+        })
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20);
+    targets = bench
+}
+criterion_main!(benches);
