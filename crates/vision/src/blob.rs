@@ -131,7 +131,9 @@ pub fn measure(
 ) -> Option<Blob> {
     let binary = Moments::of_runs(&runs);
     let pixel_count = binary.m00 as usize;
-    let first = *runs.first()?;
+    if runs.is_empty() {
+        return None;
+    }
     let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
     for r in &runs {
         x0 = x0.min(r.x0);
@@ -160,37 +162,64 @@ pub fn measure(
             dilate(&mut mask, w, h, r, OTHER, OTHER_NEAR);
         }
     }
-    let mut m = Moments::new(first.x0 as f64, first.y as f64);
-    let mut own_hist = [0u32; 256];
-    let lut: [f64; 256] = std::array::from_fn(|i| levels.weight(i as u8));
+    // Weighted moments about the work area's corner, exactly: with w = (b − I)/(b − f),
+    // Σw·x^p = (b·Σx^p − ΣI·x^p)/(b − f), and the integer sums over the counted pixels of
+    // each row (branch-free, exact in u64) are folded in per row.
+    let mut m = Moments::new(area.x0 as f64, area.y0 as f64);
+    let (b, scale) = (
+        levels.background,
+        1.0 / (levels.background - levels.foreground),
+    );
     let row_off = (area.x0 - view.rect().x0) as usize;
+    let mut counted = vec![0u64; w];
     for yy in 0..h {
         let y = area.y0 + yy as u32;
         let row = &view.row(y)[row_off..row_off + w];
         let mrow = &mask[yy * w..(yy + 1) * w];
-        // Row sums Σw, Σw·du, Σw·du² (du from the reference column), folded in per row.
-        let (mut s0, mut s1, mut s2) = (0.0f64, 0.0f64, 0.0f64);
-        let du0 = area.x0 as f64 - m.ref_u;
-        for (xx, (&mk, &i)) in mrow.iter().zip(row).enumerate() {
-            let counted = mk & OWN != 0 || (mk & OWN_NEAR != 0 && mk & (OTHER | OTHER_NEAR) == 0);
-            if counted {
-                let wgt = lut[i as usize];
-                let du = du0 + xx as f64;
-                s0 += wgt;
-                s1 += wgt * du;
-                s2 += wgt * du * du;
-                if mk & OWN != 0 {
-                    own_hist[i as usize] += 1;
-                }
-            }
+        for (c, &mk) in counted.iter_mut().zip(mrow) {
+            let own = (mk & OWN != 0) as u64;
+            let ring = (mk & OWN_NEAR != 0 && mk & (OTHER | OTHER_NEAR) == 0) as u64;
+            *c = own | ring;
         }
-        let dv = y as f64 - m.ref_v;
-        m.m00 += s0;
-        m.m10 += s1;
-        m.m01 += s0 * dv;
-        m.m20 += s2;
-        m.m11 += s1 * dv;
-        m.m02 += s0 * dv * dv;
+        let (mut n, mut s1, mut s2, mut i0, mut i1, mut i2) = (0u64, 0u64, 0u64, 0u64, 0u64, 0u64);
+        for (x, (&c, &i)) in counted.iter().zip(row).enumerate() {
+            let x = x as u64;
+            let ci = c * i as u64;
+            n += c;
+            s1 += c * x;
+            s2 += c * x * x;
+            i0 += ci;
+            i1 += ci * x;
+            i2 += ci * x * x;
+        }
+        if n == 0 {
+            continue;
+        }
+        let r0 = (b * n as f64 - i0 as f64) * scale;
+        let r1 = (b * s1 as f64 - i1 as f64) * scale;
+        let r2 = (b * s2 as f64 - i2 as f64) * scale;
+        let dv = yy as f64;
+        m.m00 += r0;
+        m.m10 += r1;
+        m.m01 += r0 * dv;
+        m.m20 += r2;
+        m.m11 += r1 * dv;
+        m.m02 += r0 * dv * dv;
+    }
+    // The blob's own dark level: a histogram of its dark pixels.
+    let mut own_hist = [0u32; 256];
+    for r in &runs {
+        if r.y < area.y0 || r.y >= area.y1() {
+            continue;
+        }
+        let row = view.row(r.y);
+        let (a, e) = (
+            (r.x0.max(area.x0) - view.rect().x0) as usize,
+            (r.x1.min(area.x1()) - view.rect().x0) as usize,
+        );
+        for &i in &row[a..e] {
+            own_hist[i as usize] += 1;
+        }
     }
     // Normalise the area to the blob's own dark level (the median of its dark pixels), so
     // that a blob darker or lighter than the frame's typical dark level still reports its

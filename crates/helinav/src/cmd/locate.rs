@@ -15,7 +15,7 @@ pub struct Args {
     /// The camera frame: a PNG (any bit depth; colour is converted to gray) or PGM image.
     pub frame: PathBuf,
     /// Pixel size in the dish plane, µm/px.
-    #[arg(long, default_value_t = 0.86)]
+    #[arg(long, default_value_t = 0.86, allow_hyphen_values = true)]
     pub pixel_um: f64,
     /// Threshold: `background` (calibrated from the histogram), `otsu`, or a gray level 0–255.
     #[arg(long, default_value = "background")]
