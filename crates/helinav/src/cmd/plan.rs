@@ -238,13 +238,16 @@ pub fn inflate_grid(grid: &OccupancyGrid, req: &PlanRequest) -> OccupancyGrid {
     inflate(grid, req.inflate_um)
 }
 
+/// A grid cell (column, row).
+pub type Cell = (u32, u32);
+
 /// Stage 4: the start and goal cells; exit 2 naming which when off the map, in an obstacle or
 /// within the inflation radius of one.
 pub fn locate_endpoints(
     grid: &OccupancyGrid,
     inflated: &OccupancyGrid,
     req: &PlanRequest,
-) -> Result<((u32, u32), (u32, u32)), CliError> {
+) -> Result<(Cell, Cell), CliError> {
     let mut cells = [(0, 0); 2];
     for (k, (name, p)) in [("start", req.start_um), ("goal", req.goal_um)]
         .into_iter()
