@@ -14,9 +14,10 @@ cargo run --release -q -p helinav-vision --example gen_frames -- bench "$FR"
 HELINAV_BENCH_FRAMES="$FR" cargo bench -q -p helinav-vision --bench vision 2>&1 | tee "$FR/criterion.log" >&2
 HALF=$(grep -o 'ROI [0-9]*' "$FR/criterion.log" | head -1 | awk '{print ($2 - 1) / 2}')
 "$PY" tools/opencv_bench.py "$FR" "$HALF" > "$FR/opencv.json"
-"$PY" - "$TD/criterion/vision" "$FR/opencv.json" <<'PYEOF'
+cargo run --release -q -p helinav-vision --example cpu_time -- "$FR" > "$FR/cpu.json"
+"$PY" - "$TD/criterion/vision" "$FR/opencv.json" "$FR/cpu.json" <<'PYEOF'
 import json, sys, os
-crit, cv = sys.argv[1], json.load(open(sys.argv[2]))
+crit, cv, cpu = sys.argv[1], json.load(open(sys.argv[2])), json.load(open(sys.argv[3]))
 def est(name):
     e = json.load(open(os.path.join(crit, name, "new", "estimates.json")))
     smp = json.load(open(os.path.join(crit, name, "new", "sample.json")))
@@ -32,4 +33,9 @@ for name, h, o in rows:
     print("| %s | %.3f / %.3f | %.3f / %.3f |" % (name, h[0], h[1], o[0], o[1]))
 t = est("tracker_roi_update")
 print("| tracker update (ROI, incl. tracking) | %.3f / %.3f | - |" % t)
+print()
+print("| CPU time per frame, ms (own threads) | helinav-vision (1 thread) | OpenCV (all its threads) |")
+print("|---|---|---|")
+print("| full frame 2048x1536 | %.3f | %.3f |" % (cpu["full_frame_cpu_ms"], cv["full_frame_cpu_ms"]))
+print("| ROI %dx%d | %.4f | %.4f |" % (cv["roi_px"][0], cv["roi_px"][1], cpu["roi_cpu_ms"], cv["roi_cpu_ms"]))
 PYEOF
