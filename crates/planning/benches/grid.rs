@@ -278,10 +278,10 @@ fn criterion_groups(maps: &[String]) {
         let grid = read_movingai_map(dir.join(format!("{name}.map")), 1.0).expect("map");
         let scen = sample(
             &read_movingai_scen(dir.join(format!("{name}.map.scen"))).expect("scen"),
-            20,
+            5,
         );
         let pg = peer_grid(&grid);
-        let mut group = c.benchmark_group(format!("grid/{name}/20-queries"));
+        let mut group = c.benchmark_group(format!("grid/{name}/5-queries"));
         let mut ctx = SearchContext::new();
         group.bench_function("astar", |b| {
             b.iter(|| {

@@ -98,3 +98,32 @@ impl GlobalPlanner for Planner {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kinds_parse_and_plan_through_the_trait() {
+        let mut g = OccupancyGrid::new(10, 10, 1.0).unwrap();
+        for r in 0..9 {
+            g.set_blocked(5, r, true);
+        }
+        let mut costs = Vec::new();
+        for kind in PlannerKind::ALL {
+            assert_eq!(kind.name().parse::<PlannerKind>(), Ok(kind));
+            let mut p: Box<dyn GlobalPlanner> = Box::new(kind.planner());
+            assert_eq!(p.name(), kind.name());
+            let path = p.plan(&g, (0, 0), (9, 0)).unwrap();
+            // Around the wall's bottom end (row 9): down the left, through (5, 9), up the right.
+            assert!(path.cells.contains(&(5, 9)));
+            costs.push(path.cost);
+        }
+        assert!(costs.windows(2).all(|w| (w[0] - w[1]).abs() < 1e-12));
+        // No corner cutting past the wall's end (5, 8): (0,0)→(4,9) is 4√2 + 5, then
+        // (4,9)→(6,9) is 2, then (6,9)→(9,0) is 3√2 + 6.
+        let want = 13.0 + 7.0 * std::f64::consts::SQRT_2;
+        assert!((costs[0] - want).abs() < 1e-9, "{} vs {want}", costs[0]);
+        assert!("dijkstra".parse::<PlannerKind>().is_err());
+    }
+}
