@@ -436,9 +436,11 @@ impl Tracker {
                 .fold(f64::INFINITY, f64::min);
             let (pu, pv) = cal.world_to_image(pred);
             let reach = 0.5 * self.params.robot_length_px();
+            // Ambiguous: the prediction lies on a non-robot blob's dark pixels (the robot
+            // merged into it, however convex the union), or near a blob flagged ambiguous.
             let in_merge = d.blobs.iter().zip(&d.ambiguous).any(|(b, &amb)| {
-                amb && ((b.u - pu).hypot(b.v - pv) <= b.length_px * 0.5 + reach
-                    || crate::blob::contains_pixel(b, pu, pv))
+                crate::blob::contains_pixel(b, pu, pv)
+                    || (amb && (b.u - pu).hypot(b.v - pv) <= b.length_px * 0.5 + reach)
             });
             if in_merge {
                 return TrackStatus::Ambiguous;

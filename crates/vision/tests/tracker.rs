@@ -265,3 +265,23 @@ fn time_going_backwards_is_corrupt() {
     let res = tr.update(&frame(4, vec![robot(150.0, 150.0, 0.0)]));
     assert!(matches!(res.status, TrackStatus::Corrupt(_)));
 }
+
+#[test]
+fn robot_merged_flat_against_a_wall_is_ambiguous_in_the_tracker() {
+    // A wide rectangle-like obstacle: a row of overlapping discs forming a thick wall.
+    let wall: Vec<Shape> = (0..8)
+        .map(|i| disc(60.0 + 40.0 * i as f64, 250.0, 40.0))
+        .collect();
+    let mut tr = Tracker::new(params()).unwrap();
+    for k in 0..3u64 {
+        let mut s = wall.clone();
+        s.push(robot(200.0, 150.0, 0.0));
+        assert!(tr.update(&frame(k, s)).robot.is_some(), "frame {k}");
+    }
+    // The robot lies along the wall, its lower half sunk in it: one blob, no neck.
+    let mut s = wall.clone();
+    s.push(robot(200.5, 205.0, 0.0));
+    let res = tr.update(&frame(3, s));
+    assert!(res.robot.is_none(), "{:?}", res.robot);
+    assert_eq!(res.status, TrackStatus::Ambiguous);
+}
