@@ -203,10 +203,10 @@ impl VisionParams {
         fraction("max_noise", self.max_noise)?;
         positive("max_speed_um_s", self.max_speed_um_s)?;
         non_negative("gate_um", self.gate_um)?;
-        if self.velocity_window < 2 {
+        if self.velocity_window < 2 || self.velocity_window > 1000 {
             return Err(VisionError::InvalidParam {
                 key: "velocity_window",
-                reason: format!("must be ≥ 2, got {}", self.velocity_window),
+                reason: format!("must be in 2..=1000, got {}", self.velocity_window),
             });
         }
         non_negative("min_resolve_speed_um_s", self.min_resolve_speed_um_s)?;
