@@ -149,6 +149,54 @@ fn short_vision_run_tracks_the_rendered_robot() {
     assert!(r.outcome.log.last().unwrap().e_d_um.abs() < 10.0);
 }
 
+#[test]
+fn course_metric_cancels_the_wobble() {
+    // Only the 0.5 µm centroid wobble at the rotation frequency: frame-to-frame displacements
+    // swing by ≈ 1 µm against 0.67 µm of travel, but the course over one field rotation
+    // (the metric's E_θ) cancels it, so the steady steering error is tiny.
+    let mut sc = short_line();
+    sc.disturbance.brownian = false;
+    sc.disturbance.white_noise_um_s = 0.0;
+    sc.disturbance.drift_sigma_um_s = 0.0;
+    sc.disturbance.wall_drift_ratio = 0.0;
+    sc.disturbance.gradient_drift = false;
+    sc.disturbance.wobble_um = 0.5;
+    sc.camera.centroid_noise_px = 0.0;
+    let r = run_scenario(
+        &sc,
+        &RunOptions {
+            keep_log: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let m = &r.outcome.metrics;
+    assert!(
+        m.steady_heading_error_rad < 0.01,
+        "{}",
+        m.steady_heading_error_rad
+    );
+    // The raw frame-to-frame course of the true centroid is far noisier.
+    let log = &r.outcome.log;
+    let n = log.len();
+    let raw: Vec<f64> = log[n * 3 / 4..]
+        .windows(2)
+        .map(|w| {
+            let (dx, dy) = (
+                w[1].true_um[0] - w[0].true_um[0],
+                w[1].true_um[1] - w[0].true_um[1],
+            );
+            dy.atan2(dx).abs()
+        })
+        .collect();
+    let raw_mean = raw.iter().sum::<f64>() / raw.len() as f64;
+    assert!(
+        raw_mean > 5.0 * m.steady_heading_error_rad,
+        "raw {raw_mean} vs {}",
+        m.steady_heading_error_rad
+    );
+}
+
 fn serde_json_like(m: &helinav_supervisor::metrics::Metrics) -> String {
     format!("{m:?}")
 }
