@@ -25,6 +25,7 @@ def est(name):
     return e["median"]["point_estimate"] / 1e6, fastest / 1e6
 rows = [
     ("full frame 2048x1536", est("full_frame_locate"), (cv["full_frame_ms"]["median"], cv["full_frame_ms"]["min"])),
+    ("full frame 2048x1536, helinav threads = 2", est("full_frame_locate_2_threads"), (cv["full_frame_ms"]["median"], cv["full_frame_ms"]["min"])),
     ("ROI %dx%d" % tuple(cv["roi_px"]), est("roi_detect"), (cv["roi_ms"]["median"], cv["roi_ms"]["min"])),
 ]
 print("| per frame, ms (median / fastest sample) | helinav-vision | OpenCV %s threshold+findContours+moments (%d threads) |" % (cv["opencv"], cv["threads"]))

@@ -60,6 +60,17 @@ fn bench(c: &mut Criterion) {
             black_box(locate(black_box(&frames[k]), &p).unwrap())
         })
     });
+    let p2 = VisionParams {
+        threads: 2,
+        ..p.clone()
+    };
+    g.bench_function("full_frame_locate_2_threads", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % frames.len();
+            black_box(locate(black_box(&frames[k]), &p2).unwrap())
+        })
+    });
     // ROI: the region the tracker would process around each frame's robot, with the levels
     // calibrated on a full frame.
     let rois: Vec<(PixelRect, helinav_vision::Levels)> = frames

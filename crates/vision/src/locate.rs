@@ -5,7 +5,7 @@ use helinav_core::ImageFrame;
 
 use crate::blob::{Blob, measure};
 use crate::classify::{Obstacle, robot_score};
-use crate::components::label;
+use crate::components::{dark_runs, group_runs, label};
 use crate::error::VisionError;
 use crate::hull::{polygon_area, runs_hull};
 use crate::moments::Moments;
@@ -70,6 +70,13 @@ pub struct Locate {
     /// The levels used.
     pub levels: Levels,
 }
+
+/// One measured blob with its robot score and ambiguity flag (`None`: nothing to measure).
+type Measured = Option<(Blob, Option<f64>, bool)>;
+
+/// Regions smaller than this (px) are processed on the calling thread whatever
+/// [`VisionParams::threads`] says (a thread costs more than scanning them).
+pub const PARALLEL_MIN_PX: u64 = 1 << 18;
 
 /// Checks that a frame's window lies inside its sensor and is not empty.
 pub fn check_frame(frame: &ImageFrame) -> Result<(), VisionError> {
@@ -159,7 +166,40 @@ pub fn detect(
     if rect.is_empty() {
         return Ok(out);
     }
-    let comps = label(&view, t, p.min_blob_area_px);
+    let comps = if p.threads > 1 && rect.area() >= PARALLEL_MIN_PX {
+        // Rows split between threads; the runs, concatenated in row order, are grouped once.
+        let n = p.threads.min(rect.height as usize).max(1);
+        let rows_per = (rect.height as usize).div_ceil(n) as u32;
+        let chunks: Vec<Vec<crate::components::Run>> = std::thread::scope(|sc| {
+            let handles: Vec<_> = (0..n as u32)
+                .map(|k| {
+                    let y0 = rect.y0 + k * rows_per;
+                    let y1 = (y0 + rows_per).min(rect.y1());
+                    let sub = view.sub(&PixelRect::new(
+                        rect.x0,
+                        y0,
+                        rect.width,
+                        y1.saturating_sub(y0),
+                    ));
+                    sc.spawn(move || {
+                        if sub.rect().is_empty() {
+                            Vec::new()
+                        } else {
+                            dark_runs(&sub, t)
+                        }
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("run scan thread"))
+                .collect()
+        });
+        let runs: Vec<crate::components::Run> = chunks.concat();
+        group_runs(&runs, &rect, p.min_blob_area_px)
+    } else {
+        label(&view, t, p.min_blob_area_px)
+    };
     // Split regions that are not robot-like but large enough to contain the robot.
     let robot_area = p.robot_area_px();
     let neck = p.split_neck_frac * p.robot_width_px();
@@ -212,14 +252,14 @@ pub fn detect(
         .collect();
     let reach = 2 * p.ring_px;
     let blur_var = p.blur_sigma_px * p.blur_sigma_px;
-    for i in 0..parts.len() {
+    let measure_one = |i: usize| -> Measured {
         let zone = boxes[i].expand(reach + 1);
         let others: Vec<&[crate::components::Run]> = (0..parts.len())
             .filter(|&j| j != i && !zone.intersect(&boxes[j].expand(1)).is_empty())
             .map(|j| parts[j].0.as_slice())
             .collect();
         let (runs, separated, border) = (&parts[i].0, parts[i].1, parts[i].2);
-        let Some(mut b) = measure(
+        let mut b = measure(
             &view,
             runs.clone(),
             &others,
@@ -227,13 +267,39 @@ pub fn detect(
             p.ring_px,
             blur_var,
             border,
-        ) else {
-            continue;
-        };
+        )?;
         b.separated = separated;
         let score = robot_score(b.area_px, b.length_px, b.width_px, p);
         let ambiguous =
             score.is_none() && unsplit_candidates[i] && b.solidity < p.ambiguous_solidity;
+        Some((b, score, ambiguous))
+    };
+    let measured: Vec<Measured> =
+        if p.threads > 1 && parts.len() > 1 && rect.area() >= PARALLEL_MIN_PX {
+            // Blobs dealt round-robin to the threads; results put back in blob order.
+            let n = p.threads.min(parts.len());
+            let mut slots: Vec<Measured> = vec![None; parts.len()];
+            let results: Vec<Vec<(usize, Measured)>> = std::thread::scope(|sc| {
+                let handles: Vec<_> = (0..n)
+                    .map(|k| {
+                        let f = &measure_one;
+                        let len = parts.len();
+                        sc.spawn(move || (k..len).step_by(n).map(|i| (i, f(i))).collect::<Vec<_>>())
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("measure thread"))
+                    .collect()
+            });
+            for (i, r) in results.into_iter().flatten() {
+                slots[i] = r;
+            }
+            slots
+        } else {
+            (0..parts.len()).map(measure_one).collect()
+        };
+    for (b, score, ambiguous) in measured.into_iter().flatten() {
         out.blobs.push(b);
         out.robot_scores.push(score);
         out.ambiguous.push(ambiguous);

@@ -90,6 +90,10 @@ pub struct VisionParams {
     /// Sensor height, px (PHYSICS.md camera.height_px): places pose-only measurements (the
     /// twin's `ideal` sensor) in the image. Image frames carry their own size.
     pub sensor_height_px: u32,
+    /// Threads for a large region (≥ 2¹⁸ px, i.e. full frames): the row scan and the blob
+    /// measurements are shared among them. Default 1 (no extra thread: keep it so when runs
+    /// are already parallel, e.g. Monte Carlo). Results do not depend on it.
+    pub threads: usize,
 }
 
 impl Default for VisionParams {
@@ -119,6 +123,7 @@ impl Default for VisionParams {
             velocity_window: 10,
             min_resolve_speed_um_s: 3.0,
             sensor_height_px: 1536,
+            threads: 1,
         }
     }
 }
@@ -210,6 +215,12 @@ impl VisionParams {
             });
         }
         non_negative("min_resolve_speed_um_s", self.min_resolve_speed_um_s)?;
+        if self.threads == 0 || self.threads > 64 {
+            return Err(VisionError::InvalidParam {
+                key: "threads",
+                reason: format!("must be in 1..=64, got {}", self.threads),
+            });
+        }
         if self.sensor_height_px == 0 {
             return Err(VisionError::InvalidParam {
                 key: "sensor_height_px",

@@ -123,6 +123,16 @@ fn full_twin_frame_with_obstacles() {
     let c = cam();
     let cal = calib(&c);
     let l = locate(&f, &VisionParams::default()).unwrap();
+    // Two worker threads give the very same answer.
+    let l2 = locate(
+        &f,
+        &VisionParams {
+            threads: 2,
+            ..VisionParams::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(l, l2);
     let r = l.robot.expect("robot");
     let (tu, tv) = cal.world_to_image([300.0, 300.0]);
     assert!((r.u - tu).hypot(r.v - tv) < 0.1);
