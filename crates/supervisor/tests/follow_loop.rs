@@ -197,6 +197,37 @@ fn course_metric_cancels_the_wobble() {
     );
 }
 
+#[test]
+fn saturation_is_counted_and_currents_stay_within_limits() {
+    // 40 mT needs ≈ 9 A per coil, beyond the 5 A limit: every driven frame is scaled down.
+    let mut sc = short_line();
+    sc.actuation.field_mt = 40.0;
+    sc.duration_s = 3.0;
+    let r = run_scenario(
+        &sc,
+        &RunOptions {
+            keep_log: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let m = &r.outcome.metrics;
+    let driven = r
+        .outcome
+        .log
+        .iter()
+        .filter(|row| row.cmd_frequency_hz > 0.0)
+        .count() as u64;
+    assert!(driven > 50);
+    assert_eq!(m.saturation_frames, driven);
+    for row in &r.outcome.log {
+        assert!(row.field_scale <= 1.0);
+        for &i in &row.currents_a {
+            assert!(i.abs() <= sc.actuation.max_current_a + 1e-9, "{i}");
+        }
+    }
+}
+
 fn serde_json_like(m: &helinav_supervisor::metrics::Metrics) -> String {
     format!("{m:?}")
 }
