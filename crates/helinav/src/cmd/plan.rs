@@ -4,8 +4,9 @@
 //! in between `search` and `output`:
 //! `parse_args` → `load_grid` → `inflate_grid` → `locate_endpoints` → `search` → `output`.
 //!
-//! Until the trajectory stage exists, the JSON's `boxes`, `segments` and `samples` are empty
-//! arrays; `limits` come from PHYSICS.md (see [`default_limits`]).
+//! Then `trajectory` (helinav-trajectory: safe corridors, the minimum-jerk QP of eqs. 4–8,
+//! dense verification against the true map) fills the JSON's `boxes`, `segments`, `samples`
+//! and `limits`, and `draw` adds corridors and trajectory to the plot (like the paper's Fig. 3).
 
 use crate::error::CliError;
 use helinav_planning::{
@@ -45,6 +46,15 @@ pub struct Args {
     /// Print one JSON document on stdout (SPEC.md §5).
     #[arg(long)]
     pub json: bool,
+    /// Corridor boxes: `maximal` (grown until blocked, default) or `paper` (eq. 4).
+    #[arg(long, default_value = "maximal")]
+    pub corridor: String,
+    /// Weight λ of eq. 8's guidance term, s⁻⁶ (0 = pure minimum jerk, eq. 7).
+    #[arg(long, allow_hyphen_values = true)]
+    pub lambda: Option<f64>,
+    /// Time step of the JSON's `samples`, s.
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+    pub sample_dt: f64,
 }
 
 /// Validated inputs of a plan request.
@@ -123,7 +133,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let inflated = inflate_grid(&grid, &req);
     let (start, goal) = locate_endpoints(&grid, &inflated, &req)?;
     let path = search(&inflated, start, goal, &req)?;
-    let out = output(&inflated, &path, &req);
+    let mut out = output(&inflated, &path, &req);
+    let planned = trajectory(&grid, &out, &req, &args)?;
+    fill_trajectory(&mut out, &planned, args.sample_dt);
     if let Some(dir) = &args.out {
         draw(dir, &grid, &inflated, &out, &req)?;
     }
@@ -152,6 +164,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
         for w in &out.waypoints {
             println!("  {:.1}, {:.1}", w[0], w[1]);
         }
+        let rep = &planned.report;
+        println!(
+            "trajectory: {} segments (degree {}), {:.1} s, {:.1} µm; max speed {:.2} µm/s, \
+             max accel {:.2} µm/s², min clearance {:.2} µm (≥ {:.2} required); \
+             verified at {} samples; {} QP solves, {} refinements, {} time lengthenings",
+            planned.boxes.len(),
+            planned.segments()[0].coef_x.len() - 1,
+            planned.duration(),
+            planned.trajectory.length_um(),
+            rep.verification.max_speed_um_s,
+            rep.verification.max_accel_um_s2,
+            rep.verification.min_clearance_um,
+            planned.required_clearance_um,
+            rep.verification.samples,
+            rep.solves,
+            rep.refinements,
+            rep.time_retries
+        );
         if let Some(dir) = &args.out {
             println!("wrote {0}/plan.png and {0}/plan.svg", dir.display());
         }
@@ -329,6 +359,87 @@ pub fn output(inflated: &OccupancyGrid, path: &GridPath, req: &PlanRequest) -> P
     }
 }
 
+/// Stage 7: corridors and the minimum-jerk trajectory along the waypoints (helinav-trajectory),
+/// verified collision-free against the true (un-inflated) map. Exit 2 when the inputs are
+/// unusable (start/goal too close to an obstacle, bad `--lambda`/`--corridor`/`--sample-dt`),
+/// exit 1 when no verified trajectory exists.
+pub fn trajectory(
+    grid: &OccupancyGrid,
+    out: &PlanOutput,
+    req: &PlanRequest,
+    args: &Args,
+) -> Result<helinav_trajectory::PlannedTrajectory, CliError> {
+    use helinav_trajectory::{
+        CorridorMode, TrajectoryError, TrajectoryPlanner, TrajectorySettings,
+    };
+    if !(args.sample_dt.is_finite() && args.sample_dt > 0.0) {
+        return Err(CliError::bad(format!(
+            "--sample-dt must be a positive finite number of seconds, got {}",
+            args.sample_dt
+        )));
+    }
+    let mut settings = TrajectorySettings {
+        inflation_radius_um: req.inflate_um,
+        ..Default::default()
+    };
+    settings.clearance_tolerance_um = settings.clearance_tolerance_um.min(req.inflate_um);
+    settings.corridor = match args.corridor.as_str() {
+        "maximal" => CorridorMode::Maximal,
+        "paper" => CorridorMode::Paper,
+        other => {
+            return Err(CliError::bad(format!(
+                "--corridor: expected `maximal` or `paper`, got `{other}`"
+            )));
+        }
+    };
+    if let Some(l) = args.lambda {
+        settings.lambda = l;
+    }
+    let planner = TrajectoryPlanner::new(grid, &[], settings).map_err(|e| match e {
+        TrajectoryError::BadSetting { key: "lambda", why } => {
+            CliError::bad(format!("--lambda: {why}"))
+        }
+        e => CliError::bad(e),
+    })?;
+    planner.plan_path(&out.waypoints).map_err(|e| match e {
+        TrajectoryError::TooClose { .. }
+        | TrajectoryError::OutsideMap { .. }
+        | TrajectoryError::BadInput(_)
+        | TrajectoryError::BadSetting { .. } => {
+            CliError::bad(format!("{}: {e}", req.map.display()))
+        }
+        e => CliError::failed(format!(
+            "{}: no verified trajectory: {e}",
+            req.map.display()
+        )),
+    })
+}
+
+/// Copies boxes, segments (coefficients in ascending powers of t − t0, µm/sʲ), samples every
+/// `dt` s and the limits into the JSON document.
+pub fn fill_trajectory(
+    out: &mut PlanOutput,
+    planned: &helinav_trajectory::PlannedTrajectory,
+    dt: f64,
+) {
+    out.boxes = planned.boxes.iter().map(|b| b.to_array()).collect();
+    out.segments = planned
+        .segments()
+        .iter()
+        .map(|s| SegmentOut {
+            t0: s.t0,
+            t1: s.t1,
+            coef_x: s.coef_x.clone(),
+            coef_y: s.coef_y.clone(),
+        })
+        .collect();
+    out.samples = planned.samples(dt);
+    out.limits = Limits {
+        speed_um_s: planned.limits.speed_um_s,
+        accel_um_s2: planned.limits.accel_um_s2,
+    };
+}
+
 /// Axis-aligned rectangles (in cells: c0, r0, c1, r1 inclusive) covering the cells where `pred`
 /// holds: horizontal runs merged with identical runs of the rows below.
 fn cell_rects(w: u32, h: u32, pred: impl Fn(u32, u32) -> bool) -> Vec<(u32, u32, u32, u32)> {
@@ -436,6 +547,34 @@ fn draw(
                 .map_err(plot_err)?
                 .label("obstacle")
                 .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 10, y + 5)], BLACK.filled()));
+            // Corridors (Fig. 3's gray boxes) and the optimised trajectory.
+            let box_fill = RGBColor(150, 150, 150).mix(0.18);
+            let box_edge = RGBColor(90, 90, 90);
+            chart
+                .draw_series(
+                    out.boxes
+                        .iter()
+                        .map(|b| Rectangle::new([(b[0], b[1]), (b[2], b[3])], box_fill.filled())),
+                )
+                .map_err(plot_err)?
+                .label("safe corridors")
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 10, y + 5)], box_fill.filled())
+                });
+            chart
+                .draw_series(out.boxes.iter().map(|b| {
+                    Rectangle::new([(b[0], b[1]), (b[2], b[3])], box_edge.stroke_width(1))
+                }))
+                .map_err(plot_err)?;
+            let traj: Vec<(f64, f64)> = out.samples.iter().map(|s| (s[1], s[2])).collect();
+            let magenta = RGBColor(200, 0, 160);
+            chart
+                .draw_series(LineSeries::new(traj, magenta.stroke_width(2)))
+                .map_err(plot_err)?
+                .label("min-jerk trajectory")
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 15, y)], magenta.stroke_width(2))
+                });
             let pts: Vec<(f64, f64)> = out.waypoints.iter().map(|p| (p[0], p[1])).collect();
             chart
                 .draw_series(LineSeries::new(pts.clone(), BLUE.stroke_width(2)))
