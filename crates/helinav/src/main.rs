@@ -31,6 +31,8 @@ enum Command {
     Simulate(cmd::simulate::Args),
     /// Run every controller on one scenario and compare them.
     Compare(cmd::compare::Args),
+    /// Run one scenario with seeds 1..N in parallel and summarise.
+    Montecarlo(cmd::montecarlo::Args),
     /// The main job on a built-in scenario.
     Demo(cmd::demo::Args),
     /// List the shipped scenarios.
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Command::Locate(a) => cmd::locate::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Compare(a) => cmd::compare::run(a),
+        Command::Montecarlo(a) => cmd::montecarlo::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Scenarios(a) => cmd::scenarios::run(a),
     };

@@ -4,6 +4,7 @@ pub mod compare;
 pub mod demo;
 pub mod gridbench;
 pub mod locate;
+pub mod montecarlo;
 pub mod plan;
 pub mod scenarios;
 pub mod simulate;
