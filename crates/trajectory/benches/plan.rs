@@ -21,7 +21,13 @@ fn bench(c: &mut Criterion) {
         .unwrap_or(10.0);
     let grid = read_movingai_map(format!("{DATA}{map}.map"), cell).unwrap();
     let scen = read_movingai_scen(format!("{DATA}{map}.map.scen")).unwrap();
-    let settings = TrajectorySettings::default();
+    let mut settings = TrajectorySettings::default();
+    if let Some(k) = std::env::var("TRAJ_BENCH_POINTS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        settings.constraint_points = k;
+    }
     let t_inf = Instant::now();
     let inflated = inflate(&grid, settings.inflation_radius_um);
     let inflate_ms = t_inf.elapsed().as_secs_f64() * 1e3;
@@ -39,11 +45,11 @@ fn bench(c: &mut Criterion) {
             inflated.cell_center_world(s.0, s.1),
             inflated.cell_center_world(g.0, g.1),
         );
-        if let Ok(p) = planner.plan_on(&inflated, State::rest(a), b) {
-            if (20..=60).contains(&p.boxes.len()) {
-                chosen = Some((sc.index, a, b, p));
-                break;
-            }
+        if let Ok(p) = planner.plan_on(&inflated, State::rest(a), b)
+            && (20..=60).contains(&p.boxes.len())
+        {
+            chosen = Some((sc.index, a, b, p));
+            break;
         }
     }
     let (index, a, b, plan) = chosen.expect("no scenario with 20–60 segments");

@@ -17,9 +17,14 @@ fn wall_with_gap_plan_is_verified() {
     }
     let planner = TrajectoryPlanner::new(&g, &[], small_settings()).unwrap();
     let path = [[60.0, 60.0], [300.0, 200.0], [540.0, 340.0]];
-    for mode in [CorridorMode::Maximal, CorridorMode::Paper] {
+    for (mode, sides) in [
+        (CorridorMode::Maximal, 0),
+        (CorridorMode::Paper, 0),
+        (CorridorMode::Maximal, 16),
+    ] {
         let mut s = small_settings();
         s.corridor = mode;
+        s.polygon_sides = sides;
         let planner = TrajectoryPlanner::new(&g, &[], s).unwrap();
         let plan = planner.plan_path(&path).unwrap();
         let r = &plan.report;
@@ -42,28 +47,12 @@ fn wall_with_gap_plan_is_verified() {
             r.assembly_s * 1e3
         );
         assert!(r.verification.passed());
+        assert!(r.verification.max_speed_um_s <= 25.0 * (1.0 + 1e-6));
+        if sides > 0 {
+            // The inscribed 16-gon never allows more than 25 µm/s.
+            assert!(r.verification.max_speed_um_s <= 25.0);
+        }
         assert!(r.verification.min_clearance_um >= 44.0);
     }
     let _ = planner;
-}
-
-#[test]
-fn dump_boxes_wall() {
-    let mut g = CellGrid::new(60, 40, 10.0);
-    for r in 0..40 {
-        if !(14..26).contains(&r) {
-            g.set(30, r, true);
-        }
-    }
-    let planner = TrajectoryPlanner::new(&g, &[], small_settings()).unwrap();
-    let cor = helinav_trajectory::build_corridor(
-        planner.index(),
-        &[[60.0, 60.0], [300.0, 200.0], [540.0, 340.0]],
-        planner.settings(),
-    )
-    .unwrap();
-    for b in &cor.boxes {
-        eprintln!("{:?}", b.to_array());
-    }
-    eprintln!("{:?}", cor.joint_arclen_um);
 }
