@@ -12,7 +12,7 @@ use crate::reference::segment_moments;
 use crate::safe_box::SafeBox;
 use crate::settings::{Limits, TrajectorySettings};
 use crate::trajectory::{Segment, State, Trajectory};
-use crate::verify::{VerifyReport, ViolationKind, verify};
+use crate::verify::{VerifyReport, ViolationKind, verify, verify_with};
 use helinav_core::{Shape, Vec2};
 use std::time::Instant;
 
@@ -266,14 +266,26 @@ impl TrajectoryPlanner {
                 rep.constraints = sol.constraints;
                 rep.iterations = sol.iterations;
                 let tv = Instant::now();
-                let ver = verify(
+                // Boxes and limits first (cheap); the clearance queries only once they pass.
+                let mut ver = verify_with(
                     &sol.trajectory,
                     &corridor.boxes,
                     &self.index,
                     &s.limits,
                     required,
                     s.verify_step_um,
+                    false,
                 );
+                if ver.passed() {
+                    ver = verify(
+                        &sol.trajectory,
+                        &corridor.boxes,
+                        &self.index,
+                        &s.limits,
+                        required,
+                        s.verify_step_um,
+                    );
+                }
                 rep.verify_s += tv.elapsed().as_secs_f64();
                 if ver.passed() {
                     rep.time_scale = time_scale;

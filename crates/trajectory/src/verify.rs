@@ -88,6 +88,29 @@ pub fn verify(
     required_clearance_um: f64,
     step_um: f64,
 ) -> VerifyReport {
+    verify_with(
+        traj,
+        boxes,
+        idx,
+        limits,
+        required_clearance_um,
+        step_um,
+        true,
+    )
+}
+
+/// [`verify`], optionally without the clearance queries (`check_clearance = false`: boxes and
+/// limits only, the cheap pass the planner runs between refinements; its final acceptance is
+/// always a full [`verify`]).
+pub fn verify_with(
+    traj: &Trajectory,
+    boxes: &[SafeBox],
+    idx: &ObstacleIndex,
+    limits: &Limits,
+    required_clearance_um: f64,
+    step_um: f64,
+    check_clearance: bool,
+) -> VerifyReport {
     let step = step_um.clamp(1e-3, 1.0);
     let cap = required_clearance_um + idx.cell_um();
     let mut rep = VerifyReport {
@@ -122,7 +145,11 @@ pub fn verify(
                 let out = bx.outside_by(s.p);
                 let sp = s.speed();
                 let ac = s.accel();
-                let cl = idx.clearance_um(s.p, cap);
+                let cl = if check_clearance {
+                    idx.clearance_um(s.p, cap)
+                } else {
+                    cap
+                };
                 seg_rep.0 = seg_rep.0.min(cl);
                 seg_rep.1 = seg_rep.1.max(sp);
                 seg_rep.2 = seg_rep.2.max(ac);
