@@ -6,7 +6,7 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VisionError {
     /// A parameter of [`crate::VisionParams`] is invalid; `key` names it as a scenario file
-    /// spells it (`camera.vision.KEY`).
+    /// spells it (`vision.KEY`; the supervisor adds the `vision.` prefix).
     #[error("invalid vision parameter `{key}`: {reason}")]
     InvalidParam {
         /// The parameter's name.

@@ -1,4 +1,4 @@
-//! Vision parameters (the `[camera.vision]` table of a scenario file), with defaults from
+//! Vision parameters (the `[vision]` table of a scenario file), with defaults from
 //! PHYSICS.md "Camera and vision" and validation that names the offending key.
 
 use crate::error::VisionError;
