@@ -225,6 +225,9 @@ impl TrajectoryPlanner {
         };
         let mut time_scale = 1.0;
         let mut last_failure;
+        // Segments whose box is imposed on all Bernstein control points (see `hull_boxes`).
+        let mut hull = vec![false; m];
+        let mut hull_allowed = s.hull_boxes;
         loop {
             let durations: Vec<f64> = base.iter().map(|t| t * time_scale).collect();
             last_failure = None;
@@ -242,6 +245,7 @@ impl TrajectoryPlanner {
                     limits: s.limits,
                     polygon_sides: s.polygon_sides,
                     points: &points,
+                    hull_boxes: &hull,
                 };
                 let ta = Instant::now();
                 let res = qp::solve(&inp);
@@ -252,6 +256,13 @@ impl TrajectoryPlanner {
                     Err(QpFailure::Infeasible) => {
                         last_failure = Some(Err(()));
                         rep.assembly_s += total;
+                        if hull.iter().any(|&h| h) && round < s.max_refinements {
+                            // The convex-hull condition is only sufficient: fall back to the
+                            // constraint points (already added where the box check failed).
+                            hull.iter_mut().for_each(|h| *h = false);
+                            hull_allowed = false;
+                            continue;
+                        }
                         break;
                     }
                     Err(QpFailure::Solver(msg)) => {
@@ -337,15 +348,34 @@ impl TrajectoryPlanner {
                         ViolationKind::Speed => SPEED,
                         ViolationKind::Accel => ACCEL,
                     };
+                    if bit == BOX && hull_allowed && !hull[v.segment] {
+                        hull[v.segment] = true;
+                        added = true;
+                    }
                     let pts = &mut points[v.segment];
-                    if let Some(p) = pts.iter_mut().find(|(t, _)| (t - v.tau).abs() < 1e-9) {
-                        if p.1 & bit == 0 {
-                            p.1 |= bit;
+                    // The violated τ and the midpoints to its neighbouring constraint points
+                    // (the peak between points moves when one point is added; bracketing it
+                    // converges in fewer solves).
+                    let below = pts
+                        .iter()
+                        .map(|p| p.0)
+                        .filter(|&t| t < v.tau - 1e-9)
+                        .fold(0.0f64, f64::max);
+                    let above = pts
+                        .iter()
+                        .map(|p| p.0)
+                        .filter(|&t| t > v.tau + 1e-9)
+                        .fold(1.0f64, f64::min);
+                    for tau in [v.tau, 0.5 * (below + v.tau), 0.5 * (v.tau + above)] {
+                        if let Some(p) = pts.iter_mut().find(|(t, _)| (t - tau).abs() < 1e-9) {
+                            if p.1 & bit == 0 {
+                                p.1 |= bit;
+                                added = true;
+                            }
+                        } else {
+                            pts.push((tau, bit));
                             added = true;
                         }
-                    } else {
-                        pts.push((v.tau, bit));
-                        added = true;
                     }
                 }
                 if !added {

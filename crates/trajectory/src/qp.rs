@@ -20,16 +20,24 @@
 //! of f_d ([`crate::reference::segment_moments`]); the whole objective is divided by the largest
 //! Hessian diagonal. Speed rows are divided by v_max, acceleration rows by a_max.
 //!
-//! # Inequalities (at constraint points τ of each segment)
-//! - box: `x_min + δ ≤ x(τ) ≤ x_max − δ` (δ = 0.1 nm, a margin for the solver's tolerance);
+//! # Inequalities
+//! - box, on a segment flagged in `hull_boxes`: each of the N + 1 Bernstein control points
+//!   `b_i` of the segment's polynomial (per axis, linear in the coefficients, [`bernstein_row`]) satisfies
+//!   `x_min + δ ≤ b_i ≤ x_max − δ` (δ = 0.1 nm, a margin for the solver's tolerance). A Bézier
+//!   curve lies in the convex hull of its control points, so the whole segment — not only
+//!   sampled points — is in its box, and no refinement is ever needed for the box. (On other
+//!   segments: the same bounds at the constraint points τ below; cheaper and less
+//!   conservative, the planner flags a segment only once its box check failed.)
+//!
+//! At constraint points τ of each segment:
 //! - speed: by default the exact disc |v(τ)| ≤ v_max as a second-order cone (Clarabel is a
 //!   conic solver: a quadratic objective with linear and second-order-cone constraints); or,
 //!   with `polygon_sides = n > 0`, the regular n-gon inscribed in the disc,
 //!   `u_i·v(τ) ≤ v_max·cos(π/n)` (loses up to 1 − cos(π/n) of the limit);
 //! - acceleration: the same for |a(τ)| ≤ a_max.
 //!
-//! Between constraint points nothing is assumed: [`crate::verify`] samples densely and the
-//! planner adds points where a check fails.
+//! Between constraint points the limits are not assumed: [`crate::verify`] samples densely and
+//! the planner adds points where a check fails.
 
 use crate::poly::{basis_row, congruence, gram, local_len, local_to_monomial, row_times};
 use crate::safe_box::SafeBox;
@@ -77,6 +85,28 @@ pub struct QpInput<'a> {
     /// Per segment: constraint points `(τ, kinds)`, kinds a mask of [`BOX`], [`SPEED`],
     /// [`ACCEL`].
     pub points: &'a [Vec<(f64, u8)>],
+    /// Per segment (empty = none): when true, the segment's N + 1 Bernstein (Bézier) control
+    /// points are constrained to its box: by the convex-hull property the *whole* segment then
+    /// stays in the box, and its [`BOX`] bits in `points` are ignored.
+    pub hull_boxes: &'a [bool],
+}
+
+/// Row `r` with `r·c = b_i`, the i-th Bernstein control point of the degree-`degree`
+/// polynomial with monomial coefficients `c` on τ ∈ [0, 1]:
+/// `b_i = Σ_{j ≤ i} C(i, j)/C(N, j) · c_j`.
+pub fn bernstein_row(degree: usize, i: usize) -> Vec<f64> {
+    let binom = |n: usize, k: usize| -> f64 {
+        (0..k).fold(1.0, |acc, t| acc * (n - t) as f64 / (t + 1) as f64)
+    };
+    (0..=degree)
+        .map(|j| {
+            if j <= i {
+                binom(i, j) / binom(degree, j)
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
 
 /// A solved QP.
@@ -349,8 +379,21 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         let bx = &inp.boxes[k];
         let lo = [bx.x_min, bx.y_min];
         let hi = [bx.x_max, bx.y_max];
+        let hull = inp.hull_boxes.get(k).copied().unwrap_or(false);
+        if hull {
+            for i in 0..=deg {
+                let r = row_times(&bernstein_row(deg, i), &bmat);
+                for axis in 0..2 {
+                    let delta = margins[k][axis];
+                    let up = (hi[axis] - delta - inp.origin[axis]) / l;
+                    let dn = (lo[axis] + delta - inp.origin[axis]) / l;
+                    rows.push(&[(&ents[k][axis], &r, 1.0)], up);
+                    rows.push(&[(&ents[k][axis], &r, -1.0)], -dn);
+                }
+            }
+        }
         for &(tau, mask) in &inp.points[k] {
-            if mask & BOX != 0 {
+            if mask & BOX != 0 && !hull {
                 let r = row_times(&basis_row(deg, 0, tau), &bmat);
                 for axis in 0..2 {
                     let delta = margins[k][axis];
@@ -459,4 +502,33 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         iterations,
         solver_s,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::poly::horner;
+
+    #[test]
+    fn bernstein_rows_reproduce_the_polynomial() {
+        // Σ b_i·C(N,i)·τⁱ(1−τ)^{N−i} must equal Σ c_j τʲ for any coefficients.
+        let c = [0.3, -1.0, 2.0, 0.5, -0.25, 0.125, 0.7, -0.4];
+        let n = c.len() - 1;
+        let b: Vec<f64> = (0..=n)
+            .map(|i| bernstein_row(n, i).iter().zip(&c).map(|(r, v)| r * v).sum())
+            .collect();
+        let binom = |n: usize, k: usize| -> f64 {
+            (0..k).fold(1.0, |acc, t| acc * (n - t) as f64 / (t + 1) as f64)
+        };
+        for s in 0..=20 {
+            let tau = s as f64 / 20.0;
+            let bez: f64 = (0..=n)
+                .map(|i| b[i] * binom(n, i) * tau.powi(i as i32) * (1.0 - tau).powi((n - i) as i32))
+                .sum();
+            assert!((bez - horner(&c, tau)).abs() < 1e-12, "τ = {tau}");
+        }
+        // End control points are the end values.
+        assert!((b[0] - c[0]).abs() < 1e-15);
+        assert!((b[n] - c.iter().sum::<f64>()).abs() < 1e-12);
+    }
 }

@@ -92,6 +92,13 @@ pub struct TrajectorySettings {
     /// Interior points per segment where box, speed and acceleration constraints are imposed in
     /// the first solve (joints are always constrained). Default 3.
     pub constraint_points: usize,
+    /// When a segment leaves its box (or a clearance check fails outside it), constrain that
+    /// segment's Bernstein control points to its box (sufficient for the whole segment to stay
+    /// in it, by the convex-hull property) instead of adding one more constraint point: one
+    /// refinement fixes the segment for good. Falls back to constraint points if the QP with
+    /// hull segments is infeasible. Default false (on the Moving AI corridors the hull condition
+    /// often makes the QP infeasible and costs more solves than it saves).
+    pub hull_boxes: bool,
     /// Verification rounds that add constraint points where a check failed. Default 8.
     pub max_refinements: usize,
     /// How many times all durations may be lengthened after an infeasible QP. Default 5.
@@ -119,6 +126,7 @@ impl Default for TrajectorySettings {
             lambda: 1e-6,
             polygon_sides: 0,
             constraint_points: 3,
+            hull_boxes: false,
             max_refinements: 8,
             max_time_retries: 5,
             retry_time_factor: 1.4,

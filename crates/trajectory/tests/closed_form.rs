@@ -34,6 +34,7 @@ fn solve_line(degree: usize, durations: &[f64], dist: [f64; 2]) -> helinav_traje
         },
         polygon_sides: 16,
         points: &points,
+        hull_boxes: &[],
     };
     qp::solve(&inp).unwrap().trajectory
 }
