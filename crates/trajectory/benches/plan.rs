@@ -28,6 +28,12 @@ fn bench(c: &mut Criterion) {
     {
         settings.constraint_points = k;
     }
+    if std::env::var("TRAJ_BENCH_BRACKET").as_deref() == Ok("0") {
+        settings.refine_bracket = false;
+    }
+    if std::env::var("TRAJ_BENCH_HULL").as_deref() == Ok("1") {
+        settings.hull_boxes = true;
+    }
     let t_inf = Instant::now();
     let inflated = inflate(&grid, settings.inflation_radius_um);
     let inflate_ms = t_inf.elapsed().as_secs_f64() * 1e3;

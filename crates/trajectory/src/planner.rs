@@ -366,7 +366,12 @@ impl TrajectoryPlanner {
                         .map(|p| p.0)
                         .filter(|&t| t > v.tau + 1e-9)
                         .fold(1.0f64, f64::min);
-                    for tau in [v.tau, 0.5 * (below + v.tau), 0.5 * (v.tau + above)] {
+                    let taus = if s.refine_bracket {
+                        vec![v.tau, 0.5 * (below + v.tau), 0.5 * (v.tau + above)]
+                    } else {
+                        vec![v.tau]
+                    };
+                    for tau in taus {
                         if let Some(p) = pts.iter_mut().find(|(t, _)| (t - tau).abs() < 1e-9) {
                             if p.1 & bit == 0 {
                                 p.1 |= bit;

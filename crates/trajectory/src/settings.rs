@@ -99,6 +99,10 @@ pub struct TrajectorySettings {
     /// hull segments is infeasible. Default false (on the Moving AI corridors the hull condition
     /// often makes the QP infeasible and costs more solves than it saves).
     pub hull_boxes: bool,
+    /// Whether a refinement also adds the midpoints between a violated τ and its neighbouring
+    /// constraint points (brackets the moving peak: 4 solves instead of 5 on the benchmark).
+    /// Default true; false adds the violated τ only.
+    pub refine_bracket: bool,
     /// Verification rounds that add constraint points where a check failed. Default 8.
     pub max_refinements: usize,
     /// How many times all durations may be lengthened after an infeasible QP. Default 5.
@@ -127,6 +131,7 @@ impl Default for TrajectorySettings {
             polygon_sides: 0,
             constraint_points: 3,
             hull_boxes: false,
+            refine_bracket: true,
             max_refinements: 8,
             max_time_retries: 5,
             retry_time_factor: 1.4,
