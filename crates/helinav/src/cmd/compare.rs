@@ -5,7 +5,7 @@
 //! Writes `DIR/compare.json`, `DIR/compare.md` (the table), `DIR/trajectory.*`,
 //! `DIR/errors.*`, and each controller's `metrics.json` and `log.csv` in `DIR/KIND/`.
 
-use super::simulate::{load, parse_sensor, plot_runs, run_err, write_run};
+use super::simulate::{RunFlags, load, plot_runs, run_err, write_run};
 use crate::error::CliError;
 use helinav_control::ControllerKind;
 use helinav_supervisor::metrics::Metrics;
@@ -20,12 +20,9 @@ pub struct Args {
     /// Seed instead of the scenario's.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Sensor instead of the scenario's `camera.sensor` (vision | ideal).
-    #[arg(long)]
-    pub sensor: Option<String>,
-    /// Disturbance scale instead of the scenario's `disturbance.scale`.
-    #[arg(long)]
-    pub disturbance_scale: Option<f64>,
+    /// Sensor and disturbance overrides.
+    #[command(flatten)]
+    pub flags: RunFlags,
     /// Output folder (default `runs/NAME-compare/`).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -61,14 +58,7 @@ pub fn table(results: &[&Metrics]) -> String {
 /// Runs `helinav compare`.
 pub fn run(args: Args) -> Result<(), CliError> {
     let sc = load(&args.scenario)?;
-    if let Some(x) = args.disturbance_scale
-        && !(x.is_finite() && x >= 0.0)
-    {
-        return Err(CliError::bad(format!(
-            "--disturbance-scale: must be a finite number ≥ 0, got {x}"
-        )));
-    }
-    let sensor = args.sensor.as_deref().map(parse_sensor).transpose()?;
+    let base = args.flags.options(None, args.seed, true)?;
     let out = args
         .out
         .clone()
@@ -78,11 +68,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         eprintln!("helinav compare: {} with {kind} …", sc.name);
         let opts = RunOptions {
             controller: Some(kind),
-            seed: args.seed,
-            sensor,
-            disturbance_scale: args.disturbance_scale,
-            duration_s: None,
-            keep_log: true,
+            ..base.clone()
         };
         let r = run_scenario(&sc, &opts).map_err(run_err)?;
         write_run(&out.join(kind.as_str()), &r)?;

@@ -8,7 +8,7 @@
 //! per-run p99 (the worst run's tail). Exit 1 when any run failed (collision, path end not
 //! reached), 2 on bad input (checked once, before any run starts).
 
-use crate::cmd::simulate::{load, parse_controller, parse_sensor, run_err};
+use crate::cmd::simulate::{RunFlags, load, parse_controller, run_err};
 use crate::error::CliError;
 use helinav_supervisor::metrics::Metrics;
 use helinav_supervisor::run::apply_options;
@@ -29,12 +29,9 @@ pub struct Args {
     /// Controller instead of the scenario's `controller.kind`.
     #[arg(long)]
     pub controller: Option<String>,
-    /// Sensor instead of the scenario's `camera.sensor` (vision | ideal).
-    #[arg(long)]
-    pub sensor: Option<String>,
-    /// Disturbance scale instead of the scenario's `disturbance.scale`.
-    #[arg(long)]
-    pub disturbance_scale: Option<f64>,
+    /// Sensor and disturbance overrides.
+    #[command(flatten)]
+    pub flags: RunFlags,
     /// Print the summary as one JSON document on stdout (nothing else there).
     #[arg(long)]
     pub json: bool,
@@ -137,26 +134,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if args.runs == 0 {
         return Err(CliError::bad("--runs: must be at least 1"));
     }
-    if let Some(x) = args.disturbance_scale
-        && !(x.is_finite() && x >= 0.0)
-    {
-        return Err(CliError::bad(format!(
-            "--disturbance-scale: must be a finite number ≥ 0, got {x}"
-        )));
-    }
     let sc = load(&args.scenario)?;
-    let base = RunOptions {
-        controller: args
-            .controller
-            .as_deref()
-            .map(parse_controller)
-            .transpose()?,
-        seed: None,
-        sensor: args.sensor.as_deref().map(parse_sensor).transpose()?,
-        disturbance_scale: args.disturbance_scale,
-        duration_s: None,
-        keep_log: false,
-    };
+    let controller = args
+        .controller
+        .as_deref()
+        .map(parse_controller)
+        .transpose()?;
+    let base = args.flags.options(controller, None, false)?;
     // Bad input is found once, before any run starts.
     apply_options(&sc, &base).map_err(run_err)?;
 

@@ -29,12 +29,9 @@ pub struct Args {
     /// Seed instead of the scenario's.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Sensor instead of the scenario's `camera.sensor` (vision | ideal).
-    #[arg(long)]
-    pub sensor: Option<String>,
-    /// Disturbance scale instead of the scenario's `disturbance.scale`.
-    #[arg(long)]
-    pub disturbance_scale: Option<f64>,
+    /// Sensor and disturbance overrides.
+    #[command(flatten)]
+    pub flags: RunFlags,
     /// Output folder (default `runs/NAME/`).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -60,6 +57,43 @@ pub fn parse_sensor(s: &str) -> Result<SensorKind, CliError> {
     }
 }
 
+/// The overrides `simulate`, `compare` and `montecarlo` share.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RunFlags {
+    /// Sensor instead of the scenario's `camera.sensor` (vision | ideal).
+    #[arg(long)]
+    pub sensor: Option<String>,
+    /// Disturbance scale instead of the scenario's `disturbance.scale`.
+    #[arg(long)]
+    pub disturbance_scale: Option<f64>,
+}
+
+impl RunFlags {
+    /// The run options these flags ask for, with `controller` and `seed`; exit 2 on a bad flag.
+    pub fn options(
+        &self,
+        controller: Option<ControllerKind>,
+        seed: Option<u64>,
+        keep_log: bool,
+    ) -> Result<RunOptions, CliError> {
+        if let Some(x) = self.disturbance_scale
+            && !(x.is_finite() && x >= 0.0)
+        {
+            return Err(CliError::bad(format!(
+                "--disturbance-scale: must be a finite number ≥ 0, got {x}"
+            )));
+        }
+        Ok(RunOptions {
+            controller,
+            seed,
+            sensor: self.sensor.as_deref().map(parse_sensor).transpose()?,
+            disturbance_scale: self.disturbance_scale,
+            duration_s: None,
+            keep_log,
+        })
+    }
+}
+
 /// Loads a scenario file (exit 2 on any problem, naming file, line and key).
 pub fn load(path: &Path) -> Result<Scenario, CliError> {
     Scenario::load(path).map_err(CliError::bad)
@@ -76,25 +110,12 @@ pub fn run_err(e: RunError) -> CliError {
 /// Runs `helinav simulate`.
 pub fn run(args: Args) -> Result<(), CliError> {
     let sc = load(&args.scenario)?;
-    let opts = RunOptions {
-        controller: args
-            .controller
-            .as_deref()
-            .map(parse_controller)
-            .transpose()?,
-        seed: args.seed,
-        sensor: args.sensor.as_deref().map(parse_sensor).transpose()?,
-        disturbance_scale: args.disturbance_scale,
-        duration_s: None,
-        keep_log: true,
-    };
-    if let Some(x) = args.disturbance_scale
-        && !(x.is_finite() && x >= 0.0)
-    {
-        return Err(CliError::bad(format!(
-            "--disturbance-scale: must be a finite number ≥ 0, got {x}"
-        )));
-    }
+    let controller = args
+        .controller
+        .as_deref()
+        .map(parse_controller)
+        .transpose()?;
+    let opts = args.flags.options(controller, args.seed, true)?;
     let out = args
         .out
         .clone()
