@@ -1,0 +1,326 @@
+//! End-to-end tests of the `helinav` binary: exit codes (SPEC.md §5: 0 done, 1 task failed,
+//! 2 bad input naming the file/key/line), the JSON documents' shapes, and that each command
+//! does its job on real inputs (the bundled map, a Moving AI scenario file, a rendered frame,
+//! the shipped scenarios).
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn movingai(name: &str) -> PathBuf {
+    repo().join("../shared/data/movingai").join(name)
+}
+
+fn helinav(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_helinav"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .expect("the helinav binary runs")
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exited with a code, not a signal")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(o: &Output) -> Value {
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is one JSON document ({e}): {}",
+            String::from_utf8_lossy(&o.stdout)
+        )
+    })
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("helinav-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn plan_on_the_bundled_map_gives_a_verified_trajectory() {
+    let out = tmp("plan");
+    let o = helinav(&[
+        "plan",
+        "--map",
+        "maps/dish.map",
+        "--cell-um",
+        "10",
+        "--start",
+        "150,150",
+        "--goal",
+        "1600,1150",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json(&o);
+    let wp = v["waypoints"].as_array().unwrap();
+    assert_eq!(wp.first().unwrap(), &serde_json::json!([150.0, 150.0]));
+    assert_eq!(wp.last().unwrap(), &serde_json::json!([1600.0, 1150.0]));
+    let boxes = v["boxes"].as_array().unwrap();
+    let segments = v["segments"].as_array().unwrap();
+    assert!(!boxes.is_empty());
+    assert_eq!(boxes.len(), segments.len(), "one segment per box");
+    let vmax = v["limits"]["speed_um_s"].as_f64().unwrap();
+    let samples = v["samples"].as_array().unwrap();
+    assert!(samples.len() > 100);
+    for s in samples {
+        let s: Vec<f64> = s
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(s.len(), 7, "[t, x, y, vx, vy, ax, ay]");
+        assert!(s[3].hypot(s[4]) <= vmax * (1.0 + 1e-6));
+        // Inside the 1761 × 1321 µm workspace of the map.
+        assert!((0.0..=1760.0).contains(&s[1]) && (0.0..=1320.0).contains(&s[2]));
+    }
+    assert!(out.join("plan.png").is_file() && out.join("plan.svg").is_file());
+}
+
+#[test]
+fn plan_reports_bad_input_by_name() {
+    // Start inside the disc obstacle of dish.map, near (500, 500).
+    let o = helinav(&[
+        "plan",
+        "--map",
+        "maps/dish.map",
+        "--cell-um",
+        "10",
+        "--start",
+        "500,500",
+        "--goal",
+        "1600,1150",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("start"), "{}", stderr(&o));
+    // Off the map.
+    let o = helinav(&[
+        "plan",
+        "--map",
+        "maps/dish.map",
+        "--cell-um",
+        "10",
+        "--start",
+        "150,150",
+        "--goal",
+        "5000,1150",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("goal"), "{}", stderr(&o));
+    // A malformed map names its line.
+    let d = tmp("badmap");
+    let bad = d.join("bad.map");
+    std::fs::write(&bad, "type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n").unwrap();
+    let o = helinav(&[
+        "plan",
+        "--map",
+        bad.to_str().unwrap(),
+        "--start",
+        "0.5,0.5",
+        "--goal",
+        "2.5,0.5",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("bad.map:6"), "{}", stderr(&o));
+    // A missing file.
+    let o = helinav(&[
+        "plan",
+        "--map",
+        "maps/none.map",
+        "--start",
+        "1,1",
+        "--goal",
+        "2,2",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("maps/none.map"), "{}", stderr(&o));
+}
+
+#[test]
+fn plan_without_a_path_exits_1() {
+    let d = tmp("walled");
+    let m = d.join("walled.map");
+    // A full wall down the middle column.
+    let mut text = String::from("type octile\nheight 20\nwidth 21\nmap\n");
+    for _ in 0..20 {
+        text.push_str(&format!("{}@{}\n", ".".repeat(10), ".".repeat(10)));
+    }
+    std::fs::write(&m, text).unwrap();
+    let o = helinav(&[
+        "plan",
+        "--map",
+        m.to_str().unwrap(),
+        "--cell-um",
+        "100",
+        "--inflate-um",
+        "10",
+        "--start",
+        "150,1000",
+        "--goal",
+        "1950,1000",
+    ]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(stderr(&o).contains("no path"), "{}", stderr(&o));
+}
+
+#[test]
+fn gridbench_matches_the_moving_ai_optima() {
+    let map = movingai("arena.map");
+    let scen = movingai("arena.map.scen");
+    let o = helinav(&[
+        "gridbench",
+        map.to_str().unwrap(),
+        scen.to_str().unwrap(),
+        "--planner",
+        "all",
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json(&o);
+    // Independent truth: the optimal lengths of the scenario file itself.
+    let text = std::fs::read_to_string(&scen).unwrap();
+    let optimal: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| l.split('\t').nth(8).unwrap().trim().parse().unwrap())
+        .collect();
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 3 * optimal.len());
+    for r in results {
+        let i = r["index"].as_u64().unwrap() as usize;
+        let len = r["length"].as_f64().unwrap();
+        let opt = optimal[i];
+        assert!(
+            (len - opt).abs() <= f64::max(1e-4, 5e-6 * opt),
+            "{} on line {i}: {len} vs optimum {opt}",
+            r["planner"]
+        );
+    }
+    for p in ["astar", "jps", "jps-block"] {
+        assert!(v["totals"][p]["expanded"].as_u64().is_some(), "totals.{p}");
+    }
+}
+
+#[test]
+fn locate_finds_the_rendered_robot() {
+    let truth: Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join("crates/vision/tests/fixtures/truth.json")).unwrap(),
+    )
+    .unwrap();
+    let t = &truth[0];
+    let frame = repo()
+        .join("crates/vision/tests/fixtures")
+        .join(t["file"].as_str().unwrap());
+    let o = helinav(&["locate", frame.to_str().unwrap(), "--json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json(&o);
+    let r = &v["robot"];
+    assert!((r["u"].as_f64().unwrap() - t["u"].as_f64().unwrap()).abs() < 0.1);
+    assert!((r["v"].as_f64().unwrap() - t["v"].as_f64().unwrap()).abs() < 0.1);
+    assert!(v["obstacles"].is_array());
+    // Not an image.
+    let o = helinav(&["locate", "README.md"]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("README.md"), "{}", stderr(&o));
+}
+
+#[test]
+fn simulate_names_the_bad_key_and_line() {
+    let d = tmp("badscen");
+    let f = d.join("bad.toml");
+    std::fs::write(
+        &f,
+        "name = \"bad\"\nmode = \"follow\"\n\n[robot]\nlength_um = -3.0\n",
+    )
+    .unwrap();
+    let o = helinav(&["simulate", f.to_str().unwrap()]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad.toml:5") && e.contains("robot.length_um"),
+        "{e}"
+    );
+    std::fs::write(&f, "name = \"bad\"\n[robot]\nlenght_um = 75.0\n").unwrap();
+    let o = helinav(&["simulate", f.to_str().unwrap()]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("lenght_um"), "{}", stderr(&o));
+}
+
+#[test]
+fn simulate_and_montecarlo_follow_the_line() {
+    let out = tmp("sim");
+    let o = helinav(&[
+        "simulate",
+        "scenarios/line.toml",
+        "--sensor",
+        "ideal",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let m = json(&o);
+    for key in [
+        "mean_error_um",
+        "steady_error_um",
+        "steady_heading_error_rad",
+        "max_error_um",
+        "collisions",
+        "min_clearance_um",
+        "reached_goal",
+        "time_s",
+        "path_length_um",
+        "emergencies",
+        "replans",
+        "saturation_frames",
+        "frame_compute_p50_ms",
+        "frame_compute_p99_ms",
+    ] {
+        assert!(m.get(key).is_some(), "metrics.{key}");
+    }
+    assert_eq!(m["reached_goal"], Value::Bool(true));
+    assert_eq!(m["collisions"].as_u64(), Some(0));
+    // The robot starts 30 µm off the line and must converge to a few µm.
+    assert!(m["steady_error_um"].as_f64().unwrap() < 5.0, "{m}");
+    for f in ["metrics.json", "log.csv", "trajectory.png", "errors.svg"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+
+    let o = helinav(&[
+        "montecarlo",
+        "scenarios/line.toml",
+        "--runs",
+        "3",
+        "--sensor",
+        "ideal",
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let s = json(&o);
+    assert_eq!(s["runs"].as_u64(), Some(3));
+    assert_eq!(s["reached"].as_u64(), Some(3));
+    assert_eq!(s["collision_runs"].as_u64(), Some(0));
+    let e = &s["mean_error_um"];
+    let (mean, p50, max) = (
+        e["mean"].as_f64().unwrap(),
+        e["p50"].as_f64().unwrap(),
+        e["max"].as_f64().unwrap(),
+    );
+    assert!(p50 <= max && mean <= max && mean > 0.0);
+    let o = helinav(&["montecarlo", "scenarios/line.toml", "--runs", "0"]);
+    assert_eq!(code(&o), 2);
+}
