@@ -183,9 +183,103 @@ pub fn inflate(grid: &OccupancyGrid, radius_um: f64) -> OccupancyGrid {
     DistanceField::compute(grid).inflated(r)
 }
 
+/// Conservative inflation: blocks every cell whose centre is within `radius_um` (inclusive) of
+/// a blocked cell's *square* (the true obstacle geometry), not only of its centre as
+/// [`inflate`] does. The distance from a centre to the square of a blocked cell `(Δc, Δr)`
+/// cells away is exactly `cell·hypot(max(|Δc| − ½, 0), max(|Δr| − ½, 0))`; only blocked cells
+/// with a free 4-neighbour can be nearest (the union's boundary is made of their edges), so
+/// each of those stamps the disc of offsets within the radius. Every free cell of the result
+/// therefore has its centre more than `radius_um` from every obstacle square. Blocked cells
+/// stay blocked; a radius ≤ 0 or non-finite returns the grid unchanged.
+pub fn inflate_true(grid: &OccupancyGrid, radius_um: f64) -> OccupancyGrid {
+    let mut out = grid.clone();
+    if !(radius_um.is_finite() && radius_um > 0.0) {
+        return out;
+    }
+    let (w, h) = (grid.width as i64, grid.height as i64);
+    let rc = radius_um / grid.cell_um;
+    let lim = rc * rc * (1.0 + 1e-12);
+    let reach = (rc + 0.5).ceil() as i64;
+    let mut stencil = Vec::new();
+    for dr in -reach..=reach {
+        for dc in -reach..=reach {
+            let gx = (dc.abs() as f64 - 0.5).max(0.0);
+            let gy = (dr.abs() as f64 - 0.5).max(0.0);
+            if gx * gx + gy * gy <= lim {
+                stencil.push((dc, dr));
+            }
+        }
+    }
+    let blocked = |c: i64, r: i64| grid.is_blocked(c as u32, r as u32);
+    for (bc, br) in grid.blocked_cells() {
+        let (bc, br) = (bc as i64, br as i64);
+        let boundary = [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|&(dc, dr)| {
+            let (c, r) = (bc + dc, br + dr);
+            c >= 0 && r >= 0 && c < w && r < h && !blocked(c, r)
+        });
+        if !boundary {
+            continue;
+        }
+        for &(dc, dr) in &stencil {
+            let (c, r) = (bc + dc, br + dr);
+            if c >= 0 && r >= 0 && c < w && r < h {
+                out.set_blocked(c as u32, r as u32, true);
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn inflate_true_matches_brute_force_point_to_square_distances() {
+        // A fixed pseudo-random pattern (xorshift64; the crate has no rand dependency).
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (w, h, cell) = (23u32, 17u32, 10.0);
+        let mut g = OccupancyGrid::new(w, h, cell).unwrap();
+        for r in 0..h {
+            for c in 0..w {
+                if next() < 0.15 {
+                    g.set_blocked(c, r, true);
+                }
+            }
+        }
+        let blocked: Vec<_> = g.blocked_cells().collect();
+        for radius in [0.0, 4.0, 5.0, 10.0, 14.9, 25.0, 45.0] {
+            let inf = inflate_true(&g, radius);
+            let plain = inflate(&g, radius);
+            for r in 0..h {
+                for c in 0..w {
+                    // Exact distance from this centre to the nearest blocked square.
+                    let mut best = f64::INFINITY;
+                    for &(bc, br) in &blocked {
+                        let gx = ((c as f64 - bc as f64).abs() - 0.5).max(0.0);
+                        let gy = ((r as f64 - br as f64).abs() - 0.5).max(0.0);
+                        best = best.min(cell * gx.hypot(gy));
+                    }
+                    let want = g.is_blocked(c, r) || (radius > 0.0 && best <= radius + 1e-9);
+                    assert_eq!(
+                        inf.is_blocked(c, r),
+                        want,
+                        "cell ({c}, {r}), radius {radius}"
+                    );
+                    // Never less conservative than the centre-based inflation.
+                    if plain.is_blocked(c, r) {
+                        assert!(inf.is_blocked(c, r));
+                    }
+                }
+            }
+        }
+    }
 
     fn brute(grid: &OccupancyGrid) -> Vec<f64> {
         let blocked: Vec<_> = grid.blocked_cells().collect();

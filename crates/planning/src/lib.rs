@@ -22,7 +22,7 @@ pub mod raster;
 pub mod search;
 
 pub use astar::astar;
-pub use distance::{DEFAULT_INFLATION_UM, DistanceField, inflate};
+pub use distance::{DEFAULT_INFLATION_UM, DistanceField, inflate, inflate_true};
 pub use error::GridError;
 pub use grid::OccupancyGrid;
 pub use image_map::{decode_image_map, read_image_map};
