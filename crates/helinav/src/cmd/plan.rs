@@ -11,7 +11,7 @@
 use crate::error::CliError;
 use helinav_planning::{
     DEFAULT_INFLATION_UM, GlobalPlanner, GridError, GridPath, OccupancyGrid, PlanError,
-    PlannerKind, inflate, read_image_map, read_movingai_map,
+    PlannerKind, inflate_true, read_image_map, read_movingai_map,
 };
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -263,9 +263,12 @@ pub fn load_grid(req: &PlanRequest) -> Result<OccupancyGrid, CliError> {
     }
 }
 
-/// Stage 3: inflate the obstacles by the robot's size (exact Euclidean distance transform).
+/// Stage 3: inflate the obstacles by the robot's size: every cell whose centre lies within the
+/// radius of a blocked cell's *square* is blocked (exact; `helinav_planning::inflate_true`), so
+/// a path through free cell centres keeps the full radius from the true obstacle geometry, which
+/// the trajectory stage then verifies in continuous coordinates.
 pub fn inflate_grid(grid: &OccupancyGrid, req: &PlanRequest) -> OccupancyGrid {
-    inflate(grid, req.inflate_um)
+    inflate_true(grid, req.inflate_um)
 }
 
 /// A grid cell (column, row).
