@@ -53,21 +53,31 @@ pub fn allocate(
         });
     }
     let i = allocation_matrix(system, p_m, enabled)? * desired_b_mt;
-    let limit = system.max_current_a();
-    let peak = i.amax();
-    let scale = if peak > limit { limit / peak } else { 1.0 };
-    let mut currents_a = [0.0; COIL_COUNT];
-    for (k, out) in currents_a.iter_mut().enumerate() {
-        if enabled[k] {
-            *out = (i[k] * scale).clamp(-limit, limit);
-        }
-    }
+    let (currents_a, scale) = scale_to_limit(&i, system.max_current_a(), enabled);
     Ok(Allocation {
         currents_a,
         scale,
         saturated: scale < 1.0,
         field_mt: desired_b_mt * scale,
     })
+}
+
+/// Scales unsaturated currents `i` (A) uniformly so that no coil exceeds `limit_a`, and zeroes
+/// the disabled coils. Returns the currents and the scale (1 when no coil was over the limit).
+pub(crate) fn scale_to_limit(
+    i: &SMatrix<f64, COIL_COUNT, 1>,
+    limit_a: f64,
+    enabled: &[bool; COIL_COUNT],
+) -> ([f64; COIL_COUNT], f64) {
+    let peak = i.amax();
+    let scale = if peak > limit_a { limit_a / peak } else { 1.0 };
+    let mut currents_a = [0.0; COIL_COUNT];
+    for (k, out) in currents_a.iter_mut().enumerate() {
+        if enabled[k] {
+            *out = (i[k] * scale).clamp(-limit_a, limit_a);
+        }
+    }
+    (currents_a, scale)
 }
 
 /// The allocation matrix P(p) = M_eᵀ (M_e M_eᵀ)⁻¹ (8 × 3, A/mT) over the `enabled` coils at

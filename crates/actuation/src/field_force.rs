@@ -12,6 +12,7 @@
 //! scales both the field and the force.
 
 use crate::COIL_COUNT;
+use crate::allocation::scale_to_limit;
 use crate::error::ActuationError;
 use crate::system::CoilSystem;
 use nalgebra::{SMatrix, SVector, Vector3};
@@ -112,15 +113,7 @@ pub fn allocate_field_and_force(
     }
     let chol = g.cholesky().ok_or_else(rank_error)?;
     let i = a.transpose() * chol.solve(&y);
-    let limit = system.max_current_a();
-    let peak = i.amax();
-    let scale = if peak > limit { limit / peak } else { 1.0 };
-    let mut currents_a = [0.0; COIL_COUNT];
-    for (k, out) in currents_a.iter_mut().enumerate() {
-        if enabled[k] {
-            *out = (i[k] * scale).clamp(-limit, limit);
-        }
-    }
+    let (currents_a, scale) = scale_to_limit(&i, system.max_current_a(), enabled);
     Ok(FieldForceAllocation {
         currents_a,
         scale,
