@@ -25,7 +25,7 @@
 //! (then the currents are zeroed: mode `arrived`), or at `duration_s`.
 
 use crate::field::{FieldProgram, program_for};
-use crate::geometry::{PathGeometry, course_error_rad};
+use crate::geometry::{PathGeometry, chord_direction_rad, course_error_rad};
 use crate::log::{LogRow, LoopMode};
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
 use helinav_actuation::layout::world_um_to_m;
@@ -53,6 +53,10 @@ pub struct TruthSample {
     pub heading_rad: f64,
     /// True course velocity averaged over one field rotation period, µm/s.
     pub course_um_s: Vec2,
+    /// The wobble-free body centre at the start and the end of that window, µm (`None` when
+    /// the course is not a window average, e.g. before one period has passed): E_θ compares
+    /// the course with the path's mean direction over the same window.
+    pub course_window_um: Option<[Vec2; 2]>,
     /// The true footprint overlaps a true obstacle.
     pub collision: bool,
     /// True clearance, µm (∞ without obstacles).
@@ -126,6 +130,7 @@ pub fn run_follow<R: Rig + ?Sized>(
     let mut last_pose_t: Option<f64> = None;
     let mut last_t: Option<f64> = None;
     let mut metric_seg = 0usize;
+    let mut window_seg = [0usize; 2];
     let mut last_cmd = Command::stop(0.0);
     let mut watchdog_on = false;
     let mut arrived = false;
@@ -221,7 +226,18 @@ pub fn run_follow<R: Rig + ?Sized>(
         let truth = probe.sample(rig);
         let proj = metrics_path.project(truth.position_um, metric_seg, 150.0);
         metric_seg = proj.segment;
-        let e_theta = course_error_rad(proj.gamma_rad, truth.course_um_s);
+        // The path's mean direction over the course window (the chord between the window's
+        // end points projected on the path), so that curvature adds no lag to E_θ.
+        let gamma_course = match truth.course_window_um {
+            Some([w0, w1]) => {
+                let a = metrics_path.project(w0, window_seg[0], 150.0);
+                let b = metrics_path.project(w1, window_seg[1], 150.0);
+                window_seg = [a.segment, b.segment];
+                chord_direction_rad(&a, &b).unwrap_or(proj.gamma_rad)
+            }
+            None => proj.gamma_rad,
+        };
+        let e_theta = course_error_rad(gamma_course, truth.course_um_s);
         let course_speed = truth.course_um_s[0].hypot(truth.course_um_s[1]);
         acc.push(FrameSample {
             t_s: truth.t_s,

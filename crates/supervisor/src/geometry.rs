@@ -119,6 +119,21 @@ pub fn course_error_rad(gamma_rad: f64, course_um_s: Vec2) -> Option<f64> {
     ))
 }
 
+/// Mean path direction between two projections, rad: the direction of the chord from `from`
+/// to `to` (∫ t̂ ds over the arc between them, normalised), `None` when they coincide.
+///
+/// The true course is a velocity averaged over one field rotation, i.e. the chord of the
+/// robot's positions across that window; the path direction it is compared with must be
+/// averaged over the same stretch of path, or a curved path adds a lag bias of ≈ κ·v·T/2
+/// (κ the curvature, T the window) to E_θ that no controller can remove.
+pub fn chord_direction_rad(from: &Projection, to: &Projection) -> Option<f64> {
+    let (dx, dy) = (to.point[0] - from.point[0], to.point[1] - from.point[1]);
+    if dx.hypot(dy) <= 1e-9 {
+        return None;
+    }
+    Some(dy.atan2(dx))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -173,6 +188,41 @@ mod tests {
         assert_eq!(p.segment, 2);
         // Heading −x along y = 10: the point (50, 8) is below, i.e. to the left.
         assert!((p.e_d_um - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn window_chord_removes_the_curvature_lag() {
+        // A robot exactly on a circle of radius 100 µm at 20 µm/s, course averaged over
+        // T = 0.125 s: the course is the chord of the arc travelled, and E_θ must be 0.
+        let r = 100.0;
+        let pts: Vec<Vec2> = (0..=3600)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 3600.0 * 0.5;
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect();
+        let path = PathGeometry::new(pts).unwrap();
+        let (v, t_win) = (20.0, 0.125);
+        let w = v / r;
+        for &t in &[1.0, 3.0, 7.0] {
+            let at = |t: f64| [r * (w * t).cos(), r * (w * t).sin()];
+            let (p0, p1) = (at(t - t_win), at(t));
+            let course = [(p1[0] - p0[0]) / t_win, (p1[1] - p0[1]) / t_win];
+            let now = path.project(p1, 0, 1e9);
+            let from = path.project(p0, 0, 1e9);
+            // Against γ at the current point: the lag κ·v·T/2 (= 0.0125 rad here).
+            let lagged = course_error_rad(now.gamma_rad, course).unwrap();
+            assert!((lagged + w * t_win / 2.0).abs() < 1e-3, "{lagged}");
+            let gamma_w = chord_direction_rad(&from, &now).unwrap();
+            let e = course_error_rad(gamma_w, course).unwrap();
+            assert!(e.abs() < 2e-5, "{e}"); // the polyline's own discretisation
+        }
+        // On a straight path the chord is the path direction.
+        let line = PathGeometry::new(vec![[0.0, 0.0], [100.0, 100.0]]).unwrap();
+        let a = line.project([10.0, 12.0], 0, 1e9);
+        let b = line.project([14.0, 15.0], 0, 1e9);
+        assert!((chord_direction_rad(&a, &b).unwrap() - FRAC_PI_4).abs() < 1e-12);
+        assert_eq!(chord_direction_rad(&a, &a), None);
     }
 
     #[test]

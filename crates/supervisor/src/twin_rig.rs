@@ -76,10 +76,10 @@ impl TruthProbe<Twin> for TwinTruth {
         }
         let f = tr.field_rotation_hz.abs();
         let period = if f > 0.5 { 1.0 / f } else { 0.0 };
-        let course = match (period > 0.0)
+        let start = (period > 0.0)
             .then(|| self.centre_at(tr.t_s - period))
-            .flatten()
-        {
+            .flatten();
+        let course = match start {
             Some(p0) => [
                 (tr.body_center_um[0] - p0[0]) / period,
                 (tr.body_center_um[1] - p0[1]) / period,
@@ -91,6 +91,7 @@ impl TruthProbe<Twin> for TwinTruth {
             position_um: tr.position_um,
             heading_rad: tr.heading_rad,
             course_um_s: course,
+            course_window_um: start.map(|p0| [p0, tr.body_center_um]),
             collision: tr.collision,
             clearance_um: tr.clearance_um,
         }

@@ -43,12 +43,14 @@ pub struct DisturbanceParams {
     pub gradient_drift: bool,
     /// Magnetic moment |m| of the robot for the gradient force, A·m² (default 1.3e-12).
     pub moment_a_m2: f64,
-    /// Gaussian white velocity noise (SPEC.md §3.8): the standard deviation, per axis, of the
-    /// noise velocity averaged over 1 s, µm/s; over a time T the displacement it causes has
-    /// standard deviation `white_noise_um_s`·sqrt(T·1 s) per axis, i.e. a random walk with
-    /// diffusivity σ²/2 (default 0.5 [assume]: speed irregularity of the surface-contact
-    /// "spin-top" motion, ≈ 2.5 % of the 20 µm/s nominal speed over one second, ≈ 0.09 µm per
-    /// 30-fps frame).
+    /// Gaussian white velocity noise (SPEC.md §3.8) on top of the Brownian motion: the standard
+    /// deviation, per axis, of the noise velocity averaged over 1 s, µm/s; over a time T the
+    /// displacement it causes has standard deviation `white_noise_um_s`·sqrt(T·1 s) per axis,
+    /// i.e. a random walk with diffusivity σ²/2. Default 0 (off): PHYSICS.md gives this term no
+    /// magnitude, and the white velocity noise it does fix is the Brownian motion above
+    /// (Stokes–Einstein; the overdamped Langevin equation's noise *is* a white velocity). A
+    /// non-zero value is a stress case, e.g. 0.5 (≈ 2.5 % of 20 µm/s over 1 s, a diffusivity of
+    /// 0.125 µm²/s, 16× the near-wall Brownian one), which has no measured source.
     pub white_noise_um_s: f64,
 }
 
@@ -65,7 +67,7 @@ impl Default for DisturbanceParams {
             wobble_um: 0.5,
             gradient_drift: true,
             moment_a_m2: 1.3e-12,
-            white_noise_um_s: 0.5,
+            white_noise_um_s: 0.0,
         }
     }
 }
