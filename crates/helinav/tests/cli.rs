@@ -324,3 +324,53 @@ fn simulate_and_montecarlo_follow_the_line() {
     let o = helinav(&["montecarlo", "scenarios/line.toml", "--runs", "0"]);
     assert_eq!(code(&o), 2);
 }
+
+#[test]
+fn compare_runs_every_controller_and_exits_1_when_one_fails() {
+    // A 300 µm line, start 10 µm off it, ideal sensor.
+    let d = tmp("compare");
+    let f = d.join("short.toml");
+    let scenario = |duration: f64| {
+        format!(
+            "name = \"short\"\nseed = 3\nduration_s = {duration}\nmode = \"follow\"\n\n[task]\n\
+             start = [200.0, 650.0]\nreference = {{ polyline = [[200.0, 660.0], [500.0, 660.0]] }}\n\n\
+             [camera]\nsensor = \"ideal\"\n"
+        )
+    };
+    std::fs::write(&f, scenario(40.0)).unwrap();
+    let out = d.join("ok");
+    let o = helinav(&[
+        "compare",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let doc = json(&o);
+    let results = doc["results"].as_array().unwrap();
+    let names: Vec<&str> = results
+        .iter()
+        .map(|m| m["controller"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["plos", "pid", "plos-pid", "plos-pid-eso", "ilos"]);
+    for m in results {
+        assert_eq!(m["reached_goal"], Value::Bool(true), "{m}");
+    }
+    for f in ["compare.json", "compare.md", "trajectory.png", "errors.svg"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // 5 s cannot cover 300 µm at ≈ 20 µm/s: every controller fails, the outputs are still
+    // written, and the exit code says so.
+    std::fs::write(&f, scenario(5.0)).unwrap();
+    let out = d.join("short");
+    let o = helinav(&[
+        "compare",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(stderr(&o).contains("task failed"), "{}", stderr(&o));
+    assert!(out.join("compare.json").is_file());
+}

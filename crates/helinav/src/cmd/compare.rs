@@ -88,5 +88,18 @@ pub fn run(args: Args) -> Result<(), CliError> {
         print!("{tab}");
         println!("outputs in {}/", out.display());
     }
-    Ok(())
+    // Every output is written; then exit 1 if any controller failed its task (SPEC.md §5).
+    let failed: Vec<String> = metrics
+        .iter()
+        .filter_map(|m| m.failure.as_ref().map(|f| format!("{}: {f}", m.controller)))
+        .collect();
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(CliError::failed(format!(
+            "{}: task failed with {}",
+            sc.name,
+            failed.join("; ")
+        )))
+    }
 }
