@@ -337,15 +337,20 @@ fn compare_runs_every_controller_and_exits_1_when_one_fails() {
              [camera]\nsensor = \"ideal\"\n"
         )
     };
-    std::fs::write(&f, scenario(40.0)).unwrap();
-    let out = d.join("ok");
-    let o = helinav(&[
-        "compare",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
+    // Writes the scenario with `duration` s, runs compare into `d/out`, with `--json`.
+    let compare = |duration: f64, out: &str| {
+        std::fs::write(&f, scenario(duration)).unwrap();
+        let out = d.join(out);
+        let o = helinav(&[
+            "compare",
+            f.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ]);
+        (o, out)
+    };
+    let (o, out) = compare(40.0, "ok");
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let doc = json(&o);
     let results = doc["results"].as_array().unwrap();
@@ -362,14 +367,7 @@ fn compare_runs_every_controller_and_exits_1_when_one_fails() {
     }
     // 5 s cannot cover 300 µm at ≈ 20 µm/s: every controller fails, the outputs are still
     // written, and the exit code says so.
-    std::fs::write(&f, scenario(5.0)).unwrap();
-    let out = d.join("short");
-    let o = helinav(&[
-        "compare",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (o, out) = compare(5.0, "short");
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     assert!(stderr(&o).contains("task failed"), "{}", stderr(&o));
     assert!(out.join("compare.json").is_file());
