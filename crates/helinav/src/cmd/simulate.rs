@@ -345,7 +345,6 @@ fn trajectory_chart<DB: DrawingBackend>(
         .label("reference path")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
     for r in runs {
-        let c = colour(&r.outcome.metrics.controller);
         let pts: Vec<(f64, f64)> = r
             .outcome
             .log
@@ -353,14 +352,8 @@ fn trajectory_chart<DB: DrawingBackend>(
             .map(|row| (row.true_um[0], row.true_um[1]))
             .filter(inside)
             .collect();
-        chart
-            .draw_series(LineSeries::new(
-                pts,
-                c.stroke_width(if small { 1 } else { 2 }),
-            ))
-            .map_err(plot_err)?
-            .label(r.outcome.metrics.controller.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        let width = if small { 1 } else { 2 };
+        controller_line(&mut chart, &r.outcome.metrics.controller, pts, width)?;
     }
     let s = sc.task.start;
     chart
@@ -371,16 +364,48 @@ fn trajectory_chart<DB: DrawingBackend>(
         )))
         .map_err(plot_err)?;
     if legend {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(plot_err)?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 13)?;
     }
     Ok(())
+}
+
+/// A chart over f64 × f64, as every plot here uses.
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// One controller's line, labelled with its name and drawn in its colour.
+fn controller_line<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    controller: &str,
+    points: Vec<(f64, f64)>,
+    width: u32,
+) -> Result<(), String> {
+    let c = colour(controller);
+    chart
+        .draw_series(LineSeries::new(points, c.stroke_width(width)))
+        .map_err(plot_err)?
+        .label(controller.to_string())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+    Ok(())
+}
+
+/// The legend box of a chart.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+    font: u32,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font))
+        .draw()
+        .map_err(plot_err)
 }
 
 fn draw_trajectory<DB: DrawingBackend>(
@@ -471,22 +496,10 @@ fn series_chart<DB: DrawingBackend>(
         ))
         .map_err(plot_err)?;
     for (r, p) in runs.iter().zip(pts) {
-        let c = colour(&r.outcome.metrics.controller);
-        chart
-            .draw_series(LineSeries::new(p, c.stroke_width(1)))
-            .map_err(plot_err)?
-            .label(r.outcome.metrics.controller.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        controller_line(&mut chart, &r.outcome.metrics.controller, p, 1)?;
     }
     if legend {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 12))
-            .draw()
-            .map_err(plot_err)?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 12)?;
     }
     Ok(())
 }
