@@ -31,6 +31,14 @@ fn bench(c: &mut Criterion) {
     if std::env::var("TRAJ_BENCH_BRACKET").as_deref() == Ok("0") {
         settings.refine_bracket = false;
     }
+    if std::env::var("TRAJ_BENCH_LAZY").as_deref() == Ok("0") {
+        // The previous pipeline: a fixed grid of constraint points refined by verification,
+        // Clarabel's default gap 1e-8, 0.1 nm / 1e-4 margins.
+        settings.lazy_constraints = false;
+        settings.qp_tol_gap = 1e-8;
+        settings.qp_box_margin_um = 1e-4;
+        settings.qp_limit_margin_rel = 1e-4;
+    }
     if std::env::var("TRAJ_BENCH_HULL").as_deref() == Ok("1") {
         settings.hull_boxes = true;
     }
@@ -89,6 +97,13 @@ fn bench(c: &mut Criterion) {
         100.0 * r.solver_s * 1e3 / total,
         r.verify_s * 1e3
     );
+    for (i, (rows, it, t)) in r.solve_log.iter().enumerate() {
+        eprintln!(
+            "  solve {}: {rows} rows, {it} Clarabel iterations, {:.2} ms",
+            i + 1,
+            t * 1e3
+        );
+    }
     c.bench_function(&format!("plan_{map}_{}seg", plan.boxes.len()), |bch| {
         bch.iter(|| {
             black_box(

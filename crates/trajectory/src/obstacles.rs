@@ -331,6 +331,46 @@ impl ObstacleIndex {
         lim
     }
 
+    /// Distance (µm) from the closed box `b` to the nearest obstacle (blocked grid squares and
+    /// shapes), exact, capped at `cap_um`; 0 when the box meets an obstacle. Every point of `b`
+    /// has at least this clearance, so one query certifies all samples inside the box
+    /// ([`crate::verify`]).
+    pub fn box_clearance_um(&self, b: &SafeBox, cap_um: f64) -> f64 {
+        let s = self.s;
+        let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);
+        let mut best = cap_um / s;
+        if self.any_blocked {
+            let jlo = (w0 - best).floor().max(0.0) as i64;
+            let jhi = ((w1 + best).floor() as i64).min(self.h as i64 - 1);
+            // Cells left of column `cl` end at or before u0; cells from `cl` on end after it.
+            let cl = u0.floor();
+            for j in jlo..=jhi {
+                let jf = j as f64;
+                let gy = (jf - w1).max(w0 - (jf + 1.0)).max(0.0);
+                if gy >= best {
+                    continue;
+                }
+                let j = j as usize;
+                if cl < self.w as f64 {
+                    let c1 = self.next_right(j, cl.max(0.0) as usize);
+                    if c1 < self.w {
+                        let gx = (c1 as f64 - u1).max(0.0);
+                        best = best.min(gx.hypot(gy));
+                    }
+                }
+                if let Some(c0) = self.prev_left(j, cl as i64 - 1) {
+                    let gx = (u0 - (c0 as f64 + 1.0)).max(0.0);
+                    best = best.min(gx.hypot(gy));
+                }
+            }
+        }
+        let mut d = best * s;
+        for sh in &self.shapes {
+            d = d.min(box_shape_distance(b, sh));
+        }
+        d
+    }
+
     /// True when every point of `b` keeps clearance ≥ `c_um` from every obstacle (exact).
     pub fn box_is_clear(&self, b: &SafeBox, c_um: f64) -> bool {
         let s = self.s;
@@ -484,6 +524,81 @@ mod tests {
                 assert!((want - got).abs() < 1e-9, "{p:?}: {want} vs {got}");
             }
         }
+    }
+
+    #[test]
+    fn box_clearance_matches_brute_force() {
+        let g = CellGrid::from_rows(
+            &[
+                "..........",
+                "..#.......",
+                "......##..",
+                "..........",
+                "#.........",
+                ".......#..",
+            ],
+            7.0,
+        );
+        let idx = ObstacleIndex::new(&g, &[]).unwrap();
+        let mut squares = Vec::new();
+        for r in 0..g.height {
+            for c in 0..g.width {
+                if g.is_blocked(c, r) {
+                    let s = g.cell_um;
+                    squares.push(SafeBox {
+                        x_min: c as f64 * s,
+                        x_max: (c + 1) as f64 * s,
+                        y_min: (g.height - 1 - r) as f64 * s,
+                        y_max: (g.height - r) as f64 * s,
+                    });
+                }
+            }
+        }
+        let box_box = |a: &SafeBox, b: &SafeBox| {
+            let dx = (a.x_min - b.x_max).max(b.x_min - a.x_max).max(0.0);
+            let dy = (a.y_min - b.y_max).max(b.y_min - a.y_max).max(0.0);
+            dx.hypot(dy)
+        };
+        let mut checked = 0;
+        for i in 0..40 {
+            for k in 0..25 {
+                let (x, y) = (i as f64 * 1.73 - 3.0, k as f64 * 1.69 - 2.0);
+                for (wd, ht) in [(0.0, 0.0), (3.1, 0.7), (9.4, 12.2), (0.2, 20.5)] {
+                    let b = SafeBox {
+                        x_min: x,
+                        y_min: y,
+                        x_max: x + wd,
+                        y_max: y + ht,
+                    };
+                    let want = squares
+                        .iter()
+                        .map(|q| box_box(&b, q))
+                        .fold(1e9f64, f64::min);
+                    for cap in [1e9, 6.0] {
+                        let got = idx.box_clearance_um(&b, cap);
+                        assert!(
+                            (want.min(cap) - got).abs() < 1e-9,
+                            "{b:?} cap {cap}: {want} vs {got}"
+                        );
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 4000);
+        // With a shape: the smaller of the two distances.
+        let circle = Shape::Circle {
+            center: [100.0, 100.0],
+            radius: 5.0,
+        };
+        let idx2 = ObstacleIndex::new(&CellGrid::new(20, 20, 10.0), &[circle]).unwrap();
+        let b = SafeBox {
+            x_min: 10.0,
+            y_min: 90.0,
+            x_max: 80.0,
+            y_max: 110.0,
+        };
+        assert!((idx2.box_clearance_um(&b, 1e9) - 15.0).abs() < 1e-9);
     }
 
     #[test]

@@ -7,14 +7,50 @@ use crate::error::TrajectoryError;
 use crate::grid_view::GridView;
 use crate::obstacles::ObstacleIndex;
 use crate::profile::SpeedProfile;
-use crate::qp::{self, ACCEL, BOX, QpFailure, QpInput, SPEED};
+use crate::qp::{
+    self, ACCEL, BOX, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, QpFailure, QpInput, SPEED,
+};
 use crate::reference::segment_moments;
 use crate::safe_box::SafeBox;
+use crate::screen::{NearBand, screen};
 use crate::settings::{Limits, TrajectorySettings};
 use crate::trajectory::{Segment, State, Trajectory};
 use crate::verify::{VerifyReport, ViolationKind, verify, verify_with};
 use helinav_core::{Shape, Vec2};
 use std::time::Instant;
+
+/// `τ` and the midpoints between it and its neighbouring constraint points (0 and 1 when it has
+/// none on a side).
+fn bracket(pts: &[(f64, u8)], tau: f64) -> [f64; 3] {
+    let below = pts
+        .iter()
+        .map(|p| p.0)
+        .filter(|&t| t < tau - 1e-9)
+        .fold(0.0f64, f64::max);
+    let above = pts
+        .iter()
+        .map(|p| p.0)
+        .filter(|&t| t > tau + 1e-9)
+        .fold(1.0f64, f64::min);
+    [tau, 0.5 * (below + tau), 0.5 * (tau + above)]
+}
+
+/// Adds kind bits `bit` at `tau`, unless a point within `dedup` already carries them all; an
+/// existing point within 1e-9 gets the bits added. True when something changed.
+fn add_point(pts: &mut Vec<(f64, u8)>, tau: f64, bit: u8, dedup: f64) -> bool {
+    if pts
+        .iter()
+        .any(|&(t, b)| (t - tau).abs() <= dedup && b & bit == bit)
+    {
+        return false;
+    }
+    if let Some(p) = pts.iter_mut().find(|(t, _)| (t - tau).abs() < 1e-9) {
+        p.1 |= bit;
+    } else {
+        pts.push((tau, bit));
+    }
+    true
+}
 
 /// How a plan was obtained (for logs, benchmarks and the README's figures).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -33,6 +69,8 @@ pub struct PlanReport {
     pub constraints: usize,
     /// Clarabel iterations of the last QP.
     pub iterations: u32,
+    /// Every solve in order: (inequality rows, Clarabel iterations, time in Clarabel s).
+    pub solve_log: Vec<(usize, u32, f64)>,
     /// Time spent building corridors, s.
     pub corridor_s: f64,
     /// Time spent inside Clarabel (all solves), s.
@@ -212,6 +250,9 @@ impl TrajectoryPlanner {
         let kpts = s.constraint_points;
         let mut points: Vec<Vec<(f64, u8)>> = (0..m)
             .map(|_| {
+                if s.lazy_constraints {
+                    return Vec::new();
+                }
                 let mut v = vec![(0.0, all)];
                 v.extend((1..=kpts).map(|i| (i as f64 / (kpts + 1) as f64, all)));
                 v.push((1.0, BOX));
@@ -246,6 +287,9 @@ impl TrajectoryPlanner {
                     polygon_sides: s.polygon_sides,
                     points: &points,
                     hull_boxes: &hull,
+                    box_margin_um: s.qp_box_margin_um,
+                    limit_margin_rel: s.qp_limit_margin_rel,
+                    tol_gap: s.qp_tol_gap,
                 };
                 let ta = Instant::now();
                 let res = qp::solve(&inp);
@@ -276,6 +320,44 @@ impl TrajectoryPlanner {
                 rep.variables = sol.variables;
                 rep.constraints = sol.constraints;
                 rep.iterations = sol.iterations;
+                rep.solve_log
+                    .push((sol.constraints, sol.iterations, sol.solver_s));
+                let tv = Instant::now();
+                if s.lazy_constraints && round < s.max_refinements {
+                    // Lazy constraints: a coarse scan proposes points where the solution comes
+                    // near or past a bound; re-solve until it proposes nothing new.
+                    let cands = screen(
+                        &sol.trajectory,
+                        &corridor.boxes,
+                        &s.limits,
+                        NearBand {
+                            box_um: s.screen_band_um,
+                            limit_rel: s.screen_band_rel,
+                        },
+                        s.screen_samples,
+                    );
+                    let mut added = false;
+                    for c in &cands {
+                        let pts = &mut points[c.segment];
+                        if c.violated {
+                            let taus = if s.refine_bracket {
+                                bracket(pts, c.tau).to_vec()
+                            } else {
+                                vec![c.tau]
+                            };
+                            for tau in taus {
+                                added |= add_point(pts, tau, c.bit, 1e-9);
+                            }
+                        } else {
+                            added |= add_point(pts, c.tau, c.bit, s.screen_dedup_tau);
+                        }
+                    }
+                    rep.verify_s += tv.elapsed().as_secs_f64();
+                    if added {
+                        rep.refinements += 1;
+                        continue;
+                    }
+                }
                 let tv = Instant::now();
                 // Boxes and limits first (cheap); the clearance queries only once they pass.
                 let mut ver = verify_with(
@@ -344,11 +426,29 @@ impl TrajectoryPlanner {
                 let mut added = false;
                 for v in &ver.violations {
                     let bit = match v.kind {
-                        ViolationKind::OutsideBox | ViolationKind::Clearance => BOX,
+                        ViolationKind::OutsideBox | ViolationKind::Clearance => {
+                            let seg = &sol.trajectory.segments[v.segment];
+                            let p = seg.eval(seg.t0 + v.tau * seg.duration()).p;
+                            let b = &corridor.boxes[v.segment];
+                            let mut bits = 0;
+                            if p[0] < b.x_min {
+                                bits |= BOX_X_MIN;
+                            }
+                            if p[0] > b.x_max {
+                                bits |= BOX_X_MAX;
+                            }
+                            if p[1] < b.y_min {
+                                bits |= BOX_Y_MIN;
+                            }
+                            if p[1] > b.y_max {
+                                bits |= BOX_Y_MAX;
+                            }
+                            if bits == 0 { BOX } else { bits }
+                        }
                         ViolationKind::Speed => SPEED,
                         ViolationKind::Accel => ACCEL,
                     };
-                    if bit == BOX && hull_allowed && !hull[v.segment] {
+                    if bit & BOX != 0 && hull_allowed && !hull[v.segment] {
                         hull[v.segment] = true;
                         added = true;
                     }
@@ -356,31 +456,13 @@ impl TrajectoryPlanner {
                     // The violated τ and the midpoints to its neighbouring constraint points
                     // (the peak between points moves when one point is added; bracketing it
                     // converges in fewer solves).
-                    let below = pts
-                        .iter()
-                        .map(|p| p.0)
-                        .filter(|&t| t < v.tau - 1e-9)
-                        .fold(0.0f64, f64::max);
-                    let above = pts
-                        .iter()
-                        .map(|p| p.0)
-                        .filter(|&t| t > v.tau + 1e-9)
-                        .fold(1.0f64, f64::min);
                     let taus = if s.refine_bracket {
-                        vec![v.tau, 0.5 * (below + v.tau), 0.5 * (v.tau + above)]
+                        bracket(pts, v.tau).to_vec()
                     } else {
                         vec![v.tau]
                     };
                     for tau in taus {
-                        if let Some(p) = pts.iter_mut().find(|(t, _)| (t - tau).abs() < 1e-9) {
-                            if p.1 & bit == 0 {
-                                p.1 |= bit;
-                                added = true;
-                            }
-                        } else {
-                            pts.push((tau, bit));
-                            added = true;
-                        }
+                        added |= add_point(pts, tau, bit, 1e-9);
                     }
                 }
                 if !added {

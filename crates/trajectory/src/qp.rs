@@ -49,12 +49,20 @@ use clarabel::solver::{
 };
 use helinav_core::Vec2;
 
-/// Constraint kind bit: position inside the segment's box.
-pub const BOX: u8 = 1;
-/// Constraint kind bit: speed polygon.
-pub const SPEED: u8 = 2;
-/// Constraint kind bit: acceleration polygon.
-pub const ACCEL: u8 = 4;
+/// Constraint kind bit: x ≥ the box's `x_min`.
+pub const BOX_X_MIN: u8 = 1;
+/// Constraint kind bit: x ≤ the box's `x_max`.
+pub const BOX_X_MAX: u8 = 2;
+/// Constraint kind bit: y ≥ the box's `y_min`.
+pub const BOX_Y_MIN: u8 = 4;
+/// Constraint kind bit: y ≤ the box's `y_max`.
+pub const BOX_Y_MAX: u8 = 8;
+/// Constraint kind bits: position inside the segment's box (all four sides).
+pub const BOX: u8 = BOX_X_MIN | BOX_X_MAX | BOX_Y_MIN | BOX_Y_MAX;
+/// Constraint kind bit: speed limit.
+pub const SPEED: u8 = 16;
+/// Constraint kind bit: acceleration limit.
+pub const ACCEL: u8 = 32;
 
 /// Everything one QP solve needs.
 #[derive(Debug, Clone)]
@@ -85,6 +93,15 @@ pub struct QpInput<'a> {
     /// Per segment: constraint points `(τ, kinds)`, kinds a mask of [`BOX`], [`SPEED`],
     /// [`ACCEL`].
     pub points: &'a [Vec<(f64, u8)>],
+    /// Box rows are tightened by this margin δ, µm (at most a quarter of the box's width or of
+    /// its overlap with a neighbour), so that the solver's tolerance and the curve between
+    /// constraint points stay inside. The planner passes 1e-4 (0.1 nm).
+    pub box_margin_um: f64,
+    /// Speed and acceleration rows are tightened by this fraction of the limit (same purpose).
+    /// The planner passes 1e-4.
+    pub limit_margin_rel: f64,
+    /// Relative and absolute optimality-gap tolerance given to Clarabel (its default 1e-8).
+    pub tol_gap: f64,
     /// Per segment (empty = none): when true, the segment's N + 1 Bernstein (Bézier) control
     /// points are constrained to its box: by the convex-hull property the *whole* segment then
     /// stays in the box, and its [`BOX`] bits in `points` are ignored.
@@ -322,12 +339,14 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
             }
         }
     }
-    let mut dmax: f64 = 0.0;
+    // The objective divided by its largest Hessian diagonal.
+    let mut diag = vec![0.0f64; n];
     for ((&i, &j), &v) in pi.iter().zip(&pj).zip(&pv) {
         if i == j {
-            dmax = dmax.max(v.abs());
+            diag[i] += v;
         }
     }
+    let dmax = diag.iter().fold(0.0f64, |a, &d| a.max(d.abs()));
     let norm = if dmax > 0.0 { 1.0 / dmax } else { 1.0 };
     pv.iter_mut().for_each(|v| *v *= norm);
     q.iter_mut().for_each(|v| *v *= norm);
@@ -349,7 +368,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
     };
     let mut n_cones = 0usize;
     let ns = inp.polygon_sides;
-    let h = (std::f64::consts::PI / ns.max(1) as f64).cos() * (1.0 - 1e-4);
+    let h = (std::f64::consts::PI / ns.max(1) as f64).cos() * (1.0 - inp.limit_margin_rel);
     let dirs: Vec<(f64, f64)> = (0..ns)
         .map(|i| {
             let a = 2.0 * std::f64::consts::PI * i as f64 / ns as f64;
@@ -371,7 +390,8 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                     w[1] = w[1].min(x.height());
                 }
             }
-            [(1e-4f64).min(0.25 * w[0]), (1e-4f64).min(0.25 * w[1])]
+            let d = inp.box_margin_um;
+            [d.min(0.25 * w[0]), d.min(0.25 * w[1])]
         })
         .collect();
     for k in 0..m {
@@ -396,11 +416,20 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
             if mask & BOX != 0 && !hull {
                 let r = row_times(&basis_row(deg, 0, tau), &bmat);
                 for axis in 0..2 {
+                    let (bit_lo, bit_hi) = if axis == 0 {
+                        (BOX_X_MIN, BOX_X_MAX)
+                    } else {
+                        (BOX_Y_MIN, BOX_Y_MAX)
+                    };
                     let delta = margins[k][axis];
-                    let up = (hi[axis] - delta - inp.origin[axis]) / l;
-                    let dn = (lo[axis] + delta - inp.origin[axis]) / l;
-                    rows.push(&[(&ents[k][axis], &r, 1.0)], up);
-                    rows.push(&[(&ents[k][axis], &r, -1.0)], -dn);
+                    if mask & bit_hi != 0 {
+                        let up = (hi[axis] - delta - inp.origin[axis]) / l;
+                        rows.push(&[(&ents[k][axis], &r, 1.0)], up);
+                    }
+                    if mask & bit_lo != 0 {
+                        let dn = (lo[axis] + delta - inp.origin[axis]) / l;
+                        rows.push(&[(&ents[k][axis], &r, -1.0)], -dn);
+                    }
                 }
             }
             for (bit, deriv, limit) in [
@@ -413,9 +442,9 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                 let r = row_times(&basis_row(deg, deriv, tau), &bmat);
                 let f = l / (tk.powi(deriv as i32) * limit);
                 if ns == 0 {
-                    // Exact disc, shrunk by 1e-4 (relative) so that the solver's tolerance and
+                    // Exact disc, shrunk by `limit_margin_rel` so that the solver's tolerance and
                     // the curve between constraint points stay inside the limit.
-                    let g = f / (1.0 - 1e-4);
+                    let g = f / (1.0 - inp.limit_margin_rel);
                     if soc.push_cone((&ents[k][0], &r, g), (&ents[k][1], &r, g)) {
                         n_cones += 1;
                     }
@@ -448,6 +477,8 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .max_iter(200)
+            .tol_gap_abs(inp.tol_gap)
+            .tol_gap_rel(inp.tol_gap)
             .build()
             .map_err(|e| QpFailure::Solver(format!("settings: {e:?}")))?;
         let t0 = std::time::Instant::now();

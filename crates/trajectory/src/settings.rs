@@ -103,7 +103,32 @@ pub struct TrajectorySettings {
     /// constraint points (brackets the moving peak: 4 solves instead of 5 on the benchmark).
     /// Default true; false adds the violated τ only.
     pub refine_bracket: bool,
-    /// Verification rounds that add constraint points where a check failed. Default 8.
+    /// Lazy constraint generation (default true): the first QP has no inequality rows at all
+    /// (the unconstrained, equality-eliminated problem); after each solve a coarse scan
+    /// ([`crate::screen`]) adds box, speed and acceleration points where the solution comes
+    /// within the screen band of a bound, until it proposes nothing new; then the dense
+    /// verification decides (and adds points itself where it still fails). False: the fixed
+    /// initial grid of `constraint_points` per segment, refined by verification only.
+    pub lazy_constraints: bool,
+    /// Samples per segment of the lazy-constraint scan. Default 64.
+    pub screen_samples: usize,
+    /// Band inside each box side within which the scan proposes a box point, µm (at most a
+    /// quarter of the box). Default 0.5.
+    pub screen_band_um: f64,
+    /// Band below the speed and acceleration limits within which the scan proposes a point,
+    /// relative. Default 0.01.
+    pub screen_band_rel: f64,
+    /// A proposed point that is not past its bound is skipped when a point of the same kind
+    /// lies within this Δτ. Default 0.05.
+    pub screen_dedup_tau: f64,
+    /// Margin δ by which box rows are tightened, µm. Default 1e-4 (0.1 nm).
+    pub qp_box_margin_um: f64,
+    /// Fraction by which speed and acceleration rows are tightened. Default 1e-4.
+    pub qp_limit_margin_rel: f64,
+    /// Clarabel's relative and absolute optimality-gap tolerance. Default 1e-8.
+    pub qp_tol_gap: f64,
+    /// Rounds that add constraint points (scan or verification) before giving up at the
+    /// current durations. Default 12.
     pub max_refinements: usize,
     /// How many times all durations may be lengthened after an infeasible QP. Default 5.
     pub max_time_retries: usize,
@@ -132,7 +157,15 @@ impl Default for TrajectorySettings {
             constraint_points: 3,
             hull_boxes: false,
             refine_bracket: true,
-            max_refinements: 8,
+            lazy_constraints: true,
+            screen_samples: 64,
+            screen_band_um: 0.5,
+            screen_band_rel: 0.01,
+            screen_dedup_tau: 0.05,
+            qp_box_margin_um: 0.05,
+            qp_limit_margin_rel: 3e-3,
+            qp_tol_gap: 1e-10,
+            max_refinements: 12,
             max_time_retries: 5,
             retry_time_factor: 1.4,
             verify_step_um: 1.0,
@@ -243,6 +276,30 @@ impl TrajectorySettings {
             });
         }
         positive("min_segment_s", self.min_segment_s)?;
+        if !(4..=4096).contains(&self.screen_samples) {
+            return Err(TrajectoryError::BadSetting {
+                key: "screen_samples",
+                why: format!("must be in 4..=4096, got {}", self.screen_samples),
+            });
+        }
+        non_negative("screen_band_um", self.screen_band_um)?;
+        non_negative("screen_band_rel", self.screen_band_rel)?;
+        if self.screen_band_rel >= 1.0 {
+            return Err(TrajectoryError::BadSetting {
+                key: "screen_band_rel",
+                why: format!("must be below 1, got {}", self.screen_band_rel),
+            });
+        }
+        non_negative("screen_dedup_tau", self.screen_dedup_tau)?;
+        non_negative("qp_box_margin_um", self.qp_box_margin_um)?;
+        non_negative("qp_limit_margin_rel", self.qp_limit_margin_rel)?;
+        if self.qp_limit_margin_rel >= 0.5 {
+            return Err(TrajectoryError::BadSetting {
+                key: "qp_limit_margin_rel",
+                why: format!("must be below 0.5, got {}", self.qp_limit_margin_rel),
+            });
+        }
+        positive("qp_tol_gap", self.qp_tol_gap)?;
         Ok(())
     }
 

@@ -85,6 +85,57 @@ impl Segment {
     }
 }
 
+/// A segment's position, velocity and acceleration coefficients (ascending powers of the local
+/// time `t − t0`, s), precomputed for allocation-free Horner evaluation in the hot loops of
+/// verification and constraint screening. Degree ≤ 9.
+#[derive(Debug, Clone)]
+pub struct SegmentEval {
+    p: [[f64; 10]; 2],
+    v: [[f64; 10]; 2],
+    a: [[f64; 10]; 2],
+    n: usize,
+}
+
+impl SegmentEval {
+    /// Precomputes the derivative coefficients of `seg` (panics above degree 9).
+    pub fn new(seg: &Segment) -> Self {
+        let n = seg.coef_x.len().max(seg.coef_y.len());
+        assert!(n <= 10, "segment degree above 9");
+        let mut e = SegmentEval {
+            p: [[0.0; 10]; 2],
+            v: [[0.0; 10]; 2],
+            a: [[0.0; 10]; 2],
+            n,
+        };
+        for (axis, c) in [&seg.coef_x, &seg.coef_y].into_iter().enumerate() {
+            for (j, &cj) in c.iter().enumerate() {
+                e.p[axis][j] = cj;
+                if j >= 1 {
+                    e.v[axis][j - 1] = j as f64 * cj;
+                }
+                if j >= 2 {
+                    e.a[axis][j - 2] = (j * (j - 1)) as f64 * cj;
+                }
+            }
+        }
+        e
+    }
+
+    /// `(position µm, velocity µm/s, acceleration µm/s²)` at local time `d` (s after the
+    /// segment's start).
+    #[inline]
+    pub fn eval(&self, d: f64) -> (Vec2, Vec2, Vec2) {
+        let h = |c: &[f64; 10], len: usize| c[..len].iter().rev().fold(0.0, |acc, &x| acc * d + x);
+        let n = self.n;
+        let (n1, n2) = (n.saturating_sub(1), n.saturating_sub(2));
+        (
+            [h(&self.p[0], n), h(&self.p[1], n)],
+            [h(&self.v[0], n1), h(&self.v[1], n1)],
+            [h(&self.a[0], n2), h(&self.a[1], n2)],
+        )
+    }
+}
+
 /// A trajectory: consecutive segments, `segments[k].t1 == segments[k+1].t0`, starting at t = 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {

@@ -9,13 +9,22 @@
 //! - the position lies in the segment's box (tolerance 1 pm, float rounding);
 //! - |v| ≤ v_max and |a| ≤ a_max (relative tolerance 1e-6);
 //! - the clearance to the true obstacle geometry (blocked cells as squares, shapes) is at least
-//!   the required clearance (inflation radius − stated tolerance), computed exactly by
-//!   [`ObstacleIndex::clearance_um`], independently of the boxes.
+//!   the required clearance (inflation radius − stated tolerance), computed exactly in
+//!   continuous coordinates. Each segment's box is first certified once: its exact distance to
+//!   the true geometry ([`ObstacleIndex::box_clearance_um`], recomputed here from the obstacles,
+//!   not taken from the corridor builder) is at least the required clearance. Every sample
+//!   lying inside a certified box then has at least that clearance (the distance from a point
+//!   of a set to an obstacle is at least the set's distance to it); every other sample gets an
+//!   exact point query ([`ObstacleIndex::clearance_um`]). The reported minimum clearance is
+//!   thus exact for queried samples and the box's exact clearance (a lower bound) for
+//!   certified ones.
+//!
+//! Polynomials are evaluated from precomputed derivative coefficients (Horner, no allocation).
 
 use crate::obstacles::ObstacleIndex;
 use crate::safe_box::SafeBox;
 use crate::settings::Limits;
-use crate::trajectory::Trajectory;
+use crate::trajectory::{SegmentEval, Trajectory};
 
 /// What a failed check was.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,7 +63,8 @@ pub struct VerifyReport {
     /// Largest travel between consecutive samples, µm.
     pub max_gap_um: f64,
     /// Smallest clearance to the true obstacles over all samples, µm (capped at the required
-    /// clearance plus one cell).
+    /// clearance plus one cell): exact for samples queried one by one, the box's exact
+    /// clearance (a lower bound) for samples inside a certified box.
     pub min_clearance_um: f64,
     /// Largest speed, µm/s.
     pub max_speed_um_s: f64,
@@ -117,63 +127,74 @@ pub fn verify_with(
         min_clearance_um: cap,
         ..Default::default()
     };
+    let vlim = limits.speed_um_s * (1.0 + LIMIT_REL_TOL);
+    let alim = limits.accel_um_s2 * (1.0 + LIMIT_REL_TOL);
+    let (vlim2, alim2) = (vlim * vlim, alim * alim);
+    let dt_max = (8.0 * BETWEEN_SAMPLES_UM / limits.accel_um_s2).sqrt();
     let mut prev_p: Option<[f64; 2]> = None;
+    let mut runs: Vec<Violation> = Vec::new();
     for (k, seg) in traj.segments.iter().enumerate() {
         let t_len = seg.duration();
+        let ev = SegmentEval::new(seg);
         // Coarse speed estimate → sample count; doubled until the travel gap holds.
-        let mut vmax: f64 = 0.0;
+        let mut vmax2: f64 = 0.0;
         for i in 0..=64 {
-            vmax = vmax.max(seg.eval(seg.t0 + t_len * i as f64 / 64.0).speed());
+            let (_, v, _) = ev.eval(t_len * i as f64 / 64.0);
+            vmax2 = vmax2.max(v[0] * v[0] + v[1] * v[1]);
         }
-        let dt_max = (8.0 * BETWEEN_SAMPLES_UM / limits.accel_um_s2).sqrt();
-        let mut n = ((t_len * vmax * 1.25 / step).ceil() as usize)
+        let mut n = ((t_len * vmax2.sqrt() * 1.25 / step).ceil() as usize)
             .max((t_len / dt_max).ceil() as usize)
             .max(8);
         let bx = boxes[k];
-        let mut runs: Vec<Violation> = Vec::new();
+        // Certify the box once: its exact clearance to the true geometry.
+        let box_cl = if check_clearance {
+            idx.box_clearance_um(&bx, cap)
+        } else {
+            cap
+        };
+        let certified = box_cl >= required_clearance_um;
         for _attempt in 0..6 {
             runs.clear();
-            let mut local_gap: f64 = 0.0;
+            let mut local_gap2: f64 = 0.0;
             let mut open: [Option<Violation>; 4] = [None; 4];
-            let mut last = seg.eval(seg.t0).p;
+            let mut last = ev.eval(0.0).0;
             let mut seg_rep = (cap, 0.0f64, 0.0f64, 0.0f64);
+            let inv_n = 1.0 / n as f64;
             for i in 0..=n {
-                let tau = i as f64 / n as f64;
-                let s = seg.eval(seg.t0 + tau * t_len);
-                local_gap = local_gap.max((s.p[0] - last[0]).hypot(s.p[1] - last[1]));
-                last = s.p;
-                let out = bx.outside_by(s.p);
-                let sp = s.speed();
-                let ac = s.accel();
-                let cl = if check_clearance {
-                    idx.clearance_um(s.p, cap)
-                } else {
+                let tau = i as f64 * inv_n;
+                let (p, v, a) = ev.eval(tau * t_len);
+                let (gx, gy) = (p[0] - last[0], p[1] - last[1]);
+                local_gap2 = local_gap2.max(gx * gx + gy * gy);
+                last = p;
+                let out = bx.outside_by(p);
+                let sp2 = v[0] * v[0] + v[1] * v[1];
+                let ac2 = a[0] * a[0] + a[1] * a[1];
+                seg_rep.1 = seg_rep.1.max(sp2);
+                seg_rep.2 = seg_rep.2.max(ac2);
+                seg_rep.3 = seg_rep.3.max(out);
+                let cl = if !check_clearance {
                     cap
+                } else if certified && out == 0.0 {
+                    box_cl
+                } else {
+                    idx.clearance_um(p, cap)
                 };
                 seg_rep.0 = seg_rep.0.min(cl);
-                seg_rep.1 = seg_rep.1.max(sp);
-                seg_rep.2 = seg_rep.2.max(ac);
-                seg_rep.3 = seg_rep.3.max(out);
+                let bad_box = out > BOX_TOL_UM;
+                let bad_v = sp2 > vlim2;
+                let bad_a = ac2 > alim2;
+                let bad_c = cl < required_clearance_um;
+                if !(bad_box || bad_v || bad_a || bad_c || open.iter().any(Option::is_some)) {
+                    continue;
+                }
                 let checks = [
-                    (ViolationKind::OutsideBox, out - BOX_TOL_UM, out),
-                    (
-                        ViolationKind::Speed,
-                        sp - limits.speed_um_s * (1.0 + LIMIT_REL_TOL),
-                        sp - limits.speed_um_s,
-                    ),
-                    (
-                        ViolationKind::Accel,
-                        ac - limits.accel_um_s2 * (1.0 + LIMIT_REL_TOL),
-                        ac - limits.accel_um_s2,
-                    ),
-                    (
-                        ViolationKind::Clearance,
-                        required_clearance_um - cl,
-                        required_clearance_um - cl,
-                    ),
+                    (ViolationKind::OutsideBox, bad_box, out),
+                    (ViolationKind::Speed, bad_v, sp2.sqrt() - limits.speed_um_s),
+                    (ViolationKind::Accel, bad_a, ac2.sqrt() - limits.accel_um_s2),
+                    (ViolationKind::Clearance, bad_c, required_clearance_um - cl),
                 ];
-                for (ci, &(kind, excess, amount)) in checks.iter().enumerate() {
-                    if excess > 0.0 {
+                for (ci, &(kind, bad, amount)) in checks.iter().enumerate() {
+                    if bad {
                         let v = Violation {
                             segment: k,
                             tau,
@@ -191,12 +212,13 @@ pub fn verify_with(
                 }
             }
             runs.extend(open.iter().flatten().copied());
+            let local_gap = local_gap2.sqrt();
             if local_gap <= 1.0 || n > 50_000_000 {
                 rep.samples += n + 1;
                 rep.max_gap_um = rep.max_gap_um.max(local_gap);
                 rep.min_clearance_um = rep.min_clearance_um.min(seg_rep.0);
-                rep.max_speed_um_s = rep.max_speed_um_s.max(seg_rep.1);
-                rep.max_accel_um_s2 = rep.max_accel_um_s2.max(seg_rep.2);
+                rep.max_speed_um_s = rep.max_speed_um_s.max(seg_rep.1.sqrt());
+                rep.max_accel_um_s2 = rep.max_accel_um_s2.max(seg_rep.2.sqrt());
                 rep.max_box_excess_um = rep.max_box_excess_um.max(seg_rep.3);
                 break;
             }

@@ -35,6 +35,9 @@ fn solve_line(degree: usize, durations: &[f64], dist: [f64; 2]) -> helinav_traje
         polygon_sides: 16,
         points: &points,
         hull_boxes: &[],
+        box_margin_um: 1e-4,
+        limit_margin_rel: 1e-4,
+        tol_gap: 1e-8,
     };
     qp::solve(&inp).unwrap().trajectory
 }

@@ -38,8 +38,12 @@ fn large_lambda_pulls_toward_the_jps_path() {
             common::check_plan_grid(&plan, &g, s.required_clearance_um());
             let d = mean_distance(&plan, &poly);
             eprintln!(
-                "{mode:?} λ = {lambda:e}: mean distance to the JPS path {d:.3} µm, {} segments",
-                plan.boxes.len()
+                "{mode:?} λ = {lambda:e}: mean distance to the JPS path {d:.3} µm, {} segments, \
+                 {} solves, {} rows, time scale {}",
+                plan.boxes.len(),
+                plan.report.solves,
+                plan.report.constraints,
+                plan.report.time_scale
             );
             if i == 0 {
                 first = d;

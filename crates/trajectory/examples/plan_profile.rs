@@ -1,0 +1,102 @@
+//! One instrumented plan on a Moving AI map (the benchmark's case), for profiling:
+//! `cargo run --release -p helinav-trajectory --example plan_profile [MAP] [CELL_UM] [REPEATS]`.
+
+use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
+use helinav_trajectory::{State, TrajectoryPlanner, TrajectorySettings, global_path};
+use std::time::Instant;
+
+const DATA: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../../shared/data/movingai/"
+);
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let map = args
+        .get(1)
+        .cloned()
+        .unwrap_or_else(|| "maze512-32-0".into());
+    let cell: f64 = args.get(2).and_then(|v| v.parse().ok()).unwrap_or(10.0);
+    let repeats: usize = args.get(3).and_then(|v| v.parse().ok()).unwrap_or(5);
+    let grid = read_movingai_map(format!("{DATA}{map}.map"), cell).unwrap();
+    let scen = read_movingai_scen(format!("{DATA}{map}.map.scen")).unwrap();
+    let mut settings = TrajectorySettings::default();
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
+    if std::env::var("TRAJ_LAZY").as_deref() == Ok("0") {
+        // The previous pipeline: a fixed grid of points, Clarabel's default gap, 0.1 nm margins.
+        settings.lazy_constraints = false;
+        settings.qp_tol_gap = 1e-8;
+        settings.qp_box_margin_um = 1e-4;
+        settings.qp_limit_margin_rel = 1e-4;
+    }
+    if let Some(v) = env("TRAJ_SCREEN_N") {
+        settings.screen_samples = v as usize;
+    }
+    if let Some(v) = env("TRAJ_BAND_UM") {
+        settings.screen_band_um = v;
+    }
+    if let Some(v) = env("TRAJ_BAND_REL") {
+        settings.screen_band_rel = v;
+    }
+    if let Some(v) = env("TRAJ_BOXM") {
+        settings.qp_box_margin_um = v;
+    }
+    if let Some(v) = env("TRAJ_LIMM") {
+        settings.qp_limit_margin_rel = v;
+    }
+    if let Some(v) = env("TRAJ_TOL") {
+        settings.qp_tol_gap = v;
+    }
+    if let Some(v) = env("TRAJ_DEDUP") {
+        settings.screen_dedup_tau = v;
+    }
+    let inflated = inflate(&grid, settings.inflation_radius_um);
+    let planner = TrajectoryPlanner::new(&grid, &[], settings).unwrap();
+    let mut chosen = None;
+    for sc in scen.iter().rev() {
+        let (s, g) = (sc.start, sc.goal);
+        if inflated.is_blocked(s.0, s.1) || inflated.is_blocked(g.0, g.1) {
+            continue;
+        }
+        let (a, b) = (
+            inflated.cell_center_world(s.0, s.1),
+            inflated.cell_center_world(g.0, g.1),
+        );
+        if let Ok(p) = planner.plan_on(&inflated, State::rest(a), b)
+            && (20..=60).contains(&p.boxes.len())
+        {
+            chosen = Some((sc.index, a, b));
+            break;
+        }
+    }
+    let (index, a, b) = chosen.expect("no scenario with 20–60 segments");
+    for _ in 0..repeats {
+        let t0 = Instant::now();
+        let path = global_path(&inflated, a, b).unwrap();
+        let jps = t0.elapsed().as_secs_f64() * 1e3;
+        let p = planner.plan_path(&path).unwrap();
+        let all = t0.elapsed().as_secs_f64() * 1e3;
+        let r = &p.report;
+        eprintln!(
+            "scenario {index}: {} segments, {:.1} s; {all:.2} ms = JPS {jps:.2} + corridors {:.2} + assembly {:.2} + Clarabel {:.2} + verify {:.2}; solves {} rows {} vars {}",
+            p.boxes.len(),
+            p.duration(),
+            r.corridor_s * 1e3,
+            r.assembly_s * 1e3,
+            r.solver_s * 1e3,
+            r.verify_s * 1e3,
+            r.solves,
+            r.constraints,
+            r.variables
+        );
+        if std::env::var("TRAJ_DEBUG").is_ok() {
+            for (i, (rows, it, t)) in r.solve_log.iter().enumerate() {
+                eprintln!(
+                    "  solve {}: {rows} rows, {it} iterations, {:.2} ms",
+                    i + 1,
+                    t * 1e3
+                );
+            }
+        }
+    }
+}
