@@ -28,6 +28,7 @@ fn main() {
         settings.qp_tol_gap = 1e-8;
         settings.qp_box_margin_um = 1e-4;
         settings.qp_limit_margin_rel = 1e-4;
+        settings.qp_iterative_refinement = true;
     }
     if let Some(v) = env("TRAJ_SCREEN_N") {
         settings.screen_samples = v as usize;
@@ -53,7 +54,11 @@ fn main() {
     let inflated = inflate(&grid, settings.inflation_radius_um);
     let planner = TrajectoryPlanner::new(&grid, &[], settings).unwrap();
     let mut chosen = None;
+    let only: Option<usize> = std::env::var("TRAJ_SCEN").ok().and_then(|v| v.parse().ok());
     for sc in scen.iter().rev() {
+        if only.is_some_and(|i| i != sc.index) {
+            continue;
+        }
         let (s, g) = (sc.start, sc.goal);
         if inflated.is_blocked(s.0, s.1) || inflated.is_blocked(g.0, g.1) {
             continue;

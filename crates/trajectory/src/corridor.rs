@@ -84,44 +84,80 @@ pub fn grow_box(
     // Balanced growth: every side advances by the current step while it can; a side that
     // cannot advance a whole step waits, and when no side can, the step halves. A side is thus
     // never pinned at its limit early, where its corner would block the neighbouring sides.
+    // While every side that has not yet waited advances, the step doubles (up to 16 steps):
+    // open space and long corridors are crossed in few rounds (a side that waited keeps
+    // waiting until the halving phase, as before).
     let mut b = init;
     let sides = [Side::Right, Side::Top, Side::Left, Side::Bottom];
     let mut st = step;
     let eps = (1e-3 * step).max(1e-3);
+    // A side's limit on the grid depends only on the box's extent across it (while the box
+    // stays clear, no blocked cell lies between the side and its limit), so it is cached per
+    // perpendicular extent. Not with shapes: their limit is bisected from the current side.
+    let cacheable = idx.shapes().is_empty();
+    let mut cache: [Option<(f64, f64, f64)>; 4] = [None; 4];
+    let mut limit = |b: &SafeBox, si: usize, side: Side| -> f64 {
+        let perp = match side {
+            Side::Right | Side::Left => (b.y_min, b.y_max),
+            Side::Top | Side::Bottom => (b.x_min, b.x_max),
+        };
+        if cacheable
+            && let Some((lo, hi, lim)) = cache[si]
+            && lo == perp.0
+            && hi == perp.1
+        {
+            return lim;
+        }
+        let lim = idx.side_limit(b, side, c);
+        cache[si] = Some((perp.0, perp.1, lim));
+        lim
+    };
+    let mut halving = false;
+    let mut blocked = [false; 4];
     loop {
         let mut moved = false;
-        for &side in &sides {
-            let lim = idx.side_limit(&b, side, c);
+        let mut all_moved = true;
+        for (si, &side) in sides.iter().enumerate() {
+            let lim = limit(&b, si, side);
             let (cur, bound, up) = match side {
                 Side::Right => (&mut b.x_max, cap.x_max, true),
                 Side::Top => (&mut b.y_max, cap.y_max, true),
                 Side::Left => (&mut b.x_min, cap.x_min, false),
                 Side::Bottom => (&mut b.y_min, cap.y_min, false),
             };
+            let mut this = false;
             if up {
                 let target = (*cur + st).min(bound.max(*cur));
                 if target > *cur && lim >= target {
                     *cur = target;
-                    moved = true;
+                    this = true;
                 }
             } else {
                 let target = (*cur - st).max(bound.min(*cur));
                 if target < *cur && lim <= target {
                     *cur = target;
-                    moved = true;
+                    this = true;
                 }
             }
+            moved |= this;
+            if !this {
+                blocked[si] = true;
+            }
+            all_moved &= this || blocked[si];
         }
         if !moved {
             if st <= eps {
                 break;
             }
             st *= 0.5;
+            halving = true;
+        } else if !halving && all_moved {
+            st = (st * 2.0).min(16.0 * step);
         }
     }
     // Finally push every side to its exact limit (each is within `eps` of it).
-    for &side in &sides {
-        let lim = idx.side_limit(&b, side, c);
+    for (si, &side) in sides.iter().enumerate() {
+        let lim = limit(&b, si, side);
         match side {
             Side::Right => b.x_max = lim.min(cap.x_max.max(b.x_max)),
             Side::Top => b.y_max = lim.min(cap.y_max.max(b.y_max)),

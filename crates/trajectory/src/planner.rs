@@ -290,6 +290,7 @@ impl TrajectoryPlanner {
                     box_margin_um: s.qp_box_margin_um,
                     limit_margin_rel: s.qp_limit_margin_rel,
                     tol_gap: s.qp_tol_gap,
+                    iterative_refinement: s.qp_iterative_refinement,
                 };
                 let ta = Instant::now();
                 let res = qp::solve(&inp);

@@ -23,7 +23,7 @@
 //! # Inequalities
 //! - box, on a segment flagged in `hull_boxes`: each of the N + 1 Bernstein control points
 //!   `b_i` of the segment's polynomial (per axis, linear in the coefficients, [`bernstein_row`]) satisfies
-//!   `x_min + δ ≤ b_i ≤ x_max − δ` (δ = 0.1 nm, a margin for the solver's tolerance). A Bézier
+//!   `x_min + δ ≤ b_i ≤ x_max − δ` (δ = [`QpInput::box_margin_um`], a margin for the solver's tolerance). A Bézier
 //!   curve lies in the convex hull of its control points, so the whole segment — not only
 //!   sampled points — is in its box, and no refinement is ever needed for the box. (On other
 //!   segments: the same bounds at the constraint points τ below; cheaper and less
@@ -95,13 +95,17 @@ pub struct QpInput<'a> {
     pub points: &'a [Vec<(f64, u8)>],
     /// Box rows are tightened by this margin δ, µm (at most a quarter of the box's width or of
     /// its overlap with a neighbour), so that the solver's tolerance and the curve between
-    /// constraint points stay inside. The planner passes 1e-4 (0.1 nm).
+    /// constraint points stay inside. The planner passes `qp_box_margin_um` (default 0.05).
     pub box_margin_um: f64,
     /// Speed and acceleration rows are tightened by this fraction of the limit (same purpose).
-    /// The planner passes 1e-4.
+    /// The planner passes `qp_limit_margin_rel` (default 3e-3).
     pub limit_margin_rel: f64,
     /// Relative and absolute optimality-gap tolerance given to Clarabel (its default 1e-8).
     pub tol_gap: f64,
+    /// Clarabel's iterative refinement of each KKT solve (its default on). Off, every
+    /// interior-point iteration is ~30 % cheaper here; the termination tests (gap, primal and
+    /// dual residuals) are computed from the unrefined iterates all the same.
+    pub iterative_refinement: bool,
     /// Per segment (empty = none): when true, the segment's N + 1 Bernstein (Bézier) control
     /// points are constrained to its box: by the convex-hull property the *whole* segment then
     /// stays in the box, and its [`BOX`] bits in `points` are ignored.
@@ -375,7 +379,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
             (a.cos(), a.sin())
         })
         .collect();
-    // Margin δ per box and axis: 0.1 nm, but never more than a quarter of the box's width or
+    // Margin δ per box and axis: `box_margin_um`, but never more than a quarter of the box's width or
     // of its overlap with a neighbour (so a thin overlap stays feasible).
     let margins: Vec<[f64; 2]> = (0..m)
         .map(|k| {
@@ -479,6 +483,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
             .max_iter(200)
             .tol_gap_abs(inp.tol_gap)
             .tol_gap_rel(inp.tol_gap)
+            .iterative_refinement_enable(inp.iterative_refinement)
             .build()
             .map_err(|e| QpFailure::Solver(format!("settings: {e:?}")))?;
         let t0 = std::time::Instant::now();

@@ -121,12 +121,16 @@ pub struct TrajectorySettings {
     /// A proposed point that is not past its bound is skipped when a point of the same kind
     /// lies within this Δτ. Default 0.05.
     pub screen_dedup_tau: f64,
-    /// Margin δ by which box rows are tightened, µm. Default 1e-4 (0.1 nm).
+    /// Margin δ by which box rows are tightened, µm. Default 0.05.
     pub qp_box_margin_um: f64,
-    /// Fraction by which speed and acceleration rows are tightened. Default 1e-4.
+    /// Fraction by which speed and acceleration rows are tightened. Default 3e-3.
     pub qp_limit_margin_rel: f64,
-    /// Clarabel's relative and absolute optimality-gap tolerance. Default 1e-8.
+    /// Clarabel's relative and absolute optimality-gap tolerance. Default 1e-10 (Clarabel's
+    /// 1e-8 leaves λ's small share of the objective unresolved: the λ test needs 1e-10).
     pub qp_tol_gap: f64,
+    /// Clarabel's iterative refinement of the KKT solves. Default false (≈ 30 % less solver
+    /// time on the benchmark; every test, including the closed-form 1e-6 match, unchanged).
+    pub qp_iterative_refinement: bool,
     /// Rounds that add constraint points (scan or verification) before giving up at the
     /// current durations. Default 12.
     pub max_refinements: usize,
@@ -165,6 +169,7 @@ impl Default for TrajectorySettings {
             qp_box_margin_um: 0.05,
             qp_limit_margin_rel: 3e-3,
             qp_tol_gap: 1e-10,
+            qp_iterative_refinement: false,
             max_refinements: 12,
             max_time_retries: 5,
             retry_time_factor: 1.4,

@@ -38,6 +38,7 @@ fn solve_line(degree: usize, durations: &[f64], dist: [f64; 2]) -> helinav_traje
         box_margin_um: 1e-4,
         limit_margin_rel: 1e-4,
         tol_gap: 1e-8,
+        iterative_refinement: true,
     };
     qp::solve(&inp).unwrap().trajectory
 }
