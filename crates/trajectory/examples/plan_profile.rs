@@ -48,11 +48,47 @@ fn main() {
     if let Some(v) = env("TRAJ_TOL") {
         settings.qp_tol_gap = v;
     }
+    if std::env::var("TRAJ_IR").is_ok() {
+        settings.qp_iterative_refinement = true;
+    }
     if let Some(v) = env("TRAJ_DEDUP") {
         settings.screen_dedup_tau = v;
     }
     let inflated = inflate(&grid, settings.inflation_radius_um);
     let planner = TrajectoryPlanner::new(&grid, &[], settings).unwrap();
+    if let Some(nsweep) = env("TRAJ_SWEEP") {
+        // Robustness sweep: the `nsweep` longest scenarios with free endpoints.
+        let (mut ok, mut fail, mut solves, mut secs) = (0, 0, 0, 0.0);
+        for sc in scen
+            .iter()
+            .rev()
+            .filter(|sc| {
+                !inflated.is_blocked(sc.start.0, sc.start.1)
+                    && !inflated.is_blocked(sc.goal.0, sc.goal.1)
+            })
+            .take(nsweep as usize)
+        {
+            let a = inflated.cell_center_world(sc.start.0, sc.start.1);
+            let b = inflated.cell_center_world(sc.goal.0, sc.goal.1);
+            let t = Instant::now();
+            match planner.plan_on(&inflated, State::rest(a), b) {
+                Ok(p) => {
+                    ok += 1;
+                    solves += p.report.solves;
+                }
+                Err(e) => {
+                    fail += 1;
+                    eprintln!("scenario {}: {e}", sc.index);
+                }
+            }
+            secs += t.elapsed().as_secs_f64();
+        }
+        eprintln!(
+            "sweep: {ok} ok, {fail} failed, {solves} solves, {:.1} ms",
+            secs * 1e3
+        );
+        return;
+    }
     let mut chosen = None;
     let only: Option<usize> = std::env::var("TRAJ_SCEN").ok().and_then(|v| v.parse().ok());
     for sc in scen.iter().rev() {
@@ -67,7 +103,13 @@ fn main() {
             inflated.cell_center_world(s.0, s.1),
             inflated.cell_center_world(g.0, g.1),
         );
-        if let Ok(p) = planner.plan_on(&inflated, State::rest(a), b)
+        let res = planner.plan_on(&inflated, State::rest(a), b);
+        if only.is_some()
+            && let Err(e) = &res
+        {
+            eprintln!("scenario {}: {e}", sc.index);
+        }
+        if let Ok(p) = res
             && (20..=60).contains(&p.boxes.len())
         {
             chosen = Some((sc.index, a, b));

@@ -90,7 +90,8 @@ pub fn grow_box(
     let mut b = init;
     let sides = [Side::Right, Side::Top, Side::Left, Side::Bottom];
     let mut st = step;
-    let eps = (1e-3 * step).max(1e-3);
+    // Halving stops at step/16: the final push below takes every side to its exact limit.
+    let eps = (step / 16.0).max(1e-3);
     // A side's limit on the grid depends only on the box's extent across it (while the box
     // stays clear, no blocked cell lies between the side and its limit), so it is cached per
     // perpendicular extent. Not with shapes: their limit is bisected from the current side.
@@ -289,13 +290,31 @@ pub fn build_corridor(
                 .ok_or_else(|| blocked_at(pts[0]))?;
             // The farthest path point inside `b` (at least a small margin inside, so that the
             // next box, seeded there, overlaps `b` in a set of positive area).
+            // Bounding boxes of chunks of the path let the backward scan skip what `b` cannot
+            // contain.
+            const CHUNK: usize = 32;
+            let chunks: Vec<SafeBox> = pts.chunks(CHUNK).map(bbox_of).collect();
             let furthest = |b: &SafeBox, from: usize| -> usize {
                 let m = (0.05f64).min(0.25 * b.width().min(b.height()));
-                (from..n)
-                    .rev()
-                    .find(|&j| b.contains(pts[j], -m))
-                    .or_else(|| (from..n).rev().find(|&j| b.contains(pts[j], 0.0)))
-                    .unwrap_or(from)
+                let last_inside = |tol: f64| -> Option<usize> {
+                    for ch in (from / CHUNK..chunks.len()).rev() {
+                        let cb = &chunks[ch];
+                        if cb.x_max < b.x_min - tol
+                            || cb.x_min > b.x_max + tol
+                            || cb.y_max < b.y_min - tol
+                            || cb.y_min > b.y_max + tol
+                        {
+                            continue;
+                        }
+                        let lo = (ch * CHUNK).max(from);
+                        let hi = ((ch + 1) * CHUNK).min(n);
+                        if let Some(j) = (lo..hi).rev().find(|&j| b.contains(pts[j], tol)) {
+                            return Some(j);
+                        }
+                    }
+                    None
+                };
+                last_inside(-m).or_else(|| last_inside(0.0)).unwrap_or(from)
             };
             let mut i = furthest(&cur, 0);
             let mut raw = vec![cur];

@@ -15,7 +15,7 @@ use crate::safe_box::SafeBox;
 use crate::screen::{NearBand, screen};
 use crate::settings::{Limits, TrajectorySettings};
 use crate::trajectory::{Segment, State, Trajectory};
-use crate::verify::{VerifyReport, ViolationKind, verify, verify_with};
+use crate::verify::{VerifyReport, ViolationKind, verify};
 use helinav_core::{Shape, Vec2};
 use std::time::Instant;
 
@@ -59,6 +59,9 @@ pub struct PlanReport {
     pub solves: usize,
     /// Refinement rounds that added constraint points.
     pub refinements: usize,
+    /// Times the lazy constraint points were abandoned for the fixed grid (an infeasible or
+    /// failed QP with lazily chosen points).
+    pub lazy_fallbacks: usize,
     /// Times all durations were lengthened.
     pub time_retries: usize,
     /// Final factor on the allocated durations.
@@ -248,17 +251,20 @@ impl TrajectoryPlanner {
             .collect();
         let all = BOX | SPEED | ACCEL;
         let kpts = s.constraint_points;
-        let mut points: Vec<Vec<(f64, u8)>> = (0..m)
-            .map(|_| {
-                if s.lazy_constraints {
-                    return Vec::new();
-                }
-                let mut v = vec![(0.0, all)];
-                v.extend((1..=kpts).map(|i| (i as f64 / (kpts + 1) as f64, all)));
-                v.push((1.0, BOX));
-                v
-            })
-            .collect();
+        // The fixed grid: every kind at τ = 0 and `constraint_points` interior points, the box
+        // at τ = 1.
+        let grid = || -> Vec<Vec<(f64, u8)>> {
+            (0..m)
+                .map(|_| {
+                    let mut v = vec![(0.0, all)];
+                    v.extend((1..=kpts).map(|i| (i as f64 / (kpts + 1) as f64, all)));
+                    v.push((1.0, BOX));
+                    v
+                })
+                .collect()
+        };
+        let mut lazy = s.lazy_constraints;
+        let mut points: Vec<Vec<(f64, u8)>> = if lazy { vec![Vec::new(); m] } else { grid() };
         let required = s.required_clearance_um();
         let mut rep = PlanReport {
             time_scale: 1.0,
@@ -272,6 +278,7 @@ impl TrajectoryPlanner {
         loop {
             let durations: Vec<f64> = base.iter().map(|t| t * time_scale).collect();
             last_failure = None;
+            let mut restart = false;
             for round in 0..=s.max_refinements {
                 let inp = QpInput {
                     degree: s.degree,
@@ -298,6 +305,17 @@ impl TrajectoryPlanner {
                 rep.solves += 1;
                 let sol = match res {
                     Ok(sol) => sol,
+                    Err(QpFailure::Infeasible) | Err(QpFailure::Solver(_)) if lazy => {
+                        // Lazily chosen points can be nearly redundant (a violation next to an
+                        // existing point), which was seen to make Clarabel certify a feasible
+                        // QP infeasible: start again from the fixed grid at the same durations.
+                        rep.assembly_s += total;
+                        rep.lazy_fallbacks += 1;
+                        lazy = false;
+                        points = grid();
+                        restart = true;
+                        break;
+                    }
                     Err(QpFailure::Infeasible) => {
                         last_failure = Some(Err(()));
                         rep.assembly_s += total;
@@ -324,7 +342,7 @@ impl TrajectoryPlanner {
                 rep.solve_log
                     .push((sol.constraints, sol.iterations, sol.solver_s));
                 let tv = Instant::now();
-                if s.lazy_constraints && round < s.max_refinements {
+                if lazy && round < s.max_refinements {
                     // Lazy constraints: a coarse scan proposes points where the solution comes
                     // near or past a bound; re-solve until it proposes nothing new.
                     let cands = screen(
@@ -360,26 +378,16 @@ impl TrajectoryPlanner {
                     }
                 }
                 let tv = Instant::now();
-                // Boxes and limits first (cheap); the clearance queries only once they pass.
-                let mut ver = verify_with(
+                // One full pass: with the boxes certified once, the clearance costs a query only
+                // for samples outside their box.
+                let ver = verify(
                     &sol.trajectory,
                     &corridor.boxes,
                     &self.index,
                     &s.limits,
                     required,
                     s.verify_step_um,
-                    false,
                 );
-                if ver.passed() {
-                    ver = verify(
-                        &sol.trajectory,
-                        &corridor.boxes,
-                        &self.index,
-                        &s.limits,
-                        required,
-                        s.verify_step_um,
-                    );
-                }
                 rep.verify_s += tv.elapsed().as_secs_f64();
                 if ver.passed() {
                     rep.time_scale = time_scale;
@@ -470,6 +478,9 @@ impl TrajectoryPlanner {
                     break;
                 }
                 rep.refinements += 1;
+            }
+            if restart {
+                continue;
             }
             if rep.time_retries >= s.max_time_retries {
                 break;

@@ -104,7 +104,8 @@ pub struct QpInput<'a> {
     pub tol_gap: f64,
     /// Clarabel's iterative refinement of each KKT solve (its default on). Off, every
     /// interior-point iteration is ~30 % cheaper here; the termination tests (gap, primal and
-    /// dual residuals) are computed from the unrefined iterates all the same.
+    /// dual residuals) are computed from the unrefined iterates all the same. A solve that
+    /// ends without a solution (infeasibility included) is repeated with refinement.
     pub iterative_refinement: bool,
     /// Per segment (empty = none): when true, the segment's N + 1 Bernstein (Bézier) control
     /// points are constrained to its box: by the convex-hull property the *whole* segment then
@@ -284,6 +285,65 @@ impl Rows {
         }
         true
     }
+}
+
+/// The `m × n` compressed-sparse-column matrix of the triplets `(ri, ci, v)`, repeated
+/// entries summed: a counting sort by column and an insertion sort of each (short) column
+/// (what `CscMatrix::new_from_triplets` does with a general sort, ~10× the work here).
+pub fn csc_from_triplets(
+    m: usize,
+    n: usize,
+    ri: &[usize],
+    ci: &[usize],
+    v: &[f64],
+) -> CscMatrix<f64> {
+    let mut colptr = vec![0usize; n + 1];
+    for &c in ci {
+        colptr[c + 1] += 1;
+    }
+    for c in 0..n {
+        colptr[c + 1] += colptr[c];
+    }
+    let mut next = colptr.clone();
+    let mut rows = vec![0usize; v.len()];
+    let mut vals = vec![0.0f64; v.len()];
+    for ((&r, &c), &x) in ri.iter().zip(ci).zip(v) {
+        let k = next[c];
+        rows[k] = r;
+        vals[k] = x;
+        next[c] += 1;
+    }
+    // Sort each column by row and merge repeats, compacting in place.
+    let mut out_ptr = vec![0usize; n + 1];
+    let mut w = 0usize;
+    for c in 0..n {
+        let (lo, hi) = (colptr[c], colptr[c + 1]);
+        for i in lo + 1..hi {
+            let (r, x) = (rows[i], vals[i]);
+            let mut j = i;
+            while j > lo && rows[j - 1] > r {
+                rows[j] = rows[j - 1];
+                vals[j] = vals[j - 1];
+                j -= 1;
+            }
+            rows[j] = r;
+            vals[j] = x;
+        }
+        let start = w;
+        for i in lo..hi {
+            if w > start && rows[w - 1] == rows[i] {
+                vals[w - 1] += vals[i];
+            } else {
+                rows[w] = rows[i];
+                vals[w] = vals[i];
+                w += 1;
+            }
+        }
+        out_ptr[c + 1] = w;
+    }
+    rows.truncate(w);
+    vals.truncate(w);
+    CscMatrix::new(m, n, out_ptr, rows, vals)
 }
 
 /// Assembles and solves the QP.
@@ -471,35 +531,45 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
     let mut iterations = 0;
     let mut solver_s = 0.0;
     if n > 0 {
-        let p = CscMatrix::new_from_triplets(n, n, pi, pj, pv);
-        let a = CscMatrix::new_from_triplets(mrows, n, rows.ri, rows.ci, rows.v);
+        let p = csc_from_triplets(n, n, &pi, &pj, &pv);
+        let a = csc_from_triplets(mrows, n, &rows.ri, &rows.ci, &rows.v);
         let mut cones: Vec<SupportedConeT<f64>> = Vec::with_capacity(1 + n_cones);
         if m_lin > 0 {
             cones.push(SupportedConeT::NonnegativeConeT(m_lin));
         }
         cones.extend((0..n_cones).map(|_| SupportedConeT::SecondOrderConeT(3)));
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .max_iter(200)
-            .tol_gap_abs(inp.tol_gap)
-            .tol_gap_rel(inp.tol_gap)
-            .iterative_refinement_enable(inp.iterative_refinement)
-            .build()
-            .map_err(|e| QpFailure::Solver(format!("settings: {e:?}")))?;
         let t0 = std::time::Instant::now();
-        let mut solver = DefaultSolver::new(&p, &q, &a, &rows.b, &cones, settings)
-            .map_err(|e| QpFailure::Solver(format!("setup: {e}")))?;
-        solver.solve();
-        solver_s = t0.elapsed().as_secs_f64();
-        let sol = &solver.solution;
-        iterations = sol.iterations;
-        match sol.status {
-            SolverStatus::Solved | SolverStatus::AlmostSolved => x.copy_from_slice(&sol.x),
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                return Err(QpFailure::Infeasible);
+        // Without iterative refinement first (when so configured); if Clarabel then stops for
+        // any reason but a solution (an infeasibility certificate included: without refinement
+        // it was seen to certify a feasible problem), the same problem again with it.
+        let mut refine = inp.iterative_refinement;
+        loop {
+            let settings = DefaultSettingsBuilder::default()
+                .verbose(false)
+                .max_iter(200)
+                .tol_gap_abs(inp.tol_gap)
+                .tol_gap_rel(inp.tol_gap)
+                .iterative_refinement_enable(refine)
+                .build()
+                .map_err(|e| QpFailure::Solver(format!("settings: {e:?}")))?;
+            let mut solver = DefaultSolver::new(&p, &q, &a, &rows.b, &cones, settings)
+                .map_err(|e| QpFailure::Solver(format!("setup: {e}")))?;
+            solver.solve();
+            let sol = &solver.solution;
+            iterations += sol.iterations;
+            match sol.status {
+                SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                    x.copy_from_slice(&sol.x);
+                    break;
+                }
+                _ if !refine => refine = true,
+                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                    return Err(QpFailure::Infeasible);
+                }
+                other => return Err(QpFailure::Solver(format!("{other:?}"))),
             }
-            other => return Err(QpFailure::Solver(format!("{other:?}"))),
         }
+        solver_s = t0.elapsed().as_secs_f64();
     }
 
     // Back to world coefficients in powers of (t − t0) seconds.
@@ -544,6 +614,20 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
 mod tests {
     use super::*;
     use crate::poly::horner;
+
+    #[test]
+    fn csc_from_triplets_matches_clarabel() {
+        // Unsorted triplets with repeats, an empty column and an empty row.
+        let ri = vec![3, 0, 2, 0, 3, 1, 0, 4, 2, 3];
+        let ci = vec![0, 2, 0, 2, 4, 1, 0, 4, 2, 0];
+        let v = vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0];
+        let a = csc_from_triplets(6, 5, &ri, &ci, &v);
+        let b = CscMatrix::new_from_triplets(6, 5, ri, ci, v);
+        assert_eq!(a.colptr, b.colptr);
+        assert_eq!(a.rowval, b.rowval);
+        assert_eq!(a.nzval, b.nzval);
+        assert_eq!((a.m, a.n), (6, 5));
+    }
 
     #[test]
     fn bernstein_rows_reproduce_the_polynomial() {

@@ -69,8 +69,8 @@ pub fn screen(
                 p[0] - (b.x_max - bw[0]),
                 (b.y_min + bw[1]) - p[1],
                 p[1] - (b.y_max - bw[1]),
-                v[0].hypot(v[1]) / vl - (1.0 - band.limit_rel),
-                a[0].hypot(a[1]) / al - (1.0 - band.limit_rel),
+                (v[0] * v[0] + v[1] * v[1]).sqrt() / vl - (1.0 - band.limit_rel),
+                (a[0] * a[0] + a[1] * a[1]).sqrt() / al - (1.0 - band.limit_rel),
             ]
         };
         for (i, row) in f.iter_mut().enumerate() {
