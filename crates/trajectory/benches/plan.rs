@@ -38,7 +38,6 @@ fn bench(c: &mut Criterion) {
         settings.qp_tol_gap = 1e-8;
         settings.qp_box_margin_um = 1e-4;
         settings.qp_limit_margin_rel = 1e-4;
-        settings.qp_iterative_refinement = true;
     }
     if std::env::var("TRAJ_BENCH_HULL").as_deref() == Ok("1") {
         settings.hull_boxes = true;

@@ -28,7 +28,6 @@ fn main() {
         settings.qp_tol_gap = 1e-8;
         settings.qp_box_margin_um = 1e-4;
         settings.qp_limit_margin_rel = 1e-4;
-        settings.qp_iterative_refinement = true;
     }
     if let Some(v) = env("TRAJ_SCREEN_N") {
         settings.screen_samples = v as usize;
@@ -48,8 +47,8 @@ fn main() {
     if let Some(v) = env("TRAJ_TOL") {
         settings.qp_tol_gap = v;
     }
-    if std::env::var("TRAJ_IR").is_ok() {
-        settings.qp_iterative_refinement = true;
+    if std::env::var("TRAJ_NOIR").is_ok() {
+        settings.qp_iterative_refinement = false;
     }
     if let Some(v) = env("TRAJ_DEDUP") {
         settings.screen_dedup_tau = v;
@@ -58,7 +57,7 @@ fn main() {
     let planner = TrajectoryPlanner::new(&grid, &[], settings).unwrap();
     if let Some(nsweep) = env("TRAJ_SWEEP") {
         // Robustness sweep: the `nsweep` longest scenarios with free endpoints.
-        let (mut ok, mut fail, mut solves, mut secs) = (0, 0, 0, 0.0);
+        let (mut ok, mut fail, mut solves, mut secs, mut fallbacks) = (0, 0, 0, 0.0, 0);
         for sc in scen
             .iter()
             .rev()
@@ -75,6 +74,7 @@ fn main() {
                 Ok(p) => {
                     ok += 1;
                     solves += p.report.solves;
+                    fallbacks += p.report.lazy_fallbacks;
                 }
                 Err(e) => {
                     fail += 1;
@@ -84,7 +84,7 @@ fn main() {
             secs += t.elapsed().as_secs_f64();
         }
         eprintln!(
-            "sweep: {ok} ok, {fail} failed, {solves} solves, {:.1} ms",
+            "sweep: {ok} ok, {fail} failed, {solves} solves, {fallbacks} lazy fallbacks, {:.1} ms",
             secs * 1e3
         );
         return;

@@ -128,8 +128,10 @@ pub struct TrajectorySettings {
     /// Clarabel's relative and absolute optimality-gap tolerance. Default 1e-10 (Clarabel's
     /// 1e-8 leaves λ's small share of the objective unresolved: the λ test needs 1e-10).
     pub qp_tol_gap: f64,
-    /// Clarabel's iterative refinement of the KKT solves. Default false (≈ 30 % less solver
-    /// time on the benchmark; every test, including the closed-form 1e-6 match, unchanged).
+    /// Clarabel's iterative refinement of the KKT solves. Default true. Off, the solver time
+    /// per iteration drops by ≈ 30 % and every test passes, but the less accurate iterates led
+    /// Clarabel to certify a feasible benchmark QP infeasible (a fallback to the fixed grid, 3×
+    /// slower): kept for experiments only.
     pub qp_iterative_refinement: bool,
     /// Rounds that add constraint points (scan or verification) before giving up at the
     /// current durations. Default 12.
@@ -169,7 +171,7 @@ impl Default for TrajectorySettings {
             qp_box_margin_um: 0.05,
             qp_limit_margin_rel: 3e-3,
             qp_tol_gap: 1e-10,
-            qp_iterative_refinement: false,
+            qp_iterative_refinement: true,
             max_refinements: 12,
             max_time_retries: 5,
             retry_time_factor: 1.4,
