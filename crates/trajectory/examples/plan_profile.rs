@@ -47,6 +47,9 @@ fn main() {
     if let Some(v) = env("TRAJ_TOL") {
         settings.qp_tol_gap = v;
     }
+    if let Some(v) = env("TRAJ_DEGREE") {
+        settings.degree = v as usize;
+    }
     if std::env::var("TRAJ_NOIR").is_ok() {
         settings.qp_iterative_refinement = false;
     }

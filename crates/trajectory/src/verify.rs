@@ -16,8 +16,9 @@
 //!   lying inside a certified box then has at least that clearance (the distance from a point
 //!   of a set to an obstacle is at least the set's distance to it); every other sample gets an
 //!   exact point query ([`ObstacleIndex::clearance_um`]). The reported minimum clearance is
-//!   thus exact for queried samples and the box's exact clearance (a lower bound) for
-//!   certified ones.
+//!   still exact: a sample at inset d from its certified box's sides has clearance ≥ box
+//!   clearance + d (the shortest way to an obstacle leaves the box), so only samples whose
+//!   bound could lower the running minimum are queried.
 //!
 //! Polynomials are evaluated from precomputed derivative coefficients (Horner, no allocation).
 
@@ -63,8 +64,7 @@ pub struct VerifyReport {
     /// Largest travel between consecutive samples, µm.
     pub max_gap_um: f64,
     /// Smallest clearance to the true obstacles over all samples, µm (capped at the required
-    /// clearance plus one cell): exact for samples queried one by one, the box's exact
-    /// clearance (a lower bound) for samples inside a certified box.
+    /// clearance plus one cell), exact.
     pub min_clearance_um: f64,
     /// Largest speed, µm/s.
     pub max_speed_um_s: f64,
@@ -175,7 +175,19 @@ pub fn verify_with(
                 let cl = if !check_clearance {
                     cap
                 } else if certified && out == 0.0 {
-                    box_cl
+                    // The shortest way from p to an obstacle leaves the box through a point of
+                    // it, itself ≥ box_cl from every obstacle: clearance ≥ box_cl + inset.
+                    let inset = (p[0] - bx.x_min)
+                        .min(bx.x_max - p[0])
+                        .min(p[1] - bx.y_min)
+                        .min(bx.y_max - p[1]);
+                    let bound = (box_cl + inset).min(cap);
+                    if bound >= rep.min_clearance_um.min(seg_rep.0) {
+                        // Cannot lower the minimum so far: no query needed.
+                        bound
+                    } else {
+                        idx.clearance_um(p, cap)
+                    }
                 } else {
                     idx.clearance_um(p, cap)
                 };

@@ -184,6 +184,7 @@ pub fn check_plan(plan: &PlannedTrajectory, squares: &[SafeBox], required: f64) 
                 .fold(f64::INFINITY, f64::min)
         },
         required,
+        required + squares.first().map_or(f64::INFINITY, |q| q.x_max - q.x_min),
     );
 }
 
@@ -195,16 +196,20 @@ pub fn check_plan_grid<G: GridView>(plan: &PlannedTrajectory, g: &G, required: f
         &|p| window_distance(g, &SafeBox::point(p), reach),
         &|b| window_distance(g, b, reach),
         required,
+        required + g.cell_um(),
     );
 }
 
-/// The checks of [`check_plan`] with given point and box clearance functions.
+/// The checks of [`check_plan`] with given point and box clearance functions. `cap` is the
+/// cap of the verification's reported minimum clearance (required + one cell).
 pub fn check_plan_with(
     plan: &PlannedTrajectory,
     point_clear: &dyn Fn([f64; 2]) -> f64,
     box_clear: &dyn Fn(&SafeBox) -> f64,
     required: f64,
+    cap: f64,
 ) {
+    let mut own_min = f64::INFINITY;
     let tr = &plan.trajectory;
     assert!(plan.report.verification.passed());
     assert_eq!(plan.boxes.len(), tr.segments.len());
@@ -261,6 +266,7 @@ pub fn check_plan_with(
                 st.accel()
             );
             let cl = point_clear(st.p);
+            own_min = own_min.min(cl);
             assert!(
                 cl >= required - 1e-2,
                 "clearance {cl} < {required} at t = {t}, p = {:?}",
@@ -268,4 +274,11 @@ pub fn check_plan_with(
             );
         }
     }
+    // The reported minimum clearance is the exact minimum over samples ≤ 1 µm apart (capped):
+    // within 0.5 µm of the true minimum, as this sampling (≤ 0.5 µm apart) is within 0.25.
+    let rep = plan.report.verification.min_clearance_um;
+    assert!(
+        rep <= own_min + 0.51 && rep >= own_min.min(cap) - 0.26,
+        "reported minimum clearance {rep} vs {own_min} from independent samples (cap {cap})"
+    );
 }
