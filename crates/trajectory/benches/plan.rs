@@ -1,6 +1,10 @@
 //! JPS + corridors + QP (+ verification) on a 512 × 512 Moving AI map, for a path of 20–60
-//! segments. Prints the segment count and the time breakdown (solver share) once, then lets
-//! criterion time the whole plan.
+//! segments. Prints the segment count, the time breakdown (solver share) and every solve's rows,
+//! Clarabel iterations and time once, then lets criterion time the whole plan.
+//!
+//! Knobs (environment): `TRAJ_BENCH_MAP`, `TRAJ_BENCH_CELL_UM`; `TRAJ_BENCH_LAZY=0` for the
+//! previous constraint strategy (fixed grid of points, gap 1e-8, 0.1 nm margins) to A/B in the
+//! same session; `TRAJ_BENCH_POINTS`, `TRAJ_BENCH_BRACKET=0`, `TRAJ_BENCH_HULL=1`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
