@@ -61,6 +61,7 @@ fn main() {
     if let Some(nsweep) = env("TRAJ_SWEEP") {
         // Robustness sweep: the `nsweep` longest scenarios with free endpoints.
         let (mut ok, mut fail, mut solves, mut secs, mut fallbacks) = (0, 0, 0, 0.0, 0);
+        let mut retries = 0;
         for sc in scen
             .iter()
             .rev()
@@ -78,6 +79,10 @@ fn main() {
                     ok += 1;
                     solves += p.report.solves;
                     fallbacks += p.report.lazy_fallbacks;
+                    retries += p.report.time_retries;
+                    if p.report.lazy_fallbacks > 0 {
+                        eprintln!("scenario {}: fallback", sc.index);
+                    }
                 }
                 Err(e) => {
                     fail += 1;
@@ -87,7 +92,8 @@ fn main() {
             secs += t.elapsed().as_secs_f64();
         }
         eprintln!(
-            "sweep: {ok} ok, {fail} failed, {solves} solves, {fallbacks} lazy fallbacks, {:.1} ms",
+            "sweep: {ok} ok, {fail} failed, {solves} solves, {fallbacks} lazy fallbacks, \
+             {retries} time lengthenings, {:.1} ms",
             secs * 1e3
         );
         return;

@@ -59,8 +59,10 @@ pub struct PlanReport {
     pub solves: usize,
     /// Refinement rounds that added constraint points.
     pub refinements: usize,
-    /// Times the lazy constraint points were abandoned for the fixed grid (an infeasible or
-    /// failed QP with lazily chosen points).
+    /// Times the lazy constraint points were abandoned for the fixed grid: a solver failure
+    /// (same durations), or no verified trajectory at any allowed lengthening (the grid then
+    /// starts again from the original durations and `time_retries` counts its lengthenings
+    /// only).
     pub lazy_fallbacks: usize,
     /// Times all durations were lengthened.
     pub time_retries: usize,
@@ -305,10 +307,9 @@ impl TrajectoryPlanner {
                 rep.solves += 1;
                 let sol = match res {
                     Ok(sol) => sol,
-                    Err(QpFailure::Infeasible) | Err(QpFailure::Solver(_)) if lazy => {
-                        // Lazily chosen points can be nearly redundant (a violation next to an
-                        // existing point), which was seen to make Clarabel certify a feasible
-                        // QP infeasible: start again from the fixed grid at the same durations.
+                    Err(QpFailure::Solver(_)) if lazy => {
+                        // The solver failed on lazily chosen points: start again from the fixed
+                        // grid at the same durations.
                         rep.assembly_s += total;
                         rep.lazy_fallbacks += 1;
                         lazy = false;
@@ -483,6 +484,20 @@ impl TrajectoryPlanner {
                 continue;
             }
             if rep.time_retries >= s.max_time_retries {
+                if lazy {
+                    // No verified trajectory with lazily chosen points at any allowed
+                    // lengthening. Usually the durations are too short whatever the points
+                    // (the fixed grid lengthens as often), but Clarabel was also seen to certify
+                    // a feasible QP with nearly redundant lazy rows infeasible, and to leave a
+                    // joint 3 pm outside a sliver of box overlap: before giving up, the fixed
+                    // grid from the original durations.
+                    rep.lazy_fallbacks += 1;
+                    lazy = false;
+                    points = grid();
+                    time_scale = 1.0;
+                    rep.time_retries = 0;
+                    continue;
+                }
                 break;
             }
             rep.time_retries += 1;
