@@ -59,10 +59,9 @@ pub struct PlanReport {
     pub solves: usize,
     /// Refinement rounds that added constraint points.
     pub refinements: usize,
-    /// Times the lazy constraint points were abandoned for the fixed grid: a solver failure
-    /// (same durations), or no verified trajectory at any allowed lengthening (the grid then
-    /// starts again from the original durations and `time_retries` counts its lengthenings
-    /// only).
+    /// Times the lazy constraint points were abandoned for the fixed grid at the same durations
+    /// (an infeasible or failed QP, or refinement without a verified trajectory): lazy points
+    /// never lengthen the durations themselves.
     pub lazy_fallbacks: usize,
     /// Times all durations were lengthened.
     pub time_retries: usize,
@@ -280,7 +279,6 @@ impl TrajectoryPlanner {
         loop {
             let durations: Vec<f64> = base.iter().map(|t| t * time_scale).collect();
             last_failure = None;
-            let mut restart = false;
             for round in 0..=s.max_refinements {
                 let inp = QpInput {
                     degree: s.degree,
@@ -307,14 +305,9 @@ impl TrajectoryPlanner {
                 rep.solves += 1;
                 let sol = match res {
                     Ok(sol) => sol,
-                    Err(QpFailure::Solver(_)) if lazy => {
-                        // The solver failed on lazily chosen points: start again from the fixed
-                        // grid at the same durations.
+                    Err(_) if lazy => {
+                        // Handled after the loop: the fixed grid at the same durations.
                         rep.assembly_s += total;
-                        rep.lazy_fallbacks += 1;
-                        lazy = false;
-                        points = grid();
-                        restart = true;
                         break;
                     }
                     Err(QpFailure::Infeasible) => {
@@ -480,24 +473,18 @@ impl TrajectoryPlanner {
                 }
                 rep.refinements += 1;
             }
-            if restart {
+            if lazy {
+                // No verified trajectory from lazily chosen points (an infeasible or failed QP,
+                // or refinement exhausted): the fixed grid at the same durations, so that the
+                // durations are lengthened exactly when the grid fails too. (Lazy rows were
+                // seen to be certified infeasible, and to leave a joint 3 pm outside a sliver of
+                // box overlap, where the grid found a verified trajectory.)
+                rep.lazy_fallbacks += 1;
+                lazy = false;
+                points = grid();
                 continue;
             }
             if rep.time_retries >= s.max_time_retries {
-                if lazy {
-                    // No verified trajectory with lazily chosen points at any allowed
-                    // lengthening. Usually the durations are too short whatever the points
-                    // (the fixed grid lengthens as often), but Clarabel was also seen to certify
-                    // a feasible QP with nearly redundant lazy rows infeasible, and to leave a
-                    // joint 3 pm outside a sliver of box overlap: before giving up, the fixed
-                    // grid from the original durations.
-                    rep.lazy_fallbacks += 1;
-                    lazy = false;
-                    points = grid();
-                    time_scale = 1.0;
-                    rep.time_retries = 0;
-                    continue;
-                }
                 break;
             }
             rep.time_retries += 1;

@@ -98,7 +98,7 @@ pub struct QpInput<'a> {
     /// constraint points stay inside. The planner passes `qp_box_margin_um` (default 0.05).
     pub box_margin_um: f64,
     /// Speed and acceleration rows are tightened by this fraction of the limit (same purpose).
-    /// The planner passes `qp_limit_margin_rel` (default 3e-3).
+    /// The planner passes `qp_limit_margin_rel` (default 1e-4).
     pub limit_margin_rel: f64,
     /// Relative and absolute optimality-gap tolerance given to Clarabel (its default 1e-8).
     pub tol_gap: f64,

@@ -123,7 +123,8 @@ pub struct TrajectorySettings {
     pub screen_dedup_tau: f64,
     /// Margin δ by which box rows are tightened, µm. Default 0.05.
     pub qp_box_margin_um: f64,
-    /// Fraction by which speed and acceleration rows are tightened. Default 3e-3.
+    /// Fraction by which speed and acceleration rows are tightened. Default 1e-4 (3e-3 saved
+    /// no solve on the benchmark but made a few den520d plans need a time lengthening).
     pub qp_limit_margin_rel: f64,
     /// Clarabel's relative and absolute optimality-gap tolerance. Default 1e-10 (Clarabel's
     /// 1e-8 leaves λ's small share of the objective unresolved: the λ test needs 1e-10).
@@ -169,7 +170,7 @@ impl Default for TrajectorySettings {
             screen_band_rel: 0.01,
             screen_dedup_tau: 0.05,
             qp_box_margin_um: 0.05,
-            qp_limit_margin_rel: 3e-3,
+            qp_limit_margin_rel: 1e-4,
             qp_tol_gap: 1e-10,
             qp_iterative_refinement: true,
             max_refinements: 12,
