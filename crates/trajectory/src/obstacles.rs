@@ -502,9 +502,9 @@ mod tests {
         d
     }
 
-    #[test]
-    fn clearance_matches_brute_force() {
-        let g = CellGrid::from_rows(
+    /// A 10 × 6 grid of 7 µm cells with scattered blocked cells and a 2-cell bar.
+    fn scattered_grid() -> CellGrid {
+        CellGrid::from_rows(
             &[
                 "..........",
                 "..#.......",
@@ -514,7 +514,12 @@ mod tests {
                 ".......#..",
             ],
             7.0,
-        );
+        )
+    }
+
+    #[test]
+    fn clearance_matches_brute_force() {
+        let g = scattered_grid();
         let idx = ObstacleIndex::new(&g, &[]).unwrap();
         for i in 0..50 {
             for k in 0..30 {
@@ -528,17 +533,7 @@ mod tests {
 
     #[test]
     fn box_clearance_matches_brute_force() {
-        let g = CellGrid::from_rows(
-            &[
-                "..........",
-                "..#.......",
-                "......##..",
-                "..........",
-                "#.........",
-                ".......#..",
-            ],
-            7.0,
-        );
+        let g = scattered_grid();
         let idx = ObstacleIndex::new(&g, &[]).unwrap();
         let mut squares = Vec::new();
         for r in 0..g.height {
