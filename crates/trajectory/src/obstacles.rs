@@ -217,6 +217,49 @@ impl ObstacleIndex {
         d
     }
 
+    /// [`Self::side_limit`] on the grid alone, in cells, for the side moving along one axis: the
+    /// box spans `across` (cells, the other axis, `n[0]` lines) and `along` (this axis, `n[1]`
+    /// cells); `forward` moves its upper end up, otherwise its lower end down. `next(line, i)` is
+    /// the first blocked cell ≥ i on a line, `prev(line, i)` the last blocked cell ≤ i.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn grid_side_limit(
+        &self,
+        across: [f64; 2],
+        along: [f64; 2],
+        n: [usize; 2],
+        forward: bool,
+        cu: f64,
+        next: impl Fn(usize, usize) -> usize,
+        prev: impl Fn(usize, i64) -> Option<usize>,
+    ) -> f64 {
+        const EPS: f64 = 1e-9;
+        let [a0, a1] = across;
+        let [l0, l1] = along;
+        let mut lim = if forward { n[1] as f64 } else { 0.0 };
+        if self.any_blocked {
+            let lo = (a0 - cu).floor().max(0.0) as i64;
+            let hi = ((a1 + cu).floor() as i64).min(n[0] as i64 - 1);
+            for line in lo..=hi {
+                let lf = line as f64;
+                let gap = (lf - a1).max(a0 - (lf + 1.0)).max(0.0);
+                if gap >= cu {
+                    continue;
+                }
+                let need = (cu * cu - gap * gap).sqrt();
+                if forward {
+                    let i1 = next(line as usize, l1.floor().max(0.0) as usize);
+                    if i1 < n[1] {
+                        lim = lim.min(i1 as f64 - need - EPS);
+                    }
+                } else if let Some(i0) = prev(line as usize, l0.ceil() as i64 - 1) {
+                    lim = lim.max(i0 as f64 + 1.0 + need + EPS);
+                }
+            }
+        }
+        if forward { lim.max(l1) } else { lim.min(l0) }
+    }
+
     /// The farthest position (µm) side `side` of box `b` can move outward while the box keeps
     /// clearance ≥ `c_um` from every obstacle and stays inside the map. `b` itself must already
     /// keep that clearance. The answer is exact (rounded corners of the clearance region
@@ -225,72 +268,25 @@ impl ObstacleIndex {
         let s = self.s;
         let cu = c_um / s;
         let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);
-        const EPS: f64 = 1e-9;
         let grid_lim = match side {
-            Side::Right | Side::Left => {
-                let mut lim = if side == Side::Right {
-                    self.w as f64
-                } else {
-                    0.0
-                };
-                if self.any_blocked {
-                    let jlo = (w0 - cu).floor().max(0.0) as i64;
-                    let jhi = ((w1 + cu).floor() as i64).min(self.h as i64 - 1);
-                    for j in jlo..=jhi {
-                        let jf = j as f64;
-                        let gy = (jf - w1).max(w0 - (jf + 1.0)).max(0.0);
-                        if gy >= cu {
-                            continue;
-                        }
-                        let need = (cu * cu - gy * gy).sqrt();
-                        if side == Side::Right {
-                            let c1 = self.next_right(j as usize, u1.floor().max(0.0) as usize);
-                            if c1 < self.w {
-                                lim = lim.min(c1 as f64 - need - EPS);
-                            }
-                        } else if let Some(c0) = self.prev_left(j as usize, u0.ceil() as i64 - 1) {
-                            lim = lim.max(c0 as f64 + 1.0 + need + EPS);
-                        }
-                    }
-                }
-                if side == Side::Right {
-                    lim.max(u1)
-                } else {
-                    lim.min(u0)
-                }
-            }
-            Side::Top | Side::Bottom => {
-                let mut lim = if side == Side::Top {
-                    self.h as f64
-                } else {
-                    0.0
-                };
-                if self.any_blocked {
-                    let clo = (u0 - cu).floor().max(0.0) as i64;
-                    let chi = ((u1 + cu).floor() as i64).min(self.w as i64 - 1);
-                    for c in clo..=chi {
-                        let cf = c as f64;
-                        let gx = (cf - u1).max(u0 - (cf + 1.0)).max(0.0);
-                        if gx >= cu {
-                            continue;
-                        }
-                        let need = (cu * cu - gx * gx).sqrt();
-                        if side == Side::Top {
-                            let j1 = self.next_up(c as usize, w1.floor().max(0.0) as usize);
-                            if j1 < self.h {
-                                lim = lim.min(j1 as f64 - need - EPS);
-                            }
-                        } else if let Some(j0) = self.prev_down(c as usize, w0.ceil() as i64 - 1) {
-                            lim = lim.max(j0 as f64 + 1.0 + need + EPS);
-                        }
-                    }
-                }
-                if side == Side::Top {
-                    lim.max(w1)
-                } else {
-                    lim.min(w0)
-                }
-            }
+            Side::Right | Side::Left => self.grid_side_limit(
+                [w0, w1],
+                [u0, u1],
+                [self.h, self.w],
+                side == Side::Right,
+                cu,
+                |j, c| self.next_right(j, c),
+                |j, c| self.prev_left(j, c),
+            ),
+            Side::Top | Side::Bottom => self.grid_side_limit(
+                [u0, u1],
+                [w0, w1],
+                [self.w, self.h],
+                side == Side::Top,
+                cu,
+                |c, j| self.next_up(c, j),
+                |c, j| self.prev_down(c, j),
+            ),
         };
         let mut lim = grid_lim * s;
         // Shapes: bisection on the (monotone) box-to-shape distance.
