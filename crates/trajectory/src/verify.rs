@@ -98,29 +98,6 @@ pub fn verify(
     required_clearance_um: f64,
     step_um: f64,
 ) -> VerifyReport {
-    verify_with(
-        traj,
-        boxes,
-        idx,
-        limits,
-        required_clearance_um,
-        step_um,
-        true,
-    )
-}
-
-/// [`verify`], optionally without the clearance queries (`check_clearance = false`: boxes and
-/// limits only, the cheap pass the planner runs between refinements; its final acceptance is
-/// always a full [`verify`]).
-pub fn verify_with(
-    traj: &Trajectory,
-    boxes: &[SafeBox],
-    idx: &ObstacleIndex,
-    limits: &Limits,
-    required_clearance_um: f64,
-    step_um: f64,
-    check_clearance: bool,
-) -> VerifyReport {
     let step = step_um.clamp(1e-3, 1.0);
     let cap = required_clearance_um + idx.cell_um();
     let mut rep = VerifyReport {
@@ -147,11 +124,7 @@ pub fn verify_with(
             .max(8);
         let bx = boxes[k];
         // Certify the box once: its exact clearance to the true geometry.
-        let box_cl = if check_clearance {
-            idx.box_clearance_um(&bx, cap)
-        } else {
-            cap
-        };
+        let box_cl = idx.box_clearance_um(&bx, cap);
         let certified = box_cl >= required_clearance_um;
         for _attempt in 0..6 {
             runs.clear();
@@ -172,9 +145,7 @@ pub fn verify_with(
                 seg_rep.1 = seg_rep.1.max(sp2);
                 seg_rep.2 = seg_rep.2.max(ac2);
                 seg_rep.3 = seg_rep.3.max(out);
-                let cl = if !check_clearance {
-                    cap
-                } else if certified && out == 0.0 {
+                let cl = if certified && out == 0.0 {
                     // The shortest way from p to an obstacle leaves the box through a point of
                     // it, itself ≥ box_cl from every obstacle: clearance ≥ box_cl + inset.
                     let inset = (p[0] - bx.x_min)
