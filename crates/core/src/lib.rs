@@ -7,6 +7,7 @@
 
 pub mod angle;
 pub mod calibration;
+pub mod edt;
 pub mod plant;
 pub mod robot;
 pub mod shape;

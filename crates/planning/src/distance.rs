@@ -28,85 +28,13 @@ pub struct DistanceField {
     pub dist2_cells: Vec<f64>,
 }
 
-/// 1-D squared distance transform of a sampled function `f` (Felzenszwalb & Huttenlocher):
-/// `d[q] = min_p (q − p)² + f[p]`. `v`, `z` are scratch buffers of length n and n + 1.
-fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
-    let n = f.len();
-    // Skip leading infinite samples: they never form part of the envelope.
-    let Some(first) = f.iter().position(|x| x.is_finite()) else {
-        d.iter_mut().for_each(|x| *x = f64::INFINITY);
-        return;
-    };
-    let mut k = 0usize;
-    v[0] = first;
-    z[0] = f64::NEG_INFINITY;
-    z[1] = f64::INFINITY;
-    for q in first + 1..n {
-        if !f[q].is_finite() {
-            continue;
-        }
-        let fq = f[q] + (q * q) as f64;
-        loop {
-            let p = v[k];
-            let s = (fq - (f[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
-            if s <= z[k] {
-                if k == 0 {
-                    // Replace the only parabola.
-                    v[0] = q;
-                    z[0] = f64::NEG_INFINITY;
-                    z[1] = f64::INFINITY;
-                    break;
-                }
-                k -= 1;
-                continue;
-            }
-            k += 1;
-            v[k] = q;
-            z[k] = s;
-            z[k + 1] = f64::INFINITY;
-            break;
-        }
-    }
-    let mut k = 0usize;
-    for (q, out) in d.iter_mut().enumerate() {
-        while z[k + 1] < q as f64 {
-            k += 1;
-        }
-        let p = v[k];
-        let dq = q as f64 - p as f64;
-        *out = dq * dq + f[p];
-    }
-}
-
 impl DistanceField {
     /// The exact distance transform of `grid` (see the module docs for what it measures).
     pub fn compute(grid: &OccupancyGrid) -> Self {
-        let (w, h) = (grid.width as usize, grid.height as usize);
-        let mut out = vec![f64::INFINITY; w * h];
-        let n = w.max(h);
-        let mut f = vec![0.0; n];
-        let mut d = vec![0.0; n];
-        let mut v = vec![0usize; n];
-        let mut z = vec![0.0; n + 1];
-        // Columns first (distance along y), then rows.
-        for c in 0..w {
-            for (r, fr) in f[..h].iter_mut().enumerate() {
-                *fr = if grid.bit(c as i64, r as i64) {
-                    0.0
-                } else {
-                    f64::INFINITY
-                };
-            }
-            edt_1d(&f[..h], &mut d[..h], &mut v[..h], &mut z[..h + 1]);
-            for r in 0..h {
-                out[r * w + c] = d[r];
-            }
-        }
-        for r in 0..h {
-            f[..w].copy_from_slice(&out[r * w..(r + 1) * w]);
-            edt_1d(&f[..w], &mut d[..w], &mut v[..w], &mut z[..w + 1]);
-            out[r * w..(r + 1) * w].copy_from_slice(&d[..w]);
-        }
+        let out =
+            helinav_core::edt::squared_edt(grid.width as usize, grid.height as usize, |c, r| {
+                grid.bit(c as i64, r as i64)
+            });
         DistanceField {
             width: grid.width,
             height: grid.height,

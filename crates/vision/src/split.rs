@@ -36,84 +36,10 @@ impl LocalMask {
     }
 }
 
-/// Stand-in for +∞ in the 1-D transform (finite so that the parabola algebra stays exact
-/// enough; any distance this large means "no zero cell on this line").
-const FAR: f64 = 1e20;
-
-/// 1-D squared distance transform of a sampled function (lower envelope of parabolas,
-/// Felzenszwalb & Huttenlocher). Samples ≥ `FAR` carry no parabola; when every sample does,
-/// the output is `FAR` everywhere.
-fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
-    let n = f.len();
-    let Some(first) = f.iter().position(|&x| x < FAR) else {
-        d[..n].fill(FAR);
-        return;
-    };
-    let mut k = 0usize;
-    v[0] = first;
-    z[0] = f64::NEG_INFINITY;
-    z[1] = f64::INFINITY;
-    for q in first + 1..n {
-        if f[q] >= FAR {
-            continue;
-        }
-        let fq = f[q] + (q * q) as f64;
-        loop {
-            let p = v[k];
-            let s = (fq - (f[p] + (p * p) as f64)) / (2.0 * (q - p) as f64);
-            if s <= z[k] {
-                // z[0] = −∞, so k > 0 here.
-                k -= 1;
-                continue;
-            }
-            k += 1;
-            v[k] = q;
-            z[k] = s;
-            z[k + 1] = f64::INFINITY;
-            break;
-        }
-    }
-    k = 0;
-    for (q, dq) in d.iter_mut().enumerate().take(n) {
-        while z[k + 1] < q as f64 {
-            k += 1;
-        }
-        let dx = q as f64 - v[k] as f64;
-        *dq = dx * dx + f[v[k]];
-    }
-}
-
 /// Exact squared Euclidean distance from each cell to the nearest cell where `zero` is true,
-/// on a `w` × `h` grid (row-major), cell centres one unit apart.
+/// on a `w` × `h` grid (row-major), cell centres one unit apart; `f64::INFINITY` without any.
 pub fn squared_edt(zero: &[bool], w: usize, h: usize) -> Vec<f64> {
-    let n = w.max(h);
-    let mut f = vec![0.0; n];
-    let mut d = vec![0.0; n];
-    let mut v = vec![0usize; n];
-    let mut z = vec![0.0; n + 1];
-    let mut out: Vec<f64> = zero.iter().map(|&b| if b { 0.0 } else { FAR }).collect();
-    // Columns.
-    for x in 0..w {
-        for y in 0..h {
-            f[y] = out[y * w + x];
-        }
-        edt_1d(&f[..h], &mut d[..h], &mut v, &mut z);
-        for y in 0..h {
-            out[y * w + x] = d[y];
-        }
-    }
-    // Rows.
-    for y in 0..h {
-        f[..w].copy_from_slice(&out[y * w..(y + 1) * w]);
-        edt_1d(&f[..w], &mut d[..w], &mut v, &mut z);
-        out[y * w..(y + 1) * w].copy_from_slice(&d[..w]);
-    }
-    for x in out.iter_mut() {
-        if *x >= FAR * 0.5 {
-            *x = f64::INFINITY;
-        }
-    }
-    out
+    helinav_core::edt::squared_edt(w, h, |x, y| zero[y * w + x])
 }
 
 const NEIGHBOURS: [(i64, i64); 8] = [
