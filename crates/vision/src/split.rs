@@ -53,6 +53,17 @@ const NEIGHBOURS: [(i64, i64); 8] = [
     (1, 1),
 ];
 
+/// The 8-neighbours of pixel `p` (row-major index) that lie inside the `w` × `h` grid.
+#[inline]
+fn neighbours(p: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
+    let (px, py) = ((p % w) as i64, (p / w) as i64);
+    NEIGHBOURS.into_iter().filter_map(move |(dx, dy)| {
+        let (qx, qy) = (px + dx, py + dy);
+        (qx >= 0 && qy >= 0 && qx < w as i64 && qy < h as i64)
+            .then(|| qy as usize * w + qx as usize)
+    })
+}
+
 /// Splits a blob at necks narrower than `neck_px` (px). Returns the parts' runs when the
 /// blob has two or more cores whose distance to the background peaks at least
 /// `neck_px / 2 + 1` px, each part holding at least `min_pixels` pixels; `None` otherwise.
@@ -81,13 +92,7 @@ pub fn split_at_necks(runs: &[Run], neck_px: f64, min_pixels: usize) -> Option<V
         stack.push(start);
         let mut peak = dist[start];
         while let Some(p) = stack.pop() {
-            let (px, py) = ((p % w) as i64, (p / w) as i64);
-            for (dx, dy) in NEIGHBOURS {
-                let (qx, qy) = (px + dx, py + dy);
-                if qx < 0 || qy < 0 || qx >= w as i64 || qy >= h as i64 {
-                    continue;
-                }
-                let q = qy as usize * w + qx as usize;
+            for q in neighbours(p, w, h) {
                 if m.on[q] && dist[q] > core && label[q] == 0 {
                     label[q] = next;
                     peak = peak.max(dist[q]);
@@ -125,13 +130,7 @@ pub fn split_at_necks(runs: &[Run], neck_px: f64, min_pixels: usize) -> Option<V
     }
     for members in &marker_pixels {
         for &p in members {
-            let (px, py) = ((p % w) as i64, (p / w) as i64);
-            for (dx, dy) in NEIGHBOURS {
-                let (qx, qy) = (px + dx, py + dy);
-                if qx < 0 || qy < 0 || qx >= w as i64 || qy >= h as i64 {
-                    continue;
-                }
-                let q = qy as usize * w + qx as usize;
+            for q in neighbours(p, w, h) {
                 if m.on[q] && !queued[q] {
                     queued[q] = true;
                     heap.push((key(dist[q]), Reverse(q)));
@@ -140,15 +139,9 @@ pub fn split_at_necks(runs: &[Run], neck_px: f64, min_pixels: usize) -> Option<V
         }
     }
     while let Some((_, Reverse(p))) = heap.pop() {
-        let (px, py) = ((p % w) as i64, (p / w) as i64);
         // Take the label of the labelled neighbour with the largest distance.
         let mut best: Option<(f64, u32)> = None;
-        for (dx, dy) in NEIGHBOURS {
-            let (qx, qy) = (px + dx, py + dy);
-            if qx < 0 || qy < 0 || qx >= w as i64 || qy >= h as i64 {
-                continue;
-            }
-            let q = qy as usize * w + qx as usize;
+        for q in neighbours(p, w, h) {
             if label[q] != 0 && best.is_none_or(|b| dist[q] > b.0) {
                 best = Some((dist[q], label[q]));
             }
@@ -156,12 +149,7 @@ pub fn split_at_necks(runs: &[Run], neck_px: f64, min_pixels: usize) -> Option<V
         if let Some((_, l)) = best {
             label[p] = l;
         }
-        for (dx, dy) in NEIGHBOURS {
-            let (qx, qy) = (px + dx, py + dy);
-            if qx < 0 || qy < 0 || qx >= w as i64 || qy >= h as i64 {
-                continue;
-            }
-            let q = qy as usize * w + qx as usize;
+        for q in neighbours(p, w, h) {
             if m.on[q] && !queued[q] {
                 queued[q] = true;
                 heap.push((key(dist[q]), Reverse(q)));
