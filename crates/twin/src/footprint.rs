@@ -114,19 +114,23 @@ impl Footprint {
         if self.overlaps_segment(a, b) {
             return 0.0;
         }
-        let mut d = self.signed_distance(a).min(self.signed_distance(b));
-        // The ellipse's support points whose tangent is parallel to the segment (normal n).
-        let la = self.to_local(a);
-        let lb = self.to_local(b);
+        let ends = self.signed_distance(a).min(self.signed_distance(b));
+        ends.min(self.support_gap(self.to_local(a), self.to_local(b)))
+    }
+
+    /// Distance from the segment `la`–`lb` (local frame) to the ellipse's two support points
+    /// whose tangent is parallel to it, ±(A²·n_x, B²·n_y)/sqrt(A²n_x² + B²n_y²) for the normal
+    /// n = (−dy, dx): with the end points' distances, the exact gap of a non-overlapping segment.
+    fn support_gap(&self, la: Vec2, lb: Vec2) -> f64 {
         let (aa, bb) = (self.semi_major_um, self.semi_minor_um);
         let (nx, ny) = (la[1] - lb[1], lb[0] - la[0]);
         let k = (aa * aa * nx * nx + bb * bb * ny * ny).sqrt();
         if k > 0.0 {
             let q = [aa * aa * nx / k, bb * bb * ny / k];
-            d = d.min(distance_point_segment(q, la, lb));
-            d = d.min(distance_point_segment([-q[0], -q[1]], la, lb));
+            distance_point_segment(q, la, lb).min(distance_point_segment([-q[0], -q[1]], la, lb))
+        } else {
+            f64::INFINITY
         }
-        d
     }
 
     /// True when the footprint overlaps `shape` (touching counts).
@@ -184,16 +188,7 @@ impl Footprint {
             d = d.min(point_ellipse_distance(aa, bb, q[0], q[1]));
         }
         for i in 0..n {
-            let (la, lb) = (local[i], local[(i + 1) % n]);
-            // Support points ±(A²·n_x, B²·n_y)/sqrt(A²n_x² + B²n_y²) for the edge normal
-            // n = (−dy, dx): there the ellipse's tangent is parallel to the edge.
-            let (nx, ny) = (la[1] - lb[1], lb[0] - la[0]);
-            let k = (aa * aa * nx * nx + bb * bb * ny * ny).sqrt();
-            if k > 0.0 {
-                let q = [aa * aa * nx / k, bb * bb * ny / k];
-                d = d.min(distance_point_segment(q, la, lb));
-                d = d.min(distance_point_segment([-q[0], -q[1]], la, lb));
-            }
+            d = d.min(self.support_gap(local[i], local[(i + 1) % n]));
         }
         d
     }
