@@ -4,6 +4,7 @@
 // Numerical code indexes several parallel arrays with one loop index; iterators would hide it.
 #![allow(clippy::needless_range_loop)]
 
+pub mod block_count;
 pub mod corridor;
 pub mod error;
 pub mod global;

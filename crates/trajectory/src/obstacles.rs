@@ -4,12 +4,21 @@
 //! [`Shape`]s given. Clearance is the Euclidean distance (µm) from a point or a box to the
 //! nearest obstacle, exact whatever the cell size (a map cell may be larger than the robot, or
 //! much smaller). Queries are answered from per-row and per-column "nearest blocked cell"
-//! tables, so a clearance query costs O(clearance / cell) lookups and a box-side limit costs
-//! O(box side / cell + clearance / cell).
+//! tables, so a clearance query costs O(clearance / cell) lookups. Box queries split the lines
+//! (rows or columns) a box spans into its *interior* lines (gap 0 across, so each needs the
+//! full clearance along) and the *fringe* lines beyond its ends (the rounded corners of the
+//! clearance region): the interior lines are answered together from a summed-area table of
+//! blocked cells ([`BlockCount`]; one rectangle test, or a galloping search for the nearest
+//! blocked line), the fringe lines one by one, skipped without a square root where a bound
+//! shows they cannot decide the answer. A box-side limit thus costs O(clearance / cell +
+//! log(distance / cell)) and a box test O(clearance / cell), whatever the box's size, and both
+//! return exactly what a line-by-line scan of every spanned line returns (the tests compare
+//! them bit for bit).
 //!
 //! Internally lengths are in cell units with `u = x / s`, `w = y / s` and the row index counted
 //! from the bottom (`j = H − 1 − r`), so cell (c, j) covers `[c, c+1] × [j, j+1]`.
 
+use crate::block_count::{BlockCount, first_hit, last_hit};
 use crate::error::TrajectoryError;
 use crate::grid_view::GridView;
 use crate::safe_box::SafeBox;
@@ -28,6 +37,30 @@ pub enum Side {
     Bottom,
 }
 
+/// What [`ObstacleIndex::side_limit_growing`] remembers between the limits of one growing box:
+/// per side, the interior lines already searched and the nearest blocked cell found on them.
+///
+/// Valid only while the box only grows, each side staying within its last limit (as
+/// [`crate::corridor::grow_box`] does), with one clearance: then no blocked cell lies between a
+/// side and the cell found (the box would not be clear), so the cell stays the nearest on
+/// those lines wherever the side has moved, and only lines newly spanned need a search.
+#[derive(Debug, Clone, Default)]
+pub struct GrowthMemo {
+    /// Per side, in [`Side`] order.
+    sides: [Option<SideMemo>; 4],
+}
+
+/// One side's part of a [`GrowthMemo`].
+#[derive(Debug, Clone, Copy)]
+struct SideMemo {
+    /// Clearance, cells.
+    cu: f64,
+    /// Interior lines searched, `ia..=ib`.
+    lines: [i64; 2],
+    /// Nearest blocked position on them (`None`: none in the map).
+    nearest: Option<usize>,
+}
+
 /// Exact clearance queries on the un-inflated grid and the shapes.
 #[derive(Debug, Clone)]
 pub struct ObstacleIndex {
@@ -42,8 +75,77 @@ pub struct ObstacleIndex {
     up: Vec<u32>,
     /// `down[c*(h+1) + j]`: 1 + largest blocked bottom-row ≤ min(j, h−1) in column c, or 0.
     down: Vec<u32>,
+    /// Summed-area table of the blocked cells (bottom-based rows).
+    count: BlockCount,
     shapes: Vec<Shape>,
     any_blocked: bool,
+}
+
+/// Splits the lines `lo..=hi` spanned by a box covering `across` (cells) into the fringe
+/// `lo'..ia` below, the interior `ia..=ib` and the fringe `ib < line ≤ hi'` above, where the
+/// interior lines are those whose `gap` (the box's distance across, as `gap` computes it) is
+/// exactly 0 and `lo'`, `hi'` drop the end lines with `gap ≥ cu` (which never count). Returns
+/// `(lo', ia, ib, hi')`; the interior is empty (`ia > ib`) when `cu` is not positive.
+///
+/// `gap(l) = max(l − a1, a0 − (l + 1), 0)` in floats is 0 exactly when `l ≤ a1` and
+/// `l + 1 ≥ a0` (a float difference is ≤ 0 exactly when the first operand is ≤ the second, and
+/// `l + 1` is exact), so the interior is `max(lo, ⌈a0⌉ − 1) ..= min(hi, ⌊a1⌋)`.
+#[inline]
+fn split_lines(
+    lo: i64,
+    hi: i64,
+    across: [f64; 2],
+    cu: f64,
+    gap: impl Fn(i64) -> f64,
+) -> (i64, i64, i64, i64) {
+    if cu.is_nan() || cu <= 0.0 {
+        return (lo, hi + 1, hi, hi);
+    }
+    let (mut ia, mut ib) = (
+        (ceil_i64(across[0]) - 1).max(lo),
+        floor_i64(across[1]).min(hi),
+    );
+    if ia > ib {
+        (ia, ib) = (hi + 1, hi);
+    }
+    debug_assert!(ia > ib || (gap(ia) == 0.0 && gap(ib) == 0.0));
+    let (mut lo, mut hi) = (lo, hi);
+    while lo < ia.min(hi + 1) && gap(lo) >= cu {
+        lo += 1;
+    }
+    while hi > ib.max(lo - 1) && gap(hi) >= cu {
+        hi -= 1;
+    }
+    (lo, ia, ib, hi)
+}
+
+/// `x.floor() as i64`, without a libm call (exact for every f64, NaN → 0, saturating).
+#[inline]
+pub(crate) fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
+}
+
+/// `x.ceil() as i64`, without a libm call (exact for every f64, NaN → 0, saturating).
+#[inline]
+pub(crate) fn ceil_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) < x {
+        t.saturating_add(1)
+    } else {
+        t
+    }
+}
+
+/// `x.floor().max(0.0) as usize`, without a libm call (exact for every f64, NaN → 0).
+#[inline]
+pub(crate) fn floor_usize0(x: f64) -> usize {
+    // Truncation is the floor for x ≥ 0; negative values and NaN saturate to 0.
+    x as usize
 }
 
 impl ObstacleIndex {
@@ -124,6 +226,7 @@ impl ObstacleIndex {
             left,
             up,
             down,
+            count: BlockCount::new(w, h, &occ),
             shapes: shapes.to_vec(),
             any_blocked,
         })
@@ -220,7 +323,18 @@ impl ObstacleIndex {
     /// [`Self::side_limit`] on the grid alone, in cells, for the side moving along one axis: the
     /// box spans `across` (cells, the other axis, `n[0]` lines) and `along` (this axis, `n[1]`
     /// cells); `forward` moves its upper end up, otherwise its lower end down. `next(line, i)` is
-    /// the first blocked cell ≥ i on a line, `prev(line, i)` the last blocked cell ≤ i.
+    /// the first blocked cell ≥ i on a line, `prev(line, i)` the last blocked cell ≤ i;
+    /// `lines_are_rows` tells the summed-area table which axis the lines run along.
+    ///
+    /// Every line within `cu` across contributes `i1 − need − EPS` (forward; `need` =
+    /// √(cu² − gap²), `gap` its distance across), and the limit is their minimum. The interior
+    /// lines (gap 0) share `need = cu`, so their minimum is that of the nearest blocked cell
+    /// over all of them: one galloping search in the summed-area table. A fringe line is
+    /// skipped when even `need = cu` could not lower the running limit, and a whole fringe band
+    /// when the table shows no blocked cell near enough.
+    ///
+    /// With `memo` (a growing box, see [`GrowthMemo`]) only the interior lines not searched
+    /// before are searched, and only for cells nearer than the one remembered.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn grid_side_limit(
@@ -232,29 +346,133 @@ impl ObstacleIndex {
         cu: f64,
         next: impl Fn(usize, usize) -> usize,
         prev: impl Fn(usize, i64) -> Option<usize>,
+        lines_are_rows: bool,
+        memo: Option<&mut Option<SideMemo>>,
     ) -> f64 {
         const EPS: f64 = 1e-9;
         let [a0, a1] = across;
         let [l0, l1] = along;
         let mut lim = if forward { n[1] as f64 } else { 0.0 };
         if self.any_blocked {
-            let lo = (a0 - cu).floor().max(0.0) as i64;
-            let hi = ((a1 + cu).floor() as i64).min(n[0] as i64 - 1);
-            for line in lo..=hi {
+            let lo = floor_i64(a0 - cu).max(0);
+            let hi = floor_i64(a1 + cu).min(n[0] as i64 - 1);
+            let gap = |line: i64| {
                 let lf = line as f64;
-                let gap = (lf - a1).max(a0 - (lf + 1.0)).max(0.0);
-                if gap >= cu {
-                    continue;
+                (lf - a1).max(a0 - (lf + 1.0)).max(0.0)
+            };
+            let (lo, ia, ib, hi) = split_lines(lo, hi, across, cu, gap);
+            let g0 = 0.0f64;
+            let need0 = (cu * cu - g0 * g0).sqrt();
+            let any = |l: [i64; 2], p: [usize; 2]| {
+                self.count
+                    .any_lines(lines_are_rows, [l[0] as usize, l[1] as usize], p)
+            };
+            let bands = [[lo, ia - 1], [ib + 1, hi]];
+            // The interior lines to search, and the nearest blocked cell known on the others.
+            let (fresh, known) = match memo.as_deref() {
+                Some(&Some(SideMemo {
+                    cu: c,
+                    lines: [ma, mb],
+                    nearest,
+                })) if c == cu && ia <= ma && mb <= ib && ma <= mb => {
+                    ([[ia, ma - 1], [mb + 1, ib]], Some(nearest))
                 }
-                let need = (cu * cu - gap * gap).sqrt();
-                if forward {
-                    let i1 = next(line as usize, l1.floor().max(0.0) as usize);
-                    if i1 < n[1] {
+                _ => ([[ia, ib], [ib + 1, ib]], None),
+            };
+            let nearest: Option<usize>;
+            if forward {
+                let x = floor_usize0(l1);
+                let last = n[1] - 1;
+                let mut best = known.flatten();
+                for f in fresh {
+                    let to = best.map_or(last, |h| h.saturating_sub(1));
+                    if f[0] <= f[1]
+                        && (best != Some(0))
+                        && let Some(i1) = first_hit(x, to, |p0, p1| any(f, [p0, p1]))
+                    {
+                        best = Some(i1);
+                    }
+                }
+                nearest = best;
+                if ia <= ib
+                    && let Some(i1) = best
+                {
+                    lim = lim.min(i1 as f64 - need0 - EPS);
+                }
+                for band in bands {
+                    if band[0] > band[1] || x > last {
+                        continue;
+                    }
+                    // A blocked cell beyond `reach` cannot lower `lim` even with need = cu.
+                    let reach = floor_usize0(lim + need0 + 2.0).min(last);
+                    if !any(band, [x, reach]) {
+                        continue;
+                    }
+                    for line in band[0]..=band[1] {
+                        let g = gap(line);
+                        if g >= cu {
+                            continue;
+                        }
+                        let i1 = next(line as usize, x);
+                        if i1 >= n[1] || i1 as f64 - need0 - EPS >= lim {
+                            continue;
+                        }
+                        let need = (cu * cu - g * g).sqrt();
                         lim = lim.min(i1 as f64 - need - EPS);
                     }
-                } else if let Some(i0) = prev(line as usize, l0.ceil() as i64 - 1) {
-                    lim = lim.max(i0 as f64 + 1.0 + need + EPS);
                 }
+            } else {
+                let x = ceil_i64(l0) - 1;
+                let xc = x.min(n[1] as i64 - 1);
+                let mut best = known.flatten();
+                for f in fresh {
+                    let from = best.map_or(0, |h| h + 1);
+                    if f[0] <= f[1]
+                        && xc >= 0
+                        && let Some(i0) = last_hit(from, xc as usize, |p0, p1| any(f, [p0, p1]))
+                    {
+                        best = Some(i0);
+                    }
+                }
+                nearest = best;
+                if ia <= ib
+                    && let Some(i0) = best
+                {
+                    lim = lim.max(i0 as f64 + 1.0 + need0 + EPS);
+                }
+                for band in bands {
+                    if band[0] > band[1] || xc < 0 {
+                        continue;
+                    }
+                    // A blocked cell before `reach` cannot raise `lim` even with need = cu.
+                    let reach = floor_usize0(lim - need0 - 2.0).min(xc as usize);
+                    if !any(band, [reach, xc as usize]) {
+                        continue;
+                    }
+                    for line in band[0]..=band[1] {
+                        let g = gap(line);
+                        if g >= cu {
+                            continue;
+                        }
+                        let Some(i0) = prev(line as usize, x) else {
+                            continue;
+                        };
+                        if i0 as f64 + 1.0 + need0 + EPS <= lim {
+                            continue;
+                        }
+                        let need = (cu * cu - g * g).sqrt();
+                        lim = lim.max(i0 as f64 + 1.0 + need + EPS);
+                    }
+                }
+            }
+            if let Some(m) = memo
+                && ia <= ib
+            {
+                *m = Some(SideMemo {
+                    cu,
+                    lines: [ia, ib],
+                    nearest,
+                });
             }
         }
         if forward { lim.max(l1) } else { lim.min(l0) }
@@ -265,6 +483,34 @@ impl ObstacleIndex {
     /// keep that clearance. The answer is exact (rounded corners of the clearance region
     /// included) and never inside `b`.
     pub fn side_limit(&self, b: &SafeBox, side: Side, c_um: f64) -> f64 {
+        self.side_limit_with(b, side, c_um, None)
+    }
+
+    /// [`Self::side_limit`] for a box being grown (see [`GrowthMemo`]; one memo per box, used
+    /// for every limit of it): the same value, with less searching.
+    pub fn side_limit_growing(
+        &self,
+        b: &SafeBox,
+        side: Side,
+        c_um: f64,
+        memo: &mut GrowthMemo,
+    ) -> f64 {
+        let si = match side {
+            Side::Right => 0,
+            Side::Top => 1,
+            Side::Left => 2,
+            Side::Bottom => 3,
+        };
+        self.side_limit_with(b, side, c_um, Some(&mut memo.sides[si]))
+    }
+
+    fn side_limit_with(
+        &self,
+        b: &SafeBox,
+        side: Side,
+        c_um: f64,
+        memo: Option<&mut Option<SideMemo>>,
+    ) -> f64 {
         let s = self.s;
         let cu = c_um / s;
         let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);
@@ -277,6 +523,8 @@ impl ObstacleIndex {
                 cu,
                 |j, c| self.next_right(j, c),
                 |j, c| self.prev_left(j, c),
+                true,
+                memo,
             ),
             Side::Top | Side::Bottom => self.grid_side_limit(
                 [u0, u1],
@@ -286,6 +534,8 @@ impl ObstacleIndex {
                 cu,
                 |c, j| self.next_up(c, j),
                 |c, j| self.prev_down(c, j),
+                false,
+                memo,
             ),
         };
         let mut lim = grid_lim * s;
@@ -368,28 +618,82 @@ impl ObstacleIndex {
     }
 
     /// True when every point of `b` keeps clearance ≥ `c_um` from every obstacle (exact).
+    ///
+    /// Row by row, the first blocked cell at or right of column ⌊u0 − need⌋ is the only
+    /// candidate (`need` = √(cu² − gap²), `gap` the row's distance from the box): anything left
+    /// of it is farther, anything right of it too. The interior rows (gap 0) share `need = cu`
+    /// and are decided together from the summed-area table; a fringe row is skipped when its
+    /// first blocked cell from the widest window is already too far right.
     pub fn box_is_clear(&self, b: &SafeBox, c_um: f64) -> bool {
         let s = self.s;
         let cu = c_um / s;
         let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);
         if self.any_blocked {
-            let jlo = (w0 - cu).floor().max(0.0) as i64;
-            let jhi = ((w1 + cu).floor() as i64).min(self.h as i64 - 1);
-            for j in jlo..=jhi {
+            let jlo = floor_i64(w0 - cu).max(0);
+            let jhi = floor_i64(w1 + cu).min(self.h as i64 - 1);
+            let gap = |j: i64| {
                 let jf = j as f64;
-                let gy = (jf - w1).max(w0 - (jf + 1.0)).max(0.0);
+                (jf - w1).max(w0 - (jf + 1.0)).max(0.0)
+            };
+            // The exact test of one row (the line-by-line rule).
+            let row_blocked = |j: i64| -> bool {
+                let gy = gap(j);
                 if gy >= cu {
-                    continue;
+                    return false;
                 }
                 let need = (cu * cu - gy * gy).sqrt();
-                // The first blocked cell at or right of column floor(u0 − need) is the only
-                // candidate: anything left of it is farther, anything right of it too.
-                let from = (u0 - need).floor().max(0.0) as usize;
+                let from = floor_usize0(u0 - need);
                 let c1 = self.next_right(j as usize, from);
                 if c1 < self.w {
                     let cf = c1 as f64;
                     let gx = (cf - u1).max(u0 - (cf + 1.0)).max(0.0);
                     if gx < need {
+                        return true;
+                    }
+                }
+                false
+            };
+            let (jlo, ia, ib, jhi) = split_lines(jlo, jhi, [w0, w1], cu, gap);
+            let g0 = 0.0f64;
+            let need0 = (cu * cu - g0 * g0).sqrt();
+            // Widest window: columns from0..=cmax (a blocked cell right of cmax is ≥ need0
+            // beyond u1 in every row).
+            let from0 = floor_usize0(u0 - need0);
+            let cmax = floor_usize0(u1 + need0).saturating_add(2).min(self.w - 1);
+            let any = |j: [i64; 2]| self.count.any(from0, cmax, j[0] as usize, j[1] as usize);
+            if ia <= ib && from0 <= cmax && any([ia, ib]) {
+                // Nearest blocked column c* over the interior rows. When even its left gap is
+                // below need0, every later column's is too, and the rows are blocked exactly
+                // when c* itself is near enough on the right (the row holding c* decides).
+                let c = first_hit(from0, cmax, |c0, c1| {
+                    self.count.any(c0, c1, ia as usize, ib as usize)
+                })
+                .expect("the window holds a blocked cell");
+                let cf = c as f64;
+                let left = u0 - (cf + 1.0);
+                if left < need0 {
+                    if (cf - u1).max(left).max(0.0) < need0 {
+                        return false;
+                    }
+                } else if (ia..=ib).any(row_blocked) {
+                    return false;
+                }
+            }
+            for band in [[jlo, ia - 1], [ib + 1, jhi]] {
+                if band[0] > band[1] || from0 > cmax || !any(band) {
+                    continue;
+                }
+                for j in band[0]..=band[1] {
+                    if gap(j) >= cu {
+                        continue;
+                    }
+                    // Its window starts at or right of from0: the first blocked cell from0 on
+                    // bounds the candidate's distance from below.
+                    let c1w = self.next_right(j as usize, from0);
+                    if c1w >= self.w || c1w as f64 - u1 >= need0 {
+                        continue;
+                    }
+                    if row_blocked(j) {
                         return false;
                     }
                 }
@@ -478,6 +782,267 @@ pub fn box_shape_distance(b: &SafeBox, shape: &Shape) -> f64 {
 mod tests {
     use super::*;
     use crate::grid_view::CellGrid;
+    use rand::{RngExt, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// The line-by-line side limit on the grid (every spanned line scanned, one square root
+    /// each): the reference the summed-area-table version must equal bit for bit.
+    fn side_limit_by_lines(idx: &ObstacleIndex, b: &SafeBox, side: Side, c_um: f64) -> f64 {
+        const EPS: f64 = 1e-9;
+        let s = idx.s;
+        let cu = c_um / s;
+        let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);
+        let (across, along, n, forward, rows) = match side {
+            Side::Right => ([w0, w1], [u0, u1], [idx.h, idx.w], true, true),
+            Side::Left => ([w0, w1], [u0, u1], [idx.h, idx.w], false, true),
+            Side::Top => ([u0, u1], [w0, w1], [idx.w, idx.h], true, false),
+            Side::Bottom => ([u0, u1], [w0, w1], [idx.w, idx.h], false, false),
+        };
+        let [a0, a1] = across;
+        let [l0, l1] = along;
+        let mut lim = if forward { n[1] as f64 } else { 0.0 };
+        if idx.any_blocked {
+            let lo = (a0 - cu).floor().max(0.0) as i64;
+            let hi = ((a1 + cu).floor() as i64).min(n[0] as i64 - 1);
+            for line in lo..=hi {
+                let lf = line as f64;
+                let gap = (lf - a1).max(a0 - (lf + 1.0)).max(0.0);
+                if gap >= cu {
+                    continue;
+                }
+                let need = (cu * cu - gap * gap).sqrt();
+                let l = line as usize;
+                if forward {
+                    let from = l1.floor().max(0.0) as usize;
+                    let i1 = if rows {
+                        idx.next_right(l, from)
+                    } else {
+                        idx.next_up(l, from)
+                    };
+                    if i1 < n[1] {
+                        lim = lim.min(i1 as f64 - need - EPS);
+                    }
+                } else {
+                    let from = l0.ceil() as i64 - 1;
+                    let i0 = if rows {
+                        idx.prev_left(l, from)
+                    } else {
+                        idx.prev_down(l, from)
+                    };
+                    if let Some(i0) = i0 {
+                        lim = lim.max(i0 as f64 + 1.0 + need + EPS);
+                    }
+                }
+            }
+        }
+        (if forward { lim.max(l1) } else { lim.min(l0) }) * s
+    }
+
+    /// The row-by-row box test on the grid: the reference for [`ObstacleIndex::box_is_clear`].
+    fn box_is_clear_by_lines(idx: &ObstacleIndex, b: &SafeBox, c_um: f64) -> bool {
+        let s = idx.s;
+        let cu = c_um / s;
+        let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);
+        if idx.any_blocked {
+            let jlo = (w0 - cu).floor().max(0.0) as i64;
+            let jhi = ((w1 + cu).floor() as i64).min(idx.h as i64 - 1);
+            for j in jlo..=jhi {
+                let jf = j as f64;
+                let gy = (jf - w1).max(w0 - (jf + 1.0)).max(0.0);
+                if gy >= cu {
+                    continue;
+                }
+                let need = (cu * cu - gy * gy).sqrt();
+                let from = (u0 - need).floor().max(0.0) as usize;
+                let c1 = idx.next_right(j as usize, from);
+                if c1 < idx.w {
+                    let cf = c1 as f64;
+                    let gx = (cf - u1).max(u0 - (cf + 1.0)).max(0.0);
+                    if gx < need {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// A random grid: scattered cells and a few bars, `density` the chance of a scattered cell.
+    fn random_grid(rng: &mut Pcg64, w: u32, h: u32, cell: f64, density: f64) -> CellGrid {
+        let mut g = CellGrid::new(w, h, cell);
+        for r in 0..h {
+            for c in 0..w {
+                if rng.random::<f64>() < density {
+                    g.set(c, r, true);
+                }
+            }
+        }
+        for _ in 0..4 {
+            let (c0, r0) = (rng.random_range(0..w), rng.random_range(0..h));
+            let (bw, bh) = (rng.random_range(1..w / 2 + 2), rng.random_range(1..3));
+            let horizontal = rng.random::<bool>();
+            for a in 0..bw {
+                for t in 0..bh {
+                    let (c, r) = if horizontal {
+                        (c0 + a, r0 + t)
+                    } else {
+                        (c0 + t, r0 + a)
+                    };
+                    if c < w && r < h {
+                        g.set(c, r, true);
+                    }
+                }
+            }
+        }
+        g
+    }
+
+    /// A random box inside the map; sides often on cell lines or tiny (the awkward cases).
+    fn random_box(rng: &mut Pcg64, g: &CellGrid) -> SafeBox {
+        let s = g.cell_um;
+        let (wu, hu) = (g.width as f64 * s, g.height as f64 * s);
+        let mut coord = |max: f64| -> f64 {
+            match rng.random_range(0..4) {
+                0 => (rng.random_range(0..=(max / s) as u32) as f64 * s).min(max),
+                _ => rng.random::<f64>() * max,
+            }
+        };
+        let (x0, x1, y0, y1) = (coord(wu), coord(wu), coord(hu), coord(hu));
+        let mut b = SafeBox {
+            x_min: x0.min(x1),
+            x_max: x0.max(x1),
+            y_min: y0.min(y1),
+            y_max: y0.max(y1),
+        };
+        if rng.random_range(0..4) == 0 {
+            // Thin or degenerate.
+            b.x_max = b.x_min + rng.random::<f64>() * 0.3 * s;
+            b.y_max = (b.y_min + rng.random::<f64>() * 5.0 * s).min(hu);
+            b.x_max = b.x_max.min(wu);
+        }
+        b
+    }
+
+    #[test]
+    fn fast_side_limits_and_box_tests_equal_the_line_by_line_scans() {
+        let mut rng = Pcg64::seed_from_u64(11);
+        let mut compared = 0usize;
+        let mut blocked_boxes = 0usize;
+        for m in 0..60 {
+            let (w, h) = (rng.random_range(1..60), rng.random_range(1..50));
+            let cell = [0.5, 1.0, 3.0, 10.0, 150.0][m % 5];
+            let density = [0.0, 0.01, 0.05, 0.2, 0.6][(m / 5) % 5];
+            let g = random_grid(&mut rng, w, h, cell, density);
+            let idx = ObstacleIndex::new(&g, &[]).unwrap();
+            for _ in 0..150 {
+                let b = random_box(&mut rng, &g);
+                let c = match rng.random_range(0..5) {
+                    0 => 0.0,
+                    1 => rng.random::<f64>() * cell,
+                    2 => cell * rng.random_range(1..6) as f64,
+                    _ => rng.random::<f64>() * 8.0 * cell,
+                };
+                for side in [Side::Right, Side::Top, Side::Left, Side::Bottom] {
+                    let want = side_limit_by_lines(&idx, &b, side, c);
+                    let got = idx.side_limit(&b, side, c);
+                    assert_eq!(got.to_bits(), want.to_bits(), "{b:?} {side:?} c {c}");
+                    let mut memo = GrowthMemo::default();
+                    let again = idx.side_limit_growing(&b, side, c, &mut memo);
+                    assert_eq!(again.to_bits(), want.to_bits(), "{b:?} {side:?} memo");
+                }
+                let want = box_is_clear_by_lines(&idx, &b, c);
+                assert_eq!(idx.box_is_clear(&b, c), want, "{b:?} c {c}");
+                blocked_boxes += !want as usize;
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 9000);
+        // Both outcomes of the box test occur often enough to be exercised.
+        assert!(
+            blocked_boxes > 2000 && blocked_boxes < 8000,
+            "{blocked_boxes}"
+        );
+    }
+
+    #[test]
+    fn side_limits_are_exact_against_brute_force_distances() {
+        // The limit keeps the clearance (brute force over every blocked square), and 1e-6 cell
+        // further it is lost, unless the side reached the map's edge.
+        let mut rng = Pcg64::seed_from_u64(12);
+        let mut checked = 0;
+        for m in 0..30 {
+            let cell = [1.0, 4.0, 25.0][m % 3];
+            let g = random_grid(&mut rng, 30, 24, cell, 0.04);
+            let idx = ObstacleIndex::new(&g, &[]).unwrap();
+            let squares: Vec<SafeBox> = (0..g.height)
+                .flat_map(|r| (0..g.width).map(move |c| (c, r)))
+                .filter(|&(c, r)| g.is_blocked(c, r))
+                .map(|(c, r)| SafeBox {
+                    x_min: c as f64 * cell,
+                    x_max: (c + 1) as f64 * cell,
+                    y_min: (g.height - 1 - r) as f64 * cell,
+                    y_max: (g.height - r) as f64 * cell,
+                })
+                .collect();
+            let dist = |b: &SafeBox| {
+                squares
+                    .iter()
+                    .map(|q| {
+                        let dx = (b.x_min - q.x_max).max(q.x_min - b.x_max).max(0.0);
+                        let dy = (b.y_min - q.y_max).max(q.y_min - b.y_max).max(0.0);
+                        dx.hypot(dy)
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let map = idx.bounds();
+            for k in 0..120 {
+                let b = if k % 2 == 0 {
+                    random_box(&mut rng, &g)
+                } else {
+                    // A small box somewhere: mostly clear.
+                    let (x, y) = (
+                        rng.random::<f64>() * map.x_max,
+                        rng.random::<f64>() * map.y_max,
+                    );
+                    SafeBox {
+                        x_min: x,
+                        y_min: y,
+                        x_max: (x + rng.random::<f64>() * 3.0 * cell).min(map.x_max),
+                        y_max: (y + rng.random::<f64>() * 3.0 * cell).min(map.y_max),
+                    }
+                };
+                let c = rng.random::<f64>() * 3.0 * cell;
+                if dist(&b) < c {
+                    continue;
+                }
+                for side in [Side::Right, Side::Top, Side::Left, Side::Bottom] {
+                    let lim = idx.side_limit(&b, side, c);
+                    let mut at = b;
+                    let (edge, dir) = match side {
+                        Side::Right => (map.x_max, 1.0),
+                        Side::Top => (map.y_max, 1.0),
+                        Side::Left => (map.x_min, -1.0),
+                        Side::Bottom => (map.y_min, -1.0),
+                    };
+                    let set = |bb: &mut SafeBox, v: f64| match side {
+                        Side::Right => bb.x_max = v,
+                        Side::Top => bb.y_max = v,
+                        Side::Left => bb.x_min = v,
+                        Side::Bottom => bb.y_min = v,
+                    };
+                    set(&mut at, lim);
+                    assert!(dist(&at) >= c - 1e-9 * cell, "{b:?} {side:?}: {lim}");
+                    if (lim - edge).abs() > 1e-9 {
+                        let mut past = b;
+                        set(&mut past, lim + dir * 1e-6 * cell);
+                        assert!(dist(&past) < c, "{b:?} {side:?}: {lim} not tight");
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 2000, "{checked}");
+    }
 
     fn brute_clearance(g: &CellGrid, p: Vec2) -> f64 {
         let mut d = f64::INFINITY;
