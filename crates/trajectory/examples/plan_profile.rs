@@ -44,11 +44,17 @@ fn main() {
     if let Some(v) = env("TRAJ_LIMM") {
         settings.qp_limit_margin_rel = v;
     }
+    if let Some(v) = env("TRAJ_EXPLORE") {
+        settings.qp_explore_tol_gap = v;
+    }
     if let Some(v) = env("TRAJ_TOL") {
         settings.qp_tol_gap = v;
     }
     if let Some(v) = env("TRAJ_DEGREE") {
         settings.degree = v as usize;
+    }
+    if std::env::var("TRAJ_CLARABEL").is_ok() {
+        settings.qp_solver = helinav_trajectory::QpSolver::Clarabel;
     }
     if std::env::var("TRAJ_NOIR").is_ok() {
         settings.qp_iterative_refinement = false;

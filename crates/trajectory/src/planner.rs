@@ -8,12 +8,13 @@ use crate::grid_view::GridView;
 use crate::obstacles::ObstacleIndex;
 use crate::profile::SpeedProfile;
 use crate::qp::{
-    self, ACCEL, BOX, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, QpFailure, QpInput, SPEED,
+    self, ACCEL, BOX, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, QpFailure, QpInput, QpWarmStart,
+    SPEED,
 };
 use crate::reference::segment_moments;
 use crate::safe_box::SafeBox;
 use crate::screen::{NearBand, screen};
-use crate::settings::{Limits, TrajectorySettings};
+use crate::settings::{Limits, QpSolver, TrajectorySettings};
 use crate::trajectory::{Segment, State, Trajectory};
 use crate::verify::{VerifyReport, ViolationKind, verify};
 use helinav_core::{Shape, Vec2};
@@ -265,7 +266,14 @@ impl TrajectoryPlanner {
                 .collect()
         };
         let mut lazy = s.lazy_constraints;
-        let mut points: Vec<Vec<(f64, u8)>> = if lazy { vec![Vec::new(); m] } else { grid() };
+        // The lazy start: every box side at both ends of every segment. A joint must lie in
+        // both boxes it joins, and the unconstrained optimum leaves most joints outside one of
+        // them (on the benchmark, ~70 of the first scan's violations were at τ = 0 or 1), so
+        // these rows would be added by the first round anyway; each touches one joint
+        // position variable, which makes it nearly free in the solve. (4 solves instead of 6
+        // on the benchmark.)
+        let lazy_start = || -> Vec<Vec<(f64, u8)>> { vec![vec![(0.0, BOX), (1.0, BOX)]; m] };
+        let mut points: Vec<Vec<(f64, u8)>> = if lazy { lazy_start() } else { grid() };
         let required = s.required_clearance_um();
         let mut rep = PlanReport {
             time_scale: 1.0,
@@ -276,9 +284,15 @@ impl TrajectoryPlanner {
         // Segments whose box is imposed on all Bernstein control points (see `hull_boxes`).
         let mut hull = vec![false; m];
         let mut hull_allowed = s.hull_boxes;
+        // The banded solver's exploratory rounds stop at the looser `qp_explore_tol_gap`; once
+        // a round proposes no violated point, the same iterate is resumed to `qp_tol_gap`
+        // (warm: a few more iterations), and each new round starts from the last iterate.
+        let banded = s.qp_solver == QpSolver::Banded;
         loop {
             let durations: Vec<f64> = base.iter().map(|t| t * time_scale).collect();
             last_failure = None;
+            let mut warm: Option<QpWarmStart> = None;
+            let mut tight = !(lazy && banded);
             for round in 0..=s.max_refinements {
                 let inp = QpInput {
                     degree: s.degree,
@@ -296,14 +310,20 @@ impl TrajectoryPlanner {
                     hull_boxes: &hull,
                     box_margin_um: s.qp_box_margin_um,
                     limit_margin_rel: s.qp_limit_margin_rel,
-                    tol_gap: s.qp_tol_gap,
+                    tol_gap: if tight {
+                        s.qp_tol_gap
+                    } else {
+                        s.qp_explore_tol_gap.max(s.qp_tol_gap)
+                    },
                     iterative_refinement: s.qp_iterative_refinement,
+                    solver: s.qp_solver,
+                    warm: warm.as_ref(),
                 };
                 let ta = Instant::now();
                 let res = qp::solve(&inp);
                 let total = ta.elapsed().as_secs_f64();
                 rep.solves += 1;
-                let sol = match res {
+                let mut sol = match res {
                     Ok(sol) => sol,
                     Err(_) if lazy => {
                         // Handled after the loop: the fixed grid at the same durations.
@@ -335,6 +355,7 @@ impl TrajectoryPlanner {
                 rep.iterations = sol.iterations;
                 rep.solve_log
                     .push((sol.constraints, sol.iterations, sol.solver_s));
+                warm = sol.warm.take();
                 let tv = Instant::now();
                 if lazy && round < s.max_refinements {
                     // Lazy constraints: a coarse scan proposes points where the solution comes
@@ -349,7 +370,12 @@ impl TrajectoryPlanner {
                         },
                         s.screen_samples,
                     );
-                    let mut added = false;
+                    // Only a violated bound calls for another solve: points added where the
+                    // solution merely comes near a bound are constraints it already meets, so
+                    // the same solution is optimal with them too; they stay for later rounds
+                    // (anticipating where a re-solve would cross), and the dense verification
+                    // decides now.
+                    let mut added_violated = false;
                     for c in &cands {
                         let pts = &mut points[c.segment];
                         if c.violated {
@@ -359,15 +385,21 @@ impl TrajectoryPlanner {
                                 vec![c.tau]
                             };
                             for tau in taus {
-                                added |= add_point(pts, tau, c.bit, 1e-9);
+                                added_violated |= add_point(pts, tau, c.bit, 1e-9);
                             }
                         } else {
-                            added |= add_point(pts, c.tau, c.bit, s.screen_dedup_tau);
+                            add_point(pts, c.tau, c.bit, s.screen_dedup_tau);
                         }
                     }
                     rep.verify_s += tv.elapsed().as_secs_f64();
-                    if added {
+                    if added_violated {
                         rep.refinements += 1;
+                        tight = !banded;
+                        continue;
+                    }
+                    if !tight {
+                        // Nothing violated at the exploratory tolerance: resume to the full one.
+                        tight = true;
                         continue;
                     }
                 }
@@ -472,6 +504,7 @@ impl TrajectoryPlanner {
                     break;
                 }
                 rep.refinements += 1;
+                tight = !(lazy && banded);
             }
             if lazy {
                 // No verified trajectory from lazily chosen points (an infeasible or failed QP,

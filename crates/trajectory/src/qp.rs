@@ -39,9 +39,11 @@
 //! Between constraint points the limits are not assumed: [`crate::verify`] samples densely and
 //! the planner adds points where a check fails.
 
+use crate::ipm::{BandedIpm, Cone, IpmSettings, IpmStart, IpmStatus};
 use crate::poly::{basis_row, congruence, gram, local_len, local_to_monomial, row_times};
 use crate::safe_box::SafeBox;
 use crate::settings::Limits;
+pub use crate::settings::QpSolver;
 use crate::trajectory::{Segment, State, Trajectory};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -107,6 +109,11 @@ pub struct QpInput<'a> {
     /// dual residuals) are computed from the unrefined iterates all the same. A solve that
     /// ends without a solution (infeasibility included) is repeated with refinement.
     pub iterative_refinement: bool,
+    /// Which solver runs first ([`QpSolver`]).
+    pub solver: QpSolver,
+    /// A warm start for the banded solver from an earlier solve on the same durations (rows
+    /// are matched by [`RowKey`]; new rows start centred). Ignored by Clarabel.
+    pub warm: Option<&'a QpWarmStart>,
     /// Per segment (empty = none): when true, the segment's N + 1 Bernstein (Bézier) control
     /// points are constrained to its box: by the convex-hull property the *whole* segment then
     /// stays in the box, and its [`BOX`] bits in `points` are ignored.
@@ -142,8 +149,13 @@ pub struct QpOutput {
     pub constraints: usize,
     /// Solver iterations.
     pub iterations: u32,
-    /// Wall time in Clarabel (setup + solve), s.
+    /// Wall time in the solver (setup + solve), s.
     pub solver_s: f64,
+    /// True when the banded solver gave no verdict and Clarabel solved the problem instead.
+    pub clarabel_fallback: bool,
+    /// The banded solver's final iterate, for a warm start of the next solve (None after
+    /// Clarabel).
+    pub warm: Option<QpWarmStart>,
 }
 
 /// Why a solve produced no trajectory.
@@ -161,18 +173,25 @@ enum Entry {
     Const(f64),
 }
 
+/// Variable order along the path, so that every segment's variables are contiguous and the
+/// Newton matrix is banded ([`crate::ipm`]): for each segment k its bubbles (x then y), then the
+/// joint k + 1 if interior (x: p, v, a; y: p, v, a).
 struct Layout {
-    m: usize,
     nb: usize,
-    per_axis: usize,
 }
 
 impl Layout {
+    fn stride(&self) -> usize {
+        2 * self.nb + 6
+    }
+    fn len(&self, m: usize) -> usize {
+        m * 2 * self.nb + 6 * (m - 1)
+    }
     fn joint(&self, axis: usize, i: usize, what: usize) -> usize {
-        axis * self.per_axis + 3 * (i - 1) + what
+        (i - 1) * self.stride() + 2 * self.nb + 3 * axis + what
     }
     fn bubble(&self, axis: usize, k: usize, b: usize) -> usize {
-        axis * self.per_axis + 3 * (self.m - 1) + k * self.nb + b
+        k * self.stride() + axis * self.nb + b
     }
 }
 
@@ -185,7 +204,7 @@ fn entries(inp: &QpInput, lay: &Layout, k: usize, axis: usize) -> Vec<Entry> {
     for (end, i) in [(0usize, k), (1usize, k + 1)] {
         let fixed = if end == 0 && i == 0 {
             Some(inp.start)
-        } else if end == 1 && i == lay.m {
+        } else if end == 1 && i == inp.boxes.len() {
             Some(inp.goal)
         } else {
             None
@@ -211,6 +230,35 @@ fn entries(inp: &QpInput, lay: &Layout, k: usize, axis: usize) -> Vec<Entry> {
     e
 }
 
+/// The identity of one inequality row: which segment, which constraint point τ (its bits),
+/// which kind ([`BOX_X_MIN`] … [`ACCEL`], or a hull row), and which row of the kind (polygon
+/// side, cone row, Bernstein index). Rows keep their keys from one lazy round to the next, so
+/// a solve can start from the previous round's slacks and duals ([`QpWarmStart`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct RowKey {
+    segment: u32,
+    tau_bits: u64,
+    kind: u8,
+    sub: u8,
+}
+
+impl RowKey {
+    fn with_sub(mut self, sub: u8) -> Self {
+        self.sub = sub;
+        self
+    }
+}
+
+/// What a solve leaves for the next one on the same durations: the scaled decision variables
+/// and, per row key, the slack and the dual of the interior-point iterate.
+#[derive(Debug, Clone, Default)]
+pub struct QpWarmStart {
+    /// Decision variables (scaled units of [`solve`]).
+    pub x: Vec<f64>,
+    /// (row key, slack s, dual y), sorted by key.
+    pub rows: Vec<(RowKey, f64, f64)>,
+}
+
 /// Accumulates inequality rows `Σ coef·z ≤ rhs − const`, or cone rows `s = b − A·z`.
 struct Rows {
     ri: Vec<usize>,
@@ -218,6 +266,10 @@ struct Rows {
     v: Vec<f64>,
     b: Vec<f64>,
     scratch: Vec<(usize, f64)>,
+    /// The identity of each row (for warm starts across rounds).
+    keys: Vec<RowKey>,
+    /// The key the next pushed row gets (its last field is set per row).
+    key: RowKey,
 }
 
 impl Rows {
@@ -250,6 +302,7 @@ impl Rows {
             self.v.push(c);
         }
         self.b.push(rhs - cst);
+        self.keys.push(self.key);
     }
 
     /// Pushes a second-order cone `‖(v_x, v_y)‖ ≤ 1` with `v_x`, `v_y` given as terms; skipped
@@ -264,7 +317,8 @@ impl Rows {
             return false;
         }
         self.b.push(1.0);
-        for (ents, coefs, mult) in [vx, vy] {
+        self.keys.push(self.key.with_sub(0));
+        for (sub, (ents, coefs, mult)) in [vx, vy].into_iter().enumerate() {
             let row = self.b.len();
             let mut cst = 0.0;
             for (e, c) in ents.iter().zip(coefs.iter()) {
@@ -282,6 +336,7 @@ impl Rows {
                 }
             }
             self.b.push(cst);
+            self.keys.push(self.key.with_sub(sub as u8 + 1));
         }
         true
     }
@@ -352,12 +407,8 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
     assert!(m >= 1 && inp.durations.len() == m && inp.points.len() == m);
     let deg = inp.degree;
     let nl = local_len(deg);
-    let lay = Layout {
-        m,
-        nb: deg - 5,
-        per_axis: 3 * (m - 1) + m * (deg - 5),
-    };
-    let n = 2 * lay.per_axis;
+    let lay = Layout { nb: deg - 5 };
+    let n = lay.len(m);
     let bmat = local_to_monomial(deg);
     let bqb = congruence(&bmat, &gram(deg, 3));
     let bmb = congruence(&bmat, &gram(deg, 0));
@@ -416,20 +467,17 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
     q.iter_mut().for_each(|v| *v *= norm);
 
     // Inequalities.
-    let mut rows = Rows {
+    let new_rows = || Rows {
         ri: Vec::new(),
         ci: Vec::new(),
         v: Vec::new(),
         b: Vec::new(),
         scratch: Vec::new(),
+        keys: Vec::new(),
+        key: RowKey::default(),
     };
-    let mut soc = Rows {
-        ri: Vec::new(),
-        ci: Vec::new(),
-        v: Vec::new(),
-        b: Vec::new(),
-        scratch: Vec::new(),
-    };
+    let mut rows = new_rows();
+    let mut soc = new_rows();
     let mut n_cones = 0usize;
     let ns = inp.polygon_sides;
     let h = (std::f64::consts::PI / ns.max(1) as f64).cos() * (1.0 - inp.limit_margin_rel);
@@ -468,10 +516,17 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
             for i in 0..=deg {
                 let r = row_times(&bernstein_row(deg, i), &bmat);
                 for axis in 0..2 {
+                    rows.key = RowKey {
+                        segment: k as u32,
+                        tau_bits: u64::MAX,
+                        kind: 64 + axis as u8,
+                        sub: i as u8,
+                    };
                     let delta = margins[k][axis];
                     let up = (hi[axis] - delta - inp.origin[axis]) / l;
                     let dn = (lo[axis] + delta - inp.origin[axis]) / l;
                     rows.push(&[(&ents[k][axis], &r, 1.0)], up);
+                    rows.key.kind += 2;
                     rows.push(&[(&ents[k][axis], &r, -1.0)], -dn);
                 }
             }
@@ -486,12 +541,20 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                         (BOX_Y_MIN, BOX_Y_MAX)
                     };
                     let delta = margins[k][axis];
+                    let key = |kind: u8| RowKey {
+                        segment: k as u32,
+                        tau_bits: tau.to_bits(),
+                        kind,
+                        sub: 0,
+                    };
                     if mask & bit_hi != 0 {
                         let up = (hi[axis] - delta - inp.origin[axis]) / l;
+                        rows.key = key(bit_hi);
                         rows.push(&[(&ents[k][axis], &r, 1.0)], up);
                     }
                     if mask & bit_lo != 0 {
                         let dn = (lo[axis] + delta - inp.origin[axis]) / l;
+                        rows.key = key(bit_lo);
                         rows.push(&[(&ents[k][axis], &r, -1.0)], -dn);
                     }
                 }
@@ -505,6 +568,13 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                 }
                 let r = row_times(&basis_row(deg, deriv, tau), &bmat);
                 let f = l / (tk.powi(deriv as i32) * limit);
+                let key = RowKey {
+                    segment: k as u32,
+                    tau_bits: tau.to_bits(),
+                    kind: bit,
+                    sub: 0,
+                };
+                soc.key = key;
                 if ns == 0 {
                     // Exact disc, shrunk by `limit_margin_rel` so that the solver's tolerance and
                     // the curve between constraint points stay inside the limit.
@@ -513,7 +583,8 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                         n_cones += 1;
                     }
                 } else {
-                    for &(cx, cy) in &dirs {
+                    for (side, &(cx, cy)) in dirs.iter().enumerate() {
+                        rows.key = key.with_sub(side as u8);
                         rows.push(&[(&ents[k][0], &r, f * cx), (&ents[k][1], &r, f * cy)], h);
                     }
                 }
@@ -526,47 +597,108 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
     rows.ci.extend(soc.ci);
     rows.v.extend(soc.v);
     rows.b.extend(soc.b);
+    rows.keys.extend(soc.keys);
 
     let mut x = vec![0.0; n];
     let mut iterations = 0;
     let mut solver_s = 0.0;
+    let mut clarabel_fallback = false;
+    let mut warm_out = None;
     if n > 0 {
         let p = csc_from_triplets(n, n, &pi, &pj, &pv);
         let a = csc_from_triplets(mrows, n, &rows.ri, &rows.ci, &rows.v);
-        let mut cones: Vec<SupportedConeT<f64>> = Vec::with_capacity(1 + n_cones);
-        if m_lin > 0 {
-            cones.push(SupportedConeT::NonnegativeConeT(m_lin));
-        }
-        cones.extend((0..n_cones).map(|_| SupportedConeT::SecondOrderConeT(3)));
         let t0 = std::time::Instant::now();
-        // Without iterative refinement first (when so configured); if Clarabel then stops for
-        // any reason but a solution (an infeasibility certificate included: without refinement
-        // it was seen to certify a feasible problem), the same problem again with it.
-        let mut refine = inp.iterative_refinement;
-        loop {
-            let settings = DefaultSettingsBuilder::default()
-                .verbose(false)
-                .max_iter(200)
-                .tol_gap_abs(inp.tol_gap)
-                .tol_gap_rel(inp.tol_gap)
-                .iterative_refinement_enable(refine)
-                .build()
-                .map_err(|e| QpFailure::Solver(format!("settings: {e:?}")))?;
-            let mut solver = DefaultSolver::new(&p, &q, &a, &rows.b, &cones, settings)
-                .map_err(|e| QpFailure::Solver(format!("setup: {e}")))?;
-            solver.solve();
-            let sol = &solver.solution;
+        let mut solved = false;
+        if inp.solver == QpSolver::Banded {
+            let ipm_cones: Vec<Cone> = (m_lin > 0)
+                .then_some(Cone::Nonneg(m_lin))
+                .into_iter()
+                .chain((0..n_cones).map(|_| Cone::Soc(3)))
+                .collect();
+            let settings = IpmSettings {
+                tol_gap_abs: inp.tol_gap,
+                tol_gap_rel: inp.tol_gap,
+                ..IpmSettings::default()
+            };
+            let ipm = BandedIpm::new(&p, &q, &a, &rows.b, &ipm_cones, settings)
+                .map_err(|e| QpFailure::Solver(format!("banded IPM: {e}")))?;
+            let start = inp.warm.filter(|w| w.x.len() == n).map(|w| {
+                let (mut ws, mut wy) = (vec![f64::NAN; mrows], vec![f64::NAN; mrows]);
+                for (r, key) in rows.keys.iter().enumerate() {
+                    if let Ok(i) = w.rows.binary_search_by(|e| e.0.cmp(key)) {
+                        ws[r] = w.rows[i].1;
+                        wy[r] = w.rows[i].2;
+                    }
+                }
+                IpmStart {
+                    x: w.x.clone(),
+                    s: ws,
+                    y: wy,
+                }
+            });
+            let mut sol = ipm.solve_from(start.as_ref());
+            if sol.status == IpmStatus::NotConverged && start.is_some() {
+                // A warm start that did not work out: the cold start before Clarabel.
+                iterations += sol.iterations;
+                sol = ipm.solve();
+            }
             iterations += sol.iterations;
-            match sol.status {
-                SolverStatus::Solved | SolverStatus::AlmostSolved => {
-                    x.copy_from_slice(&sol.x);
-                    break;
+            if sol.status == IpmStatus::Solved {
+                x.copy_from_slice(&sol.x);
+                solved = true;
+                let mut keyed: Vec<(RowKey, f64, f64)> = rows
+                    .keys
+                    .iter()
+                    .zip(sol.s.iter().zip(&sol.y))
+                    .map(|(k, (s, y))| (*k, *s, *y))
+                    .collect();
+                keyed.sort_unstable_by_key(|e| e.0);
+                warm_out = Some(QpWarmStart {
+                    x: sol.x.clone(),
+                    rows: keyed,
+                });
+            } else if sol.status == IpmStatus::Infeasible {
+                return Err(QpFailure::Infeasible);
+            } else {
+                clarabel_fallback = true;
+            }
+        }
+        if !solved {
+            let mut cones: Vec<SupportedConeT<f64>> = Vec::with_capacity(1 + n_cones);
+            if m_lin > 0 {
+                cones.push(SupportedConeT::NonnegativeConeT(m_lin));
+            }
+            cones.extend((0..n_cones).map(|_| SupportedConeT::SecondOrderConeT(3)));
+            // Without iterative refinement first (when so configured); if Clarabel then stops
+            // for any reason but a solution (an infeasibility certificate included: without
+            // refinement it was seen to certify a feasible problem), the same problem again
+            // with it.
+            let mut refine = inp.iterative_refinement;
+            loop {
+                let settings = DefaultSettingsBuilder::default()
+                    .verbose(false)
+                    .max_iter(200)
+                    .tol_gap_abs(inp.tol_gap)
+                    .tol_gap_rel(inp.tol_gap)
+                    .iterative_refinement_enable(refine)
+                    .build()
+                    .map_err(|e| QpFailure::Solver(format!("settings: {e:?}")))?;
+                let mut solver = DefaultSolver::new(&p, &q, &a, &rows.b, &cones, settings)
+                    .map_err(|e| QpFailure::Solver(format!("setup: {e}")))?;
+                solver.solve();
+                let sol = &solver.solution;
+                iterations += sol.iterations;
+                match sol.status {
+                    SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                        x.copy_from_slice(&sol.x);
+                        break;
+                    }
+                    _ if !refine => refine = true,
+                    SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                        return Err(QpFailure::Infeasible);
+                    }
+                    other => return Err(QpFailure::Solver(format!("{other:?}"))),
                 }
-                _ if !refine => refine = true,
-                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                    return Err(QpFailure::Infeasible);
-                }
-                other => return Err(QpFailure::Solver(format!("{other:?}"))),
             }
         }
         solver_s = t0.elapsed().as_secs_f64();
@@ -607,6 +739,8 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         constraints: mrows,
         iterations,
         solver_s,
+        clarabel_fallback,
+        warm: warm_out,
     })
 }
 

@@ -29,6 +29,18 @@ pub enum CorridorMode {
     Paper,
 }
 
+/// Which solver the QP goes to first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QpSolver {
+    /// The banded interior-point method of [`crate::ipm`] (default): the same problem,
+    /// solved with the path's band structure; when it reaches no verdict (iteration limit,
+    /// lost factorisation, or an infeasible problem, which it cannot certify) the same data
+    /// go to Clarabel.
+    Banded,
+    /// Clarabel only.
+    Clarabel,
+}
+
 /// Speed and acceleration limits the trajectory obeys.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
@@ -103,12 +115,14 @@ pub struct TrajectorySettings {
     /// constraint points (brackets the moving peak: 4 solves instead of 5 on the benchmark).
     /// Default true; false adds the violated τ only.
     pub refine_bracket: bool,
-    /// Lazy constraint generation (default true): the first QP has no inequality rows at all
-    /// (the unconstrained, equality-eliminated problem); after each solve a coarse scan
-    /// ([`crate::screen`]) adds box, speed and acceleration points where the solution comes
-    /// within the screen band of a bound, until it proposes nothing new; then the dense
-    /// verification decides (and adds points itself where it still fails). False: the fixed
-    /// initial grid of `constraint_points` per segment, refined by verification only.
+    /// Lazy constraint generation (default true): the first QP constrains only the segment
+    /// ends (every box side at τ = 0 and 1: the joints, which must lie in both boxes they
+    /// join); after each solve a coarse scan ([`crate::screen`]) adds box, speed and
+    /// acceleration points where the solution comes within the screen band of a bound, and the
+    /// QP is solved again while a bound is violated (points only near a bound are constraints
+    /// the solution already meets: they stay for later rounds); then the dense verification
+    /// decides (and adds points itself where it still fails). False: the fixed initial grid
+    /// of `constraint_points` per segment, refined by verification only.
     pub lazy_constraints: bool,
     /// Samples per segment of the lazy-constraint scan. Default 64.
     pub screen_samples: usize,
@@ -134,6 +148,13 @@ pub struct TrajectorySettings {
     /// Clarabel to certify a feasible benchmark QP infeasible (a fallback to the fixed grid, 3×
     /// slower): kept for experiments only.
     pub qp_iterative_refinement: bool,
+    /// The QP solver ([`QpSolver`]). Default [`QpSolver::Banded`].
+    pub qp_solver: QpSolver,
+    /// Gap tolerance of the banded solver's exploratory lazy rounds (their solutions only
+    /// choose constraint points); the last round is resumed from its iterate to `qp_tol_gap`.
+    /// Default 1e-8 (never below `qp_tol_gap`; 1e-6 let more points through unnoticed and cost
+    /// more rounds on the benchmark).
+    pub qp_explore_tol_gap: f64,
     /// Rounds that add constraint points (scan or verification) before giving up at the
     /// current durations. Default 12.
     pub max_refinements: usize,
@@ -173,6 +194,8 @@ impl Default for TrajectorySettings {
             qp_limit_margin_rel: 1e-4,
             qp_tol_gap: 1e-10,
             qp_iterative_refinement: true,
+            qp_solver: QpSolver::Banded,
+            qp_explore_tol_gap: 1e-8,
             max_refinements: 12,
             max_time_retries: 5,
             retry_time_factor: 1.4,
@@ -222,6 +245,7 @@ impl TrajectorySettings {
         positive("limits.speed_um_s", self.limits.speed_um_s)?;
         positive("limits.accel_um_s2", self.limits.accel_um_s2)?;
         positive("cruise_speed_um_s", self.cruise_speed_um_s)?;
+        positive("qp_explore_tol_gap", self.qp_explore_tol_gap)?;
         positive("alloc_accel_um_s2", self.alloc_accel_um_s2)?;
         if self.cruise_speed_um_s > self.limits.speed_um_s {
             return Err(TrajectoryError::BadSetting {

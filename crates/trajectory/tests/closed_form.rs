@@ -39,6 +39,8 @@ fn solve_line(degree: usize, durations: &[f64], dist: [f64; 2]) -> helinav_traje
         limit_margin_rel: 1e-4,
         tol_gap: 1e-8,
         iterative_refinement: true,
+        solver: helinav_trajectory::QpSolver::Banded,
+        warm: None,
     };
     qp::solve(&inp).unwrap().trajectory
 }

@@ -1,0 +1,1663 @@
+//! A banded primal–dual interior-point solver for the corridor QP's cone programme.
+//!
+//! The problem is Clarabel's standard form, with the same data [`crate::qp`] gives Clarabel:
+//!
+//! ```text
+//! minimise ½ xᵀPx + qᵀx   subject to   A x + s = b,   s ∈ K = ℝ₊ˡ × SOC(d₁) × … × SOC(d_c)
+//! ```
+//!
+//! What makes it fast is the structure of the trajectory QP: every constraint row (and every
+//! cone) touches the variables of one segment only, and P couples a segment with its two
+//! neighbours, so with the variables ordered along the path ([`crate::qp`] does) both P and
+//! the reduced Newton matrix `H = P + Aᵀ W⁻² A` are *banded* with a half-bandwidth of about
+//! two joints' worth of variables (15 at degree 7). Each iteration forms H directly in band
+//! storage and factors it by a banded Cholesky, O(n·w²) work (n = variables, w = half-width),
+//! instead of a general sparse LDLᵀ of the (n + m)-dimensional KKT matrix with its symbolic
+//! machinery. On the benchmark QP (564 variables, 452 rows, 81 cones) one iteration costs
+//! about a tenth of Clarabel's.
+//!
+//! # Method
+//! Mehrotra's predictor–corrector with Nesterov–Todd scaling, as in CVXOPT's `coneqp`
+//! (Vandenberghe, "The CVXOPT linear and quadratic cone program solvers", 2010):
+//! - scaling W per cone (diagonal `√(s/y)` on ℝ₊; the NT point on each second-order cone),
+//!   λ = W y = W⁻¹ s;
+//! - Newton system reduced to `H Δx = −r_x − Aᵀ(W⁻² r_p + W⁻¹(λ ⊘ d))`, then
+//!   `Δy = W⁻²(A Δx + r_p) + W⁻¹(λ ⊘ d)`, `Δs = −r_p − A Δx`, with `d = −λ∘λ` for the
+//!   affine step and `d = −λ∘λ − (W⁻¹Δs_a)∘(WΔy_a) + σμe`, σ = (1 − α_a)³, for the combined
+//!   step (∘ the Jordan product, ⊘ its inverse);
+//! - one step length for s and y (the objective couples them), 0.99 of the boundary.
+//!
+//! Termination uses Clarabel's tests (relative primal and dual residuals ≤ `tol_feas`, gap
+//! ≤ `tol_gap_abs` or ≤ `tol_gap_rel`·|objective|). There is no infeasibility certificate:
+//! a problem that has not converged within `max_iter` iterations, or whose Newton matrix loses
+//! definiteness, ends [`IpmStatus::NotConverged`], and the caller hands the same data to
+//! Clarabel, whose homogeneous embedding decides feasibility (see [`crate::qp::solve`]).
+
+use clarabel::algebra::CscMatrix;
+
+/// Factor by which a warm start with new rows raises the known pairs' mean complementarity
+/// before re-centring every pair on it (see [`BandedIpm::solve_from`]).
+pub const WARM_RECENTRE: f64 = 1e4;
+
+/// Largest second-order cone dimension supported (the solver is made for many small cones).
+pub const MAX_SOC: usize = 8;
+
+/// A cone of the product K, in row order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cone {
+    /// The nonnegative orthant ℝ₊ⁿ of this many rows.
+    Nonneg(usize),
+    /// A second-order cone `{(t, u) : ‖u‖ ≤ t}` of this dimension (t included), 2..=[`MAX_SOC`].
+    Soc(usize),
+}
+
+impl Cone {
+    fn dim(&self) -> usize {
+        match *self {
+            Cone::Nonneg(d) | Cone::Soc(d) => d,
+        }
+    }
+}
+
+/// Validated solver settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IpmSettings {
+    /// Iteration limit. Default 50.
+    pub max_iter: u32,
+    /// Absolute gap tolerance on sᵀy. Default 1e-8.
+    pub tol_gap_abs: f64,
+    /// Relative gap tolerance (sᵀy / |objective|). Default 1e-8.
+    pub tol_gap_rel: f64,
+    /// Relative primal and dual residual tolerance. Default 1e-8.
+    pub tol_feas: f64,
+    /// Fraction of the step to the cone boundary taken. Default 0.99.
+    pub max_step_fraction: f64,
+    /// Relative tolerance of the infeasibility certificate (see [`IpmStatus::Infeasible`]).
+    /// Default 1e-8.
+    pub tol_infeas: f64,
+}
+
+impl Default for IpmSettings {
+    fn default() -> Self {
+        IpmSettings {
+            max_iter: 50,
+            tol_gap_abs: 1e-8,
+            tol_gap_rel: 1e-8,
+            tol_feas: 1e-8,
+            max_step_fraction: 0.99,
+            tol_infeas: 1e-8,
+        }
+    }
+}
+
+/// Why a problem or its settings were refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IpmError {
+    /// Dimensions disagree, P is not upper triangular, a value is not finite, a cone is empty.
+    #[error("invalid problem: {0}")]
+    Problem(String),
+    /// A setting is out of range.
+    #[error("invalid setting {key}: {why}")]
+    Setting {
+        /// The setting.
+        key: &'static str,
+        /// What is wrong.
+        why: String,
+    },
+}
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IpmStatus {
+    /// All termination tests hold.
+    Solved,
+    /// The duals hold a Farkas certificate of primal infeasibility: y ∈ K (self-dual),
+    /// bᵀy < 0 and ‖Aᵀy‖∞ ≤ `tol_infeas`·|bᵀy| (then no x has b − Ax ∈ K, since
+    /// 0 ≤ yᵀ(b − Ax) = bᵀy − (Aᵀy)ᵀx < 0 for exact ones).
+    Infeasible,
+    /// Iteration limit, a lost factorisation or a vanishing step: no verdict (hand the data to
+    /// another solver).
+    NotConverged,
+}
+
+/// A warm start for [`BandedIpm::solve_from`]: the primal x and, per row, the slack and the
+/// dual of an earlier iterate, NaN where unknown (rows new since then).
+#[derive(Debug, Clone, PartialEq)]
+pub struct IpmStart {
+    /// Primal x (n).
+    pub x: Vec<f64>,
+    /// Slacks (m), NaN where unknown.
+    pub s: Vec<f64>,
+    /// Duals (m), NaN where unknown.
+    pub y: Vec<f64>,
+}
+
+/// The result of [`BandedIpm::solve`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct IpmSolution {
+    /// How it ended.
+    pub status: IpmStatus,
+    /// Primal x.
+    pub x: Vec<f64>,
+    /// Slacks s = b − A x.
+    pub s: Vec<f64>,
+    /// Duals y.
+    pub y: Vec<f64>,
+    /// Iterations taken.
+    pub iterations: u32,
+    /// ½xᵀPx + qᵀx.
+    pub objective: f64,
+}
+
+/// A lower band matrix: row i holds columns `i − w ..= i`.
+struct Band {
+    n: usize,
+    w: usize,
+    v: Vec<f64>,
+    /// First column of row i that may be nonzero (the envelope: Cholesky fills no entry
+    /// left of it).
+    first: Vec<usize>,
+}
+
+/// Dot product with four accumulators (lets the compiler vectorise it).
+#[inline]
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let chunks = n / 4;
+    for c in 0..chunks {
+        for l in 0..4 {
+            acc[l] += a[4 * c + l] * b[4 * c + l];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for i in 4 * chunks..n {
+        s += a[i] * b[i];
+    }
+    s
+}
+
+impl Band {
+    #[cfg(test)]
+    fn new(n: usize, w: usize, first: &[usize]) -> Self {
+        Band {
+            n,
+            w,
+            v: vec![0.0; n * (w + 1)],
+            first: first.to_vec(),
+        }
+    }
+    #[cfg(test)]
+    fn at(&self, i: usize, j: usize) -> usize {
+        // j ≤ i, i − j ≤ w
+        i * (self.w + 1) + self.w + j - i
+    }
+    #[cfg(test)]
+    fn add(&mut self, i: usize, j: usize, x: f64) {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        let k = self.at(i, j);
+        self.v[k] += x;
+    }
+
+    /// In-place Cholesky `H = L Lᵀ` (row-oriented: each entry one contiguous dot product of
+    /// two stored rows); false when a pivot is not positive.
+    fn cholesky(&mut self) -> bool {
+        let (n, w) = (self.n, self.w);
+        let ld = w + 1;
+        for i in 0..n {
+            let j0 = self.first[i];
+            let (done, rest) = self.v.split_at_mut(i * ld);
+            let row_i = &mut rest[..ld];
+            for j in j0..=i {
+                // Columns k0..j of rows i and j: row i stores column c at w + c − i.
+                let k0 = self.first[j].max(j0);
+                let len = j - k0;
+                let li = &row_i[w + k0 - i..w + k0 - i + len];
+                let s = if j < i {
+                    let row_j = &done[j * ld..(j + 1) * ld];
+                    let lj = &row_j[w + k0 - j..w + k0 - j + len];
+                    (row_i[w + j - i] - dot4(li, lj)) / row_j[w]
+                } else {
+                    let dot = dot4(li, li);
+                    let d = row_i[w] - dot;
+                    if d.is_nan() || d <= 0.0 || !d.is_finite() {
+                        return false;
+                    }
+                    d.sqrt()
+                };
+                row_i[w + j - i] = s;
+            }
+        }
+        true
+    }
+
+    /// Solves `L Lᵀ x = r` in place with the factor from [`Band::cholesky`].
+    fn solve(&self, r: &mut [f64]) {
+        let (n, w) = (self.n, self.w);
+        let ld = w + 1;
+        for i in 0..n {
+            let k0 = self.first[i];
+            let row = &self.v[i * ld..(i + 1) * ld];
+            let dot = dot4(&row[w + k0 - i..w], &r[k0..i]);
+            r[i] = (r[i] - dot) / row[w];
+        }
+        for i in (0..n).rev() {
+            let k0 = self.first[i];
+            let row = &self.v[i * ld..(i + 1) * ld];
+            r[i] /= row[w];
+            let xi = r[i];
+            for (rk, l) in r[k0..i].iter_mut().zip(&row[w + k0 - i..w]) {
+                *rk -= l * xi;
+            }
+        }
+    }
+}
+
+/// Per-cone scaling: diagonal entries on ℝ₊, a dense symmetric W and W⁻¹ on each SOC.
+struct Scaling {
+    /// ℝ₊ rows: w = √(s/y).
+    w: Vec<f64>,
+    /// SOC blocks, row-major d×d, concatenated: W and W⁻¹.
+    soc_w: Vec<f64>,
+    soc_winv: Vec<f64>,
+    /// λ = W y (all rows).
+    lambda: Vec<f64>,
+    /// W⁻²: `1/w_r²` for every row r (used on ℝ₊ rows), then each SOC's d×d block, in cone
+    /// order (the weights of the scatter map [`BandedIpm::gram`]).
+    winv2: Vec<f64>,
+}
+
+impl Scaling {
+    /// Fills [`Scaling::winv2`] from `w` and `soc_winv`.
+    fn finish(&mut self, cones: &[(Cone, usize, usize)]) {
+        self.winv2.clear();
+        self.winv2.extend(self.w.iter().map(|w| 1.0 / (w * w)));
+        for &(c, _, blk) in cones {
+            if let Cone::Soc(d) = c {
+                let winv = &self.soc_winv[blk..blk + d * d];
+                for i in 0..d {
+                    for j in 0..d {
+                        let v = (0..d).map(|k| winv[i * d + k] * winv[k * d + j]).sum();
+                        self.winv2.push(v);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Scratch vectors of one Newton solve.
+struct Work {
+    u: Vec<f64>,
+    winv_u: Vec<f64>,
+    t: Vec<f64>,
+    e: Vec<f64>,
+    pdx: Vec<f64>,
+}
+
+/// The solver: the problem, validated, with its band layout.
+pub struct BandedIpm<'a> {
+    p: &'a CscMatrix<f64>,
+    q: &'a [f64],
+    a: &'a CscMatrix<f64>,
+    b: &'a [f64],
+    /// (cone, first row, offset of its d×d block among the SOC scalings).
+    cones: Vec<(Cone, usize, usize)>,
+    settings: IpmSettings,
+    /// A by rows: (row_ptr, col, val).
+    a_rp: Vec<usize>,
+    a_ci: Vec<usize>,
+    a_v: Vec<f64>,
+    /// Half-bandwidth of H.
+    w: usize,
+    /// Envelope of H: first nonzero column per row.
+    first: Vec<usize>,
+    /// P in band storage.
+    p_band: Vec<f64>,
+    /// Scatter map of `Aᵀ W⁻² A`: (band index, weight index, a_i·a_j). Weight index r < m is
+    /// row r's `1/w_r²` (ℝ₊); past m come the d×d entries of each SOC's W⁻², in cone order.
+    gram: Vec<(u32, u32, f64)>,
+    /// Number of ℝ₊ rows, number of cones (the degree ν of K).
+    degree: f64,
+}
+
+fn norm_inf(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl<'a> BandedIpm<'a> {
+    /// Validates the problem (P upper-triangular n×n, A m×n, b of m, cones covering the m rows
+    /// in order, all values finite) and the settings, and computes the band layout.
+    pub fn new(
+        p: &'a CscMatrix<f64>,
+        q: &'a [f64],
+        a: &'a CscMatrix<f64>,
+        b: &'a [f64],
+        cones: &[Cone],
+        settings: IpmSettings,
+    ) -> Result<Self, IpmError> {
+        let n = q.len();
+        let m = b.len();
+        let bad = |s: String| Err(IpmError::Problem(s));
+        if p.m != n || p.n != n {
+            return bad(format!("P is {}×{}, q has {n} entries", p.m, p.n));
+        }
+        if a.m != m || a.n != n {
+            return bad(format!("A is {}×{}, expected {m}×{n}", a.m, a.n));
+        }
+        if !q
+            .iter()
+            .chain(b)
+            .chain(&p.nzval)
+            .chain(&a.nzval)
+            .all(|v| v.is_finite())
+        {
+            return bad("a value of P, q, A or b is not finite".into());
+        }
+        let mut off = 0;
+        let mut cs = Vec::with_capacity(cones.len());
+        let mut degree = 0.0;
+        let mut blk = 0;
+        for c in cones {
+            match *c {
+                Cone::Nonneg(0) => return bad("an empty nonnegative cone".into()),
+                Cone::Soc(d) if !(2..=MAX_SOC).contains(&d) => {
+                    return bad(format!(
+                        "a second-order cone of dimension {d} (2..={MAX_SOC} supported)"
+                    ));
+                }
+                Cone::Nonneg(d) => degree += d as f64,
+                Cone::Soc(_) => degree += 1.0,
+            }
+            cs.push((*c, off, blk));
+            if let Cone::Soc(d) = *c {
+                blk += d * d;
+            }
+            off += c.dim();
+        }
+        if off != m {
+            return bad(format!("the cones cover {off} rows, b has {m}"));
+        }
+        let s = settings;
+        let check = |key: &'static str, ok: bool, v: f64| {
+            if ok {
+                Ok(())
+            } else {
+                Err(IpmError::Setting {
+                    key,
+                    why: format!("out of range: {v}"),
+                })
+            }
+        };
+        check("max_iter", s.max_iter >= 1, s.max_iter as f64)?;
+        for (k, v) in [
+            ("tol_gap_abs", s.tol_gap_abs),
+            ("tol_gap_rel", s.tol_gap_rel),
+            ("tol_feas", s.tol_feas),
+            ("tol_infeas", s.tol_infeas),
+        ] {
+            check(k, v.is_finite() && v > 0.0, v)?;
+        }
+        check(
+            "max_step_fraction",
+            s.max_step_fraction > 0.0 && s.max_step_fraction < 1.0,
+            s.max_step_fraction,
+        )?;
+        // P upper triangular; its band and envelope (first[j] ≤ i for every entry (i, j)).
+        let mut w = 0usize;
+        let mut first: Vec<usize> = (0..n).collect();
+        for j in 0..n {
+            for k in p.colptr[j]..p.colptr[j + 1] {
+                let i = p.rowval[k];
+                if i > j {
+                    return bad(format!("P has an entry below the diagonal at ({i}, {j})"));
+                }
+                w = w.max(j - i);
+                first[j] = first[j].min(i);
+            }
+        }
+        // A by rows.
+        let mut a_rp = vec![0usize; m + 1];
+        for &r in &a.rowval {
+            a_rp[r + 1] += 1;
+        }
+        for r in 0..m {
+            a_rp[r + 1] += a_rp[r];
+        }
+        let mut next = a_rp.clone();
+        let mut a_ci = vec![0usize; a.nzval.len()];
+        let mut a_v = vec![0.0; a.nzval.len()];
+        for j in 0..n {
+            for k in a.colptr[j]..a.colptr[j + 1] {
+                let r = a.rowval[k];
+                a_ci[next[r]] = j;
+                a_v[next[r]] = a.nzval[k];
+                next[r] += 1;
+            }
+        }
+        // The span of each cone's rows (an SOC couples all its rows).
+        for &(c, o, _) in &cs {
+            let rows: Vec<(usize, usize)> = match c {
+                Cone::Nonneg(d) => (o..o + d).map(|r| (r, r + 1)).collect(),
+                Cone::Soc(d) => vec![(o, o + d)],
+            };
+            for (r0, r1) in rows {
+                let cols = a_ci[a_rp[r0]..a_rp[r1]].iter();
+                if let (Some(&lo), Some(&hi)) = (cols.clone().min(), cols.max()) {
+                    w = w.max(hi - lo);
+                    for &c in &a_ci[a_rp[r0]..a_rp[r1]] {
+                        first[c] = first[c].min(lo);
+                    }
+                }
+            }
+        }
+        let ld = w + 1;
+        let bidx = |i: usize, j: usize| -> u32 {
+            let (i, j) = if i >= j { (i, j) } else { (j, i) };
+            (i * ld + w + j - i) as u32
+        };
+        let mut p_band = vec![0.0; n * ld];
+        for j in 0..n {
+            for k in p.colptr[j]..p.colptr[j + 1] {
+                p_band[bidx(j, p.rowval[k]) as usize] += p.nzval[k];
+            }
+        }
+        let mut gram = Vec::new();
+        let mut wsoc = m;
+        for &(c, o, _) in &cs {
+            match c {
+                Cone::Nonneg(d) => {
+                    for r in o..o + d {
+                        for ka in a_rp[r]..a_rp[r + 1] {
+                            for kb in a_rp[r]..a_rp[r + 1] {
+                                if a_ci[kb] <= a_ci[ka] {
+                                    gram.push((
+                                        bidx(a_ci[ka], a_ci[kb]),
+                                        r as u32,
+                                        a_v[ka] * a_v[kb],
+                                    ));
+                                }
+                            }
+                        }
+                    }
+                }
+                Cone::Soc(d) => {
+                    for ri in 0..d {
+                        for rj in 0..d {
+                            let (ra, rb) = (o + ri, o + rj);
+                            for ka in a_rp[ra]..a_rp[ra + 1] {
+                                for kb in a_rp[rb]..a_rp[rb + 1] {
+                                    if a_ci[kb] <= a_ci[ka] {
+                                        gram.push((
+                                            bidx(a_ci[ka], a_ci[kb]),
+                                            (wsoc + ri * d + rj) as u32,
+                                            a_v[ka] * a_v[kb],
+                                        ));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    wsoc += d * d;
+                }
+            }
+        }
+        Ok(BandedIpm {
+            p,
+            q,
+            a,
+            b,
+            cones: cs,
+            settings,
+            a_rp,
+            a_ci,
+            a_v,
+            w,
+            first,
+            p_band,
+            gram,
+            degree,
+        })
+    }
+
+    /// Slacks and duals for a warm start: known pairs strictly inside their cone are kept;
+    /// every other cone gets s = b − A x (raised to at least √μ inside the cone, μ the known
+    /// pairs' mean complementarity) and the centred dual y = μ s⁻¹. False when no pair is known.
+    fn warm_pairs(&self, w: &IpmStart, x: &[f64], s: &mut [f64], y: &mut [f64]) -> bool {
+        let m = s.len();
+        let mut ax = vec![0.0; m];
+        self.a_times(x, &mut ax);
+        let (mut comp, mut deg) = (0.0, 0.0);
+        let mut known = vec![false; self.cones.len()];
+        for (ci, &(c, o, _)) in self.cones.iter().enumerate() {
+            let d = c.dim();
+            let (ws, wy) = (&w.s[o..o + d], &w.y[o..o + d]);
+            if !ws.iter().chain(wy).all(|v| v.is_finite()) {
+                continue;
+            }
+            match c {
+                Cone::Nonneg(_) => {
+                    // Row by row: a nonnegative cone holds many rows, old and new.
+                    for r in o..o + d {
+                        if w.s[r] > 0.0 && w.y[r] > 0.0 && w.s[r].is_finite() && w.y[r].is_finite()
+                        {
+                            comp += w.s[r] * w.y[r];
+                            deg += 1.0;
+                        }
+                    }
+                }
+                Cone::Soc(_) => {
+                    if soc_det(ws) > 0.0 && soc_det(wy) > 0.0 && ws[0] > 0.0 && wy[0] > 0.0 {
+                        known[ci] = true;
+                        comp += dot(ws, wy);
+                        deg += 1.0;
+                    }
+                }
+            }
+        }
+        if deg == 0.0 {
+            return false;
+        }
+        let all_known = w.s.iter().chain(&w.y).all(|v| v.is_finite());
+        // New rows: the whole iterate is re-centred at a larger μ (WARM_RECENTRE × the known
+        // pairs' mean): an iterate that has converged sits on the boundary, and new rows
+        // started there cost more iterations than a cold start (measured on the benchmark:
+        // 20–29 against 14–16); re-centred at 1e4 × μ they take 6–12.
+        let mu = if all_known {
+            comp / deg
+        } else {
+            WARM_RECENTRE * comp / deg
+        };
+        let floor = mu.sqrt();
+        for (ci, &(c, o, _)) in self.cones.iter().enumerate() {
+            let d = c.dim();
+            match c {
+                Cone::Nonneg(_) => {
+                    for r in o..o + d {
+                        let ok = w.s[r] > 0.0 && w.y[r] > 0.0;
+                        if ok && w.s[r].is_finite() && w.y[r].is_finite() {
+                            s[r] = w.s[r];
+                            y[r] = w.y[r];
+                            if !all_known {
+                                s[r] = s[r].max(floor);
+                                y[r] = mu / s[r];
+                            }
+                        } else {
+                            s[r] = (self.b[r] - ax[r]).max(floor);
+                            y[r] = mu / s[r];
+                        }
+                    }
+                }
+                Cone::Soc(_) => {
+                    if known[ci] && all_known {
+                        s[o..o + d].copy_from_slice(&w.s[o..o + d]);
+                        y[o..o + d].copy_from_slice(&w.y[o..o + d]);
+                    } else {
+                        for r in o..o + d {
+                            s[r] = self.b[r] - ax[r];
+                        }
+                        let nu = s[o + 1..o + d].iter().map(|v| v * v).sum::<f64>().sqrt();
+                        s[o] = s[o].max(nu + floor);
+                        self.jordan_inverse_one(&s[o..o + d], &mut y[o..o + d]);
+                        y[o..o + d].iter_mut().for_each(|v| *v *= mu);
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// Half-bandwidth of the Newton matrix in the given variable order.
+    pub fn half_bandwidth(&self) -> usize {
+        self.w
+    }
+
+    fn p_times(&self, x: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        let p = self.p;
+        for j in 0..p.n {
+            for k in p.colptr[j]..p.colptr[j + 1] {
+                let i = p.rowval[k];
+                let v = p.nzval[k];
+                out[i] += v * x[j];
+                if i != j {
+                    out[j] += v * x[i];
+                }
+            }
+        }
+    }
+
+    fn a_times(&self, x: &[f64], out: &mut [f64]) {
+        for r in 0..out.len() {
+            let mut s = 0.0;
+            for k in self.a_rp[r]..self.a_rp[r + 1] {
+                s += self.a_v[k] * x[self.a_ci[k]];
+            }
+            out[r] = s;
+        }
+    }
+
+    fn at_times(&self, y: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        let a = self.a;
+        for j in 0..a.n {
+            let mut s = 0.0;
+            for k in a.colptr[j]..a.colptr[j + 1] {
+                s += a.nzval[k] * y[a.rowval[k]];
+            }
+            out[j] = s;
+        }
+    }
+
+    /// The band with P's entries.
+    fn band_p(&self) -> Band {
+        Band {
+            n: self.q.len(),
+            w: self.w,
+            v: self.p_band.clone(),
+            first: self.first.clone(),
+        }
+    }
+
+    /// Adds `Aᵀ W⁻² A` to `h` through the scatter map built in [`BandedIpm::new`].
+    fn add_scaled_gram(&self, h: &mut Band, sc: &Scaling) {
+        let wt = &sc.winv2;
+        for &(bi, wi, coef) in &self.gram {
+            h.v[bi as usize] += wt[wi as usize] * coef;
+        }
+    }
+
+    /// `out = W⁻² v`.
+    fn apply_winv2(&self, sc: &Scaling, v: &[f64], out: &mut [f64]) {
+        let m = v.len();
+        for &(c, o, blk) in &self.cones {
+            match c {
+                Cone::Nonneg(d) => {
+                    for r in o..o + d {
+                        out[r] = v[r] * sc.winv2[r];
+                    }
+                }
+                Cone::Soc(d) => {
+                    let mat = &sc.winv2[m + blk..m + blk + d * d];
+                    for i in 0..d {
+                        out[o + i] = (0..d).map(|k| mat[i * d + k] * v[o + k]).sum();
+                    }
+                }
+            }
+        }
+    }
+
+    /// NT scaling at (s, y), both strictly inside K.
+    fn scaling(&self, s: &[f64], y: &[f64]) -> Option<Scaling> {
+        let m = s.len();
+        let mut sc = Scaling {
+            w: vec![1.0; m],
+            soc_w: Vec::new(),
+            soc_winv: Vec::new(),
+            lambda: vec![0.0; m],
+            winv2: Vec::new(),
+        };
+        for &(c, o, _) in &self.cones {
+            match c {
+                Cone::Nonneg(d) => {
+                    for r in o..o + d {
+                        if !(s[r] > 0.0 && y[r] > 0.0) {
+                            return None;
+                        }
+                        sc.w[r] = (s[r] / y[r]).sqrt();
+                        sc.lambda[r] = (s[r] * y[r]).sqrt();
+                    }
+                }
+                Cone::Soc(d) => {
+                    let (sv, yv) = (&s[o..o + d], &y[o..o + d]);
+                    let js = soc_det(sv);
+                    let jy = soc_det(yv);
+                    if !(js > 0.0 && jy > 0.0 && sv[0] > 0.0 && yv[0] > 0.0) {
+                        return None;
+                    }
+                    let (ns, ny) = (js.sqrt(), jy.sqrt());
+                    // Normalised s̄, ȳ; γ; w̄ = (s̄ + J ȳ)/(2γ).
+                    let sy: f64 = (0..d).map(|i| sv[i] / ns * yv[i] / ny).sum();
+                    let gamma = ((1.0 + sy) / 2.0).sqrt();
+                    let mut wb = [0.0; MAX_SOC];
+                    wb[0] = (sv[0] / ns + yv[0] / ny) / (2.0 * gamma);
+                    for i in 1..d {
+                        wb[i] = (sv[i] / ns - yv[i] / ny) / (2.0 * gamma);
+                    }
+                    let eta = (ns / ny).sqrt();
+                    let at = sc.soc_w.len();
+                    sc.soc_w.resize(at + d * d, 0.0);
+                    sc.soc_winv.resize(at + d * d, 0.0);
+                    soc_w_matrix(&wb[..d], eta, false, &mut sc.soc_w[at..]);
+                    soc_w_matrix(&wb[..d], eta, true, &mut sc.soc_winv[at..]);
+                    let wblk = &sc.soc_w[at..];
+                    for i in 0..d {
+                        sc.lambda[o + i] = (0..d).map(|k| wblk[i * d + k] * yv[k]).sum();
+                    }
+                }
+            }
+        }
+        sc.finish(&self.cones);
+        Some(sc)
+    }
+
+    /// `out = W v` (or `W⁻¹ v` with `inv`).
+    fn apply_w(&self, sc: &Scaling, v: &[f64], inv: bool, out: &mut [f64]) {
+        for &(c, o, blk) in &self.cones {
+            match c {
+                Cone::Nonneg(d) => {
+                    for r in o..o + d {
+                        out[r] = if inv { v[r] / sc.w[r] } else { v[r] * sc.w[r] };
+                    }
+                }
+                Cone::Soc(d) => {
+                    let mat = if inv { &sc.soc_winv } else { &sc.soc_w };
+                    let m = &mat[blk..blk + d * d];
+                    for i in 0..d {
+                        out[o + i] = (0..d).map(|k| m[i * d + k] * v[o + k]).sum();
+                    }
+                }
+            }
+        }
+    }
+
+    /// Largest α ∈ (0, ∞] with `x + α d` in K (x strictly inside).
+    fn max_step(&self, x: &[f64], dx: &[f64]) -> f64 {
+        let mut alpha = f64::INFINITY;
+        for &(c, o, _) in &self.cones {
+            match c {
+                Cone::Nonneg(d) => {
+                    for r in o..o + d {
+                        if dx[r] < 0.0 {
+                            alpha = alpha.min(-x[r] / dx[r]);
+                        }
+                    }
+                }
+                Cone::Soc(d) => {
+                    alpha = alpha.min(soc_max_step(&x[o..o + d], &dx[o..o + d]));
+                }
+            }
+        }
+        alpha
+    }
+
+    /// Solves the Newton system for the complementarity target `dc` (per cone, in λ space)
+    /// with the factor `h` of H: fills `dx`, `dy`, `ds`.
+    #[allow(clippy::too_many_arguments)]
+    fn newton(
+        &self,
+        h: &Band,
+        sc: &Scaling,
+        rx: &[f64],
+        rp: &[f64],
+        dc: &[f64],
+        refine_below: f64,
+        wk: &mut Work,
+        dx: &mut [f64],
+        dy: &mut [f64],
+        ds: &mut [f64],
+    ) {
+        let m = rp.len();
+        let n = dx.len();
+        // u = λ ⊘ dc, then W⁻¹u.
+        for &(c, o, _) in &self.cones {
+            let d = c.dim();
+            match c {
+                Cone::Nonneg(_) => {
+                    for r in o..o + d {
+                        wk.u[r] = dc[r] / sc.lambda[r];
+                    }
+                }
+                Cone::Soc(_) => {
+                    jordan_div(&sc.lambda[o..o + d], &dc[o..o + d], &mut wk.u[o..o + d])
+                }
+            }
+        }
+        self.apply_w(sc, &wk.u, true, &mut wk.winv_u);
+        // t = W⁻² r_p + W⁻¹ u.
+        self.apply_winv2(sc, rp, &mut wk.t);
+        for r in 0..m {
+            wk.t[r] += wk.winv_u[r];
+        }
+        // H Δx = −r_x − Aᵀ t.
+        self.at_times(&wk.t, dx);
+        for j in 0..n {
+            dx[j] = -rx[j] - dx[j];
+        }
+        h.solve(dx);
+        // Iterative refinement against the first block row P Δx + Aᵀ Δy = −r_x: near the
+        // solution W⁻² spans many decades, H is ill-conditioned, and the error of the reduced
+        // solve, amplified by W⁻² in Δy, would otherwise grow the dual residual (seen: 7e-11
+        // → 3e-8 over the last iterations of a random test problem).
+        for pass in 0..=2 {
+            // Δs = −r_p − A Δx; Δy = W⁻²(AΔx + r_p) + W⁻¹u = −W⁻² Δs + W⁻¹ u.
+            self.a_times(dx, ds);
+            for r in 0..m {
+                ds[r] = -rp[r] - ds[r];
+            }
+            self.apply_winv2(sc, ds, dy);
+            for r in 0..m {
+                dy[r] = wk.winv_u[r] - dy[r];
+            }
+            // Far from dual feasibility the solve's error is negligible beside r_x itself.
+            if pass == 2 || norm_inf(rx) > 1e4 * refine_below {
+                break;
+            }
+            self.p_times(dx, &mut wk.pdx);
+            self.at_times(dy, &mut wk.e);
+            for j in 0..n {
+                wk.e[j] = -rx[j] - wk.pdx[j] - wk.e[j];
+            }
+            // Refine only while the error could show in the dual residual's test (it enters
+            // the next r_x as α·e): below 1 % of that tolerance a pass changes nothing.
+            if norm_inf(&wk.e) <= refine_below {
+                break;
+            }
+            // H δ = e (then δy = W⁻² A δ follows from the update of Δy above).
+            h.solve(&mut wk.e);
+            for j in 0..n {
+                dx[j] += wk.e[j];
+            }
+        }
+    }
+
+    /// Runs the interior-point method from its own (cold) starting point.
+    pub fn solve(&self) -> IpmSolution {
+        self.solve_from(None)
+    }
+
+    /// Runs the interior-point method, from `start` when given (a warm start; see
+    /// [`IpmStart`]), else from the cold starting point.
+    pub fn solve_from(&self, start: Option<&IpmStart>) -> IpmSolution {
+        let n = self.q.len();
+        let m = self.b.len();
+        let st = self.settings;
+        let mut x = vec![0.0; n];
+        let objective = |x: &[f64], px: &[f64]| 0.5 * dot(x, px) + dot(self.q, x);
+        let mut px = vec![0.0; n];
+        if m == 0 {
+            // Unconstrained: one Cholesky of P.
+            let mut h = self.band_p();
+            let ok = h.cholesky();
+            if ok {
+                x.iter_mut().zip(self.q).for_each(|(v, q)| *v = -q);
+                h.solve(&mut x);
+            }
+            self.p_times(&x, &mut px);
+            return IpmSolution {
+                status: if ok {
+                    IpmStatus::Solved
+                } else {
+                    IpmStatus::NotConverged
+                },
+                objective: objective(&x, &px),
+                x,
+                s: Vec::new(),
+                y: Vec::new(),
+                iterations: 0,
+            };
+        }
+        let fail = |x: Vec<f64>, s, y, it, obj| IpmSolution {
+            status: IpmStatus::NotConverged,
+            x,
+            s,
+            y,
+            iterations: it,
+            objective: obj,
+        };
+        let (mut s, mut y) = (vec![0.0; m], vec![0.0; m]);
+        let mut warmed = false;
+        if let Some(w) = start.filter(|w| w.x.len() == n && w.s.len() == m && w.y.len() == m) {
+            x.copy_from_slice(&w.x);
+            warmed = self.warm_pairs(w, &x, &mut s, &mut y);
+        }
+        if !warmed {
+            // Initial point (CVXOPT): (P + AᵀA) x = −q + Aᵀb, s = b − A x, y = −s, both shifted
+            // into the interior.
+            let mut unit = Scaling {
+                w: vec![1.0; m],
+                soc_w: self.identity_blocks(),
+                soc_winv: self.identity_blocks(),
+                lambda: vec![1.0; m],
+                winv2: Vec::new(),
+            };
+            unit.finish(&self.cones);
+            let mut h = self.band_p();
+            self.add_scaled_gram(&mut h, &unit);
+            if !h.cholesky() {
+                return fail(x, vec![0.0; m], vec![0.0; m], 0, f64::NAN);
+            }
+            self.at_times(self.b, &mut x);
+            for j in 0..n {
+                x[j] -= self.q[j];
+            }
+            h.solve(&mut x);
+            self.a_times(&x, &mut s);
+            for r in 0..m {
+                s[r] = self.b[r] - s[r];
+            }
+            self.shift_into_cone(&mut s);
+            // y = μ₀ s⁻¹ per cone (a perfectly centred start, s∘y = μ₀e), with μ₀ chosen so that
+            // Aᵀy is of the size of the gradient P x + q it must balance: the duals of this QP
+            // scale with its objective (here ~1e-3), and a unit start (CVXOPT's shift of −s) put
+            // the first gap 6 decades above it and cost 20 iterations instead of 12.
+            self.jordan_inverse(&s, &mut y);
+            self.p_times(&x, &mut px);
+            let g: Vec<f64> = px.iter().zip(self.q).map(|(a, b)| a + b).collect();
+            let mut aty = vec![0.0; n];
+            self.at_times(&y, &mut aty);
+            let (gn, tn) = (norm_inf(&g), norm_inf(&aty));
+            let mu0 = if gn > 0.0 && tn > 0.0 { gn / tn } else { 1.0 };
+            y.iter_mut().for_each(|v| *v *= mu0);
+        }
+
+        let (bn, qn) = (norm_inf(self.b), norm_inf(self.q));
+        let mut aty = vec![0.0; n];
+        let mut rx = vec![0.0; n];
+        let mut rp = vec![0.0; m];
+        let mut ax = vec![0.0; m];
+        let (mut dxa, mut dya, mut dsa) = (vec![0.0; n], vec![0.0; m], vec![0.0; m]);
+        let (mut dx, mut dy, mut ds) = (vec![0.0; n], vec![0.0; m], vec![0.0; m]);
+        let mut dc = vec![0.0; m];
+        let mut wk = Work {
+            u: vec![0.0; m],
+            winv_u: vec![0.0; m],
+            t: vec![0.0; m],
+            e: vec![0.0; n],
+            pdx: vec![0.0; n],
+        };
+        let (mut ws, mut wy) = (vec![0.0; m], vec![0.0; m]);
+        for it in 0..=st.max_iter {
+            self.p_times(&x, &mut px);
+            self.at_times(&y, &mut aty);
+            self.a_times(&x, &mut ax);
+            for j in 0..n {
+                rx[j] = px[j] + self.q[j] + aty[j];
+            }
+            for r in 0..m {
+                rp[r] = ax[r] + s[r] - self.b[r];
+            }
+            let gap = dot(&s, &y);
+            let obj = objective(&x, &px);
+            let feas_p =
+                norm_inf(&rp) <= st.tol_feas * (1.0 + bn.max(norm_inf(&ax)).max(norm_inf(&s)));
+            let feas_d =
+                norm_inf(&rx) <= st.tol_feas * (1.0 + qn.max(norm_inf(&px)).max(norm_inf(&aty)));
+            let gap_ok = gap <= st.tol_gap_abs || gap <= st.tol_gap_rel * obj.abs();
+            if feas_p && feas_d && gap_ok {
+                return IpmSolution {
+                    status: IpmStatus::Solved,
+                    x,
+                    s,
+                    y,
+                    iterations: it,
+                    objective: obj,
+                };
+            }
+            // Primal infeasibility: the iterates' y diverge along a Farkas certificate.
+            let by = dot(self.b, &y);
+            if by < 0.0 && norm_inf(&aty) <= st.tol_infeas * -by {
+                return IpmSolution {
+                    status: IpmStatus::Infeasible,
+                    x,
+                    s,
+                    y,
+                    iterations: it,
+                    objective: obj,
+                };
+            }
+            if it == st.max_iter {
+                return fail(x, s, y, it, obj);
+            }
+            let mu = gap / self.degree;
+            let refine_below =
+                0.01 * st.tol_feas * (1.0 + qn.max(norm_inf(&px)).max(norm_inf(&aty)));
+            let Some(sc) = self.scaling(&s, &y) else {
+                return fail(x, s, y, it, obj);
+            };
+            let mut h = self.band_p();
+            self.add_scaled_gram(&mut h, &sc);
+            if !h.cholesky() {
+                return fail(x, s, y, it, obj);
+            }
+            // Affine (predictor) direction: dc = −λ∘λ.
+            self.jordan_square_neg(&sc.lambda, &mut dc);
+            self.newton(
+                &h,
+                &sc,
+                &rx,
+                &rp,
+                &dc,
+                refine_below,
+                &mut wk,
+                &mut dxa,
+                &mut dya,
+                &mut dsa,
+            );
+            let alpha_a = self
+                .max_step(&s, &dsa)
+                .min(self.max_step(&y, &dya))
+                .min(1.0);
+            let sigma = (1.0 - alpha_a).powi(3);
+            // Combined direction: dc = −λ∘λ − (W⁻¹Δs_a)∘(WΔy_a) + σμe.
+            self.apply_w(&sc, &dsa, true, &mut ws);
+            self.apply_w(&sc, &dya, false, &mut wy);
+            for &(c, o, _) in &self.cones {
+                let d = c.dim();
+                match c {
+                    Cone::Nonneg(_) => {
+                        for r in o..o + d {
+                            dc[r] -= ws[r] * wy[r];
+                            dc[r] += sigma * mu;
+                        }
+                    }
+                    Cone::Soc(_) => {
+                        let mut prod = [0.0; MAX_SOC];
+                        jordan_prod(&ws[o..o + d], &wy[o..o + d], &mut prod[..d]);
+                        for i in 0..d {
+                            dc[o + i] -= prod[i];
+                        }
+                        dc[o] += sigma * mu;
+                    }
+                }
+            }
+            self.newton(
+                &h,
+                &sc,
+                &rx,
+                &rp,
+                &dc,
+                refine_below,
+                &mut wk,
+                &mut dx,
+                &mut dy,
+                &mut ds,
+            );
+            let alpha_max = self.max_step(&s, &ds).min(self.max_step(&y, &dy));
+            let alpha = (st.max_step_fraction * alpha_max).min(1.0);
+            if alpha.is_nan() || alpha <= 1e-12 {
+                return fail(x, s, y, it, obj);
+            }
+            for j in 0..n {
+                x[j] += alpha * dx[j];
+            }
+            for r in 0..m {
+                s[r] += alpha * ds[r];
+                y[r] += alpha * dy[r];
+            }
+        }
+        unreachable!()
+    }
+
+    fn identity_blocks(&self) -> Vec<f64> {
+        let mut v = Vec::new();
+        for &(c, _, _) in &self.cones {
+            if let Cone::Soc(d) = c {
+                for i in 0..d {
+                    for j in 0..d {
+                        v.push(if i == j { 1.0 } else { 0.0 });
+                    }
+                }
+            }
+        }
+        v
+    }
+
+    /// `out = v⁻¹` of one SOC block: `J v / det v`.
+    fn jordan_inverse_one(&self, v: &[f64], out: &mut [f64]) {
+        let det = soc_det(v);
+        out[0] = v[0] / det;
+        for i in 1..v.len() {
+            out[i] = -v[i] / det;
+        }
+    }
+
+    /// `out = v⁻¹` per cone (`1/v` on ℝ₊, `J v / det v` on a SOC).
+    fn jordan_inverse(&self, v: &[f64], out: &mut [f64]) {
+        for &(c, o, _) in &self.cones {
+            match c {
+                Cone::Nonneg(d) => {
+                    for r in o..o + d {
+                        out[r] = 1.0 / v[r];
+                    }
+                }
+                Cone::Soc(d) => {
+                    let det = soc_det(&v[o..o + d]);
+                    out[o] = v[o] / det;
+                    for i in 1..d {
+                        out[o + i] = -v[o + i] / det;
+                    }
+                }
+            }
+        }
+    }
+
+    /// `out = −λ∘λ` per cone.
+    fn jordan_square_neg(&self, l: &[f64], out: &mut [f64]) {
+        for &(c, o, _) in &self.cones {
+            let d = c.dim();
+            match c {
+                Cone::Nonneg(_) => {
+                    for r in o..o + d {
+                        out[r] = -l[r] * l[r];
+                    }
+                }
+                Cone::Soc(_) => {
+                    jordan_prod(&l[o..o + d], &l[o..o + d], &mut out[o..o + d]);
+                    out[o..o + d].iter_mut().for_each(|v| *v = -*v);
+                }
+            }
+        }
+    }
+
+    /// `v ← v + (1 + α)e` where α = −(smallest eigenvalue) ≥ 0, per the whole product (so
+    /// that v lies strictly inside K); unchanged if already at least 1e-8·… inside.
+    fn shift_into_cone(&self, v: &mut [f64]) {
+        let mut min_eig = f64::INFINITY;
+        for &(c, o, _) in &self.cones {
+            let d = c.dim();
+            match c {
+                Cone::Nonneg(_) => {
+                    for r in o..o + d {
+                        min_eig = min_eig.min(v[r]);
+                    }
+                }
+                Cone::Soc(_) => {
+                    let nu = v[o + 1..o + d].iter().map(|x| x * x).sum::<f64>().sqrt();
+                    min_eig = min_eig.min(v[o] - nu);
+                }
+            }
+        }
+        if min_eig >= 1e-8 {
+            return;
+        }
+        let shift = 1.0 - min_eig;
+        for &(c, o, _) in &self.cones {
+            match c {
+                Cone::Nonneg(d) => v[o..o + d].iter_mut().for_each(|x| *x += shift),
+                Cone::Soc(_) => v[o] += shift,
+            }
+        }
+    }
+}
+
+/// `t² − ‖u‖²` of `(t, u)`.
+fn soc_det(v: &[f64]) -> f64 {
+    let u2: f64 = v[1..].iter().map(|x| x * x).sum();
+    (v[0] - u2.sqrt()) * (v[0] + u2.sqrt())
+}
+
+/// The NT scaling matrix `W = η [w₀ w̄ᵀ; w̄ I + w̄w̄ᵀ/(1 + w₀)]` (or its inverse, which flips
+/// the sign of w̄ and divides by η), row-major d×d.
+fn soc_w_matrix(wb: &[f64], eta: f64, inv: bool, m: &mut [f64]) {
+    let d = wb.len();
+    let (f, sg) = if inv { (1.0 / eta, -1.0) } else { (eta, 1.0) };
+    m[0] = f * wb[0];
+    for i in 1..d {
+        m[i] = f * sg * wb[i];
+        m[i * d] = f * sg * wb[i];
+        for j in 1..d {
+            let id = if i == j { 1.0 } else { 0.0 };
+            m[i * d + j] = f * (id + wb[i] * wb[j] / (1.0 + wb[0]));
+        }
+    }
+}
+
+/// Jordan product of the SOC algebra: `x∘y = (xᵀy, x₀ȳ + y₀x̄)`.
+fn jordan_prod(x: &[f64], y: &[f64], out: &mut [f64]) {
+    let d = x.len();
+    out[0] = dot(x, y);
+    for i in 1..d {
+        out[i] = x[0] * y[i] + y[0] * x[i];
+    }
+}
+
+/// Solves `λ∘u = v` for u.
+fn jordan_div(l: &[f64], v: &[f64], u: &mut [f64]) {
+    let d = l.len();
+    let det = soc_det(l);
+    let lv: f64 = (1..d).map(|i| l[i] * v[i]).sum();
+    u[0] = (l[0] * v[0] - lv) / det;
+    for i in 1..d {
+        u[i] = (v[i] - u[0] * l[i]) / l[0];
+    }
+}
+
+/// Largest α with `x + α d` in the SOC, x strictly inside.
+fn soc_max_step(x: &[f64], d: &[f64]) -> f64 {
+    let xu: f64 = x[1..].iter().zip(&d[1..]).map(|(a, b)| a * b).sum();
+    let a = d[0] * d[0] - d[1..].iter().map(|v| v * v).sum::<f64>();
+    let b = 2.0 * (x[0] * d[0] - xu);
+    let c = soc_det(x).max(0.0);
+    // The feasible α form an interval [0, α*): α* is the first positive root of
+    // aα² + bα + c (c > 0), computed in the cancellation-free form q = −(b + sgn(b)√Δ)/2,
+    // roots q/a and c/q.
+    let disc = b * b - 4.0 * a * c;
+    let q = -0.5 * (b + b.signum() * disc.max(0.0).sqrt());
+    let root = if a == 0.0 {
+        if b < 0.0 { -c / b } else { f64::INFINITY }
+    } else if a < 0.0 {
+        // Roots of opposite signs.
+        (q / a).max(c / q)
+    } else if b >= 0.0 || disc < 0.0 {
+        f64::INFINITY
+    } else {
+        // Both roots positive.
+        (q / a).min(c / q)
+    };
+    let mut alpha = root;
+    if d[0] < 0.0 {
+        alpha = alpha.min(-x[0] / d[0]);
+    }
+    alpha.max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::qp::csc_from_triplets;
+    use clarabel::solver::{
+        DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+    };
+    use rand::{RngExt, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    fn upper(n: usize, dense: &[Vec<f64>]) -> CscMatrix<f64> {
+        let (mut ri, mut ci, mut v) = (Vec::new(), Vec::new(), Vec::new());
+        for i in 0..n {
+            for j in i..n {
+                if dense[i][j] != 0.0 {
+                    ri.push(i);
+                    ci.push(j);
+                    v.push(dense[i][j]);
+                }
+            }
+        }
+        csc_from_triplets(n, n, &ri, &ci, &v)
+    }
+
+    fn sparse(m: usize, n: usize, dense: &[Vec<f64>]) -> CscMatrix<f64> {
+        let (mut ri, mut ci, mut v) = (Vec::new(), Vec::new(), Vec::new());
+        for i in 0..m {
+            for j in 0..n {
+                if dense[i][j] != 0.0 {
+                    ri.push(i);
+                    ci.push(j);
+                    v.push(dense[i][j]);
+                }
+            }
+        }
+        csc_from_triplets(m, n, &ri, &ci, &v)
+    }
+
+    #[test]
+    fn band_cholesky_solves_a_banded_spd_system() {
+        let mut rng = Pcg64::seed_from_u64(3);
+        for (n, w) in [(1usize, 0usize), (7, 2), (40, 5), (60, 15)] {
+            // H = B Bᵀ + I with B lower banded of half-width w/2: banded of half-width ≤ w.
+            let half = w / 2;
+            let mut b = vec![vec![0.0; n]; n];
+            for i in 0..n {
+                for j in i.saturating_sub(half)..=i {
+                    b[i][j] = rng.random_range(-1.0..1.0);
+                }
+            }
+            let mut h = vec![vec![0.0; n]; n];
+            for i in 0..n {
+                for j in 0..n {
+                    h[i][j] = (0..n).map(|k| b[i][k] * b[j][k]).sum::<f64>();
+                }
+                h[i][i] += 1.0;
+            }
+            let first: Vec<usize> = (0..n).map(|i| i.saturating_sub(w)).collect();
+            let mut band = Band::new(n, w, &first);
+            for i in 0..n {
+                for j in i.saturating_sub(w)..=i {
+                    band.add(i, j, h[i][j]);
+                }
+            }
+            assert!(band.cholesky());
+            let x: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let mut r: Vec<f64> = (0..n).map(|i| dot(&h[i], &x)).collect();
+            band.solve(&mut r);
+            for i in 0..n {
+                assert!((r[i] - x[i]).abs() < 1e-10, "n {n} w {w} i {i}");
+            }
+        }
+        // Not positive definite: refused.
+        let mut band = Band::new(2, 1, &[0, 0]);
+        band.add(0, 0, 1.0);
+        band.add(1, 0, 2.0);
+        band.add(1, 1, 1.0);
+        assert!(!band.cholesky());
+    }
+
+    #[test]
+    fn soc_step_matches_bisection() {
+        let mut rng = Pcg64::seed_from_u64(9);
+        let inside = |v: &[f64]| v[0] >= (v[1] * v[1] + v[2] * v[2]).sqrt();
+        for _ in 0..2000 {
+            let u: [f64; 2] = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+            let t = (u[0] * u[0] + u[1] * u[1]).sqrt() + rng.random_range(0.01..1.0);
+            let x = [t, u[0], u[1]];
+            let d = [
+                rng.random_range(-2.0..2.0),
+                rng.random_range(-2.0..2.0),
+                rng.random_range(-2.0..2.0),
+            ];
+            let a = soc_max_step(&x, &d);
+            let at = |al: f64| [x[0] + al * d[0], x[1] + al * d[1], x[2] + al * d[2]];
+            if a.is_infinite() {
+                assert!(inside(&at(1e6)), "x {x:?} d {d:?}");
+                continue;
+            }
+            assert!(inside(&at(a * (1.0 - 1e-9))), "x {x:?} d {d:?} α {a}");
+            assert!(
+                !inside(&at(a * (1.0 + 1e-6) + 1e-12)),
+                "x {x:?} d {d:?} α {a}"
+            );
+        }
+    }
+
+    #[test]
+    fn closed_forms_box_and_disc() {
+        // min ½‖x − c‖² s.t. x ≤ u (ℝ₊ rows) and ‖(x₂, x₃)‖ ≤ 1 (a SOC): x = (min(c₁, u),
+        // projection of (c₂, c₃) onto the unit disc).
+        for (c, u) in [
+            ([2.0, 3.0, 4.0], 1.0),
+            ([0.5, 0.3, -0.2], 1.0),
+            ([-5.0, -1.2, 1.6], -2.0),
+        ] {
+            let (c, u): ([f64; 3], f64) = (c, u);
+            let p = upper(
+                3,
+                &[
+                    vec![1.0, 0.0, 0.0],
+                    vec![0.0, 1.0, 0.0],
+                    vec![0.0, 0.0, 1.0],
+                ],
+            );
+            let q = [-c[0], -c[1], -c[2]];
+            // Rows: x₁ ≤ u; s = (1, x₂, x₃) ∈ SOC: b − A x = (1, x₂, x₃).
+            let a = sparse(
+                4,
+                3,
+                &[
+                    vec![1.0, 0.0, 0.0],
+                    vec![0.0, 0.0, 0.0],
+                    vec![0.0, -1.0, 0.0],
+                    vec![0.0, 0.0, -1.0],
+                ],
+            );
+            let b = [u, 1.0, 0.0, 0.0];
+            let cones = [Cone::Nonneg(1), Cone::Soc(3)];
+            let ipm = BandedIpm::new(&p, &q, &a, &b, &cones, IpmSettings::default()).unwrap();
+            let sol = ipm.solve();
+            assert_eq!(sol.status, IpmStatus::Solved);
+            let nrm = (c[1] * c[1] + c[2] * c[2]).sqrt().max(1.0);
+            let want = [c[0].min(u), c[1] / nrm, c[2] / nrm];
+            for i in 0..3 {
+                assert!(
+                    (sol.x[i] - want[i]).abs() < 1e-6,
+                    "c {c:?}: {:?} vs {want:?}",
+                    sol.x
+                );
+            }
+        }
+    }
+
+    /// (P, q, A, b, cones).
+    type Problem = (
+        CscMatrix<f64>,
+        Vec<f64>,
+        CscMatrix<f64>,
+        Vec<f64>,
+        Vec<Cone>,
+    );
+
+    /// A random banded QP like the corridor QP: P banded SPD, ℝ₊ rows and 3-D SOCs each on a
+    /// window of consecutive variables, feasible by construction (b from a random interior x).
+    fn random_problem(rng: &mut Pcg64, n: usize) -> Problem {
+        let w = 4usize;
+        let mut pd = vec![vec![0.0f64; n]; n];
+        for i in 0..n {
+            for j in i..(i + w).min(n) {
+                let v = if i == j {
+                    0.0
+                } else {
+                    rng.random_range(-0.2..0.2)
+                };
+                pd[i][j] = v;
+                pd[j][i] = v;
+            }
+        }
+        for i in 0..n {
+            pd[i][i] = 1.0 + rng.random_range(0.0..1.0);
+            let off: f64 = (0..n).filter(|&j| j != i).map(|j| pd[i][j].abs()).sum();
+            pd[i][i] += off; // diagonally dominant: SPD
+        }
+        let q: Vec<f64> = (0..n).map(|_| rng.random_range(-10.0..10.0)).collect();
+        let x0: Vec<f64> = (0..n).map(|_| rng.random_range(-0.5..0.5)).collect();
+        let (nl, nc) = (n, n / 3);
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        let mut b = Vec::new();
+        for _ in 0..nl {
+            let mut r = vec![0.0; n];
+            let c0 = rng.random_range(0..n - w);
+            for j in c0..c0 + w {
+                r[j] = rng.random_range(-1.0..1.0);
+            }
+            b.push(dot(&r, &x0) + rng.random_range(0.05..1.0));
+            rows.push(r);
+        }
+        for _ in 0..nc {
+            // (t, u) = (1.5, A₂ x): ‖A₂ x‖ ≤ 1.5, with ‖A₂ x0‖ ≤ 1.
+            let c0 = rng.random_range(0..n - w);
+            let mut r1 = vec![0.0; n];
+            let mut r2 = vec![0.0; n];
+            for j in c0..c0 + w {
+                r1[j] = rng.random_range(-1.0..1.0);
+                r2[j] = rng.random_range(-1.0..1.0);
+            }
+            let (v1, v2) = (dot(&r1, &x0), dot(&r2, &x0));
+            let sc = (v1 * v1 + v2 * v2).sqrt().max(1.0);
+            r1.iter_mut().for_each(|v| *v /= sc);
+            r2.iter_mut().for_each(|v| *v /= sc);
+            rows.push(vec![0.0; n]);
+            b.push(1.5);
+            rows.push(r1.iter().map(|v| -v).collect());
+            b.push(0.0);
+            rows.push(r2.iter().map(|v| -v).collect());
+            b.push(0.0);
+        }
+        let mut cones = vec![Cone::Nonneg(nl)];
+        cones.extend((0..nc).map(|_| Cone::Soc(3)));
+        (upper(n, &pd), q, sparse(rows.len(), n, &rows), b, cones)
+    }
+
+    #[test]
+    fn agrees_with_clarabel_on_random_banded_problems() {
+        let mut rng = Pcg64::seed_from_u64(17);
+        let mut active = 0;
+        for case in 0..40 {
+            let n = rng.random_range(6..60);
+            let (p, q, a, b, cones) = random_problem(&mut rng, n);
+            // The planner's tolerances (`qp_tol_gap` 1e-10), for both solvers.
+            let tight = IpmSettings {
+                tol_gap_abs: 1e-10,
+                tol_gap_rel: 1e-10,
+                ..IpmSettings::default()
+            };
+            let ipm = BandedIpm::new(&p, &q, &a, &b, &cones, tight).unwrap();
+            let sol = ipm.solve();
+            assert_eq!(sol.status, IpmStatus::Solved, "case {case}");
+            let ccones: Vec<SupportedConeT<f64>> = cones
+                .iter()
+                .map(|c| match *c {
+                    Cone::Nonneg(d) => SupportedConeT::NonnegativeConeT(d),
+                    Cone::Soc(d) => SupportedConeT::SecondOrderConeT(d),
+                })
+                .collect();
+            let settings = DefaultSettingsBuilder::default()
+                .verbose(false)
+                .tol_gap_abs(1e-10)
+                .tol_gap_rel(1e-10)
+                .build()
+                .unwrap();
+            let mut cl = DefaultSolver::new(&p, &q, &a, &b, &ccones, settings).unwrap();
+            cl.solve();
+            assert_eq!(cl.solution.status, SolverStatus::Solved);
+            let x = &cl.solution.x;
+            let scale = 1.0 + norm_inf(x);
+            for j in 0..n {
+                assert!(
+                    (sol.x[j] - x[j]).abs() < 1e-5 * scale,
+                    "case {case} x[{j}]: {} vs Clarabel {}",
+                    sol.x[j],
+                    x[j]
+                );
+            }
+            assert!(
+                (sol.objective - cl.solution.obj_val).abs() < 1e-6 * (1.0 + sol.objective.abs())
+            );
+            // Feasible: s = b − A x in K.
+            let mut ax = vec![0.0; b.len()];
+            ipm.a_times(&sol.x, &mut ax);
+            let s: Vec<f64> = b.iter().zip(&ax).map(|(b, a)| b - a).collect();
+            for &(c, o, _) in &ipm.cones {
+                match c {
+                    Cone::Nonneg(d) => {
+                        for r in o..o + d {
+                            assert!(s[r] > -1e-7, "case {case} row {r}: {}", s[r]);
+                            active += usize::from(s[r] < 1e-6);
+                        }
+                    }
+                    Cone::Soc(d) => assert!(soc_det(&s[o..o + d]) > -1e-6 && s[o] > 0.0),
+                }
+            }
+        }
+        // The problems do bind (the test is not about unconstrained minima).
+        assert!(active > 40, "only {active} active rows");
+    }
+
+    #[test]
+    fn an_infeasible_problem_is_never_reported_solved() {
+        // x ≤ −1 and −x ≤ −1 (x ≥ 1).
+        let p = upper(1, &[vec![1.0]]);
+        let a = sparse(2, 1, &[vec![1.0], vec![-1.0]]);
+        let sol = BandedIpm::new(
+            &p,
+            &[0.0],
+            &a,
+            &[-1.0, -1.0],
+            &[Cone::Nonneg(2)],
+            IpmSettings::default(),
+        )
+        .unwrap()
+        .solve();
+        assert_eq!(sol.status, IpmStatus::Infeasible);
+        // The certificate itself: y ∈ ℝ₊², bᵀy < 0, Aᵀy ≈ 0.
+        assert!(sol.y.iter().all(|&v| v > 0.0));
+        assert!(-sol.y[0] - sol.y[1] < 0.0);
+        assert!((sol.y[0] - sol.y[1]).abs() <= 1e-8 * (sol.y[0] + sol.y[1]));
+    }
+
+    #[test]
+    fn bad_problems_and_settings_are_refused() {
+        let p = upper(2, &[vec![1.0, 0.0], vec![0.0, 1.0]]);
+        let a = sparse(1, 2, &[vec![1.0, 1.0]]);
+        let ok = IpmSettings::default();
+        let e = |r: Result<BandedIpm, IpmError>| r.err().unwrap().to_string();
+        assert!(
+            e(BandedIpm::new(
+                &p,
+                &[0.0],
+                &a,
+                &[1.0],
+                &[Cone::Nonneg(1)],
+                ok
+            ))
+            .contains("P is 2×2")
+        );
+        assert!(
+            e(BandedIpm::new(
+                &p,
+                &[0.0, 0.0],
+                &a,
+                &[1.0],
+                &[Cone::Nonneg(2)],
+                ok
+            ))
+            .contains("cover 2 rows")
+        );
+        assert!(
+            e(BandedIpm::new(
+                &p,
+                &[f64::NAN, 0.0],
+                &a,
+                &[1.0],
+                &[Cone::Nonneg(1)],
+                ok
+            ))
+            .contains("not finite")
+        );
+        assert!(
+            e(BandedIpm::new(
+                &p,
+                &[0.0, 0.0],
+                &a,
+                &[1.0],
+                &[Cone::Soc(1)],
+                ok
+            ))
+            .contains("dimension 1")
+        );
+        let lower = csc_from_triplets(2, 2, &[1], &[0], &[1.0]);
+        assert!(
+            e(BandedIpm::new(
+                &lower,
+                &[0.0, 0.0],
+                &a,
+                &[1.0],
+                &[Cone::Nonneg(1)],
+                ok
+            ))
+            .contains("below the diagonal")
+        );
+        let bad = IpmSettings {
+            max_step_fraction: 1.0,
+            ..ok
+        };
+        assert!(
+            e(BandedIpm::new(
+                &p,
+                &[0.0, 0.0],
+                &a,
+                &[1.0],
+                &[Cone::Nonneg(1)],
+                bad
+            ))
+            .contains("max_step_fraction")
+        );
+        let bad = IpmSettings {
+            tol_feas: -1.0,
+            ..ok
+        };
+        assert!(
+            e(BandedIpm::new(
+                &p,
+                &[0.0, 0.0],
+                &a,
+                &[1.0],
+                &[Cone::Nonneg(1)],
+                bad
+            ))
+            .contains("tol_feas")
+        );
+    }
+}
