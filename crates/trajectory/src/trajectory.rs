@@ -134,6 +134,34 @@ impl SegmentEval {
             [h(&self.a[0], n2), h(&self.a[1], n2)],
         )
     }
+
+    /// [`Self::eval`] at `L` local times at once: `[px, py, vx, vy, ax, ay]`, each lane `l`
+    /// holding the value at `d[l]` (µm, µm/s, µm/s²). Bit for bit what `eval(d[l])` returns
+    /// (the same Horner steps in the same order; lanes are independent, so the compiler can
+    /// run them side by side in SIMD registers).
+    #[inline(always)]
+    pub fn eval_lanes<const L: usize>(&self, d: &[f64; L]) -> [[f64; L]; 6] {
+        #[inline(always)]
+        fn horner<const L: usize>(c: &[f64], d: &[f64; L]) -> [f64; L] {
+            let mut acc = [0.0f64; L];
+            for &x in c.iter().rev() {
+                for l in 0..L {
+                    acc[l] = acc[l] * d[l] + x;
+                }
+            }
+            acc
+        }
+        let n = self.n;
+        let (n1, n2) = (n.saturating_sub(1), n.saturating_sub(2));
+        [
+            horner(&self.p[0][..n], d),
+            horner(&self.p[1][..n], d),
+            horner(&self.v[0][..n1], d),
+            horner(&self.v[1][..n1], d),
+            horner(&self.a[0][..n2], d),
+            horner(&self.a[1][..n2], d),
+        ]
+    }
 }
 
 /// A trajectory: consecutive segments, `segments[k].t1 == segments[k+1].t0`, starting at t = 0.
