@@ -8,8 +8,8 @@ use crate::grid_view::GridView;
 use crate::obstacles::ObstacleIndex;
 use crate::profile::SpeedProfile;
 use crate::qp::{
-    self, ACCEL, BOX, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, QpFailure, QpInput, QpWarmStart,
-    SPEED,
+    self, ACCEL, BOX, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, QpFailure, QpInput, QpModel,
+    QpWarmStart, SPEED,
 };
 use crate::reference::segment_moments;
 use crate::safe_box::SafeBox;
@@ -292,6 +292,7 @@ impl TrajectoryPlanner {
             let durations: Vec<f64> = base.iter().map(|t| t * time_scale).collect();
             last_failure = None;
             let mut warm: Option<QpWarmStart> = None;
+            let mut model: Option<QpModel> = None;
             let mut tight = !(lazy && banded);
             for round in 0..=s.max_refinements {
                 let inp = QpInput {
@@ -320,7 +321,8 @@ impl TrajectoryPlanner {
                     warm: warm.as_ref(),
                 };
                 let ta = Instant::now();
-                let res = qp::solve(&inp);
+                let model = model.get_or_insert_with(|| QpModel::new(&inp));
+                let res = qp::solve_with(&inp, model);
                 let total = ta.elapsed().as_secs_f64();
                 rep.solves += 1;
                 let mut sol = match res {
@@ -398,9 +400,13 @@ impl TrajectoryPlanner {
                         continue;
                     }
                     if !tight {
-                        // Nothing violated at the exploratory tolerance: resume to the full one.
                         tight = true;
-                        continue;
+                        let (gap, obj) = sol.final_gap;
+                        if !(gap <= s.qp_tol_gap || gap <= s.qp_tol_gap * obj.abs()) {
+                            // Nothing violated at the exploratory tolerance: resume to the
+                            // full one (unless the iterate already meets it).
+                            continue;
+                        }
                     }
                 }
                 let tv = Instant::now();

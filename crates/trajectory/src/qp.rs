@@ -156,6 +156,9 @@ pub struct QpOutput {
     /// The banded solver's final iterate, for a warm start of the next solve (None after
     /// Clarabel).
     pub warm: Option<QpWarmStart>,
+    /// The banded solver's final gap sᵀy and objective (scaled units; NaN after Clarabel):
+    /// whether the solution already meets a tighter gap tolerance.
+    pub final_gap: (f64, f64),
 }
 
 /// Why a solve produced no trajectory.
@@ -401,70 +404,110 @@ pub fn csc_from_triplets(
     CscMatrix::new(m, n, out_ptr, rows, vals)
 }
 
-/// Assembles and solves the QP.
-pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
-    let m = inp.boxes.len();
-    assert!(m >= 1 && inp.durations.len() == m && inp.points.len() == m);
-    let deg = inp.degree;
-    let nl = local_len(deg);
-    let lay = Layout { nb: deg - 5 };
-    let n = lay.len(m);
-    let bmat = local_to_monomial(deg);
-    let bqb = congruence(&bmat, &gram(deg, 3));
-    let bmb = congruence(&bmat, &gram(deg, 0));
-    let l = inp.scale;
+/// The part of the QP that depends on the durations, not on the constraint points: the
+/// variable layout, each segment's local-parameter map and the objective (P upper-triangular
+/// CSC and q, scaled). Built once per set of durations and reused by every lazy round.
+#[derive(Debug, Clone)]
+pub struct QpModel {
+    n: usize,
+    bmat: Vec<Vec<f64>>,
+    ents: Vec<[Vec<Entry>; 2]>,
+    p: CscMatrix<f64>,
+    q: Vec<f64>,
+}
 
-    let ents: Vec<[Vec<Entry>; 2]> = (0..m)
-        .map(|k| [entries(inp, &lay, k, 0), entries(inp, &lay, k, 1)])
-        .collect();
+impl QpModel {
+    /// Builds the model of `inp` (its points, boxes and limits are not read).
+    pub fn new(inp: &QpInput) -> QpModel {
+        let m = inp.boxes.len();
+        assert!(m >= 1 && inp.durations.len() == m);
+        let deg = inp.degree;
+        let nl = local_len(deg);
+        let lay = Layout { nb: deg - 5 };
+        let n = lay.len(m);
+        let bmat = local_to_monomial(deg);
+        let bqb = congruence(&bmat, &gram(deg, 3));
+        let bmb = congruence(&bmat, &gram(deg, 0));
 
-    // Objective.
-    let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
-    let mut q = vec![0.0; n];
-    for k in 0..m {
-        let tk = inp.durations[k];
-        let wj = tk.powi(-5);
-        let wl = inp.lambda * tk;
-        for axis in 0..2 {
-            let e = &ents[k][axis];
-            let g: Vec<f64> = if wl > 0.0 {
-                row_times(&inp.moments[k][axis], &bmat)
-                    .iter()
-                    .map(|v| -2.0 * wl * v)
-                    .collect()
-            } else {
-                vec![0.0; nl]
-            };
-            for a in 0..nl {
-                let Entry::Var(ia, sa) = e[a] else { continue };
-                q[ia] += g[a] * sa;
-                for b in 0..nl {
-                    let kab = wj * bqb[a][b] + wl * bmb[a][b];
-                    match e[b] {
-                        Entry::Var(ib, sb) => {
-                            if ia <= ib {
-                                pi.push(ia);
-                                pj.push(ib);
-                                pv.push(2.0 * kab * sa * sb);
+        let ents: Vec<[Vec<Entry>; 2]> = (0..m)
+            .map(|k| [entries(inp, &lay, k, 0), entries(inp, &lay, k, 1)])
+            .collect();
+
+        // Objective.
+        let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
+        let mut q = vec![0.0; n];
+        for k in 0..m {
+            let tk = inp.durations[k];
+            let wj = tk.powi(-5);
+            let wl = inp.lambda * tk;
+            for axis in 0..2 {
+                let e = &ents[k][axis];
+                let g: Vec<f64> = if wl > 0.0 {
+                    row_times(&inp.moments[k][axis], &bmat)
+                        .iter()
+                        .map(|v| -2.0 * wl * v)
+                        .collect()
+                } else {
+                    vec![0.0; nl]
+                };
+                for a in 0..nl {
+                    let Entry::Var(ia, sa) = e[a] else { continue };
+                    q[ia] += g[a] * sa;
+                    for b in 0..nl {
+                        let kab = wj * bqb[a][b] + wl * bmb[a][b];
+                        match e[b] {
+                            Entry::Var(ib, sb) => {
+                                if ia <= ib {
+                                    pi.push(ia);
+                                    pj.push(ib);
+                                    pv.push(2.0 * kab * sa * sb);
+                                }
                             }
+                            Entry::Const(cb) => q[ia] += 2.0 * kab * sa * cb,
                         }
-                        Entry::Const(cb) => q[ia] += 2.0 * kab * sa * cb,
                     }
                 }
             }
         }
-    }
-    // The objective divided by its largest Hessian diagonal.
-    let mut diag = vec![0.0f64; n];
-    for ((&i, &j), &v) in pi.iter().zip(&pj).zip(&pv) {
-        if i == j {
-            diag[i] += v;
+        // The objective divided by its largest Hessian diagonal.
+        let mut diag = vec![0.0f64; n];
+        for ((&i, &j), &v) in pi.iter().zip(&pj).zip(&pv) {
+            if i == j {
+                diag[i] += v;
+            }
+        }
+        let dmax = diag.iter().fold(0.0f64, |a, &d| a.max(d.abs()));
+        let norm = if dmax > 0.0 { 1.0 / dmax } else { 1.0 };
+        pv.iter_mut().for_each(|v| *v *= norm);
+        q.iter_mut().for_each(|v| *v *= norm);
+        let p = csc_from_triplets(n, n, &pi, &pj, &pv);
+        QpModel {
+            n,
+            bmat,
+            ents,
+            p,
+            q,
         }
     }
-    let dmax = diag.iter().fold(0.0f64, |a, &d| a.max(d.abs()));
-    let norm = if dmax > 0.0 { 1.0 / dmax } else { 1.0 };
-    pv.iter_mut().for_each(|v| *v *= norm);
-    q.iter_mut().for_each(|v| *v *= norm);
+}
+
+/// Assembles and solves the QP.
+pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
+    solve_with(inp, &QpModel::new(inp))
+}
+
+/// Assembles the inequalities of `inp` and solves the QP with the objective of `model`
+/// (which must have been built from the same durations, states, λ and moments).
+pub fn solve_with(inp: &QpInput, model: &QpModel) -> Result<QpOutput, QpFailure> {
+    let m = inp.boxes.len();
+    assert!(m >= 1 && inp.durations.len() == m && inp.points.len() == m);
+    let deg = inp.degree;
+    let nl = local_len(deg);
+    let n = model.n;
+    let bmat = &model.bmat;
+    let ents = &model.ents;
+    let (p, q) = (&model.p, &model.q);
+    let l = inp.scale;
 
     // Inequalities.
     let new_rows = || Rows {
@@ -514,7 +557,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         let hull = inp.hull_boxes.get(k).copied().unwrap_or(false);
         if hull {
             for i in 0..=deg {
-                let r = row_times(&bernstein_row(deg, i), &bmat);
+                let r = row_times(&bernstein_row(deg, i), bmat);
                 for axis in 0..2 {
                     rows.key = RowKey {
                         segment: k as u32,
@@ -533,7 +576,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         }
         for &(tau, mask) in &inp.points[k] {
             if mask & BOX != 0 && !hull {
-                let r = row_times(&basis_row(deg, 0, tau), &bmat);
+                let r = row_times(&basis_row(deg, 0, tau), bmat);
                 for axis in 0..2 {
                     let (bit_lo, bit_hi) = if axis == 0 {
                         (BOX_X_MIN, BOX_X_MAX)
@@ -566,7 +609,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                 if mask & bit == 0 {
                     continue;
                 }
-                let r = row_times(&basis_row(deg, deriv, tau), &bmat);
+                let r = row_times(&basis_row(deg, deriv, tau), bmat);
                 let f = l / (tk.powi(deriv as i32) * limit);
                 let key = RowKey {
                     segment: k as u32,
@@ -604,8 +647,8 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
     let mut solver_s = 0.0;
     let mut clarabel_fallback = false;
     let mut warm_out = None;
+    let mut final_gap = (f64::NAN, f64::NAN);
     if n > 0 {
-        let p = csc_from_triplets(n, n, &pi, &pj, &pv);
         let a = csc_from_triplets(mrows, n, &rows.ri, &rows.ci, &rows.v);
         let t0 = std::time::Instant::now();
         let mut solved = false;
@@ -620,7 +663,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                 tol_gap_rel: inp.tol_gap,
                 ..IpmSettings::default()
             };
-            let ipm = BandedIpm::new(&p, &q, &a, &rows.b, &ipm_cones, settings)
+            let ipm = BandedIpm::new(p, q, &a, &rows.b, &ipm_cones, settings)
                 .map_err(|e| QpFailure::Solver(format!("banded IPM: {e}")))?;
             let start = inp.warm.filter(|w| w.x.len() == n).map(|w| {
                 let (mut ws, mut wy) = (vec![f64::NAN; mrows], vec![f64::NAN; mrows]);
@@ -643,9 +686,13 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                 sol = ipm.solve();
             }
             iterations += sol.iterations;
-            if sol.status == IpmStatus::Solved {
+            if matches!(sol.status, IpmStatus::Solved | IpmStatus::AlmostSolved) {
                 x.copy_from_slice(&sol.x);
                 solved = true;
+                final_gap = (
+                    sol.s.iter().zip(&sol.y).map(|(a, b)| a * b).sum(),
+                    sol.objective,
+                );
                 let mut keyed: Vec<(RowKey, f64, f64)> = rows
                     .keys
                     .iter()
@@ -683,7 +730,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
                     .iterative_refinement_enable(refine)
                     .build()
                     .map_err(|e| QpFailure::Solver(format!("settings: {e:?}")))?;
-                let mut solver = DefaultSolver::new(&p, &q, &a, &rows.b, &cones, settings)
+                let mut solver = DefaultSolver::new(p, q, &a, &rows.b, &cones, settings)
                     .map_err(|e| QpFailure::Solver(format!("setup: {e}")))?;
                 solver.solve();
                 let sol = &solver.solution;
@@ -741,6 +788,7 @@ pub fn solve(inp: &QpInput) -> Result<QpOutput, QpFailure> {
         solver_s,
         clarabel_fallback,
         warm: warm_out,
+        final_gap,
     })
 }
 
