@@ -45,15 +45,17 @@ pub struct Corridor {
 
 /// Densified path: points at most `step` apart, with their arc lengths.
 fn densify(path: &Polyline, step: f64) -> (Vec<Vec2>, Vec<f64>) {
-    let mut pts = Vec::new();
-    let mut arc = Vec::new();
     if path.points.len() == 1 {
         return (vec![path.points[0]], vec![0.0]);
     }
+    let count = |e: usize| (((path.cum[e + 1] - path.cum[e]) / step).ceil() as usize).max(1);
+    let total = (0..path.points.len() - 1).map(count).sum::<usize>() + 1;
+    let mut pts = Vec::with_capacity(total);
+    let mut arc = Vec::with_capacity(total);
     for e in 0..path.points.len() - 1 {
         let (a, b) = (path.points[e], path.points[e + 1]);
         let len = path.cum[e + 1] - path.cum[e];
-        let n = ((len / step).ceil() as usize).max(1);
+        let n = count(e);
         for i in 0..n {
             let f = i as f64 / n as f64;
             pts.push([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]);
@@ -272,9 +274,29 @@ pub fn build_corridor(
     let mut joints = Vec::new();
     match settings.corridor {
         CorridorMode::Maximal => {
+            // Bounding boxes of chunks of the path: the bounding box of a run of points from
+            // those of the whole chunks it covers (min and max do not depend on the order), and
+            // a backward scan for the farthest point inside a box skips what it cannot contain.
+            const CHUNK: usize = 32;
+            let chunks: Vec<SafeBox> = pts.chunks(CHUNK).map(bbox_of).collect();
+            let range_bbox = |i: usize, j: usize| -> SafeBox {
+                let (ci, cj) = (i / CHUNK, j / CHUNK);
+                if cj <= ci + 1 {
+                    return bbox_of(&pts[i..=j]);
+                }
+                let mut b = bbox_of(&pts[i..(ci + 1) * CHUNK]);
+                let tail = bbox_of(&pts[cj * CHUNK..=j]);
+                for cb in chunks[ci + 1..cj].iter().chain(std::iter::once(&tail)) {
+                    b.x_min = b.x_min.min(cb.x_min);
+                    b.y_min = b.y_min.min(cb.y_min);
+                    b.x_max = b.x_max.max(cb.x_max);
+                    b.y_max = b.y_max.max(cb.y_max);
+                }
+                b
+            };
             // Seed: the bounding box of the longest run of path points from `i` that is clear.
             let seed = |i: usize, c: f64| -> SafeBox {
-                let clear = |j: usize| idx.box_is_clear(&bbox_of(&pts[i..=j]), c);
+                let clear = |j: usize| idx.box_is_clear(&range_bbox(i, j), c);
                 if i + 1 >= n || !clear(i + 1) {
                     return SafeBox::point(pts[i]);
                 }
@@ -299,17 +321,13 @@ pub fn build_corridor(
                         break;
                     }
                 }
-                bbox_of(&pts[i..=good])
+                range_bbox(i, good)
             };
             let (cur, c0) = grow(seed(0, c_full), &unbounded, false)
                 .or_else(|| grow(seed(0, c_min), &unbounded, true))
                 .ok_or_else(|| blocked_at(pts[0]))?;
             // The farthest path point inside `b` (at least a small margin inside, so that the
             // next box, seeded there, overlaps `b` in a set of positive area).
-            // Bounding boxes of chunks of the path let the backward scan skip what `b` cannot
-            // contain.
-            const CHUNK: usize = 32;
-            let chunks: Vec<SafeBox> = pts.chunks(CHUNK).map(bbox_of).collect();
             let furthest = |b: &SafeBox, from: usize| -> usize {
                 let m = (0.05f64).min(0.25 * b.width().min(b.height()));
                 let last_inside = |tol: f64| -> Option<usize> {
@@ -406,7 +424,18 @@ pub fn build_corridor(
                 let mut best = (f64::INFINITY, from);
                 let mut zero_run: Option<(usize, usize)> = None;
                 for idx in from..=to {
-                    let d = crate::obstacles::point_box_distance(pts[idx], &x);
+                    // hypot(dx, dy) ≥ max(|dx|, |dy|): the distance is only computed where it
+                    // could be 0 or below the best so far.
+                    let p = pts[idx];
+                    let dx = (x.x_min - p[0]).max(p[0] - x.x_max).max(0.0);
+                    let dy = (x.y_min - p[1]).max(p[1] - x.y_max).max(0.0);
+                    let d = if dx == 0.0 && dy == 0.0 {
+                        0.0
+                    } else if dx.max(dy) >= best.0 {
+                        continue;
+                    } else {
+                        crate::obstacles::point_box_distance(p, &x)
+                    };
                     if d == 0.0 {
                         zero_run = match zero_run {
                             None => Some((idx, idx)),

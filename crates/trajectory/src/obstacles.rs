@@ -404,8 +404,11 @@ impl ObstacleIndex {
                         continue;
                     }
                     // A blocked cell beyond `reach` cannot lower `lim` even with need = cu.
-                    let reach = floor_usize0(lim + need0 + 2.0).min(last);
-                    if !any(band, [x, reach]) {
+                    let mut reach = floor_usize0(lim + need0 + 2.0).min(last) as i64;
+                    while reach >= x as i64 && reach as f64 - need0 - EPS >= lim {
+                        reach -= 1;
+                    }
+                    if reach < x as i64 || !any(band, [x, reach as usize]) {
                         continue;
                     }
                     for line in band[0]..=band[1] {
@@ -445,8 +448,11 @@ impl ObstacleIndex {
                         continue;
                     }
                     // A blocked cell before `reach` cannot raise `lim` even with need = cu.
-                    let reach = floor_usize0(lim - need0 - 2.0).min(xc as usize);
-                    if !any(band, [reach, xc as usize]) {
+                    let mut reach = floor_usize0(lim - need0 - 2.0).min(xc as usize) as i64;
+                    while reach <= xc && reach as f64 + 1.0 + need0 + EPS <= lim {
+                        reach += 1;
+                    }
+                    if reach > xc || !any(band, [reach as usize, xc as usize]) {
                         continue;
                     }
                     for line in band[0]..=band[1] {
@@ -659,7 +665,10 @@ impl ObstacleIndex {
             // Widest window: columns from0..=cmax (a blocked cell right of cmax is ≥ need0
             // beyond u1 in every row).
             let from0 = floor_usize0(u0 - need0);
-            let cmax = floor_usize0(u1 + need0).saturating_add(2).min(self.w - 1);
+            let mut cmax = floor_usize0(u1 + need0).saturating_add(2).min(self.w - 1);
+            while cmax > from0 && cmax as f64 - u1 >= need0 {
+                cmax -= 1;
+            }
             let any = |j: [i64; 2]| self.count.any(from0, cmax, j[0] as usize, j[1] as usize);
             if ia <= ib && from0 <= cmax && any([ia, ib]) {
                 // Nearest blocked column c* over the interior rows. When even its left gap is
