@@ -592,27 +592,52 @@ impl ObstacleIndex {
         let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);
         let mut best = cap_um / s;
         if self.any_blocked {
-            let jlo = (w0 - best).floor().max(0.0) as i64;
-            let jhi = ((w1 + best).floor() as i64).min(self.h as i64 - 1);
+            let jlo = floor_i64(w0 - best).max(0);
+            let jhi = floor_i64(w1 + best).min(self.h as i64 - 1);
             // Cells left of column `cl` end at or before u0; cells from `cl` on end after it.
-            let cl = u0.floor();
-            for j in jlo..=jhi {
+            let cl = floor_i64(u0);
+            let gap = |j: i64| {
                 let jf = j as f64;
-                let gy = (jf - w1).max(w0 - (jf + 1.0)).max(0.0);
-                if gy >= best {
-                    continue;
+                (jf - w1).max(w0 - (jf + 1.0)).max(0.0)
+            };
+            // The rows within the cap split into interior rows (gap 0: the nearest blocked
+            // cell on either side over all of them decides, found in the summed-area table;
+            // hypot(·, 0) is monotone) and fringe rows, taken one by one. The minimum does not
+            // depend on the order; a row whose gap is already ≥ the best cannot lower it.
+            let (jlo, ia, ib, jhi) = split_lines(jlo, jhi, [w0, w1], best, gap);
+            if ia <= ib {
+                let rows = |c0: usize, c1: usize| self.count.any(c0, c1, ia as usize, ib as usize);
+                if cl < self.w as i64
+                    && let Some(c1) = first_hit(cl.max(0) as usize, self.w - 1, rows)
+                {
+                    let gx = (c1 as f64 - u1).max(0.0);
+                    best = best.min(gx.hypot(0.0));
                 }
-                let j = j as usize;
-                if cl < self.w as f64 {
-                    let c1 = self.next_right(j, cl.max(0.0) as usize);
-                    if c1 < self.w {
-                        let gx = (c1 as f64 - u1).max(0.0);
+                if cl >= 1
+                    && let Some(c0) = last_hit(0, ((cl - 1) as usize).min(self.w - 1), rows)
+                {
+                    let gx = (u0 - (c0 as f64 + 1.0)).max(0.0);
+                    best = best.min(gx.hypot(0.0));
+                }
+            }
+            for band in [[jlo, ia - 1], [ib + 1, jhi]] {
+                for j in band[0]..=band[1] {
+                    let gy = gap(j);
+                    if gy >= best {
+                        continue;
+                    }
+                    let j = j as usize;
+                    if cl < self.w as i64 {
+                        let c1 = self.next_right(j, cl.max(0) as usize);
+                        if c1 < self.w {
+                            let gx = (c1 as f64 - u1).max(0.0);
+                            best = best.min(gx.hypot(gy));
+                        }
+                    }
+                    if let Some(c0) = self.prev_left(j, cl - 1) {
+                        let gx = (u0 - (c0 as f64 + 1.0)).max(0.0);
                         best = best.min(gx.hypot(gy));
                     }
-                }
-                if let Some(c0) = self.prev_left(j, cl as i64 - 1) {
-                    let gx = (u0 - (c0 as f64 + 1.0)).max(0.0);
-                    best = best.min(gx.hypot(gy));
                 }
             }
         }
@@ -971,6 +996,57 @@ mod tests {
             blocked_boxes > 2000 && blocked_boxes < 8000,
             "{blocked_boxes}"
         );
+    }
+
+    /// The row-by-row box clearance: the reference for [`ObstacleIndex::box_clearance_um`].
+    fn box_clearance_by_lines(idx: &ObstacleIndex, b: &SafeBox, cap_um: f64) -> f64 {
+        let s = idx.s;
+        let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);
+        let mut best = cap_um / s;
+        if idx.any_blocked {
+            let jlo = (w0 - best).floor().max(0.0) as i64;
+            let jhi = ((w1 + best).floor() as i64).min(idx.h as i64 - 1);
+            let cl = u0.floor();
+            for j in jlo..=jhi {
+                let jf = j as f64;
+                let gy = (jf - w1).max(w0 - (jf + 1.0)).max(0.0);
+                if gy >= best {
+                    continue;
+                }
+                let j = j as usize;
+                if cl < idx.w as f64 {
+                    let c1 = idx.next_right(j, cl.max(0.0) as usize);
+                    if c1 < idx.w {
+                        let gx = (c1 as f64 - u1).max(0.0);
+                        best = best.min(gx.hypot(gy));
+                    }
+                }
+                if let Some(c0) = idx.prev_left(j, cl as i64 - 1) {
+                    let gx = (u0 - (c0 as f64 + 1.0)).max(0.0);
+                    best = best.min(gx.hypot(gy));
+                }
+            }
+        }
+        best * s
+    }
+
+    #[test]
+    fn fast_box_clearance_equals_the_row_by_row_scan() {
+        let mut rng = Pcg64::seed_from_u64(13);
+        for m in 0..50 {
+            let (w, h) = (rng.random_range(1..60), rng.random_range(1..50));
+            let cell = [0.5, 2.0, 10.0, 150.0][m % 4];
+            let density = [0.0, 0.01, 0.05, 0.3][(m / 4) % 4];
+            let g = random_grid(&mut rng, w, h, cell, density);
+            let idx = ObstacleIndex::new(&g, &[]).unwrap();
+            for _ in 0..150 {
+                let b = random_box(&mut rng, &g);
+                let cap = rng.random::<f64>() * 10.0 * cell;
+                let want = box_clearance_by_lines(&idx, &b, cap);
+                let got = idx.box_clearance_um(&b, cap);
+                assert_eq!(got.to_bits(), want.to_bits(), "{b:?} cap {cap}");
+            }
+        }
     }
 
     #[test]
