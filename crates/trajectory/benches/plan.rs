@@ -1,6 +1,8 @@
 //! JPS + corridors + QP (+ verification) on a 512 × 512 Moving AI map, for a path of 20–60
 //! segments. Prints the segment count, the time breakdown (solver share) and every solve's rows,
-//! Clarabel iterations and time once, then lets criterion time the whole plan.
+//! iterations and time once, then lets criterion time the whole plan — with the default banded
+//! interior-point solver and, as the peer in the same run, with Clarabel (`qp_solver =
+//! Clarabel`, everything else equal).
 //!
 //! Knobs (environment): `TRAJ_BENCH_MAP`, `TRAJ_BENCH_CELL_UM`; `TRAJ_BENCH_LAZY=0` for the
 //! previous constraint strategy (fixed grid of points, gap 1e-8, 0.1 nm margins) to A/B in the
@@ -8,7 +10,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
-use helinav_trajectory::{State, TrajectoryPlanner, TrajectorySettings, global_path};
+use helinav_trajectory::{
+    QpSolver, State, TrajectoryPlanner, TrajectorySettings, global_path_with,
+};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -50,8 +54,17 @@ fn bench(c: &mut Criterion) {
     let inflated = inflate(&grid, settings.inflation_radius_um);
     let inflate_ms = t_inf.elapsed().as_secs_f64() * 1e3;
     let t_idx = Instant::now();
-    let planner = TrajectoryPlanner::new(&grid, &[], settings).unwrap();
+    let planner = TrajectoryPlanner::new(&grid, &[], settings.clone()).unwrap();
     let index_ms = t_idx.elapsed().as_secs_f64() * 1e3;
+    let peer = TrajectoryPlanner::new(
+        &grid,
+        &[],
+        TrajectorySettings {
+            qp_solver: QpSolver::Clarabel,
+            ..settings
+        },
+    )
+    .unwrap();
     // The first scenario (longest first) whose plan has 20–60 segments.
     let mut chosen = None;
     for sc in scen.iter().rev() {
@@ -71,52 +84,67 @@ fn bench(c: &mut Criterion) {
         }
     }
     let (index, a, b, plan) = chosen.expect("no scenario with 20–60 segments");
-    // One instrumented run for the breakdown.
-    let t0 = Instant::now();
-    let path = global_path(&inflated, a, b).unwrap();
-    let jps_ms = t0.elapsed().as_secs_f64() * 1e3;
-    let t1 = Instant::now();
-    let p = planner.plan_path(&path).unwrap();
-    let rest_ms = t1.elapsed().as_secs_f64() * 1e3;
-    let r = &p.report;
-    let total = jps_ms + rest_ms;
     eprintln!(
-        "{map} @ {cell} µm/cell, scenario {index}: {} segments, {:.0} µm path, {:.1} s trajectory; \
-         {} QP variables, {} rows, {} solves, {} refinements, {} time retries",
+        "{map} @ {cell} µm/cell, scenario {index}: {} segments, {:.0} µm path; per map: \
+         inflation {inflate_ms:.1} ms, obstacle index {index_ms:.1} ms",
         plan.boxes.len(),
-        helinav_trajectory::reference::Polyline::new(&path).length(),
-        p.duration(),
-        r.variables,
-        r.constraints,
-        r.solves,
-        r.refinements,
-        r.time_retries
+        plan.waypoints_um
+            .windows(2)
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .sum::<f64>(),
     );
-    eprintln!(
-        "one plan: {total:.2} ms = JPS {jps_ms:.2} + corridors {:.2} + QP assembly {:.2} + Clarabel {:.2} ({:.0} % of the plan) + verification {:.2} ms; \
-         per map: inflation {inflate_ms:.1} ms, obstacle index {index_ms:.1} ms",
-        r.corridor_s * 1e3,
-        r.assembly_s * 1e3,
-        r.solver_s * 1e3,
-        100.0 * r.solver_s * 1e3 / total,
-        r.verify_s * 1e3
-    );
-    for (i, (rows, it, t)) in r.solve_log.iter().enumerate() {
+    let mut ctx = helinav_planning::SearchContext::new();
+    global_path_with(&mut ctx, &inflated, a, b).unwrap();
+    for (name, pl) in [("banded", &planner), ("clarabel", &peer)] {
+        // One instrumented run for the breakdown.
+        let t0 = Instant::now();
+        let path = global_path_with(&mut ctx, &inflated, a, b).unwrap();
+        let jps_ms = t0.elapsed().as_secs_f64() * 1e3;
+        let t1 = Instant::now();
+        let p = pl.plan_path(&path).unwrap();
+        let rest_ms = t1.elapsed().as_secs_f64() * 1e3;
+        let r = &p.report;
+        let total = jps_ms + rest_ms;
         eprintln!(
-            "  solve {}: {rows} rows, {it} Clarabel iterations, {:.2} ms",
-            i + 1,
-            t * 1e3
+            "[{name}] {:.1} s trajectory; {} QP variables, {} rows, {} solves, {} refinements, \
+             {} time retries, {} lazy fallbacks",
+            p.duration(),
+            r.variables,
+            r.constraints,
+            r.solves,
+            r.refinements,
+            r.time_retries,
+            r.lazy_fallbacks
+        );
+        eprintln!(
+            "[{name}] one plan: {total:.2} ms = JPS {jps_ms:.2} + corridors {:.2} + QP assembly {:.2} + solver {:.2} ({:.0} % of the plan) + verification {:.2} ms",
+            r.corridor_s * 1e3,
+            r.assembly_s * 1e3,
+            r.solver_s * 1e3,
+            100.0 * r.solver_s * 1e3 / total,
+            r.verify_s * 1e3
+        );
+        for (i, (rows, it, t)) in r.solve_log.iter().enumerate() {
+            eprintln!(
+                "[{name}]   solve {}: {rows} rows, {it} iterations, {:.2} ms",
+                i + 1,
+                t * 1e3
+            );
+        }
+    }
+    for (name, pl) in [("banded", &planner), ("clarabel", &peer)] {
+        c.bench_function(
+            &format!("plan_{map}_{}seg_{name}", plan.boxes.len()),
+            |bch| {
+                bch.iter(|| {
+                    black_box(
+                        pl.plan_on(&inflated, State::rest(black_box(a)), black_box(b))
+                            .unwrap(),
+                    )
+                })
+            },
         );
     }
-    c.bench_function(&format!("plan_{map}_{}seg", plan.boxes.len()), |bch| {
-        bch.iter(|| {
-            black_box(
-                planner
-                    .plan_on(&inflated, State::rest(black_box(a)), black_box(b))
-                    .unwrap(),
-            )
-        })
-    });
 }
 
 criterion_group! {

@@ -2,7 +2,7 @@
 //! `cargo run --release -p helinav-trajectory --example plan_profile [MAP] [CELL_UM] [REPEATS]`.
 
 use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
-use helinav_trajectory::{State, TrajectoryPlanner, TrajectorySettings, global_path};
+use helinav_trajectory::{State, TrajectoryPlanner, TrajectorySettings, global_path_with};
 use std::time::Instant;
 
 const DATA: &str = concat!(
@@ -132,9 +132,10 @@ fn main() {
         }
     }
     let (index, a, b) = chosen.expect("no scenario with 20–60 segments");
+    let mut ctx = helinav_planning::SearchContext::new();
     for _ in 0..repeats {
         let t0 = Instant::now();
-        let path = global_path(&inflated, a, b).unwrap();
+        let path = global_path_with(&mut ctx, &inflated, a, b).unwrap();
         let jps = t0.elapsed().as_secs_f64() * 1e3;
         let p = planner.plan_path(&path).unwrap();
         let all = t0.elapsed().as_secs_f64() * 1e3;

@@ -8,7 +8,7 @@ use crate::planner::{PlannedTrajectory, TrajectoryPlanner};
 use crate::settings::TrajectorySettings;
 use crate::trajectory::State;
 use helinav_core::{Shape, Vec2};
-use helinav_planning::{OccupancyGrid, jps};
+use helinav_planning::{OccupancyGrid, SearchContext};
 
 impl GridView for OccupancyGrid {
     fn width(&self) -> u32 {
@@ -33,6 +33,17 @@ pub fn global_path(
     start_um: Vec2,
     goal_um: Vec2,
 ) -> Result<Vec<Vec2>, TrajectoryError> {
+    global_path_with(&mut SearchContext::new(), inflated, start_um, goal_um)
+}
+
+/// [`global_path`] with a reusable search context (no per-query allocation and clearing of
+/// the node table: on a 512 × 512 map that was a third of the JPS time).
+pub fn global_path_with(
+    ctx: &mut SearchContext,
+    inflated: &OccupancyGrid,
+    start_um: Vec2,
+    goal_um: Vec2,
+) -> Result<Vec<Vec2>, TrajectoryError> {
     let mut cells = [(0u32, 0u32); 2];
     for (k, (what, p)) in [("start", start_um), ("goal", goal_um)]
         .into_iter()
@@ -47,7 +58,9 @@ pub fn global_path(
                 height_um: inflated.height_um(),
             })?;
     }
-    let gp = jps(inflated, cells[0], cells[1]).map_err(TrajectoryError::Global)?;
+    let gp = ctx
+        .jps(inflated, cells[0], cells[1])
+        .map_err(TrajectoryError::Global)?;
     let mut pts = vec![start_um];
     let n = gp.waypoints.len();
     for &(c, r) in gp.waypoints.iter().take(n.saturating_sub(1)).skip(1) {
@@ -101,7 +114,22 @@ impl TrajectoryPlanner {
                 self.index().cell_um()
             )));
         }
-        let path = global_path(inflated, start.p, goal_um)?;
+        let path = match self.search.0.try_lock() {
+            Ok(mut ctx) => global_path_with(&mut ctx, inflated, start.p, goal_um)?,
+            // Another thread is planning with this planner: a context of our own.
+            Err(_) => global_path(inflated, start.p, goal_um)?,
+        };
         self.plan_path_from(start, &path)
+    }
+}
+
+/// A JPS search context kept by a [`crate::TrajectoryPlanner`] for its queries, behind a lock
+/// (a query that finds it taken uses a fresh one). Cloning gives an empty cache.
+#[derive(Debug, Default)]
+pub(crate) struct SearchCache(pub(crate) std::sync::Mutex<SearchContext>);
+
+impl Clone for SearchCache {
+    fn clone(&self) -> Self {
+        SearchCache::default()
     }
 }

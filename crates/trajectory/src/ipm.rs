@@ -315,7 +315,6 @@ struct Work {
 
 /// The solver: the problem, validated, with its band layout.
 pub struct BandedIpm<'a> {
-    p: &'a CscMatrix<f64>,
     q: &'a [f64],
     a: &'a CscMatrix<f64>,
     b: &'a [f64],
@@ -332,6 +331,10 @@ pub struct BandedIpm<'a> {
     first: Vec<usize>,
     /// P in band storage.
     p_band: Vec<f64>,
+    /// P with both triangles by rows (row pointers, columns, values), for products.
+    p_rp: Vec<usize>,
+    p_ci: Vec<usize>,
+    p_v: Vec<f64>,
     /// Scatter map of `Aᵀ W⁻² A`: (band index, weight index, a_i·a_j). Weight index r < m is
     /// row r's `1/w_r²` (ℝ₊); past m come the d×d entries of each SOC's W⁻², in cone order.
     gram: Vec<(u32, u32, f64)>,
@@ -478,6 +481,36 @@ impl<'a> BandedIpm<'a> {
             let (i, j) = if i >= j { (i, j) } else { (j, i) };
             (i * ld + w + j - i) as u32
         };
+        // P, both triangles, by rows.
+        let mut p_rp = vec![0usize; n + 1];
+        for j in 0..n {
+            for k in p.colptr[j]..p.colptr[j + 1] {
+                let i = p.rowval[k];
+                p_rp[i + 1] += 1;
+                if i != j {
+                    p_rp[j + 1] += 1;
+                }
+            }
+        }
+        for i in 0..n {
+            p_rp[i + 1] += p_rp[i];
+        }
+        let mut fill = p_rp.clone();
+        let mut p_ci = vec![0usize; p_rp[n]];
+        let mut p_v = vec![0.0; p_rp[n]];
+        for j in 0..n {
+            for k in p.colptr[j]..p.colptr[j + 1] {
+                let i = p.rowval[k];
+                p_ci[fill[i]] = j;
+                p_v[fill[i]] = p.nzval[k];
+                fill[i] += 1;
+                if i != j {
+                    p_ci[fill[j]] = i;
+                    p_v[fill[j]] = p.nzval[k];
+                    fill[j] += 1;
+                }
+            }
+        }
         let mut p_band = vec![0.0; n * ld];
         for j in 0..n {
             for k in p.colptr[j]..p.colptr[j + 1] {
@@ -525,7 +558,6 @@ impl<'a> BandedIpm<'a> {
             }
         }
         Ok(BandedIpm {
-            p,
             q,
             a,
             b,
@@ -537,6 +569,9 @@ impl<'a> BandedIpm<'a> {
             w,
             first,
             p_band,
+            p_rp,
+            p_ci,
+            p_v,
             gram,
             degree,
         })
@@ -635,17 +670,14 @@ impl<'a> BandedIpm<'a> {
     }
 
     fn p_times(&self, x: &[f64], out: &mut [f64]) {
-        out.iter_mut().for_each(|v| *v = 0.0);
-        let p = self.p;
-        for j in 0..p.n {
-            for k in p.colptr[j]..p.colptr[j + 1] {
-                let i = p.rowval[k];
-                let v = p.nzval[k];
-                out[i] += v * x[j];
-                if i != j {
-                    out[j] += v * x[i];
-                }
-            }
+        // Both triangles by rows: one gathered dot product per row, no scattered writes.
+        for (i, o) in out.iter_mut().enumerate() {
+            let (k0, k1) = (self.p_rp[i], self.p_rp[i + 1]);
+            *o = self.p_ci[k0..k1]
+                .iter()
+                .zip(&self.p_v[k0..k1])
+                .map(|(&c, v)| v * x[c])
+                .sum();
         }
     }
 

@@ -24,7 +24,7 @@ pub mod verify;
 
 pub use corridor::{Corridor, build_corridor};
 pub use error::TrajectoryError;
-pub use global::{global_path, plan_trajectory};
+pub use global::{global_path, global_path_with, plan_trajectory};
 pub use grid_view::{CellGrid, GridView};
 pub use obstacles::ObstacleIndex;
 pub use planner::{PlanReport, PlannedTrajectory, TrajectoryPlanner};

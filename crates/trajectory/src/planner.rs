@@ -136,6 +136,8 @@ impl PlannedTrajectory {
 pub struct TrajectoryPlanner {
     index: ObstacleIndex,
     settings: TrajectorySettings,
+    /// The JPS context reused by [`TrajectoryPlanner::plan_on`].
+    pub(crate) search: crate::global::SearchCache,
 }
 
 impl TrajectoryPlanner {
@@ -149,6 +151,7 @@ impl TrajectoryPlanner {
         Ok(TrajectoryPlanner {
             index: ObstacleIndex::new(grid, shapes)?,
             settings,
+            search: Default::default(),
         })
     }
 

@@ -97,3 +97,29 @@ fn small_cells_5um() {
         assert!(tried > 0 && ok * 4 >= tried * 3, "{name}: {ok}/{tried}");
     }
 }
+
+#[test]
+fn a_reused_search_context_gives_the_same_paths() {
+    // global_path_with keeps one JPS context across queries (generation stamps instead of a
+    // cleared node table): every path equals the one from a fresh context.
+    let grid = read_movingai_map(format!("{DATA}maze512-32-0.map"), 10.0).unwrap();
+    let scen = read_movingai_scen(format!("{DATA}maze512-32-0.map.scen")).unwrap();
+    let inflated = inflate(&grid, TrajectorySettings::default().inflation_radius_um);
+    let mut ctx = helinav_planning::SearchContext::new();
+    let mut n = 0;
+    for sc in scen.iter().step_by(211) {
+        let (s, g) = (sc.start, sc.goal);
+        if inflated.is_blocked(s.0, s.1) || inflated.is_blocked(g.0, g.1) {
+            continue;
+        }
+        let (a, b) = (
+            inflated.cell_center_world(s.0, s.1),
+            inflated.cell_center_world(g.0, g.1),
+        );
+        let fresh = helinav_trajectory::global_path(&inflated, a, b).unwrap();
+        let reused = helinav_trajectory::global_path_with(&mut ctx, &inflated, a, b).unwrap();
+        assert_eq!(fresh, reused, "scenario {}", sc.index);
+        n += 1;
+    }
+    assert!(n >= 10, "only {n} scenarios");
+}
