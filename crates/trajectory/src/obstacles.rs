@@ -586,7 +586,7 @@ impl ObstacleIndex {
     /// Distance (µm) from the closed box `b` to the nearest obstacle (blocked grid squares and
     /// shapes), exact, capped at `cap_um`; 0 when the box meets an obstacle. Every point of `b`
     /// has at least this clearance, so one query certifies all samples inside the box
-    /// ([`crate::verify`]).
+    /// ([`crate::verify()`]).
     pub fn box_clearance_um(&self, b: &SafeBox, cap_um: f64) -> f64 {
         let s = self.s;
         let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);

@@ -20,7 +20,13 @@
 //!   clearance + d (the shortest way to an obstacle leaves the box), so only samples whose
 //!   bound could lower the running minimum are queried.
 //!
-//! Polynomials are evaluated from precomputed derivative coefficients (Horner, no allocation).
+//! Polynomials are evaluated from precomputed derivative coefficients (Horner, no allocation),
+//! eight samples at a time ([`SegmentEval::eval_lanes`]: the same operations per sample, so the
+//! same values). A batch of samples all inside a certified box, within the limits and unable to
+//! lower the running minimum clearance is accepted in one step (exactly what the sample-by-sample
+//! rules do with it); any other batch goes sample by sample. On x86-64 CPUs with AVX2 the pass
+//! runs in an AVX2 build of the same code (no FMA, so every rounding is the same): the report is
+//! identical on every machine.
 
 use crate::obstacles::ObstacleIndex;
 use crate::safe_box::SafeBox;
