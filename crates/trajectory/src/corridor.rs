@@ -145,11 +145,15 @@ pub fn grow_box(
             };
             let beyond = |lim: f64| if up { lim >= target } else { lim <= target };
             let advances = if up { target > cur } else { target < cur };
-            let this = advances && (!cacheable || beyond(known[si])) && {
-                let lim = limit(&b, si, side);
-                known[si] = lim;
-                beyond(lim)
-            };
+            // A side whose target is certainly within its limit (one table test) advances
+            // without computing the limit; one whose known limit falls short stays.
+            let this = advances
+                && (!cacheable || beyond(known[si]))
+                && (idx.side_reaches(&b, side, c, target) || {
+                    let lim = limit(&b, si, side);
+                    known[si] = lim;
+                    beyond(lim)
+                });
             if this {
                 match side {
                     Side::Right => b.x_max = target,

@@ -119,6 +119,9 @@ fn split_lines(
     (lo, ia, ib, hi)
 }
 
+/// The margin (cells) by which a grid side limit stays short of the clearance boundary.
+const GRID_EPS: f64 = 1e-9;
+
 /// `x.floor() as i64`, without a libm call (exact for every f64, NaN → 0, saturating).
 #[inline]
 pub(crate) fn floor_i64(x: f64) -> i64 {
@@ -349,7 +352,7 @@ impl ObstacleIndex {
         lines_are_rows: bool,
         memo: Option<&mut Option<SideMemo>>,
     ) -> f64 {
-        const EPS: f64 = 1e-9;
+        const EPS: f64 = GRID_EPS;
         let [a0, a1] = across;
         let [l0, l1] = along;
         let mut lim = if forward { n[1] as f64 } else { 0.0 };
@@ -508,6 +511,76 @@ impl ObstacleIndex {
             Side::Bottom => 3,
         };
         self.side_limit_with(b, side, c_um, Some(&mut memo.sides[si]))
+    }
+
+    /// True when side `side` of `b` can certainly move to `target_um`: then
+    /// [`Self::side_limit`] is ≥ `target_um` (`Right`, `Top`) or ≤ it (`Left`, `Bottom`).
+    /// Decided by one summed-area-table test: no blocked cell on any line within `c_um` across
+    /// lies near enough to pull the limit short of the target, even with the full clearance
+    /// along (the target is widened by 1e-12 relative so that the conversion to µm cannot
+    /// round across it). `false` means "not known": compute the limit. Always `false` with
+    /// shapes.
+    pub fn side_reaches(&self, b: &SafeBox, side: Side, c_um: f64, target_um: f64) -> bool {
+        const EPS: f64 = GRID_EPS;
+        if !self.shapes.is_empty() {
+            return false;
+        }
+        let s = self.s;
+        let cu = c_um / s;
+        let (u0, u1, w0, w1) = (b.x_min / s, b.x_max / s, b.y_min / s, b.y_max / s);
+        let (across, along, n, forward, rows) = match side {
+            Side::Right => ([w0, w1], [u0, u1], [self.h, self.w], true, true),
+            Side::Left => ([w0, w1], [u0, u1], [self.h, self.w], false, true),
+            Side::Top => ([u0, u1], [w0, w1], [self.w, self.h], true, false),
+            Side::Bottom => ([u0, u1], [w0, w1], [self.w, self.h], false, false),
+        };
+        let t = target_um / s;
+        let m = 1e-12 * t.abs().max(1.0);
+        if !(t.is_finite() && cu.is_finite() && cu >= 0.0) {
+            return false;
+        }
+        let lo = floor_i64(across[0] - cu).max(0);
+        let hi = floor_i64(across[1] + cu).min(n[0] as i64 - 1);
+        let g0 = 0.0f64;
+        let need0 = (cu * cu - g0 * g0).sqrt();
+        let any = |p0: i64, p1: i64| {
+            lo <= hi
+                && p0 <= p1
+                && self.any_blocked
+                && self.count.any_lines(
+                    rows,
+                    [lo as usize, hi as usize],
+                    [p0 as usize, p1 as usize],
+                )
+        };
+        let last = n[1] as i64 - 1;
+        if forward {
+            let tt = t + m;
+            if tt > n[1] as f64 {
+                return false;
+            }
+            // Cells at p ≥ x count (next(line, x)); only those with p − need0 − EPS < tt could
+            // pull the limit below tt.
+            let x = floor_usize0(along[1]) as i64;
+            let mut p = floor_i64(tt + need0 + EPS).saturating_add(3).min(last);
+            while p >= x && p as f64 - need0 - EPS >= tt {
+                p -= 1;
+            }
+            !any(x, p)
+        } else {
+            let tt = t - m;
+            if tt < 0.0 {
+                return false;
+            }
+            // Cells at p ≤ x count; only those with p + 1 + need0 + EPS > tt could push the
+            // limit above tt.
+            let x = (ceil_i64(along[0]) - 1).min(last);
+            let mut p = floor_i64(tt - need0 - EPS).saturating_sub(3).max(0);
+            while p <= x && p as f64 + 1.0 + need0 + EPS <= tt {
+                p += 1;
+            }
+            !any(p, x)
+        }
     }
 
     fn side_limit_with(
@@ -962,6 +1035,7 @@ mod tests {
         let mut rng = Pcg64::seed_from_u64(11);
         let mut compared = 0usize;
         let mut blocked_boxes = 0usize;
+        let mut reach_claims = 0usize;
         for m in 0..60 {
             let (w, h) = (rng.random_range(1..60), rng.random_range(1..50));
             let cell = [0.5, 1.0, 3.0, 10.0, 150.0][m % 5];
@@ -983,6 +1057,27 @@ mod tests {
                     let mut memo = GrowthMemo::default();
                     let again = idx.side_limit_growing(&b, side, c, &mut memo);
                     assert_eq!(again.to_bits(), want.to_bits(), "{b:?} {side:?} memo");
+                    // side_reaches never claims a target the limit does not reach, and claims
+                    // targets a little short of it.
+                    let forward = matches!(side, Side::Right | Side::Top);
+                    for f in [-2.0, -0.3, -1e-3, 0.0, 1e-9, 0.5] {
+                        let target = if forward {
+                            want - f * cell
+                        } else {
+                            want + f * cell
+                        };
+                        if idx.side_reaches(&b, side, c, target) {
+                            reach_claims += 1;
+                            assert!(
+                                if forward {
+                                    want >= target
+                                } else {
+                                    want <= target
+                                },
+                                "{b:?} {side:?} c {c}: claims {target}, limit {want}"
+                            );
+                        }
+                    }
                 }
                 let want = box_is_clear_by_lines(&idx, &b, c);
                 assert_eq!(idx.box_is_clear(&b, c), want, "{b:?} c {c}");
@@ -996,6 +1091,7 @@ mod tests {
             blocked_boxes > 2000 && blocked_boxes < 8000,
             "{blocked_boxes}"
         );
+        assert!(reach_claims > 20_000, "{reach_claims}");
     }
 
     /// The row-by-row box clearance: the reference for [`ObstacleIndex::box_clearance_um`].
