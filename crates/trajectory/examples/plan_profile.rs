@@ -68,6 +68,7 @@ fn main() {
         // Robustness sweep: the `nsweep` longest scenarios with free endpoints.
         let (mut ok, mut fail, mut solves, mut secs, mut fallbacks) = (0, 0, 0, 0.0, 0);
         let mut retries = 0;
+        let mut clarabel = 0;
         for sc in scen
             .iter()
             .rev()
@@ -86,6 +87,7 @@ fn main() {
                     solves += p.report.solves;
                     fallbacks += p.report.lazy_fallbacks;
                     retries += p.report.time_retries;
+                    clarabel += p.report.clarabel_fallbacks;
                     if p.report.lazy_fallbacks > 0 {
                         eprintln!("scenario {}: fallback", sc.index);
                     }
@@ -99,7 +101,7 @@ fn main() {
         }
         eprintln!(
             "sweep: {ok} ok, {fail} failed, {solves} solves, {fallbacks} lazy fallbacks, \
-             {retries} time lengthenings, {:.1} ms",
+             {retries} time lengthenings, {clarabel} solves handed to Clarabel, {:.1} ms",
             secs * 1e3
         );
         return;

@@ -64,6 +64,9 @@ pub struct PlanReport {
     /// (an infeasible or failed QP, or refinement without a verified trajectory): lazy points
     /// never lengthen the durations themselves.
     pub lazy_fallbacks: usize,
+    /// Solves the banded solver handed to Clarabel (no verdict from it: see
+    /// [`crate::settings::QpSolver::Banded`]).
+    pub clarabel_fallbacks: usize,
     /// Times all durations were lengthened.
     pub time_retries: usize,
     /// Final factor on the allocated durations.
@@ -358,6 +361,7 @@ impl TrajectoryPlanner {
                 rep.variables = sol.variables;
                 rep.constraints = sol.constraints;
                 rep.iterations = sol.iterations;
+                rep.clarabel_fallbacks += usize::from(sol.clarabel_fallback);
                 rep.solve_log
                     .push((sol.constraints, sol.iterations, sol.solver_s));
                 warm = sol.warm.take();

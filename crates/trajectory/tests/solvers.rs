@@ -62,7 +62,11 @@ fn banded_and_clarabel_plans_agree() {
                     worst = worst.max(d);
                     // Both stop at a relative gap of 1e-10; the objective is flat along the
                     // cruise, where that leaves a few hundredths of a µm (seen: 0.044 µm).
-                    assert!(d < 0.1, "scenario {} t = {t:.1} s: {d:.4} µm apart", sc.index);
+                    assert!(
+                        d < 0.1,
+                        "scenario {} t = {t:.1} s: {d:.4} µm apart",
+                        sc.index
+                    );
                 }
                 compared += 1;
             }
