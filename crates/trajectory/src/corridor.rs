@@ -100,7 +100,9 @@ pub fn grow_box(
     let cacheable = idx.shapes().is_empty();
     let mut cache: [Option<(f64, f64, f64)>; 4] = [None; 4];
     let mut memo = GrowthMemo::default();
-    let mut limit = |b: &SafeBox, si: usize, side: Side| -> f64 {
+    // The limit, from the cache when it holds one for this extent; otherwise computed when
+    // `compute` (else `None`).
+    let mut limit = |b: &SafeBox, si: usize, side: Side, compute: bool| -> Option<f64> {
         let perp = match side {
             Side::Right | Side::Left => (b.y_min, b.y_max),
             Side::Top | Side::Bottom => (b.x_min, b.x_max),
@@ -110,11 +112,14 @@ pub fn grow_box(
             && lo == perp.0
             && hi == perp.1
         {
-            return lim;
+            return Some(lim);
+        }
+        if !compute {
+            return None;
         }
         let lim = idx.side_limit_growing(b, side, c, &mut memo);
         cache[si] = Some((perp.0, perp.1, lim));
-        lim
+        Some(lim)
     };
     // On the grid a side's limit never loosens while the box grows (more lines across it,
     // each nearer), so the last one computed bounds it: a side whose bound already falls short
@@ -149,11 +154,19 @@ pub fn grow_box(
             // without computing the limit; one whose known limit falls short stays.
             let this = advances
                 && (!cacheable || beyond(known[si]))
-                && (idx.side_reaches(&b, side, c, target) || {
-                    let lim = limit(&b, si, side);
-                    known[si] = lim;
-                    beyond(lim)
-                });
+                && match limit(&b, si, side, false) {
+                    Some(lim) => {
+                        known[si] = lim;
+                        beyond(lim)
+                    }
+                    None => {
+                        idx.side_reaches(&b, side, c, target) || {
+                            let lim = limit(&b, si, side, true).expect("computed");
+                            known[si] = lim;
+                            beyond(lim)
+                        }
+                    }
+                };
             if this {
                 match side {
                     Side::Right => b.x_max = target,
@@ -180,7 +193,7 @@ pub fn grow_box(
     }
     // Finally push every side to its exact limit (each is within `eps` of it).
     for (si, &side) in sides.iter().enumerate() {
-        let lim = limit(&b, si, side);
+        let lim = limit(&b, si, side, true).expect("computed");
         match side {
             Side::Right => b.x_max = lim.min(cap.x_max.max(b.x_max)),
             Side::Top => b.y_max = lim.min(cap.y_max.max(b.y_max)),
