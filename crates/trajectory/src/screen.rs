@@ -73,7 +73,25 @@ pub fn screen(
                 (a[0] * a[0] + a[1] * a[1]).sqrt() / al - (1.0 - band.limit_rel),
             ]
         };
-        for (i, row) in f.iter_mut().enumerate() {
+        // The samples 8 at a time (the same values as `margins`, bit for bit: eval_lanes runs
+        // eval's Horner steps), the remainder one by one.
+        const L: usize = 8;
+        let full = (ns + 1) / L * L;
+        for c in (0..full).step_by(L) {
+            let d: [f64; L] = std::array::from_fn(|l| (c + l) as f64 / ns as f64 * t_len);
+            let [px, py, vx, vy, ax, ay] = ev.eval_lanes(&d);
+            for l in 0..L {
+                f[c + l] = [
+                    (b.x_min + bw[0]) - px[l],
+                    px[l] - (b.x_max - bw[0]),
+                    (b.y_min + bw[1]) - py[l],
+                    py[l] - (b.y_max - bw[1]),
+                    (vx[l] * vx[l] + vy[l] * vy[l]).sqrt() / vl - (1.0 - band.limit_rel),
+                    (ax[l] * ax[l] + ay[l] * ay[l]).sqrt() / al - (1.0 - band.limit_rel),
+                ];
+            }
+        }
+        for (i, row) in f.iter_mut().enumerate().skip(full) {
             *row = margins(i as f64 / ns as f64);
         }
         const BITS: [u8; 6] = [BOX_X_MIN, BOX_X_MAX, BOX_Y_MIN, BOX_Y_MAX, SPEED, ACCEL];

@@ -258,3 +258,37 @@ impl Trajectory {
         total
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    #[test]
+    fn eval_lanes_is_eval_bit_for_bit() {
+        // The scan and the verification rely on it: their batched samples must be the values
+        // the one-at-a-time evaluation gives.
+        let mut rng = Pcg64::seed_from_u64(5);
+        for deg in [1usize, 5, 7, 9] {
+            let seg = Segment {
+                t0: 3.0,
+                t1: 3.0 + rng.random_range(0.5..40.0),
+                coef_x: (0..=deg).map(|_| rng.random_range(-50.0..50.0)).collect(),
+                coef_y: (0..=deg).map(|_| rng.random_range(-50.0..50.0)).collect(),
+            };
+            let ev = SegmentEval::new(&seg);
+            for _ in 0..50 {
+                let d: [f64; 8] = std::array::from_fn(|_| rng.random_range(0.0..seg.duration()));
+                let lanes = ev.eval_lanes(&d);
+                for l in 0..8 {
+                    let (p, v, a) = ev.eval(d[l]);
+                    let one = [p[0], p[1], v[0], v[1], a[0], a[1]];
+                    for k in 0..6 {
+                        assert_eq!(lanes[k][l].to_bits(), one[k].to_bits(), "deg {deg} k {k}");
+                    }
+                }
+            }
+        }
+    }
+}
