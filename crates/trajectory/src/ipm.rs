@@ -742,22 +742,20 @@ impl<'a> BandedIpm<'a> {
         }
     }
 
-    /// NT scaling at (s, y), both strictly inside K.
-    fn scaling(&self, s: &[f64], y: &[f64]) -> Option<Scaling> {
+    /// The NT scaling at (s, y) into the buffers of `sc`; false when (s, y) is not strictly
+    /// inside K.
+    fn scaling_into(&self, s: &[f64], y: &[f64], sc: &mut Scaling) -> bool {
         let m = s.len();
-        let mut sc = Scaling {
-            w: vec![1.0; m],
-            soc_w: Vec::new(),
-            soc_winv: Vec::new(),
-            lambda: vec![0.0; m],
-            winv2: Vec::new(),
-        };
+        sc.w.resize(m, 1.0);
+        sc.lambda.resize(m, 0.0);
+        sc.soc_w.clear();
+        sc.soc_winv.clear();
         for &(c, o, _) in &self.cones {
             match c {
                 Cone::Nonneg(d) => {
                     for r in o..o + d {
                         if !(s[r] > 0.0 && y[r] > 0.0) {
-                            return None;
+                            return false;
                         }
                         sc.w[r] = (s[r] / y[r]).sqrt();
                         sc.lambda[r] = (s[r] * y[r]).sqrt();
@@ -768,7 +766,7 @@ impl<'a> BandedIpm<'a> {
                     let js = soc_det(sv);
                     let jy = soc_det(yv);
                     if !(js > 0.0 && jy > 0.0 && sv[0] > 0.0 && yv[0] > 0.0) {
-                        return None;
+                        return false;
                     }
                     let (ns, ny) = (js.sqrt(), jy.sqrt());
                     // Normalised s̄, ȳ; γ; w̄ = (s̄ + J ȳ)/(2γ).
@@ -793,7 +791,7 @@ impl<'a> BandedIpm<'a> {
             }
         }
         sc.finish(&self.cones);
-        Some(sc)
+        true
     }
 
     /// `out = W v` (or `W⁻¹ v` with `inv`).
@@ -1026,6 +1024,14 @@ impl<'a> BandedIpm<'a> {
             pdx: vec![0.0; n],
         };
         let (mut ws, mut wy) = (vec![0.0; m], vec![0.0; m]);
+        let mut sc = Scaling {
+            w: Vec::new(),
+            soc_w: Vec::new(),
+            soc_winv: Vec::new(),
+            lambda: Vec::new(),
+            winv2: Vec::new(),
+        };
+        let mut h = self.band_p();
         for it in 0..=st.max_iter {
             self.p_times(&x, &mut px);
             self.at_times(&y, &mut aty);
@@ -1079,11 +1085,12 @@ impl<'a> BandedIpm<'a> {
             let mu = gap / self.degree;
             let refine_below =
                 0.01 * st.tol_feas * (1.0 + qn.max(norm_inf(&px)).max(norm_inf(&aty)));
-            let Some(sc) = self.scaling(&s, &y) else {
+            if !self.scaling_into(&s, &y, &mut sc) {
                 return fail(x, s, y, it, obj, almost);
-            };
-            let mut h = self.band_p();
-            self.add_scaled_gram(&mut h, &sc);
+            }
+            let sc = &sc;
+            h.v.copy_from_slice(&self.p_band);
+            self.add_scaled_gram(&mut h, sc);
             if !h.cholesky() {
                 return fail(x, s, y, it, obj, almost);
             }
@@ -1583,7 +1590,11 @@ mod tests {
             let x = &cl.solution.x;
             let scale = 1.0 + norm_inf(x);
             // A stalled solve (AlmostSolved) is as accurate as the reduced tolerances promise.
-            let tol = if sol.status == IpmStatus::Solved { 1e-5 } else { 1e-3 };
+            let tol = if sol.status == IpmStatus::Solved {
+                1e-5
+            } else {
+                1e-3
+            };
             for j in 0..n {
                 assert!(
                     (sol.x[j] - x[j]).abs() < tol * scale,
