@@ -1098,7 +1098,7 @@ impl<'a> BandedIpm<'a> {
             self.jordan_square_neg(&sc.lambda, &mut dc);
             self.newton(
                 &h,
-                &sc,
+                sc,
                 &rx,
                 &rp,
                 &dc,
@@ -1114,8 +1114,8 @@ impl<'a> BandedIpm<'a> {
                 .min(1.0);
             let sigma = (1.0 - alpha_a).powi(3);
             // Combined direction: dc = −λ∘λ − (W⁻¹Δs_a)∘(WΔy_a) + σμe.
-            self.apply_w(&sc, &dsa, true, &mut ws);
-            self.apply_w(&sc, &dya, false, &mut wy);
+            self.apply_w(sc, &dsa, true, &mut ws);
+            self.apply_w(sc, &dya, false, &mut wy);
             for &(c, o, _) in &self.cones {
                 let d = c.dim();
                 match c {
@@ -1137,7 +1137,7 @@ impl<'a> BandedIpm<'a> {
             }
             self.newton(
                 &h,
-                &sc,
+                sc,
                 &rx,
                 &rp,
                 &dc,
