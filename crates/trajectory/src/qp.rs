@@ -1,4 +1,8 @@
-//! The minimum-jerk QP (eqs. 5–8) assembled in closed form and solved with Clarabel.
+//! The minimum-jerk QP (eqs. 5–8) assembled in closed form and solved as a cone programme:
+//! by default with the banded interior-point method of [`crate::ipm`], which exploits the
+//! chain structure below (and hands any problem it reaches no verdict on to Clarabel), or with
+//! Clarabel alone ([`QpSolver::Clarabel`]). Both take the same sparse data (P upper-triangular
+//! CSC, A, b, cones), so either can check the other.
 //!
 //! # Parameterisation
 //! Each segment k of duration T_k is a polynomial in τ = (t − t_k)/T_k of degree N, written as
@@ -6,7 +10,9 @@
 //! quintic Hermite basis on the end states plus `N − 5` bubbles `τ³(1−τ)³τᵐ`
 //! ([`crate::poly::local_to_monomial`]). The decision variables are the interior joints'
 //! position, velocity and acceleration per axis (shared by the two segments that meet there)
-//! and the bubbles. Continuity of position, velocity and acceleration (N_φ = 3) and the
+//! and the bubbles, ordered along the path (per segment its bubbles, then the joint it ends
+//! at), so that every segment's variables are contiguous and the Newton matrix is banded.
+//! Continuity of position, velocity and acceleration (N_φ = 3) and the
 //! boundary states therefore hold *by construction*: they are the equality constraints
 //! `A_eq p = b_eq` of eq. 6 eliminated exactly, which leaves a smaller, better-conditioned
 //! QP with inequalities only. Start and goal states are constants (rest-to-rest, or a
@@ -30,14 +36,20 @@
 //!   conservative, the planner flags a segment only once its box check failed.)
 //!
 //! At constraint points τ of each segment:
-//! - speed: by default the exact disc |v(τ)| ≤ v_max as a second-order cone (Clarabel is a
-//!   conic solver: a quadratic objective with linear and second-order-cone constraints); or,
+//! - speed: by default the exact disc |v(τ)| ≤ v_max as a second-order cone (both solvers are
+//!   conic: a quadratic objective with linear and second-order-cone constraints); or,
 //!   with `polygon_sides = n > 0`, the regular n-gon inscribed in the disc,
 //!   `u_i·v(τ) ≤ v_max·cos(π/n)` (loses up to 1 − cos(π/n) of the limit);
 //! - acceleration: the same for |a(τ)| ≤ a_max.
 //!
-//! Between constraint points the limits are not assumed: [`crate::verify`] samples densely and
+//! Between constraint points the limits are not assumed: [`crate::verify::verify`] samples densely and
 //! the planner adds points where a check fails.
+//!
+//! # Rounds
+//! The layout and the objective depend on the durations only: [`QpModel`] holds them and is
+//! reused by every lazy round on the same durations ([`solve_with`]); each row carries a
+//! [`RowKey`], so that a round can start the banded solver from the previous round's iterate
+//! ([`QpWarmStart`]).
 
 use crate::ipm::{BandedIpm, Cone, IpmSettings, IpmStart, IpmStatus};
 use crate::poly::{basis_row, congruence, gram, local_len, local_to_monomial, row_times};

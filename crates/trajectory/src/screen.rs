@@ -9,7 +9,7 @@
 //! that comes within a "near" band of the bound (refined by parabolic interpolation between
 //! samples). Peaks inside the band but not past the bound anticipate where the next solution
 //! would cross. The scan only proposes points: acceptance is always the dense
-//! [`crate::verify`] pass, which adds points itself where it still finds a violation.
+//! [`crate::verify::verify`] pass, which adds points itself where it still finds a violation.
 
 use crate::qp::{ACCEL, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, SPEED};
 use crate::safe_box::SafeBox;
