@@ -1655,92 +1655,30 @@ mod tests {
         let p = upper(2, &[vec![1.0, 0.0], vec![0.0, 1.0]]);
         let a = sparse(1, 2, &[vec![1.0, 1.0]]);
         let ok = IpmSettings::default();
-        let e = |r: Result<BandedIpm, IpmError>| r.err().unwrap().to_string();
-        assert!(
-            e(BandedIpm::new(
-                &p,
-                &[0.0],
-                &a,
-                &[1.0],
-                &[Cone::Nonneg(1)],
-                ok
-            ))
-            .contains("P is 2×2")
-        );
-        assert!(
-            e(BandedIpm::new(
-                &p,
-                &[0.0, 0.0],
-                &a,
-                &[1.0],
-                &[Cone::Nonneg(2)],
-                ok
-            ))
-            .contains("cover 2 rows")
-        );
-        assert!(
-            e(BandedIpm::new(
-                &p,
-                &[f64::NAN, 0.0],
-                &a,
-                &[1.0],
-                &[Cone::Nonneg(1)],
-                ok
-            ))
-            .contains("not finite")
-        );
-        assert!(
-            e(BandedIpm::new(
-                &p,
-                &[0.0, 0.0],
-                &a,
-                &[1.0],
-                &[Cone::Soc(1)],
-                ok
-            ))
-            .contains("dimension 1")
-        );
+        // The error message of a refused problem (b = [1], A as above).
+        let refused = |p: &CscMatrix<f64>, q: &[f64], cones: &[Cone], st: IpmSettings| {
+            BandedIpm::new(p, q, &a, &[1.0], cones, st)
+                .err()
+                .unwrap()
+                .to_string()
+        };
+        let q0 = [0.0, 0.0];
+        let nn1 = [Cone::Nonneg(1)];
+        assert!(refused(&p, &[0.0], &nn1, ok).contains("P is 2×2"));
+        assert!(refused(&p, &q0, &[Cone::Nonneg(2)], ok).contains("cover 2 rows"));
+        assert!(refused(&p, &[f64::NAN, 0.0], &nn1, ok).contains("not finite"));
+        assert!(refused(&p, &q0, &[Cone::Soc(1)], ok).contains("dimension 1"));
         let lower = csc_from_triplets(2, 2, &[1], &[0], &[1.0]);
-        assert!(
-            e(BandedIpm::new(
-                &lower,
-                &[0.0, 0.0],
-                &a,
-                &[1.0],
-                &[Cone::Nonneg(1)],
-                ok
-            ))
-            .contains("below the diagonal")
-        );
+        assert!(refused(&lower, &q0, &nn1, ok).contains("below the diagonal"));
         let bad = IpmSettings {
             max_step_fraction: 1.0,
             ..ok
         };
-        assert!(
-            e(BandedIpm::new(
-                &p,
-                &[0.0, 0.0],
-                &a,
-                &[1.0],
-                &[Cone::Nonneg(1)],
-                bad
-            ))
-            .contains("max_step_fraction")
-        );
+        assert!(refused(&p, &q0, &nn1, bad).contains("max_step_fraction"));
         let bad = IpmSettings {
             tol_feas: -1.0,
             ..ok
         };
-        assert!(
-            e(BandedIpm::new(
-                &p,
-                &[0.0, 0.0],
-                &a,
-                &[1.0],
-                &[Cone::Nonneg(1)],
-                bad
-            ))
-            .contains("tol_feas")
-        );
+        assert!(refused(&p, &q0, &nn1, bad).contains("tol_feas"));
     }
 }
