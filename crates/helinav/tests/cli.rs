@@ -88,6 +88,47 @@ fn plan_on_the_bundled_map_gives_a_verified_trajectory() {
         assert!((0.0..=1760.0).contains(&s[1]) && (0.0..=1320.0).contains(&s[2]));
     }
     assert!(out.join("plan.png").is_file() && out.join("plan.svg").is_file());
+    // Clarabel alone (`--qp-solver clarabel`) plans the same durations and nearly the same
+    // curve: the lazy rounds may pick other constraint points for the two solvers (seen:
+    // 3.0 µm apart at most along a 2668 µm trajectory, both verified); an unknown solver is
+    // refused by name.
+    let args = |solver: &str| {
+        vec![
+            "plan",
+            "--map",
+            "maps/dish.map",
+            "--cell-um",
+            "10",
+            "--start",
+            "150,150",
+            "--goal",
+            "1600,1150",
+            "--json",
+            "--qp-solver",
+            solver,
+        ]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>()
+    };
+    let run = |solver: &str| {
+        let a = args(solver);
+        helinav(&a.iter().map(String::as_str).collect::<Vec<_>>())
+    };
+    let c = run("clarabel");
+    assert_eq!(code(&c), 0, "{}", stderr(&c));
+    let vc = json(&c);
+    let sc = vc["samples"].as_array().unwrap();
+    assert_eq!(sc.len(), samples.len());
+    for (a, b) in samples.iter().zip(sc) {
+        let f = |s: &serde_json::Value, k: usize| s[k].as_f64().unwrap();
+        assert_eq!(f(a, 0), f(b, 0), "sample times");
+        let d = (f(a, 1) - f(b, 1)).hypot(f(a, 2) - f(b, 2));
+        assert!(d < 5.0, "t = {}: banded and clarabel {d} µm apart", f(a, 0));
+    }
+    let bad = run("osqp");
+    assert_eq!(code(&bad), 2);
+    assert!(stderr(&bad).contains("--qp-solver"), "{}", stderr(&bad));
 }
 
 #[test]

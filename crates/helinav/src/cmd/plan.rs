@@ -49,6 +49,10 @@ pub struct Args {
     /// Corridor boxes: `maximal` (grown until blocked, default) or `paper` (eq. 4).
     #[arg(long, default_value = "maximal")]
     pub corridor: String,
+    /// QP solver: `banded` (helinav's banded interior-point method, default; Clarabel takes
+    /// over any QP it reaches no verdict on) or `clarabel` (Clarabel alone).
+    #[arg(long, default_value = "banded")]
+    pub qp_solver: String,
     /// Weight λ of eq. 8's guidance term, s⁻⁶ (0 = pure minimum jerk, eq. 7).
     #[arg(long, allow_hyphen_values = true)]
     pub lambda: Option<f64>,
@@ -364,7 +368,7 @@ pub fn output(inflated: &OccupancyGrid, path: &GridPath, req: &PlanRequest) -> P
 
 /// Stage 7: corridors and the minimum-jerk trajectory along the waypoints (helinav-trajectory),
 /// verified collision-free against the true (un-inflated) map. Exit 2 when the inputs are
-/// unusable (start/goal too close to an obstacle, bad `--lambda`/`--corridor`/`--sample-dt`),
+/// unusable (start/goal too close to an obstacle, bad `--lambda`/`--corridor`/`--qp-solver`/`--sample-dt`),
 /// exit 1 when no verified trajectory exists.
 pub fn trajectory(
     grid: &OccupancyGrid,
@@ -373,7 +377,7 @@ pub fn trajectory(
     args: &Args,
 ) -> Result<helinav_trajectory::PlannedTrajectory, CliError> {
     use helinav_trajectory::{
-        CorridorMode, TrajectoryError, TrajectoryPlanner, TrajectorySettings,
+        CorridorMode, QpSolver, TrajectoryError, TrajectoryPlanner, TrajectorySettings,
     };
     if !(args.sample_dt.is_finite() && args.sample_dt > 0.0) {
         return Err(CliError::bad(format!(
@@ -392,6 +396,15 @@ pub fn trajectory(
         other => {
             return Err(CliError::bad(format!(
                 "--corridor: expected `maximal` or `paper`, got `{other}`"
+            )));
+        }
+    };
+    settings.qp_solver = match args.qp_solver.as_str() {
+        "banded" => QpSolver::Banded,
+        "clarabel" => QpSolver::Clarabel,
+        other => {
+            return Err(CliError::bad(format!(
+                "--qp-solver: expected `banded` or `clarabel`, got `{other}`"
             )));
         }
     };
