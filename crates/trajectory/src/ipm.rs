@@ -1681,4 +1681,48 @@ mod tests {
         };
         assert!(refused(&p, &q0, &nn1, bad).contains("tol_feas"));
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Whatever the random banded problem, a `Solved` answer satisfies the KKT conditions
+        /// it claims (independent of any other solver): s = b − A x in K, y in K, the dual
+        /// residual P x + q + Aᵀy and the gap sᵀy within the tolerances.
+        #[test]
+        fn solved_answers_satisfy_kkt(seed in 0u64..1_000_000, n in 6usize..40) {
+            let mut rng = Pcg64::seed_from_u64(seed);
+            let (p, q, a, b, cones) = random_problem(&mut rng, n);
+            let st = IpmSettings::default();
+            let ipm = BandedIpm::new(&p, &q, &a, &b, &cones, st).unwrap();
+            let sol = ipm.solve();
+            proptest::prop_assume!(sol.status == IpmStatus::Solved);
+            let m = b.len();
+            let mut ax = vec![0.0; m];
+            ipm.a_times(&sol.x, &mut ax);
+            let mut px = vec![0.0; n];
+            ipm.p_times(&sol.x, &mut px);
+            let mut aty = vec![0.0; n];
+            ipm.at_times(&sol.y, &mut aty);
+            let s: Vec<f64> = b.iter().zip(&ax).map(|(b, a)| b - a).collect();
+            for &(c, o, _) in &ipm.cones {
+                match c {
+                    Cone::Nonneg(d) => {
+                        for r in o..o + d {
+                            proptest::prop_assert!(s[r] >= -1e-7 && sol.y[r] >= 0.0);
+                        }
+                    }
+                    Cone::Soc(d) => {
+                        for v in [&s[o..o + d], &sol.y[o..o + d]] {
+                            let nu = v[1..].iter().map(|x| x * x).sum::<f64>().sqrt();
+                            proptest::prop_assert!(v[0] >= nu - 1e-7);
+                        }
+                    }
+                }
+            }
+            let scale = 1.0 + norm_inf(&q).max(norm_inf(&px)).max(norm_inf(&aty));
+            let rd: f64 = (0..n).map(|j| (px[j] + q[j] + aty[j]).abs()).fold(0.0, f64::max);
+            proptest::prop_assert!(rd <= 1e-8 * scale, "dual residual {}", rd);
+            let gap = dot(&s, &sol.y);
+            proptest::prop_assert!(gap <= 1e-6 * (1.0 + sol.objective.abs()), "gap {}", gap);
+        }
+    }
 }
