@@ -13,8 +13,8 @@
 //! two joints' worth of variables (15 at degree 7). Each iteration forms H directly in band
 //! storage and factors it by a banded Cholesky, O(n·w²) work (n = variables, w = half-width),
 //! instead of a general sparse LDLᵀ of the (n + m)-dimensional KKT matrix with its symbolic
-//! machinery. On the benchmark QP (564 variables, 452 rows, 81 cones) one iteration costs
-//! about a tenth of Clarabel's.
+//! machinery. On the benchmark QP (564 variables, 448–676 rows) one iteration costs
+//! 0.12–0.18 ms, setup included, against Clarabel's 0.35–0.7 ms.
 //!
 //! # Method
 //! Mehrotra's predictor–corrector with Nesterov–Todd scaling, as in CVXOPT's `coneqp`
@@ -28,10 +28,12 @@
 //! - one step length for s and y (the objective couples them), 0.99 of the boundary.
 //!
 //! Termination uses Clarabel's tests (relative primal and dual residuals ≤ `tol_feas`, gap
-//! ≤ `tol_gap_abs` or ≤ `tol_gap_rel`·|objective|). There is no infeasibility certificate:
-//! a problem that has not converged within `max_iter` iterations, or whose Newton matrix loses
-//! definiteness, ends [`IpmStatus::NotConverged`], and the caller hands the same data to
-//! Clarabel, whose homogeneous embedding decides feasibility (see [`crate::qp::solve`]).
+//! ≤ `tol_gap_abs` or ≤ `tol_gap_rel`·|objective|). Diverging duals along a Farkas direction
+//! end [`IpmStatus::Infeasible`] (a checked certificate). A problem that has not converged
+//! within `max_iter` iterations, whose Newton matrix loses definiteness or whose step
+//! vanishes ends [`IpmStatus::AlmostSolved`] when its iterate meets Clarabel's reduced
+//! tolerances, else [`IpmStatus::NotConverged`], and the caller hands the same data to
+//! Clarabel (see [`crate::qp::solve`]).
 
 use clarabel::algebra::CscMatrix;
 
@@ -171,6 +173,13 @@ struct Band {
     inv_diag: Vec<f64>,
 }
 
+/// Where entry (i, j) of a symmetric matrix (|i − j| ≤ w) lives in lower band storage of
+/// half-width w: row max(i, j), column min(i, j).
+fn band_index(w: usize, i: usize, j: usize) -> usize {
+    let (i, j) = if i >= j { (i, j) } else { (j, i) };
+    i * (w + 1) + w + j - i
+}
+
 /// Dot product with four accumulators (lets the compiler vectorise it).
 #[inline]
 fn dot4(a: &[f64], b: &[f64]) -> f64 {
@@ -202,15 +211,8 @@ impl Band {
         }
     }
     #[cfg(test)]
-    fn at(&self, i: usize, j: usize) -> usize {
-        // j ≤ i, i − j ≤ w
-        i * (self.w + 1) + self.w + j - i
-    }
-    #[cfg(test)]
     fn add(&mut self, i: usize, j: usize, x: f64) {
-        let (i, j) = if i >= j { (i, j) } else { (j, i) };
-        let k = self.at(i, j);
-        self.v[k] += x;
+        self.v[band_index(self.w, i, j)] += x;
     }
 
     /// In-place Cholesky `H = L Lᵀ` (row-oriented: each entry one contiguous dot product of
@@ -460,27 +462,27 @@ impl<'a> BandedIpm<'a> {
                 next[r] += 1;
             }
         }
-        // The span of each cone's rows (an SOC couples all its rows).
-        for &(c, o, _) in &cs {
-            let rows: Vec<(usize, usize)> = match c {
-                Cone::Nonneg(d) => (o..o + d).map(|r| (r, r + 1)).collect(),
-                Cone::Soc(d) => vec![(o, o + d)],
-            };
-            for (r0, r1) in rows {
-                let cols = a_ci[a_rp[r0]..a_rp[r1]].iter();
-                if let (Some(&lo), Some(&hi)) = (cols.clone().min(), cols.max()) {
-                    w = w.max(hi - lo);
-                    for &c in &a_ci[a_rp[r0]..a_rp[r1]] {
-                        first[c] = first[c].min(lo);
-                    }
+        // The rows that W⁻² couples: each ℝ₊ row alone (weight index r), each SOC's rows
+        // together (weights m + its d×d block): (first row, row count, first weight index).
+        let blocks: Vec<(usize, usize, usize)> = cs
+            .iter()
+            .flat_map(|&(c, o, blk)| match c {
+                Cone::Nonneg(d) => (o..o + d).map(|r| (r, 1, r)).collect::<Vec<_>>(),
+                Cone::Soc(d) => vec![(o, d, m + blk)],
+            })
+            .collect();
+        // The span of each block's columns widens the band and the envelope.
+        for &(r0, d, _) in &blocks {
+            let cols = &a_ci[a_rp[r0]..a_rp[r0 + d]];
+            if let (Some(&lo), Some(&hi)) = (cols.iter().min(), cols.iter().max()) {
+                w = w.max(hi - lo);
+                for &c in cols {
+                    first[c] = first[c].min(lo);
                 }
             }
         }
         let ld = w + 1;
-        let bidx = |i: usize, j: usize| -> u32 {
-            let (i, j) = if i >= j { (i, j) } else { (j, i) };
-            (i * ld + w + j - i) as u32
-        };
+        let bidx = |i: usize, j: usize| band_index(w, i, j) as u32;
         // P, both triangles, by rows.
         let mut p_rp = vec![0usize; n + 1];
         for j in 0..n {
@@ -518,42 +520,21 @@ impl<'a> BandedIpm<'a> {
             }
         }
         let mut gram = Vec::new();
-        let mut wsoc = m;
-        for &(c, o, _) in &cs {
-            match c {
-                Cone::Nonneg(d) => {
-                    for r in o..o + d {
-                        for ka in a_rp[r]..a_rp[r + 1] {
-                            for kb in a_rp[r]..a_rp[r + 1] {
-                                if a_ci[kb] <= a_ci[ka] {
-                                    gram.push((
-                                        bidx(a_ci[ka], a_ci[kb]),
-                                        r as u32,
-                                        a_v[ka] * a_v[kb],
-                                    ));
-                                }
+        for &(r0, d, w0) in &blocks {
+            for ri in 0..d {
+                for rj in 0..d {
+                    let (ra, rb) = (r0 + ri, r0 + rj);
+                    for ka in a_rp[ra]..a_rp[ra + 1] {
+                        for kb in a_rp[rb]..a_rp[rb + 1] {
+                            if a_ci[kb] <= a_ci[ka] {
+                                gram.push((
+                                    bidx(a_ci[ka], a_ci[kb]),
+                                    (w0 + ri * d + rj) as u32,
+                                    a_v[ka] * a_v[kb],
+                                ));
                             }
                         }
                     }
-                }
-                Cone::Soc(d) => {
-                    for ri in 0..d {
-                        for rj in 0..d {
-                            let (ra, rb) = (o + ri, o + rj);
-                            for ka in a_rp[ra]..a_rp[ra + 1] {
-                                for kb in a_rp[rb]..a_rp[rb + 1] {
-                                    if a_ci[kb] <= a_ci[ka] {
-                                        gram.push((
-                                            bidx(a_ci[ka], a_ci[kb]),
-                                            (wsoc + ri * d + rj) as u32,
-                                            a_v[ka] * a_v[kb],
-                                        ));
-                                    }
-                                }
-                            }
-                        }
-                    }
-                    wsoc += d * d;
                 }
             }
         }
@@ -655,7 +636,7 @@ impl<'a> BandedIpm<'a> {
                         }
                         let nu = s[o + 1..o + d].iter().map(|v| v * v).sum::<f64>().sqrt();
                         s[o] = s[o].max(nu + floor);
-                        self.jordan_inverse_one(&s[o..o + d], &mut y[o..o + d]);
+                        soc_inverse(&s[o..o + d], &mut y[o..o + d]);
                         y[o..o + d].iter_mut().for_each(|v| *v *= mu);
                     }
                 }
@@ -882,6 +863,8 @@ impl<'a> BandedIpm<'a> {
         // solution W⁻² spans many decades, H is ill-conditioned, and the error of the reduced
         // solve, amplified by W⁻² in Δy, would otherwise grow the dual residual (seen: 7e-11
         // → 3e-8 over the last iterations of a random test problem).
+        // Far from dual feasibility the solve's error is negligible beside r_x itself.
+        let refine = norm_inf(rx) <= 1e4 * refine_below;
         for pass in 0..=2 {
             // Δs = −r_p − A Δx; Δy = W⁻²(AΔx + r_p) + W⁻¹u = −W⁻² Δs + W⁻¹ u.
             self.a_times(dx, ds);
@@ -892,8 +875,7 @@ impl<'a> BandedIpm<'a> {
             for r in 0..m {
                 dy[r] = wk.winv_u[r] - dy[r];
             }
-            // Far from dual feasibility the solve's error is negligible beside r_x itself.
-            if pass == 2 || norm_inf(rx) > 1e4 * refine_below {
+            if pass == 2 || !refine {
                 break;
             }
             self.p_times(dx, &mut wk.pdx);
@@ -969,8 +951,8 @@ impl<'a> BandedIpm<'a> {
             warmed = self.warm_pairs(w, &x, &mut s, &mut y);
         }
         if !warmed {
-            // Initial point (CVXOPT): (P + AᵀA) x = −q + Aᵀb, s = b − A x, y = −s, both shifted
-            // into the interior.
+            // Initial point: x from (P + AᵀA) x = −q + Aᵀb (CVXOPT's), s = b − A x shifted
+            // into the interior, y centred on s (below).
             let mut unit = Scaling {
                 w: vec![1.0; m],
                 soc_w: self.identity_blocks(),
@@ -1044,18 +1026,18 @@ impl<'a> BandedIpm<'a> {
             }
             let gap = dot(&s, &y);
             let obj = objective(&x, &px);
-            let feas_p =
-                norm_inf(&rp) <= st.tol_feas * (1.0 + bn.max(norm_inf(&ax)).max(norm_inf(&s)));
-            let feas_d =
-                norm_inf(&rx) <= st.tol_feas * (1.0 + qn.max(norm_inf(&px)).max(norm_inf(&aty)));
+            // Residual norms and the scales they are measured against.
+            let (pn, pscale) = (norm_inf(&rp), 1.0 + bn.max(norm_inf(&ax)).max(norm_inf(&s)));
+            let (dn, dscale) = (
+                norm_inf(&rx),
+                1.0 + qn.max(norm_inf(&px)).max(norm_inf(&aty)),
+            );
+            let feas_p = pn <= st.tol_feas * pscale;
+            let feas_d = dn <= st.tol_feas * dscale;
             let gap_ok = gap <= st.tol_gap_abs || gap <= st.tol_gap_rel * obj.abs();
             // Clarabel's reduced tolerances, for an iterate where the method stalls.
-            let (pres, dres) = (
-                norm_inf(&rp) / (1.0 + bn.max(norm_inf(&ax)).max(norm_inf(&s))),
-                norm_inf(&rx) / (1.0 + qn.max(norm_inf(&px)).max(norm_inf(&aty))),
-            );
-            let almost = pres <= REDUCED_TOL_FEAS
-                && dres <= REDUCED_TOL_FEAS
+            let almost = pn / pscale <= REDUCED_TOL_FEAS
+                && dn / dscale <= REDUCED_TOL_FEAS
                 && (gap <= REDUCED_TOL_GAP || gap <= REDUCED_TOL_GAP * obj.abs());
             if feas_p && feas_d && gap_ok {
                 return IpmSolution {
@@ -1083,8 +1065,7 @@ impl<'a> BandedIpm<'a> {
                 return fail(x, s, y, it, obj, almost);
             }
             let mu = gap / self.degree;
-            let refine_below =
-                0.01 * st.tol_feas * (1.0 + qn.max(norm_inf(&px)).max(norm_inf(&aty)));
+            let refine_below = 0.01 * st.tol_feas * dscale;
             if !self.scaling_into(&s, &y, &mut sc) {
                 return fail(x, s, y, it, obj, almost);
             }
@@ -1177,15 +1158,6 @@ impl<'a> BandedIpm<'a> {
         v
     }
 
-    /// `out = v⁻¹` of one SOC block: `J v / det v`.
-    fn jordan_inverse_one(&self, v: &[f64], out: &mut [f64]) {
-        let det = soc_det(v);
-        out[0] = v[0] / det;
-        for i in 1..v.len() {
-            out[i] = -v[i] / det;
-        }
-    }
-
     /// `out = v⁻¹` per cone (`1/v` on ℝ₊, `J v / det v` on a SOC).
     fn jordan_inverse(&self, v: &[f64], out: &mut [f64]) {
         for &(c, o, _) in &self.cones {
@@ -1195,13 +1167,7 @@ impl<'a> BandedIpm<'a> {
                         out[r] = 1.0 / v[r];
                     }
                 }
-                Cone::Soc(d) => {
-                    let det = soc_det(&v[o..o + d]);
-                    out[o] = v[o] / det;
-                    for i in 1..d {
-                        out[o + i] = -v[o + i] / det;
-                    }
-                }
+                Cone::Soc(d) => soc_inverse(&v[o..o + d], &mut out[o..o + d]),
             }
         }
     }
@@ -1252,6 +1218,15 @@ impl<'a> BandedIpm<'a> {
                 Cone::Soc(_) => v[o] += shift,
             }
         }
+    }
+}
+
+/// `out = v⁻¹` of one SOC block in its Jordan algebra: `J v / det v`.
+fn soc_inverse(v: &[f64], out: &mut [f64]) {
+    let det = soc_det(v);
+    out[0] = v[0] / det;
+    for i in 1..v.len() {
+        out[i] = -v[i] / det;
     }
 }
 
