@@ -143,7 +143,7 @@ fn main() {
         let all = t0.elapsed().as_secs_f64() * 1e3;
         let r = &p.report;
         eprintln!(
-            "scenario {index}: {} segments, {:.1} s; {all:.2} ms = JPS {jps:.2} + corridors {:.2} + assembly {:.2} + Clarabel {:.2} + verify {:.2}; solves {} rows {} vars {}",
+            "scenario {index}: {} segments, {:.1} s; {all:.2} ms = JPS {jps:.2} + corridors {:.2} + assembly {:.2} + solver {:.2} + verify {:.2}; solves {} rows {} vars {}",
             p.boxes.len(),
             p.duration(),
             r.corridor_s * 1e3,

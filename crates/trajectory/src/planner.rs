@@ -36,6 +36,22 @@ fn bracket(pts: &[(f64, u8)], tau: f64) -> [f64; 3] {
     [tau, 0.5 * (below + tau), 0.5 * (tau + above)]
 }
 
+/// Constrains a violated `tau` with kind bits `bit`: at `tau` and, with `bracketed`, at the
+/// midpoints to its neighbouring constraint points (the peak between points moves when one
+/// point is added; bracketing it converges in fewer solves). True when something changed.
+fn add_violated(pts: &mut Vec<(f64, u8)>, tau: f64, bit: u8, bracketed: bool) -> bool {
+    let taus = if bracketed {
+        bracket(pts, tau).to_vec()
+    } else {
+        vec![tau]
+    };
+    let mut added = false;
+    for t in taus {
+        added |= add_point(pts, t, bit, 1e-9);
+    }
+    added
+}
+
 /// Adds kind bits `bit` at `tau`, unless a point within `dedup` already carries them all; an
 /// existing point within 1e-9 gets the bits added. True when something changed.
 fn add_point(pts: &mut Vec<(f64, u8)>, tau: f64, bit: u8, dedup: f64) -> bool {
@@ -75,15 +91,15 @@ pub struct PlanReport {
     pub variables: usize,
     /// Inequality rows of the last QP.
     pub constraints: usize,
-    /// Clarabel iterations of the last QP.
+    /// Solver iterations of the last QP.
     pub iterations: u32,
-    /// Every solve in order: (inequality rows, Clarabel iterations, time in Clarabel s).
+    /// Every solve in order: (inequality rows, solver iterations, time in the solver s).
     pub solve_log: Vec<(usize, u32, f64)>,
     /// Time spent building corridors, s.
     pub corridor_s: f64,
-    /// Time spent inside Clarabel (all solves), s.
+    /// Time spent inside the QP solver (all solves), s.
     pub solver_s: f64,
-    /// Time spent assembling QPs outside Clarabel (all solves), s.
+    /// Time spent assembling QPs outside the solver (all solves), s.
     pub assembly_s: f64,
     /// Time spent verifying (all passes), s.
     pub verify_s: f64,
@@ -368,7 +384,7 @@ impl TrajectoryPlanner {
                 let tv = Instant::now();
                 if lazy && round < s.max_refinements {
                     // Lazy constraints: a coarse scan proposes points where the solution comes
-                    // near or past a bound; re-solve until it proposes nothing new.
+                    // near or past a bound; re-solve while it finds a bound violated.
                     let cands = screen(
                         &sol.trajectory,
                         &corridor.boxes,
@@ -388,14 +404,7 @@ impl TrajectoryPlanner {
                     for c in &cands {
                         let pts = &mut points[c.segment];
                         if c.violated {
-                            let taus = if s.refine_bracket {
-                                bracket(pts, c.tau).to_vec()
-                            } else {
-                                vec![c.tau]
-                            };
-                            for tau in taus {
-                                added_violated |= add_point(pts, tau, c.bit, 1e-9);
-                            }
+                            added_violated |= add_violated(pts, c.tau, c.bit, s.refine_bracket);
                         } else {
                             add_point(pts, c.tau, c.bit, s.screen_dedup_tau);
                         }
@@ -403,7 +412,7 @@ impl TrajectoryPlanner {
                     rep.verify_s += tv.elapsed().as_secs_f64();
                     if added_violated {
                         rep.refinements += 1;
-                        tight = !banded;
+                        tight = !(lazy && banded);
                         continue;
                     }
                     if !tight {
@@ -500,18 +509,7 @@ impl TrajectoryPlanner {
                         hull[v.segment] = true;
                         added = true;
                     }
-                    let pts = &mut points[v.segment];
-                    // The violated τ and the midpoints to its neighbouring constraint points
-                    // (the peak between points moves when one point is added; bracketing it
-                    // converges in fewer solves).
-                    let taus = if s.refine_bracket {
-                        bracket(pts, v.tau).to_vec()
-                    } else {
-                        vec![v.tau]
-                    };
-                    for tau in taus {
-                        added |= add_point(pts, tau, bit, 1e-9);
-                    }
+                    added |= add_violated(&mut points[v.segment], v.tau, bit, s.refine_bracket);
                 }
                 if !added {
                     break;

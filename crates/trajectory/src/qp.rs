@@ -114,7 +114,8 @@ pub struct QpInput<'a> {
     /// Speed and acceleration rows are tightened by this fraction of the limit (same purpose).
     /// The planner passes `qp_limit_margin_rel` (default 1e-4).
     pub limit_margin_rel: f64,
-    /// Relative and absolute optimality-gap tolerance given to Clarabel (its default 1e-8).
+    /// Relative and absolute optimality-gap tolerance given to the solver (Clarabel's default
+    /// is 1e-8).
     pub tol_gap: f64,
     /// Clarabel's iterative refinement of each KKT solve (its default on). Off, every
     /// interior-point iteration is ~30 % cheaper here; the termination tests (gap, primal and

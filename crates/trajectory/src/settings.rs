@@ -140,7 +140,7 @@ pub struct TrajectorySettings {
     /// Fraction by which speed and acceleration rows are tightened. Default 1e-4 (3e-3 saved
     /// no solve on the benchmark but made a few den520d plans need a time lengthening).
     pub qp_limit_margin_rel: f64,
-    /// Clarabel's relative and absolute optimality-gap tolerance. Default 1e-10 (Clarabel's
+    /// The QP solver's relative and absolute optimality-gap tolerance. Default 1e-10 (Clarabel's
     /// 1e-8 leaves λ's small share of the objective unresolved: the λ test needs 1e-10).
     pub qp_tol_gap: f64,
     /// Clarabel's iterative refinement of the KKT solves. Default true. Off, the solver time
