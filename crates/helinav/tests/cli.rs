@@ -49,20 +49,22 @@ fn tmp(name: &str) -> PathBuf {
 #[test]
 fn plan_on_the_bundled_map_gives_a_verified_trajectory() {
     let out = tmp("plan");
-    let o = helinav(&[
-        "plan",
-        "--map",
-        "maps/dish.map",
-        "--cell-um",
-        "10",
-        "--start",
-        "150,150",
-        "--goal",
-        "1600,1150",
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
+    // `plan` on dish.map from (150, 150) to (1600, 1150), then `extra`.
+    let plan = |extra: &[&str]| {
+        let base = [
+            "plan",
+            "--map",
+            "maps/dish.map",
+            "--cell-um",
+            "10",
+            "--start",
+            "150,150",
+            "--goal",
+            "1600,1150",
+        ];
+        helinav(&[&base[..], extra].concat())
+    };
+    let o = plan(&["--out", out.to_str().unwrap(), "--json"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let v = json(&o);
     let wp = v["waypoints"].as_array().unwrap();
@@ -92,29 +94,7 @@ fn plan_on_the_bundled_map_gives_a_verified_trajectory() {
     // curve: the lazy rounds may pick other constraint points for the two solvers (seen:
     // 3.0 µm apart at most along a 2668 µm trajectory, both verified); an unknown solver is
     // refused by name.
-    let args = |solver: &str| {
-        vec![
-            "plan",
-            "--map",
-            "maps/dish.map",
-            "--cell-um",
-            "10",
-            "--start",
-            "150,150",
-            "--goal",
-            "1600,1150",
-            "--json",
-            "--qp-solver",
-            solver,
-        ]
-        .into_iter()
-        .map(String::from)
-        .collect::<Vec<_>>()
-    };
-    let run = |solver: &str| {
-        let a = args(solver);
-        helinav(&a.iter().map(String::as_str).collect::<Vec<_>>())
-    };
+    let run = |solver: &str| plan(&["--json", "--qp-solver", solver]);
     let c = run("clarabel");
     assert_eq!(code(&c), 0, "{}", stderr(&c));
     let vc = json(&c);

@@ -1155,16 +1155,7 @@ mod tests {
             let cell = [1.0, 4.0, 25.0][m % 3];
             let g = random_grid(&mut rng, 30, 24, cell, 0.04);
             let idx = ObstacleIndex::new(&g, &[]).unwrap();
-            let squares: Vec<SafeBox> = (0..g.height)
-                .flat_map(|r| (0..g.width).map(move |c| (c, r)))
-                .filter(|&(c, r)| g.is_blocked(c, r))
-                .map(|(c, r)| SafeBox {
-                    x_min: c as f64 * cell,
-                    x_max: (c + 1) as f64 * cell,
-                    y_min: (g.height - 1 - r) as f64 * cell,
-                    y_max: (g.height - r) as f64 * cell,
-                })
-                .collect();
+            let squares = g.blocked_squares();
             let dist = |b: &SafeBox| {
                 squares
                     .iter()

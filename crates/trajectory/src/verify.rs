@@ -333,7 +333,7 @@ fn verify_body(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid_view::{CellGrid, GridView};
+    use crate::grid_view::CellGrid;
     use crate::trajectory::Segment;
     use rand::{RngExt, SeedableRng};
     use rand_pcg::Pcg64;
@@ -552,16 +552,7 @@ mod tests {
                 }
             }
             let idx = ObstacleIndex::new(&g, &[]).unwrap();
-            let squares: Vec<SafeBox> = (0..g.height)
-                .flat_map(|r| (0..g.width).map(move |c| (c, r)))
-                .filter(|&(c, r)| g.is_blocked(c, r))
-                .map(|(c, r)| SafeBox {
-                    x_min: c as f64 * cell,
-                    x_max: (c + 1) as f64 * cell,
-                    y_min: (g.height - 1 - r) as f64 * cell,
-                    y_max: (g.height - r) as f64 * cell,
-                })
-                .collect();
+            let squares = g.blocked_squares();
             let map = idx.bounds();
             for _ in 0..8 {
                 let (traj, boxes) = random_case(&mut rng, map.x_max, map.y_max);
