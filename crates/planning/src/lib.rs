@@ -20,6 +20,7 @@ pub mod path;
 pub mod planner;
 pub mod raster;
 pub mod search;
+pub mod world_model;
 
 pub use astar::astar;
 pub use distance::{DEFAULT_INFLATION_UM, DistanceField, inflate, inflate_true};
@@ -34,3 +35,7 @@ pub use path::{Endpoint, GridPath, PlanError, check_endpoints, octile, turning_p
 pub use planner::{GlobalPlanner, Planner, PlannerKind};
 pub use raster::{add_shape, add_shapes, rasterize_shapes, shape_overlaps_box};
 pub use search::SearchContext;
+pub use world_model::{
+    BlockCause, Blockage, MovingPrediction, PolylineBlock, WorldConfig, WorldError, WorldModel,
+    first_blockage, first_blocked_on_polyline, min_time_to_collision,
+};

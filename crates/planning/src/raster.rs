@@ -54,6 +54,22 @@ pub fn add_shapes(grid: &mut OccupancyGrid, shapes: &[Shape]) -> Result<(), Grid
 
 /// ORs one (valid) shape into the grid.
 pub fn add_shape(grid: &mut OccupancyGrid, shape: &Shape) {
+    let Some([c0, c1, r0, r1]) = shape_cell_range(grid, shape) else {
+        return;
+    };
+    for r in r0..=r1 {
+        for c in c0..=c1 {
+            if shape_overlaps_box(shape, grid.cell_bounds_world(c, r)) {
+                grid.set_blocked(c, r, true);
+            }
+        }
+    }
+}
+
+/// The inclusive range `[c0, c1, r0, r1]` of grid cells that a (valid) shape may overlap: its
+/// bounding box widened by one cell, clipped to the grid; `None` when it misses the grid.
+/// Only cells in this range can pass [`shape_overlaps_box`].
+pub fn shape_cell_range(grid: &OccupancyGrid, shape: &Shape) -> Option<[u32; 4]> {
     let s = grid.cell_um;
     let hgt = grid.height as f64;
     let [bx0, by0, bx1, by1] = shape.bbox();
@@ -63,15 +79,9 @@ pub fn add_shape(grid: &mut OccupancyGrid, shape: &Shape) {
     let r0 = ((hgt - by1 / s).floor() - 1.0).max(0.0);
     let r1 = ((hgt - by0 / s).floor() + 1.0).min(hgt - 1.0);
     if c0 > c1 || r0 > r1 {
-        return;
+        return None;
     }
-    for r in r0 as u32..=r1 as u32 {
-        for c in c0 as u32..=c1 as u32 {
-            if shape_overlaps_box(shape, grid.cell_bounds_world(c, r)) {
-                grid.set_blocked(c, r, true);
-            }
-        }
-    }
+    Some([c0 as u32, c1 as u32, r0 as u32, r1 as u32])
 }
 
 /// True when the shape's interior and the open box `[x0, y0, x1, y1]` share positive area.

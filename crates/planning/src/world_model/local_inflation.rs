@@ -1,0 +1,165 @@
+//! Local refresh of the distance field and the inflated grid after a change of the blocked
+//! grid inside a small rectangle of cells (docs/design.md §3.1, §3.10).
+//!
+//! **Why a window suffices.** Let `D` be the rectangle of cells whose blocked state changed and
+//! `k = ⌈cap / cell⌉` (the distance cap in cells). A cell farther than `k` cells (Chebyshev)
+//! from `D` is more than `cap` away from every changed cell, so its distance, *capped*, cannot
+//! change: the inner window is `W₁ = D ⊕ k`. A cell of `W₁` whose true distance is ≤ `cap` has
+//! its nearest blocked cell within `k` cells, i.e. inside `W₂ = W₁ ⊕ k`. So the exact EDT of
+//! the blocked cells of `W₂` alone, read on `W₁` and capped, equals the whole map's EDT capped
+//! there (a subset's minimum is ≥ the true one and contains the true minimiser). The inflated
+//! grid is the set `d ≤ R` with `R ≤ cap`, so it is exact on `W₁` too and unchanged elsewhere.
+
+use crate::grid::OccupancyGrid;
+
+/// Stored squared distance meaning "more than the cap from every blocked cell".
+pub(crate) const BEYOND_CAP: u32 = u32::MAX;
+
+/// An inclusive rectangle of cells: columns `c0..=c1`, rows `r0..=r1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct CellRect {
+    pub c0: i64,
+    pub r0: i64,
+    pub c1: i64,
+    pub r1: i64,
+}
+
+impl CellRect {
+    /// The single cell (c, r).
+    pub fn cell(c: i64, r: i64) -> Self {
+        CellRect {
+            c0: c,
+            r0: r,
+            c1: c,
+            r1: r,
+        }
+    }
+
+    /// Every cell of a `w` × `h` grid.
+    pub fn whole(w: u32, h: u32) -> Self {
+        CellRect {
+            c0: 0,
+            r0: 0,
+            c1: w as i64 - 1,
+            r1: h as i64 - 1,
+        }
+    }
+
+    /// Grows to include cell (c, r).
+    pub fn include(&mut self, c: i64, r: i64) {
+        self.c0 = self.c0.min(c);
+        self.r0 = self.r0.min(r);
+        self.c1 = self.c1.max(c);
+        self.r1 = self.r1.max(r);
+    }
+
+    /// The smallest rectangle holding both.
+    pub fn union(self, o: CellRect) -> CellRect {
+        CellRect {
+            c0: self.c0.min(o.c0),
+            r0: self.r0.min(o.r0),
+            c1: self.c1.max(o.c1),
+            r1: self.r1.max(o.r1),
+        }
+    }
+
+    /// Widened by `n` cells on every side and clipped to a `w` × `h` grid.
+    pub fn grown(self, n: i64, w: u32, h: u32) -> CellRect {
+        CellRect {
+            c0: (self.c0 - n).max(0),
+            r0: (self.r0 - n).max(0),
+            c1: (self.c1 + n).min(w as i64 - 1),
+            r1: (self.r1 + n).min(h as i64 - 1),
+        }
+    }
+}
+
+/// Caps of the refresh, in cell units.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Caps {
+    /// `k = ⌈cap / cell⌉`, cells.
+    pub reach: i64,
+    /// Largest stored squared distance, cells² (`(cap/cell)²` with a 1e-12 relative slack).
+    pub cap2: f64,
+    /// Squared inflation radius, cells² (same slack as [`crate::inflate`]).
+    pub radius2: f64,
+}
+
+/// Merges dirty rectangles whose refresh windows would overlap (one EDT instead of two), so
+/// that far-apart changes (an obstacle jumping across the map) stay two small windows.
+pub(crate) fn merge_dirty(mut rects: Vec<CellRect>, reach: i64) -> Vec<CellRect> {
+    let mut merged = true;
+    while merged {
+        merged = false;
+        'outer: for i in 0..rects.len() {
+            for j in i + 1..rects.len() {
+                let (a, b) = (rects[i], rects[j]);
+                let m = 2 * reach;
+                let near =
+                    a.c0 - m <= b.c1 && b.c0 - m <= a.c1 && a.r0 - m <= b.r1 && b.r0 - m <= a.r1;
+                if near {
+                    rects[i] = a.union(b);
+                    rects.swap_remove(j);
+                    merged = true;
+                    break 'outer;
+                }
+            }
+        }
+    }
+    rects
+}
+
+/// Recomputes the capped squared distances (`dist2`, row-major, [`BEYOND_CAP`] beyond the cap)
+/// and the inflated grid on the window `dirty ⊕ reach`, from the blocked cells of
+/// `dirty ⊕ 2·reach` (see the module docs for why this is exact).
+pub(crate) fn refresh_window(
+    blocked: &OccupancyGrid,
+    dist2: &mut [u32],
+    inflated: &mut OccupancyGrid,
+    dirty: CellRect,
+    caps: Caps,
+) {
+    let (w, h) = (blocked.width, blocked.height);
+    let w1 = dirty.grown(caps.reach, w, h);
+    let w2 = w1.grown(caps.reach, w, h);
+    let (ww, wh) = ((w2.c1 - w2.c0 + 1) as usize, (w2.r1 - w2.r0 + 1) as usize);
+    let local = helinav_core::edt::squared_edt(ww, wh, |x, y| {
+        blocked.bit(w2.c0 + x as i64, w2.r0 + y as i64)
+    });
+    let stride = w as usize;
+    for r in w1.r0..=w1.r1 {
+        let ly = (r - w2.r0) as usize;
+        for c in w1.c0..=w1.c1 {
+            let d2 = local[ly * ww + (c - w2.c0) as usize];
+            dist2[r as usize * stride + c as usize] = if d2 <= caps.cap2 {
+                d2 as u32
+            } else {
+                BEYOND_CAP
+            };
+            inflated.set_blocked(c as u32, r as u32, d2 <= caps.radius2);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn merge_keeps_far_rects_apart_and_joins_near_ones() {
+        let a = CellRect::cell(0, 0);
+        let b = CellRect::cell(100, 100);
+        let c = CellRect::cell(5, 0);
+        let m = merge_dirty(vec![a, b], 3);
+        assert_eq!(m.len(), 2);
+        let m = merge_dirty(vec![a, b, c], 3);
+        assert_eq!(m.len(), 2);
+        assert!(m.contains(&CellRect {
+            c0: 0,
+            r0: 0,
+            c1: 5,
+            r1: 0
+        }));
+        assert_eq!(CellRect::cell(1, 1).grown(5, 4, 3), CellRect::whole(4, 3));
+    }
+}

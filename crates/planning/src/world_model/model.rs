@@ -1,0 +1,423 @@
+//! The world model: what the camera has shown, as one blocked grid, its inflation and its
+//! distance field, kept up to date locally (docs/design.md §3.1, §3.10: one world model serves
+//! the blockage check, the replan, IAPF's repulsion and the safety checks).
+//!
+//! Layers, all over the same `width × height` cells of `cell_um` µm (world frame as
+//! docs/design.md §2: row 0 at the top):
+//! - per-cell reference counts of the obstacles (shapes rasterised conservatively, every cell
+//!   whose open square the shape's interior overlaps, as [`crate::rasterize_shapes`]), and an
+//!   optional prior map ([`WorldModel::set_prior`]) kept as its own layer;
+//! - `blocked` = count > 0 or prior;
+//! - the squared centre-to-centre distance to the nearest blocked cell, exact up to the cap
+//!   (`distance_cap_um`) and "beyond the cap" past it;
+//! - `inflated` = distance ≤ `inflation_radius_um`, equal to [`crate::inflate`] of `blocked`.
+//!
+//! An update re-rasterises only the changed shape and refreshes the two derived layers on a
+//! window around the changed cells ([`super::local_inflation`]), never the whole map.
+
+use super::clearance::nearest_square;
+use super::error::{WorldError, check_point};
+use super::local_inflation::{BEYOND_CAP, Caps, CellRect, merge_dirty, refresh_window};
+use crate::grid::OccupancyGrid;
+use crate::raster::{shape_cell_range, shape_overlaps_box};
+use helinav_core::Shape;
+use std::collections::BTreeMap;
+
+/// Size and radii of a [`WorldModel`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorldConfig {
+    /// Workspace width, µm (> 0). The grid has `⌈width_um / cell_um⌉` columns, as
+    /// [`crate::rasterize_shapes`].
+    pub width_um: f64,
+    /// Workspace height, µm (> 0); `⌈height_um / cell_um⌉` rows.
+    pub height_um: f64,
+    /// Cell side, µm (> 0), e.g. 5.
+    pub cell_um: f64,
+    /// Inflation radius R, µm (≥ 0): half the robot length plus a margin
+    /// ([`crate::DEFAULT_INFLATION_UM`]).
+    pub inflation_radius_um: f64,
+    /// Distance cap, µm (≥ `inflation_radius_um`, > 0): distances and clearances are exact up
+    /// to it; a larger cap makes updates slower (the refresh window grows with it). Set it to at
+    /// least the largest clearance anyone asks about (e.g. IAPF's influence range λ_o).
+    pub distance_cap_um: f64,
+}
+
+/// One obstacle: its true shape and the cells it set (row-major indices), for exact removal.
+#[derive(Debug, Clone)]
+struct ObstacleRecord {
+    shape: Shape,
+    cells: Vec<u32>,
+}
+
+/// The map as the camera has shown it, with its inflation and distance field. `Clone` copies
+/// every layer (a snapshot for a replan thread; see the crate README for the measured cost).
+#[derive(Debug, Clone)]
+pub struct WorldModel {
+    config: WorldConfig,
+    caps: Caps,
+    /// Obstacles covering each cell (row-major).
+    counts: Vec<u16>,
+    prior: Option<OccupancyGrid>,
+    blocked: OccupancyGrid,
+    inflated: OccupancyGrid,
+    /// Squared centre distance to the nearest blocked cell, cells²; `BEYOND_CAP` past the cap.
+    dist2: Vec<u32>,
+    obstacles: BTreeMap<u32, ObstacleRecord>,
+    version: u64,
+}
+
+fn positive(name: &str, v: f64) -> Result<(), WorldError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(WorldError::BadArgument(format!(
+            "{name} must be a positive finite number, got {v}"
+        )))
+    }
+}
+
+impl WorldModel {
+    /// An empty world (no obstacle, no prior) of the configured size.
+    ///
+    /// Errors naming the key when a size is not positive and finite, the radius is negative or
+    /// not finite, the cap is below the radius, or the grid would be too large.
+    pub fn new(config: WorldConfig) -> Result<Self, WorldError> {
+        positive("width_um", config.width_um)?;
+        positive("height_um", config.height_um)?;
+        positive("cell_um", config.cell_um)?;
+        positive("distance_cap_um", config.distance_cap_um)?;
+        let r = config.inflation_radius_um;
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(WorldError::BadArgument(format!(
+                "inflation_radius_um must be a finite number ≥ 0, got {r}"
+            )));
+        }
+        if config.distance_cap_um < r {
+            return Err(WorldError::BadArgument(format!(
+                "distance_cap_um ({}) must be ≥ inflation_radius_um ({r})",
+                config.distance_cap_um
+            )));
+        }
+        let capc = config.distance_cap_um / config.cell_um;
+        if capc > 4096.0 {
+            return Err(WorldError::BadArgument(format!(
+                "distance_cap_um {} is {capc} cells of {} µm (max 4096 cells)",
+                config.distance_cap_um, config.cell_um
+            )));
+        }
+        let blocked =
+            crate::raster::rasterize_shapes(config.width_um, config.height_um, config.cell_um, &[])
+                .map_err(|e| WorldError::BadArgument(e.to_string()))?;
+        let rc = r / config.cell_um;
+        let caps = Caps {
+            reach: capc.ceil() as i64,
+            cap2: capc * capc * (1.0 + 1e-12),
+            radius2: rc * rc * (1.0 + 1e-12),
+        };
+        let n = blocked.len();
+        Ok(WorldModel {
+            config,
+            caps,
+            counts: vec![0; n],
+            prior: None,
+            inflated: blocked.clone(),
+            blocked,
+            dist2: vec![BEYOND_CAP; n],
+            obstacles: BTreeMap::new(),
+            version: 0,
+        })
+    }
+
+    /// The configuration this model was built with.
+    pub fn config(&self) -> &WorldConfig {
+        &self.config
+    }
+
+    /// Inflation radius R, µm.
+    pub fn inflation_radius_um(&self) -> f64 {
+        self.config.inflation_radius_um
+    }
+
+    /// Distance cap, µm: clearances and distances are exact up to it.
+    pub fn cap_um(&self) -> f64 {
+        self.config.distance_cap_um
+    }
+
+    /// Blocked cells: every obstacle's cells and the prior's.
+    pub fn blocked(&self) -> &OccupancyGrid {
+        &self.blocked
+    }
+
+    /// The blocked grid inflated by R (cell centre within R of a blocked cell centre), equal to
+    /// `crate::inflate(self.blocked(), R)`. The planners and the blockage check read this.
+    pub fn inflated(&self) -> &OccupancyGrid {
+        &self.inflated
+    }
+
+    /// The prior map layer, if one was set.
+    pub fn prior(&self) -> Option<&OccupancyGrid> {
+        self.prior.as_ref()
+    }
+
+    /// Bumped by every successful update (add, remove, replace, prior); snapshots compare it.
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
+    /// The true shapes of the obstacles in the model, in increasing id order.
+    pub fn shapes(&self) -> Vec<Shape> {
+        self.obstacles.values().map(|o| o.shape.clone()).collect()
+    }
+
+    /// The obstacles as (id, shape), in increasing id order.
+    pub fn obstacles(&self) -> impl Iterator<Item = (u32, &Shape)> + '_ {
+        self.obstacles.iter().map(|(&id, o)| (id, &o.shape))
+    }
+
+    /// The shape of obstacle `id`, if present.
+    pub fn shape(&self, id: u32) -> Option<&Shape> {
+        self.obstacles.get(&id).map(|o| &o.shape)
+    }
+
+    /// Distance, µm, from the centre of cell (c, r) to the centre of the nearest blocked cell
+    /// (as [`crate::DistanceField::distance_um`]) when it is ≤ the cap; `None` beyond the cap
+    /// or for a cell outside the grid.
+    pub fn centre_distance_um(&self, c: u32, r: u32) -> Option<f64> {
+        if c >= self.blocked.width || r >= self.blocked.height {
+            return None;
+        }
+        let d2 = self.dist2[r as usize * self.blocked.width as usize + c as usize];
+        (d2 != BEYOND_CAP).then(|| (d2 as f64).sqrt() * self.config.cell_um)
+    }
+
+    /// Adds obstacle `id` with its true shape: every cell the shape's interior overlaps becomes
+    /// blocked; inflation and distances are refreshed locally.
+    ///
+    /// Errors (changing nothing) on an invalid shape, an id already present, a shape that
+    /// touches no cell of the map, or more than 65 535 obstacles on one cell.
+    pub fn add_obstacle(&mut self, id: u32, shape: &Shape) -> Result<(), WorldError> {
+        if self.obstacles.contains_key(&id) {
+            return Err(WorldError::DuplicateObstacle(id));
+        }
+        let cells = self.raster_cells(id, shape)?;
+        let mut dirty = None;
+        self.stamp(&cells, true, &mut dirty);
+        self.obstacles.insert(
+            id,
+            ObstacleRecord {
+                shape: shape.clone(),
+                cells,
+            },
+        );
+        self.refresh(dirty.into_iter().collect());
+        Ok(())
+    }
+
+    /// Removes obstacle `id` and returns its shape; a cell stays blocked while another obstacle
+    /// or the prior still covers it. Errors when `id` is unknown.
+    pub fn remove_obstacle(&mut self, id: u32) -> Result<Shape, WorldError> {
+        let rec = self
+            .obstacles
+            .remove(&id)
+            .ok_or(WorldError::UnknownObstacle(id))?;
+        let mut dirty = None;
+        self.stamp(&rec.cells, false, &mut dirty);
+        self.refresh(dirty.into_iter().collect());
+        Ok(rec.shape)
+    }
+
+    /// Replaces obstacle `id`'s shape (a moved or re-estimated obstacle): one update refreshing
+    /// the windows around the old and the new cells. Errors (changing nothing) when `id` is
+    /// unknown or the new shape is refused as by [`Self::add_obstacle`].
+    pub fn replace_obstacle(&mut self, id: u32, shape: &Shape) -> Result<(), WorldError> {
+        if !self.obstacles.contains_key(&id) {
+            return Err(WorldError::UnknownObstacle(id));
+        }
+        let cells = self.raster_cells(id, shape)?;
+        let old = self.obstacles.remove(&id).expect("checked above");
+        let (mut d_old, mut d_new) = (None, None);
+        self.stamp(&old.cells, false, &mut d_old);
+        self.stamp(&cells, true, &mut d_new);
+        self.obstacles.insert(
+            id,
+            ObstacleRecord {
+                shape: shape.clone(),
+                cells,
+            },
+        );
+        self.refresh(d_old.into_iter().chain(d_new).collect());
+        Ok(())
+    }
+
+    /// Sets the prior map (a map the planner is given, e.g. a channel design; docs/design.md
+    /// §3.10) as its own layer: its blocked cells count as blocked until [`Self::clear_prior`].
+    /// Recomputes the whole map (a one-off). Errors when its size or cell size differ.
+    pub fn set_prior(&mut self, prior: &OccupancyGrid) -> Result<(), WorldError> {
+        let b = &self.blocked;
+        if prior.width != b.width || prior.height != b.height || prior.cell_um != b.cell_um {
+            return Err(WorldError::BadArgument(format!(
+                "prior map is {} × {} cells of {} µm, the world model {} × {} cells of {} µm",
+                prior.width, prior.height, prior.cell_um, b.width, b.height, b.cell_um
+            )));
+        }
+        self.prior = Some(prior.clone());
+        self.rebuild_blocked();
+        Ok(())
+    }
+
+    /// Removes the prior layer (whole-map recompute).
+    pub fn clear_prior(&mut self) {
+        self.prior = None;
+        self.rebuild_blocked();
+    }
+
+    /// True when `p_um` lies in a free cell of the inflated grid; a point outside the map is
+    /// not free. Errors on a non-finite point.
+    pub fn is_free_inflated(&self, p_um: [f64; 2]) -> Result<bool, WorldError> {
+        check_point("p_um", p_um)?;
+        Ok(self
+            .inflated
+            .cell_of_world(p_um)
+            .is_some_and(|(c, r)| !self.inflated.is_blocked(c, r)))
+    }
+
+    /// Clearance of `p_um`, µm: the exact Euclidean distance to the nearest blocked cell's
+    /// square (0 on or inside one), saturated at [`Self::cap_um`] (a value equal to the cap means
+    /// "at least the cap"). The map edge is not an obstacle here. Errors on a non-finite point or
+    /// one outside the map.
+    pub fn clearance_um(&self, p_um: [f64; 2]) -> Result<f64, WorldError> {
+        self.check_in_map(p_um)?;
+        Ok(nearest_square(&self.blocked, p_um, self.cap_um(), false)
+            .map_or(self.cap_um(), |n| n.dist_um))
+    }
+
+    /// The nearest blocked cell within the cap: `(distance µm, unit vector pointing away from
+    /// it)`, or `None` when none lies within [`Self::cap_um`]. Exact: the distance is to the
+    /// nearest point `q` of the nearest blocked square and the direction is `(p − q)/|p − q|`
+    /// (the distance field's gradient, for IAPF's repulsion, eq. 11). Inside a blocked cell the
+    /// distance is 0 and the direction points toward the nearest free cell (its nearest point,
+    /// or its centre when `p` is on its edge); `[0, 0]` when no free cell lies within the cap.
+    /// Errors on a non-finite point or one outside the map.
+    pub fn nearest_obstacle(&self, p_um: [f64; 2]) -> Result<Option<(f64, [f64; 2])>, WorldError> {
+        self.check_in_map(p_um)?;
+        let Some(n) = nearest_square(&self.blocked, p_um, self.cap_um(), false) else {
+            return Ok(None);
+        };
+        if n.dist_um > 0.0 {
+            let v = [p_um[0] - n.point_um[0], p_um[1] - n.point_um[1]];
+            return Ok(Some((n.dist_um, [v[0] / n.dist_um, v[1] / n.dist_um])));
+        }
+        let dir = match nearest_square(&self.blocked, p_um, self.cap_um(), true) {
+            None => [0.0, 0.0],
+            Some(f) => {
+                let target = if f.dist_um > 0.0 {
+                    f.point_um
+                } else {
+                    self.blocked.cell_center_world(f.cell.0, f.cell.1)
+                };
+                let v = [target[0] - p_um[0], target[1] - p_um[1]];
+                let len = v[0].hypot(v[1]);
+                [v[0] / len, v[1] / len]
+            }
+        };
+        Ok(Some((0.0, dir)))
+    }
+
+    fn check_in_map(&self, p_um: [f64; 2]) -> Result<(), WorldError> {
+        check_point("p_um", p_um)?;
+        if self.blocked.cell_of_world(p_um).is_none() {
+            return Err(WorldError::PointOutsideMap {
+                point_um: p_um,
+                width_um: self.blocked.width_um(),
+                height_um: self.blocked.height_um(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The cells (row-major indices) a valid shape overlaps; errors as `add_obstacle`.
+    fn raster_cells(&self, id: u32, shape: &Shape) -> Result<Vec<u32>, WorldError> {
+        shape
+            .validate()
+            .map_err(|e| WorldError::BadArgument(format!("obstacle {id}: {e}")))?;
+        let g = &self.blocked;
+        let mut cells = Vec::new();
+        if let Some([c0, c1, r0, r1]) = shape_cell_range(g, shape) {
+            for r in r0..=r1 {
+                for c in c0..=c1 {
+                    if shape_overlaps_box(shape, g.cell_bounds_world(c, r)) {
+                        let i = r * g.width + c;
+                        if self.counts[i as usize] == u16::MAX {
+                            return Err(WorldError::BadArgument(format!(
+                                "obstacle {id}: more than {} obstacles on cell ({c}, {r})",
+                                u16::MAX
+                            )));
+                        }
+                        cells.push(i);
+                    }
+                }
+            }
+        }
+        if cells.is_empty() {
+            return Err(WorldError::OutsideMap {
+                id,
+                bbox_um: shape.bbox(),
+                width_um: g.width_um(),
+                height_um: g.height_um(),
+            });
+        }
+        Ok(cells)
+    }
+
+    /// Adds (or removes) one reference on each cell; records the cells whose blocked state
+    /// changed in `dirty`.
+    fn stamp(&mut self, cells: &[u32], add: bool, dirty: &mut Option<CellRect>) {
+        let w = self.blocked.width;
+        for &i in cells {
+            let n = &mut self.counts[i as usize];
+            let was = *n > 0;
+            if add {
+                *n += 1;
+            } else {
+                *n -= 1;
+            }
+            let now = *n > 0;
+            let (c, r) = (i % w, i / w);
+            if was != now && !self.prior.as_ref().is_some_and(|p| p.is_blocked(c, r)) {
+                self.blocked.set_blocked(c, r, now);
+                let (c, r) = (c as i64, r as i64);
+                match dirty {
+                    Some(d) => d.include(c, r),
+                    None => *dirty = Some(CellRect::cell(c, r)),
+                }
+            }
+        }
+    }
+
+    /// Refreshes the derived layers around the changed rectangles and bumps the version.
+    fn refresh(&mut self, dirty: Vec<CellRect>) {
+        for d in merge_dirty(dirty, self.caps.reach) {
+            refresh_window(
+                &self.blocked,
+                &mut self.dist2,
+                &mut self.inflated,
+                d,
+                self.caps,
+            );
+        }
+        self.version += 1;
+    }
+
+    /// Rebuilds `blocked` from the counts and the prior, then every derived layer.
+    fn rebuild_blocked(&mut self) {
+        let (w, h) = (self.blocked.width, self.blocked.height);
+        for r in 0..h {
+            for c in 0..w {
+                let b = self.counts[(r * w + c) as usize] > 0
+                    || self.prior.as_ref().is_some_and(|p| p.is_blocked(c, r));
+                self.blocked.set_blocked(c, r, b);
+            }
+        }
+        self.refresh(vec![CellRect::whole(w, h)]);
+    }
+}
