@@ -1,0 +1,594 @@
+//! World model and blockage check against independent truth: every local update equals a
+//! from-scratch rasterise + `inflate` + `DistanceField::compute`; clearance and the nearest
+//! obstacle's direction equal a brute force over all blocked squares; the blockage check's
+//! first blocked sample equals a brute force over the samples and its time to collision the
+//! closed-form root of the robot–circle quadratic; bad input gives errors.
+
+use helinav_core::Shape;
+use helinav_planning::{
+    BlockCause, DistanceField, MovingPrediction, OccupancyGrid, WorldConfig, WorldError,
+    WorldModel, first_blockage, first_blocked_on_polyline, inflate, min_time_to_collision,
+    rasterize_shapes,
+};
+use proptest::prelude::*;
+use std::collections::BTreeMap;
+
+/// 60 × 45 cells of 5 µm; R = 12 µm, cap 27 µm (windows much smaller than the map).
+const CFG: WorldConfig = WorldConfig {
+    width_um: 300.0,
+    height_um: 225.0,
+    cell_um: 5.0,
+    inflation_radius_um: 12.0,
+    distance_cap_um: 27.0,
+};
+
+#[derive(Debug, Clone)]
+enum Op {
+    Add(u32, Shape),
+    Remove(u32),
+    Replace(u32, Shape),
+}
+
+/// Circles, rectangles and triangles anywhere over the map and up to 40 µm past its edges.
+fn shape() -> impl Strategy<Value = Shape> {
+    let pt = || (-40.0f64..340.0, -40.0f64..265.0);
+    prop_oneof![
+        (pt(), 1.0f64..40.0).prop_map(|((x, y), r)| Shape::Circle {
+            center: [x, y],
+            radius: r
+        }),
+        (pt(), 0.5f64..60.0, 0.5f64..60.0).prop_map(|((x, y), w, h)| Shape::Rect {
+            min: [x, y],
+            max: [x + w, y + h]
+        }),
+        (
+            pt(),
+            -50.0f64..50.0,
+            -50.0f64..50.0,
+            -50.0f64..50.0,
+            -50.0f64..50.0
+        )
+            .prop_map(|((x, y), a, b, c, d)| Shape::Polygon {
+                vertices: vec![[x, y], [x + a, y + b], [x + c, y + d]]
+            }),
+    ]
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    prop_oneof![
+        2 => (0u32..6, shape()).prop_map(|(i, s)| Op::Add(i, s)),
+        1 => (0u32..6).prop_map(Op::Remove),
+        2 => (0u32..6, shape()).prop_map(|(i, s)| Op::Replace(i, s)),
+    ]
+}
+
+/// From scratch: the shapes rasterised (with the prior OR-ed in), inflated, and their EDT.
+fn check_against_scratch(
+    m: &WorldModel,
+    shapes: &BTreeMap<u32, Shape>,
+    prior: Option<&OccupancyGrid>,
+) -> Result<(), TestCaseError> {
+    let list: Vec<Shape> = shapes.values().cloned().collect();
+    let mut g = rasterize_shapes(CFG.width_um, CFG.height_um, CFG.cell_um, &list).unwrap();
+    if let Some(p) = prior {
+        g.union_with(p).unwrap();
+    }
+    prop_assert_eq!(m.blocked(), &g);
+    prop_assert_eq!(m.inflated(), &inflate(&g, CFG.inflation_radius_um));
+    let df = DistanceField::compute(&g);
+    for r in 0..g.height {
+        for c in 0..g.width {
+            let d = df.distance_um(c, r);
+            let want = (d <= CFG.distance_cap_um * (1.0 + 1e-12)).then_some(d);
+            prop_assert_eq!(m.centre_distance_um(c, r), want, "cell ({}, {})", c, r);
+        }
+    }
+    prop_assert_eq!(m.shapes(), list);
+    Ok(())
+}
+
+/// Whether a shape touches a cell of the map (from scratch).
+fn touches_map(s: &Shape) -> bool {
+    rasterize_shapes(
+        CFG.width_um,
+        CFG.height_um,
+        CFG.cell_um,
+        std::slice::from_ref(s),
+    )
+    .unwrap()
+    .count_blocked()
+        > 0
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_0001), ..ProptestConfig::default() })]
+
+    /// After every add / remove / replace (overlapping shapes, shapes over the map edge), the
+    /// blocked grid, the inflated grid and the capped distances equal a from-scratch rebuild.
+    #[test]
+    fn local_updates_equal_full_recomputation(
+        ops in prop::collection::vec(op(), 1..14),
+        prior_cells in prop::collection::vec((0u32..60, 0u32..45), 0..30),
+        use_prior in any::<bool>(),
+    ) {
+        let mut m = WorldModel::new(CFG).unwrap();
+        let mut truth: BTreeMap<u32, Shape> = BTreeMap::new();
+        let mut prior = None;
+        if use_prior {
+            let mut p = OccupancyGrid::new(60, 45, 5.0).unwrap();
+            for &(c, r) in &prior_cells {
+                p.set_blocked(c, r, true);
+            }
+            m.set_prior(&p).unwrap();
+            prior = Some(p);
+        }
+        check_against_scratch(&m, &truth, prior.as_ref())?;
+        for op in ops {
+            let v = m.version();
+            let res = match &op {
+                Op::Add(id, s) => m.add_obstacle(*id, s).map(|_| ()),
+                Op::Remove(id) => m.remove_obstacle(*id).map(|_| ()),
+                Op::Replace(id, s) => m.replace_obstacle(*id, s),
+            };
+            // The reference's verdict.
+            let want = match &op {
+                Op::Add(id, _) if truth.contains_key(id) => Err("duplicate"),
+                Op::Remove(id) | Op::Replace(id, _) if !truth.contains_key(id) => Err("unknown"),
+                Op::Add(_, s) | Op::Replace(_, s) if !touches_map(s) => Err("outside"),
+                _ => Ok(()),
+            };
+            match (&res, want) {
+                (Ok(()), Ok(())) => {
+                    match op {
+                        Op::Add(id, s) | Op::Replace(id, s) => { truth.insert(id, s); }
+                        Op::Remove(id) => { truth.remove(&id); }
+                    }
+                    prop_assert_eq!(m.version(), v + 1);
+                }
+                (Err(WorldError::DuplicateObstacle(_)), Err("duplicate"))
+                | (Err(WorldError::UnknownObstacle(_)), Err("unknown"))
+                | (Err(WorldError::OutsideMap { .. }), Err("outside")) => {
+                    prop_assert_eq!(m.version(), v);
+                }
+                (got, want) => prop_assert!(false, "{:?}: got {:?}, want {:?}", op, got, want),
+            }
+            check_against_scratch(&m, &truth, prior.as_ref())?;
+        }
+        // Clearing the prior leaves exactly the shapes.
+        m.clear_prior();
+        check_against_scratch(&m, &truth, None)?;
+    }
+}
+
+/// Brute force over every blocked square: (distance, nearest point, second-nearest distinct
+/// point's distance).
+fn brute_nearest(g: &OccupancyGrid, p: [f64; 2]) -> Option<(f64, [f64; 2], f64)> {
+    let mut best: Option<(f64, [f64; 2])> = None;
+    let mut second = f64::INFINITY;
+    for (c, r) in g.blocked_cells() {
+        let [x0, y0, x1, y1] = g.cell_bounds_world(c, r);
+        let q = [p[0].clamp(x0, x1), p[1].clamp(y0, y1)];
+        let d = (p[0] - q[0]).hypot(p[1] - q[1]);
+        match best {
+            Some((bd, bq)) if d < bd => {
+                if (q[0] - bq[0]).hypot(q[1] - bq[1]) > 1e-9 {
+                    second = bd;
+                }
+                best = Some((d, q));
+            }
+            Some((_, bq)) => {
+                if (q[0] - bq[0]).hypot(q[1] - bq[1]) > 1e-9 {
+                    second = second.min(d);
+                }
+            }
+            None => best = Some((d, q)),
+        }
+    }
+    best.map(|(d, q)| (d, q, second))
+}
+
+/// A fixed random scene of 12 obstacles (xorshift, seeded).
+fn scene(seed: u64) -> WorldModel {
+    let mut s = seed;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut m = WorldModel::new(CFG).unwrap();
+    for id in 0..12 {
+        let (x, y) = (next() * 300.0, next() * 225.0);
+        let shape = match id % 3 {
+            0 => Shape::Circle {
+                center: [x, y],
+                radius: 3.0 + next() * 15.0,
+            },
+            1 => Shape::Rect {
+                min: [x, y],
+                max: [x + 2.0 + next() * 20.0, y + 2.0 + next() * 20.0],
+            },
+            _ => Shape::Polygon {
+                vertices: vec![
+                    [x, y],
+                    [x + 25.0 * next(), y + 3.0],
+                    [x - 4.0, y + 20.0 * next() + 1.0],
+                ],
+            },
+        };
+        m.add_obstacle(id, &shape).unwrap();
+    }
+    m
+}
+
+#[test]
+fn clearance_and_nearest_direction_match_brute_force() {
+    let m = scene(0xC0FFEE);
+    let g = m.blocked().clone();
+    let mut s = 99u64;
+    let mut next = move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut within, mut inside, mut compared) = (0, 0, 0);
+    for _ in 0..3000 {
+        let p = [next() * 300.0, next() * 225.0];
+        let truth = brute_nearest(&g, p);
+        let clear = m.clearance_um(p).unwrap();
+        let near = m.nearest_obstacle(p).unwrap();
+        match truth {
+            Some((d, q, second)) if d <= CFG.distance_cap_um => {
+                within += 1;
+                assert!((clear - d).abs() < 1e-9, "{p:?}: clearance {clear} vs {d}");
+                let (nd, dir) = near.expect("an obstacle within the cap");
+                assert!((nd - d).abs() < 1e-9);
+                assert!((dir[0].hypot(dir[1]) - 1.0).abs() < 1e-12, "unit vector");
+                if d > 0.0 {
+                    // Exact direction away from the nearest point, unless two distinct
+                    // nearest points tie.
+                    if second - d > 1e-6 {
+                        compared += 1;
+                        let want = [(p[0] - q[0]) / d, (p[1] - q[1]) / d];
+                        let ang = (dir[0] * want[1] - dir[1] * want[0])
+                            .atan2(dir[0] * want[0] + dir[1] * want[1]);
+                        assert!(ang.abs() < 1e-9, "{p:?}: angle {ang}");
+                    }
+                } else {
+                    // Inside: the direction leads out to a free cell.
+                    inside += 1;
+                    let mut t = 0.0;
+                    let mut freed = false;
+                    while t < CFG.distance_cap_um + 5.0 && !freed {
+                        t += 0.01;
+                        let x = [p[0] + dir[0] * t, p[1] + dir[1] * t];
+                        freed = g.cell_of_world(x).is_some_and(|(c, r)| !g.is_blocked(c, r));
+                    }
+                    assert!(freed, "{p:?}: direction {dir:?} never leaves the obstacle");
+                }
+            }
+            _ => {
+                assert_eq!(clear, CFG.distance_cap_um, "{p:?}: saturates at the cap");
+                assert!(near.is_none());
+            }
+        }
+    }
+    assert!(
+        within > 500 && inside > 50 && compared > 400,
+        "{within} {inside} {compared}"
+    );
+}
+
+/// Samples of a straight line at constant speed: `p0 + v (t − t_start)` every `dt`.
+fn line_samples(
+    p0: [f64; 2],
+    v: [f64; 2],
+    t_start: f64,
+    dt: f64,
+    n: usize,
+) -> Vec<(f64, [f64; 2])> {
+    (0..n)
+        .map(|i| {
+            let t = t_start + i as f64 * dt;
+            let u = t - t_start;
+            (t, [p0[0] + v[0] * u, p0[1] + v[1] * u])
+        })
+        .collect()
+}
+
+#[test]
+fn static_blockage_is_the_first_sample_in_the_inflated_map() {
+    let m = scene(0xBEEF);
+    // Diagonal sweeps across the scene; 2 µm steps (< half a 5 µm cell).
+    for (p0, v) in [
+        ([2.0, 2.0], [29.6, 22.1]),
+        ([298.0, 3.0], [-29.5, 22.0]),
+        ([1.0, 110.0], [30.0, 0.3]),
+    ] {
+        let now = 1.5;
+        let samples = line_samples(p0, v, 1.0, 2.0 / v[0].hypot(v[1]), 140);
+        let b = first_blockage(&m, &samples, &[], CFG.inflation_radius_um, now).unwrap();
+        let inf = m.inflated();
+        let want = samples.iter().position(|&(t, p)| {
+            t >= now
+                && inf
+                    .cell_of_world(p)
+                    .is_none_or(|(c, r)| inf.is_blocked(c, r))
+        });
+        assert_eq!(b.map(|b| b.sample_index), want, "sweep from {p0:?}");
+        let b = b.expect("the sweeps cross obstacles");
+        let i = b.sample_index;
+        assert_eq!(b.cause, BlockCause::Static);
+        assert_eq!((b.t_s, b.point_um), samples[i]);
+        assert!(b.time_to_collision_s <= samples[i].0 - now + 1e-12);
+        assert!(b.time_to_collision_s > samples[i - 1].0 - now);
+        assert_eq!(
+            min_time_to_collision(&m, &samples, &[], CFG.inflation_radius_um, now).unwrap(),
+            b.time_to_collision_s
+        );
+    }
+}
+
+/// Smallest root ≥ 0 of |d + w t|² = ρ² (relative position d, relative velocity w).
+fn first_contact(d: [f64; 2], w: [f64; 2], rho: f64) -> Option<f64> {
+    let a = w[0] * w[0] + w[1] * w[1];
+    let b = 2.0 * (d[0] * w[0] + d[1] * w[1]);
+    let c = d[0] * d[0] + d[1] * d[1] - rho * rho;
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let t = (-b - disc.sqrt()) / (2.0 * a);
+    (t >= 0.0).then_some(t)
+}
+
+#[test]
+fn moving_circle_time_to_collision_matches_the_quadratic() {
+    let m = WorldModel::new(WorldConfig {
+        width_um: 2000.0,
+        height_um: 2000.0,
+        ..CFG
+    })
+    .unwrap();
+    let r_clear = 20.0;
+    // Robot along +x at 30 µm/s from (100, 1000) at t = 2 s; circles on crossing courses.
+    let (p0, v, t_start) = ([100.0, 1000.0], [30.0, 0.0], 2.0);
+    let samples = line_samples(p0, v, t_start, 0.05, 2000);
+    // Each circle is placed to reach the line at time `meet` (µm off the line by `miss` < ρ + R).
+    for (meet, u, rho, miss) in [
+        (13.0, [-10.0, 25.0], 30.0, 0.0),
+        (20.0, [0.0, -35.0], 45.0, 40.0),
+        (30.0, [-40.0, 0.0], 15.0, -25.0),
+        (8.0, [12.0, 30.0], 10.0, 29.0),
+    ] {
+        let on_line = [p0[0] + v[0] * (meet - t_start), p0[1] + miss];
+        let c0 = [
+            on_line[0] - u[0] * (meet - 1.0),
+            on_line[1] - u[1] * (meet - 1.0),
+        ];
+        let t0 = 1.0;
+        let mv = MovingPrediction {
+            id: 7,
+            shape: Shape::Circle {
+                center: c0,
+                radius: rho,
+            },
+            velocity_um_s: u,
+            t0_s: t0,
+        };
+        // Relative position at t_start and relative velocity.
+        let c_start = [c0[0] + u[0] * (t_start - t0), c0[1] + u[1] * (t_start - t0)];
+        let d = [p0[0] - c_start[0], p0[1] - c_start[1]];
+        let w = [v[0] - u[0], v[1] - u[1]];
+        let t_star = t_start + first_contact(d, w, rho + r_clear).expect("a collision course");
+        let b = first_blockage(&m, &samples, std::slice::from_ref(&mv), r_clear, t_start)
+            .unwrap()
+            .expect("blocked");
+        assert_eq!(b.cause, BlockCause::Moving(7));
+        assert!(
+            (b.time_to_collision_s - (t_star - t_start)).abs() < 1e-6,
+            "{} vs {}",
+            b.time_to_collision_s,
+            t_star - t_start
+        );
+        let want_i = samples.iter().position(|&(t, _)| t >= t_star).unwrap();
+        assert!(b.sample_index == want_i || (samples[want_i].0 - t_star).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn a_moving_obstacle_passing_behind_the_robot_is_not_a_blockage() {
+    let m = WorldModel::new(WorldConfig {
+        width_um: 2000.0,
+        height_um: 2000.0,
+        ..CFG
+    })
+    .unwrap();
+    let (p0, v) = ([100.0, 1000.0], [30.0, 0.0]);
+    let samples = line_samples(p0, v, 0.0, 0.05, 1000); // 50 s, to x = 1600
+    // Crosses y = 1000 at x = 300 at t = 20 s, when the robot is at x = 700.
+    let behind = MovingPrediction {
+        id: 3,
+        shape: Shape::Circle {
+            center: [300.0, 1400.0],
+            radius: 30.0,
+        },
+        velocity_um_s: [0.0, -20.0],
+        t0_s: 0.0,
+    };
+    // Closed form: its least distance to the robot exceeds ρ + R ...
+    let d = [p0[0] - 300.0, p0[1] - 1400.0];
+    let w = [30.0, 20.0];
+    assert!(first_contact(d, w, 30.0 + 20.0).is_none());
+    assert_eq!(
+        first_blockage(&m, &samples, std::slice::from_ref(&behind), 20.0, 0.0).unwrap(),
+        None
+    );
+    assert_eq!(
+        min_time_to_collision(&m, &samples, std::slice::from_ref(&behind), 20.0, 0.0).unwrap(),
+        f64::INFINITY
+    );
+    // ... while the same obstacle 20 s earlier on its course meets the robot.
+    let ahead = MovingPrediction {
+        t0_s: 200.0 / 30.0 - 20.0,
+        ..behind.clone()
+    };
+    let b = first_blockage(&m, &samples, &[behind, ahead], 20.0, 0.0)
+        .unwrap()
+        .unwrap();
+    assert_eq!(b.cause, BlockCause::Moving(3));
+    assert!(b.t_s > 0.0 && b.t_s < 20.0);
+}
+
+#[test]
+fn polyline_check_finds_the_first_point_below_the_clearance() {
+    let m = scene(0xBEEF);
+    let g = m.blocked().clone();
+    let brute_clear = |p: [f64; 2]| brute_nearest(&g, p).map_or(f64::INFINITY, |b| b.0);
+    // Through the centres of two circles of the scene (ids 3 and 9), so every clearance is hit.
+    let centre = |id| match m.shape(id) {
+        Some(Shape::Circle { center, .. }) => {
+            [center[0].clamp(1.0, 299.0), center[1].clamp(1.0, 224.0)]
+        }
+        s => panic!("{s:?}"),
+    };
+    let poly = [[2.0, 2.0], centre(3), centre(9), [290.0, 120.0]];
+    for req in [0.0, 5.0, 12.0, 27.0] {
+        let got = first_blocked_on_polyline(&m, &poly, req).unwrap();
+        // Brute force: march at 0.01 µm.
+        let mut along = 0.0;
+        let mut want = None;
+        'seg: for k in 0..poly.len() - 1 {
+            let (a, b) = (poly[k], poly[k + 1]);
+            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let n = (len / 0.01).ceil() as usize;
+            for i in 0..=n {
+                let u = i as f64 / n as f64;
+                let p = [a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])];
+                if brute_clear(p) < req {
+                    want = Some(along + u * len);
+                    break 'seg;
+                }
+            }
+            along += len;
+        }
+        match (got, want) {
+            (Some(g), Some(w)) => {
+                assert!(
+                    g.distance_along_um >= w - 0.011
+                        && g.distance_along_um <= w + CFG.cell_um / 16.0 + 1e-9,
+                    "clearance {req}: {} vs {w}",
+                    g.distance_along_um
+                );
+                assert!(m.clearance_um(g.point_um).unwrap() < req);
+            }
+            (None, None) => {}
+            (g, w) => panic!("clearance {req}: {g:?} vs {w:?}"),
+        }
+        if req > 0.0 {
+            assert!(
+                want.is_some(),
+                "the test polyline should meet the scene at {req}"
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_input_is_an_error_not_a_panic() {
+    let bad_cfgs = [
+        WorldConfig {
+            cell_um: 0.0,
+            ..CFG
+        },
+        WorldConfig {
+            cell_um: -5.0,
+            ..CFG
+        },
+        WorldConfig {
+            width_um: f64::NAN,
+            ..CFG
+        },
+        WorldConfig {
+            inflation_radius_um: -1.0,
+            ..CFG
+        },
+        WorldConfig {
+            distance_cap_um: 10.0,
+            ..CFG
+        },
+    ];
+    for c in bad_cfgs {
+        let e = WorldModel::new(c).unwrap_err();
+        assert!(matches!(e, WorldError::BadArgument(_)), "{c:?}: {e}");
+    }
+    let e = WorldModel::new(WorldConfig {
+        cell_um: 0.0,
+        ..CFG
+    })
+    .unwrap_err();
+    assert!(e.to_string().contains("cell_um"), "{e}");
+
+    let mut m = scene(1);
+    let v = m.version();
+    let nan = [f64::NAN, 3.0];
+    assert!(m.is_free_inflated(nan).is_err());
+    assert!(m.clearance_um(nan).is_err());
+    assert!(m.nearest_obstacle([1.0, f64::INFINITY]).is_err());
+    assert!(matches!(
+        m.clearance_um([301.0, 3.0]),
+        Err(WorldError::PointOutsideMap { .. })
+    ));
+    assert!(!m.is_free_inflated([-1.0, 3.0]).unwrap());
+    let far = Shape::Circle {
+        center: [1000.0, 1000.0],
+        radius: 10.0,
+    };
+    let e = m.add_obstacle(50, &far).unwrap_err();
+    assert!(matches!(e, WorldError::OutsideMap { id: 50, .. }), "{e}");
+    assert!(m.replace_obstacle(0, &far).is_err());
+    assert!(
+        m.add_obstacle(
+            51,
+            &Shape::Circle {
+                center: [10.0, 10.0],
+                radius: -1.0
+            }
+        )
+        .is_err()
+    );
+    assert!(matches!(
+        m.add_obstacle(0, &far),
+        Err(WorldError::DuplicateObstacle(0))
+    ));
+    assert!(matches!(
+        m.remove_obstacle(99),
+        Err(WorldError::UnknownObstacle(99))
+    ));
+    assert!(
+        m.set_prior(&OccupancyGrid::new(10, 10, 5.0).unwrap())
+            .is_err()
+    );
+    assert_eq!(m.version(), v, "refused updates change nothing");
+
+    let ok = [(0.0, [10.0, 10.0]), (0.1, [11.0, 10.0])];
+    assert!(first_blockage(&m, &[(0.0, nan)], &[], 12.0, 0.0).is_err());
+    assert!(first_blockage(&m, &[(0.2, [1.0, 1.0]), (0.1, [1.0, 1.0])], &[], 12.0, 0.0).is_err());
+    assert!(first_blockage(&m, &ok, &[], -1.0, 0.0).is_err());
+    assert!(first_blockage(&m, &ok, &[], 12.0, f64::NAN).is_err());
+    let mv = MovingPrediction {
+        id: 1,
+        shape: Shape::Circle {
+            center: [0.0, 0.0],
+            radius: 1.0,
+        },
+        velocity_um_s: [f64::NAN, 0.0],
+        t0_s: 0.0,
+    };
+    let e = first_blockage(&m, &ok, &[mv], 12.0, 0.0).unwrap_err();
+    assert!(e.to_string().contains("velocity_um_s"), "{e}");
+    assert!(first_blocked_on_polyline(&m, &[[1.0, 1.0], nan], 5.0).is_err());
+    assert!(first_blocked_on_polyline(&m, &[[1.0, 1.0]], 28.0).is_err());
+    assert_eq!(first_blocked_on_polyline(&m, &[], 5.0).unwrap(), None);
+}
