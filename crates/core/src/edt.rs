@@ -3,8 +3,9 @@
 //! O(w·h). Shared by the planner's distance field and the vision's neck splitting.
 
 /// 1-D squared distance transform of a sampled function `f` (Felzenszwalb & Huttenlocher):
-/// `d[q] = min_p (q − p)² + f[p]`. `v`, `z` are scratch buffers of length n and n + 1.
-fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+/// `d[q] = min_p (q − p)² + f[p]` (samples one unit apart; infinite samples are skipped, all
+/// infinite gives all infinite). `v`, `z` are scratch buffers of length n and n + 1.
+pub fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     let n = f.len();
     // Skip leading infinite samples: they never form part of the envelope.
     let Some(first) = f.iter().position(|x| x.is_finite()) else {

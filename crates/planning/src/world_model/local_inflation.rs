@@ -110,8 +110,13 @@ pub(crate) fn merge_dirty(mut rects: Vec<CellRect>, reach: i64) -> Vec<CellRect>
 }
 
 /// Recomputes the capped squared distances (`dist2`, row-major, [`BEYOND_CAP`] beyond the cap)
-/// and the inflated grid on the window `dirty ⊕ reach`, from the blocked cells of
-/// `dirty ⊕ 2·reach` (see the module docs for why this is exact).
+/// and the inflated grid on the window `W₁ = dirty ⊕ reach`, from the blocked cells of
+/// `W₂ = W₁ ⊕ reach` (see the module docs for why this is exact).
+///
+/// The EDT is the separable one of Felzenszwalb & Huttenlocher restricted to what `W₁` needs:
+/// the vertical pass (nearest blocked cell in the same column, a linear scan) on the columns of
+/// `W₂` for the rows of `W₁` only, with vertical distances beyond the cap dropped (they cannot
+/// give a capped result); then the 1-D lower envelope along each row of `W₁` over `W₂`'s width.
 pub(crate) fn refresh_window(
     blocked: &OccupancyGrid,
     dist2: &mut [u32],
@@ -120,17 +125,52 @@ pub(crate) fn refresh_window(
     caps: Caps,
 ) {
     let (w, h) = (blocked.width, blocked.height);
-    let w1 = dirty.grown(caps.reach, w, h);
-    let w2 = w1.grown(caps.reach, w, h);
-    let (ww, wh) = ((w2.c1 - w2.c0 + 1) as usize, (w2.r1 - w2.r0 + 1) as usize);
-    let local = helinav_core::edt::squared_edt(ww, wh, |x, y| {
-        blocked.bit(w2.c0 + x as i64, w2.r0 + y as i64)
-    });
+    let k = caps.reach;
+    let w1 = dirty.grown(k, w, h);
+    let w2 = w1.grown(k, w, h);
+    let ww = (w2.c1 - w2.c0 + 1) as usize;
+    let n1 = (w1.r1 - w1.r0 + 1) as usize;
+    let nh = (w2.r1 - w2.r0 + 1) as usize;
+    // Vertical pass: vert[(r − w1.r0) · ww + (c − w2.c0)] = (Δr to the nearest blocked cell of
+    // column c within k rows)², or ∞.
+    let mut vert = vec![f64::INFINITY; n1 * ww];
+    let mut near = vec![i64::MAX; nh];
+    for x in 0..ww {
+        let c = w2.c0 + x as i64;
+        // Distance to the nearest blocked row at or above, then at or below.
+        let mut last = i64::MIN / 2;
+        for (y, slot) in near.iter_mut().enumerate() {
+            let r = w2.r0 + y as i64;
+            if blocked.bit(c, r) {
+                last = r;
+            }
+            *slot = r - last;
+        }
+        let mut last = i64::MAX / 2;
+        for y in (0..nh).rev() {
+            let r = w2.r0 + y as i64;
+            if blocked.bit(c, r) {
+                last = r;
+            }
+            near[y] = near[y].min(last - r);
+        }
+        for y in 0..n1 {
+            let d = near[(w1.r0 - w2.r0) as usize + y];
+            if d <= k {
+                vert[y * ww + x] = (d * d) as f64;
+            }
+        }
+    }
+    // Horizontal pass along each row of W₁.
+    let mut out = vec![0.0; ww];
+    let mut v = vec![0usize; ww];
+    let mut z = vec![0.0; ww + 1];
     let stride = w as usize;
-    for r in w1.r0..=w1.r1 {
-        let ly = (r - w2.r0) as usize;
+    for y in 0..n1 {
+        let r = w1.r0 + y as i64;
+        helinav_core::edt::edt_1d(&vert[y * ww..(y + 1) * ww], &mut out, &mut v, &mut z);
         for c in w1.c0..=w1.c1 {
-            let d2 = local[ly * ww + (c - w2.c0) as usize];
+            let d2 = out[(c - w2.c0) as usize];
             dist2[r as usize * stride + c as usize] = if d2 <= caps.cap2 {
                 d2 as u32
             } else {
