@@ -109,6 +109,20 @@ pub(crate) fn merge_dirty(mut rects: Vec<CellRect>, reach: i64) -> Vec<CellRect>
     rects
 }
 
+/// True when column `c` has a blocked cell in rows `r0..=r1` (in the grid), 64 rows per word.
+fn column_has_blocked(g: &OccupancyGrid, c: i64, r0: i64, r1: i64) -> bool {
+    let mut r = r0;
+    while r <= r1 {
+        let n = (r1 - r + 1).min(64);
+        let mask = if n == 64 { u64::MAX } else { (1u64 << n) - 1 };
+        if g.col_bits_fwd(r, c) & mask != 0 {
+            return true;
+        }
+        r += 64;
+    }
+    false
+}
+
 /// Recomputes the capped squared distances (`dist2`, row-major, [`BEYOND_CAP`] beyond the cap)
 /// and the inflated grid on the window `W₁ = dirty ⊕ reach`, from the blocked cells of
 /// `W₂ = W₁ ⊕ reach` (see the module docs for why this is exact).
@@ -137,6 +151,9 @@ pub(crate) fn refresh_window(
     let mut near = vec![i64::MAX; nh];
     for x in 0..ww {
         let c = w2.c0 + x as i64;
+        if !column_has_blocked(blocked, c, w2.r0, w2.r1) {
+            continue; // stays ∞
+        }
         // Distance to the nearest blocked row at or above, then at or below.
         let mut last = i64::MIN / 2;
         for (y, slot) in near.iter_mut().enumerate() {
