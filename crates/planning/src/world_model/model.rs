@@ -50,7 +50,8 @@ struct ObstacleRecord {
 }
 
 /// The map as the camera has shown it, with its inflation and distance field. `Clone` copies
-/// every layer (a snapshot for a replan thread; see the crate README for the measured cost).
+/// every layer: a snapshot for a replan thread (bench `world_model`: ≈ 40–60 µs for the
+/// 353 × 265 cells of a 2048 × 1536-px frame at 5 µm cells, on a loaded 2-core machine).
 #[derive(Debug, Clone)]
 pub struct WorldModel {
     config: WorldConfig,
