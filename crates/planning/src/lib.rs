@@ -13,6 +13,7 @@ pub mod astar;
 pub mod distance;
 pub mod error;
 pub mod grid;
+pub mod iapf;
 pub mod image_map;
 pub mod jps;
 pub mod movingai;
@@ -25,6 +26,10 @@ pub use astar::astar;
 pub use distance::{DEFAULT_INFLATION_UM, DistanceField, inflate, inflate_true};
 pub use error::GridError;
 pub use grid::OccupancyGrid;
+pub use iapf::{
+    IapfError, IapfParams, LocalOutcome, LocalPlan, LocalPlanner, LocalPlannerKind, MovingObstacle,
+    Nearest,
+};
 pub use image_map::{decode_image_map, read_image_map};
 pub use jps::{jps, jps_block};
 pub use movingai::{
