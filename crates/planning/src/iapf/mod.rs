@@ -25,9 +25,10 @@
 //! As printed, F_s = k_s T_R (q − q_t)/‖q − q_t‖ rotates the unit vector pointing *away* from
 //! the target by θ ∈ (0°, 90°]. At the local minimum where eq. 12 says the robot is stuck,
 //! F_a + ΣF_r ≈ 0, so ΣF_r points along (q − q_t): the printed base is the obstacle's outward
-//! normal there. We therefore take the base as the direction of ΣF_r (falling back to the
-//! printed (q − q_t) when no obstacle pushes), which coincides with eq. 13 at the stuck point
-//! and stays the outward normal while the robot slides around the obstacle. Turned by
+//! normal there. We therefore take the base as the direction of ΣF_r, which coincides with
+//! eq. 13 at the stuck point and stays the outward normal while the robot slides around the
+//! obstacle; F_s is zero while no obstacle pushes (with none in range, the printed base turned
+//! by a small θ would only drive the robot away from its target). Turned by
 //! θ = 90° it is tangential to the obstacle's surface; a smaller θ adds a back-off component
 //! k_s cos θ that eases the pressure against the obstacle; θ is never beyond 90°, which would
 //! push into the obstacle. The turn goes toward the freer side: the side whose probe points

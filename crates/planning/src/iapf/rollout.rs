@@ -134,7 +134,7 @@ impl World<'_> {
         Ok(c)
     }
 
-    /// The base direction of eq. 13 (see the module doc): along ΣF_r, else (q − q_t).
+    /// The base direction of eq. 13 for the side probes: along ΣF_r, else (q − q_t).
     fn rotation_base(&self, q: [f64; 2], rep: [f64; 2]) -> [f64; 2] {
         unit(rep)
             .or_else(|| unit(sub(q, self.q_t)))
@@ -216,13 +216,12 @@ impl World<'_> {
                 end = Some(LocalOutcome::Horizon);
             }
         }
-        let rotation = match (self.kind, det.engaged_side()) {
-            (LocalPlannerKind::Iapf, Some(side)) => rotating_force(
-                self.rotation_base(q, sensed.repulsion),
-                p.k_rot,
-                p.rotation_rad(),
-                side,
-            ),
+        // The rotating force acts only while an obstacle pushes: with none in range the
+        // printed base (q − q_t) turned by a small θ would drive the robot away for good.
+        let rotation = match (self.kind, det.engaged_side(), unit(sensed.repulsion)) {
+            (LocalPlannerKind::Iapf, Some(side), Some(base)) => {
+                rotating_force(base, p.k_rot, p.rotation_rad(), side)
+            }
             _ => [0.0, 0.0],
         };
         Ok(Decision {
