@@ -6,9 +6,10 @@ use helinav_core::Shape;
 use helinav_planning::iapf::forces::{
     attraction, attraction_potential, is_ahead, repulsion, repulsion_potential,
 };
+use helinav_planning::iapf::stuck::{StuckEvent, force_balance, no_progress, reversals};
 use helinav_planning::iapf::{
     IapfError, IapfParams, LocalOutcome, LocalPlan, LocalPlanner, LocalPlannerKind, MovingObstacle,
-    Nearest, Side, StuckReason, rollout,
+    Nearest, Side, StuckDetector, StuckReason, rollout,
 };
 use proptest::prelude::*;
 
@@ -286,6 +287,85 @@ fn the_angle_condition_keeps_obstacles_behind_from_pushing() {
     assert!(ahead.forces.repulsion[1].abs() < 1e-9 * m);
 }
 
+// ---------------------------------------------------------------- stuck detection
+
+#[test]
+fn reversal_count_matches_a_constructed_zigzag() {
+    // Back and forth along x, k legs of 5 steps each: k − 1 reversals.
+    for k in 1..6 {
+        let mut pts = vec![[0.0, 0.0]];
+        for leg in 0..k {
+            let dir = if leg % 2 == 0 { 1.0 } else { -1.0 };
+            for _ in 0..5 {
+                let l = *pts.last().unwrap();
+                pts.push([l[0] + dir, l[1] + 0.01]);
+            }
+        }
+        assert_eq!(reversals(pts.iter().copied(), 0.1), k - 1, "k = {k}");
+    }
+    // A right-angle turn is not a reversal; sub-threshold jitter is ignored.
+    assert_eq!(reversals([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]], 0.1), 0);
+    assert_eq!(
+        reversals([[0.0, 0.0], [1.0, 0.0], [0.99, 0.0], [2.0, 0.0]], 0.1),
+        0
+    );
+}
+
+#[test]
+fn progress_and_balance_tests_match_their_definitions() {
+    // 2 s window, v_max 20, fraction 0.2: stuck below 8 µm of progress.
+    assert!(no_progress((0.0, 500.0), (2.0, 492.5), 2.0, 20.0, 0.2));
+    assert!(!no_progress((0.0, 500.0), (2.0, 491.5), 2.0, 20.0, 0.2));
+    // Not before the window is full.
+    assert!(!no_progress((0.0, 500.0), (1.9, 500.0), 2.0, 20.0, 0.2));
+    assert!(force_balance([200.0, 0.0], [-195.0, 3.0], 0.05));
+    assert!(!force_balance([200.0, 0.0], [-185.0, 0.0], 0.05));
+    assert!(!force_balance([200.0, 0.0], [0.0, 0.0], 0.05));
+}
+
+#[test]
+fn a_parked_robot_is_found_stuck_when_the_window_fills() {
+    let p = IapfParams::default();
+    let mut det = StuckDetector::new();
+    let mut fired = None;
+    for i in 0..200 {
+        let t = i as f64 * p.step_s;
+        // No repulsion: only the no-progress test can fire.
+        let ev = det.observe(&p, t, [0.0, 0.0], 300.0, 0.0, [200.0, 0.0], [0.0, 0.0]);
+        if let StuckEvent::Triggered(r) = ev {
+            fired = Some((t, r));
+            break;
+        }
+    }
+    let (t, r) = fired.expect("never fired");
+    assert_eq!(r, StuckReason::NoProgress);
+    assert!((t - p.stuck_window_s).abs() <= p.step_s, "fired at {t} s");
+    // Engaging holds the side; escaping needs the margin.
+    assert!(det.engage(&p, Side::Right, t, 300.0));
+    let ev = det.observe(
+        &p,
+        t + 0.1,
+        [0.0, 5.0],
+        300.0 - p.escape_margin_um + 0.5,
+        20.0,
+        [200.0, 0.0],
+        [0.0, 0.0],
+    );
+    assert_eq!(ev, StuckEvent::None);
+    assert_eq!(det.engaged_side(), Some(Side::Right));
+    let ev = det.observe(
+        &p,
+        t + 0.2,
+        [0.0, 9.0],
+        300.0 - p.escape_margin_um - 0.5,
+        20.0,
+        [200.0, 0.0],
+        [0.0, 0.0],
+    );
+    assert_eq!(ev, StuckEvent::Escaped);
+    assert_eq!(det.engaged_side(), None);
+}
+
 // ---------------------------------------------------------------- free space
 
 #[test]
@@ -377,9 +457,9 @@ fn iapf_escapes_around_the_freer_side() {
             .map(|p| p.0[1])
             .fold(f64::NEG_INFINITY, f64::max);
         if expect_below {
-            assert!(ymin < -300.0 && ymax < 150.0, "y in [{ymin}, {ymax}]");
+            assert!(ymin < -300.0 && ymax < 20.0, "y in [{ymin}, {ymax}]");
         } else {
-            assert!(ymax > 300.0 && ymin > -150.0, "y in [{ymin}, {ymax}]");
+            assert!(ymax > 300.0 && ymin > -20.0, "y in [{ymin}, {ymax}]");
         }
     }
 }
@@ -582,50 +662,32 @@ fn reset_forgets_the_engaged_side() {
 
 #[test]
 fn bad_params_are_rejected_naming_the_key() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut IapfParams)>)> = vec![
-        ("speed_um_s", Box::new(|p| p.speed_um_s = 0.0)),
-        ("k_att", Box::new(|p| p.k_att = f64::NAN)),
-        (
-            "attract_saturation_um",
-            Box::new(|p| p.attract_saturation_um = -1.0),
-        ),
-        ("k_rep", Box::new(|p| p.k_rep = f64::INFINITY)),
-        ("influence_um", Box::new(|p| p.influence_um = 0.0)),
-        ("k_rot", Box::new(|p| p.k_rot = -3.0)),
-        ("rotation_deg", Box::new(|p| p.rotation_deg = 0.0)),
-        ("rotation_deg", Box::new(|p| p.rotation_deg = 90.5)),
-        ("damping", Box::new(|p| p.damping = 0.0)),
-        ("step_s", Box::new(|p| p.step_s = f64::NAN)),
-        ("horizon_s", Box::new(|p| p.horizon_s = -1.0)),
-        (
-            "target_tolerance_um",
-            Box::new(|p| p.target_tolerance_um = 0.0),
-        ),
-        ("stuck_window_s", Box::new(|p| p.stuck_window_s = 0.01)),
-        (
-            "stuck_progress_fraction",
-            Box::new(|p| p.stuck_progress_fraction = 1.5),
-        ),
-        ("balance_fraction", Box::new(|p| p.balance_fraction = 0.0)),
-        (
-            "oscillation_reversals",
-            Box::new(|p| p.oscillation_reversals = 0),
-        ),
-        ("max_attempts", Box::new(|p| p.max_attempts = 0)),
-        ("attempt_timeout_s", Box::new(|p| p.attempt_timeout_s = 0.0)),
-        (
-            "escape_margin_um",
-            Box::new(|p| p.escape_margin_um = f64::NAN),
-        ),
-        ("probe_range_um", Box::new(|p| p.probe_range_um = 0.0)),
-        (
-            "clearance_offset_um",
-            Box::new(|p| p.clearance_offset_um = -5.0),
-        ),
-        (
-            "moving_inflation_um",
-            Box::new(|p| p.moving_inflation_um = f64::NAN),
-        ),
+    type Edit = fn(&mut IapfParams);
+    let cases: Vec<(&str, Edit)> = vec![
+        ("speed_um_s", |p| p.speed_um_s = 0.0),
+        ("k_att", |p| p.k_att = f64::NAN),
+        ("attract_saturation_um", |p| p.attract_saturation_um = -1.0),
+        ("k_rep", |p| p.k_rep = f64::INFINITY),
+        ("influence_um", |p| p.influence_um = 0.0),
+        ("k_rot", |p| p.k_rot = -3.0),
+        ("rotation_deg", |p| p.rotation_deg = 0.0),
+        ("rotation_deg", |p| p.rotation_deg = 90.5),
+        ("damping", |p| p.damping = 0.0),
+        ("step_s", |p| p.step_s = f64::NAN),
+        ("horizon_s", |p| p.horizon_s = -1.0),
+        ("target_tolerance_um", |p| p.target_tolerance_um = 0.0),
+        ("stuck_window_s", |p| p.stuck_window_s = 0.01),
+        ("stuck_progress_fraction", |p| {
+            p.stuck_progress_fraction = 1.5
+        }),
+        ("balance_fraction", |p| p.balance_fraction = 0.0),
+        ("oscillation_reversals", |p| p.oscillation_reversals = 0),
+        ("max_attempts", |p| p.max_attempts = 0),
+        ("attempt_timeout_s", |p| p.attempt_timeout_s = 0.0),
+        ("escape_margin_um", |p| p.escape_margin_um = f64::NAN),
+        ("probe_range_um", |p| p.probe_range_um = 0.0),
+        ("clearance_offset_um", |p| p.clearance_offset_um = -5.0),
+        ("moving_inflation_um", |p| p.moving_inflation_um = f64::NAN),
     ];
     for (key, set) in cases {
         let mut p = IapfParams::default();

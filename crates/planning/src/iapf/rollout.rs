@@ -30,6 +30,9 @@ struct Sensed {
     clearance_um: f64,
 }
 
+/// A static query answer: clearance ρ (µm) and the unit away vector (None on a ridge).
+type StaticHit = (f64, Option<[f64; 2]>);
+
 /// What one decision step found.
 pub(crate) struct Decision {
     pub forces: Forces,
@@ -67,7 +70,7 @@ pub(crate) fn check_moving(moving: &[MovingObstacle]) -> Result<(), IapfError> {
 
 impl World<'_> {
     /// The static query's answer at `q` as (clearance ρ, unit away or None).
-    fn query_static(&self, q: [f64; 2]) -> Result<Option<(f64, Option<[f64; 2]>)>, IapfError> {
+    fn query_static(&self, q: [f64; 2]) -> Result<Option<StaticHit>, IapfError> {
         let Some(n) = (self.static_query)(q) else {
             return Ok(None);
         };
