@@ -11,6 +11,7 @@ use helinav_planning::iapf::{
     IapfError, IapfParams, LocalOutcome, LocalPlan, LocalPlanner, LocalPlannerKind, MovingObstacle,
     Nearest, Side, StuckDetector, StuckReason, rollout,
 };
+use helinav_planning::{DistanceField, rasterize_shapes};
 use proptest::prelude::*;
 
 /// The robot's inflation radius used by the scenes: the query measures to the true shapes.
@@ -460,6 +461,59 @@ fn iapf_escapes_around_the_freer_side() {
             assert!(ymin < -300.0 && ymax < 20.0, "y in [{ymin}, {ymax}]");
         } else {
             assert!(ymax > 300.0 && ymin > -20.0, "y in [{ymin}, {ymax}]");
+        }
+    }
+}
+
+/// The caller's contract as the supervisor will meet it: the static query backed by the map's
+/// distance field (4 µm cells, the away vector by central differences, distances to the true
+/// obstacles' cells). IAPF gets past the wall, keeping the inflation radius from the true
+/// shapes up to one cell; APF does not get past.
+#[test]
+fn iapf_through_a_distance_field_query() {
+    let shapes = [
+        Shape::Rect {
+            min: [880.0, 360.0],
+            max: [920.0, 960.0],
+        },
+        circle([1300.0, 400.0], 100.0),
+    ];
+    let grid = rasterize_shapes(1761.0, 1321.0, 4.0, &shapes).unwrap();
+    let field = DistanceField::compute(&grid);
+    let h = field.cell_um;
+    let query = |q: [f64; 2]| -> Option<Nearest> {
+        let d = field.distance_at_world_um(q)?;
+        let gx = field.distance_at_world_um([q[0] + h, q[1]])?
+            - field.distance_at_world_um([q[0] - h, q[1]])?;
+        let gy = field.distance_at_world_um([q[0], q[1] + h])?
+            - field.distance_at_world_um([q[0], q[1] - h])?;
+        let n = gx.hypot(gy);
+        Some(Nearest {
+            distance_um: d,
+            away: if n > 0.0 {
+                [gx / n, gy / n]
+            } else {
+                [0.0, 0.0]
+            },
+        })
+    };
+    let (q0, q_t) = ([600.0, 660.0], [1400.0, 660.0]);
+    for kind in LocalPlannerKind::ALL {
+        let p = params(kind);
+        let plan = rollout(&p, kind, q0, [0.0; 2], 0.0, q_t, &query, &[], 300.0).unwrap();
+        for (q, t) in &plan.path {
+            let c = brute_clearance(&shapes, *q);
+            assert!(
+                c >= INFL - h,
+                "{kind}: clearance {c} µm at {q:?}, t = {t} s"
+            );
+        }
+        match kind {
+            LocalPlannerKind::Iapf => assert_eq!(plan.outcome, LocalOutcome::Reached),
+            LocalPlannerKind::Apf => {
+                assert_ne!(plan.outcome, LocalOutcome::Reached);
+                assert!(last(&plan)[0] < 880.0);
+            }
         }
     }
 }
