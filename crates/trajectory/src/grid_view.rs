@@ -60,23 +60,6 @@ impl CellGrid {
     pub fn set(&mut self, c: u32, r: u32, blocked: bool) {
         self.blocked[r as usize * self.width as usize + c as usize] = blocked;
     }
-
-    /// The blocked cells as world squares, µm (the module's cell geometry): the brute-force
-    /// oracle of the obstacle and verification tests.
-    #[cfg(test)]
-    pub(crate) fn blocked_squares(&self) -> Vec<crate::safe_box::SafeBox> {
-        let cell = self.cell_um;
-        (0..self.height)
-            .flat_map(|r| (0..self.width).map(move |c| (c, r)))
-            .filter(|&(c, r)| self.is_blocked(c, r))
-            .map(|(c, r)| crate::safe_box::SafeBox {
-                x_min: c as f64 * cell,
-                x_max: (c + 1) as f64 * cell,
-                y_min: (self.height - 1 - r) as f64 * cell,
-                y_max: (self.height - r) as f64 * cell,
-            })
-            .collect()
-    }
 }
 
 impl GridView for CellGrid {

@@ -2,20 +2,20 @@
 //! with constraint refinement and bounded time lengthening. Never returns an unverified
 //! trajectory.
 
+use crate::corridor::obstacles::ObstacleIndex;
+use crate::corridor::safe_box::SafeBox;
 use crate::corridor::{Corridor, build_corridor};
 use crate::error::TrajectoryError;
 use crate::grid_view::GridView;
-use crate::obstacles::ObstacleIndex;
 use crate::profile::SpeedProfile;
 use crate::qp::{
     self, ACCEL, BOX, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, QpFailure, QpInput, QpModel,
     QpWarmStart, SPEED,
 };
 use crate::reference::segment_moments;
-use crate::safe_box::SafeBox;
-use crate::screen::{NearBand, screen};
 use crate::settings::{Limits, QpSolver, TrajectorySettings};
 use crate::trajectory::{Segment, State, Trajectory};
+use crate::verify::screen::{NearBand, screen};
 use crate::verify::{VerifyReport, ViolationKind, verify};
 use helinav_core::{Shape, Vec2};
 use std::time::Instant;

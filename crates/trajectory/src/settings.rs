@@ -32,7 +32,7 @@ pub enum CorridorMode {
 /// Which solver the QP goes to first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum QpSolver {
-    /// The banded interior-point method of [`crate::ipm`] (default): the same problem,
+    /// The banded interior-point method of [`crate::solver::ipm`] (default): the same problem,
     /// solved with the path's band structure; when it reaches no verdict (iteration limit,
     /// lost factorisation, or an infeasible problem, which it cannot certify) the same data
     /// go to Clarabel.
@@ -117,7 +117,7 @@ pub struct TrajectorySettings {
     pub refine_bracket: bool,
     /// Lazy constraint generation (default true): the first QP constrains only the segment
     /// ends (every box side at τ = 0 and 1: the joints, which must lie in both boxes they
-    /// join); after each solve a coarse scan ([`crate::screen`]) adds box, speed and
+    /// join); after each solve a coarse scan ([`crate::verify::screen`]) adds box, speed and
     /// acceleration points where the solution comes within the screen band of a bound, and the
     /// QP is solved again while a bound is violated (points only near a bound are constraints
     /// the solution already meets: they stay for later rounds); then the dense verification

@@ -2,6 +2,8 @@
 //! grid A* (the `pathfinding` crate), so that the planner is checked against separate truth.
 #![allow(dead_code)]
 
+pub mod oracles;
+
 use helinav_trajectory::{CellGrid, GridView, PlannedTrajectory, SafeBox};
 
 /// World square of cell (c, r).

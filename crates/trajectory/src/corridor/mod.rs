@@ -22,10 +22,16 @@
 //! smoother, faster trajectories), need far fewer segments (a smaller QP), and do not fail in
 //! passages narrower than 3/4·l, where the paper's lower bound cannot be met.
 
+pub mod grow;
+pub mod obstacles;
+pub mod safe_box;
+
+pub use grow::grow_box;
+
+use crate::corridor::obstacles::ObstacleIndex;
+use crate::corridor::safe_box::SafeBox;
 use crate::error::TrajectoryError;
-use crate::obstacles::{GrowthMemo, ObstacleIndex, Side};
 use crate::reference::Polyline;
-use crate::safe_box::SafeBox;
 use crate::settings::{CorridorMode, TrajectorySettings};
 use helinav_core::Vec2;
 
@@ -65,143 +71,6 @@ fn densify(path: &Polyline, step: f64) -> (Vec<Vec2>, Vec<f64>) {
     pts.push(*path.points.last().unwrap());
     arc.push(path.length());
     (pts, arc)
-}
-
-/// Grows `init` (which must keep clearance `c`) in rounds of `step` per side until every side
-/// is blocked or reaches `cap`. `None` when `init` itself is closer than `c` to an obstacle or
-/// leaves the map.
-pub fn grow_box(
-    idx: &ObstacleIndex,
-    init: SafeBox,
-    c: f64,
-    step: f64,
-    cap: &SafeBox,
-) -> Option<SafeBox> {
-    let map = idx.bounds();
-    let inside =
-        map.contains([init.x_min, init.y_min], 0.0) && map.contains([init.x_max, init.y_max], 0.0);
-    if !inside || !idx.box_is_clear(&init, c) {
-        return None;
-    }
-    // Balanced growth: every side advances by the current step while it can; a side that
-    // cannot advance a whole step waits, and when no side can, the step halves. A side is thus
-    // never pinned at its limit early, where its corner would block the neighbouring sides.
-    // While every side that has not yet waited advances, the step doubles (up to 16 steps):
-    // open space and long corridors are crossed in few rounds (a side that waited keeps
-    // waiting until the halving phase, as before).
-    let mut b = init;
-    let sides = [Side::Right, Side::Top, Side::Left, Side::Bottom];
-    let mut st = step;
-    // Halving stops at step/16: the final push below takes every side to its exact limit.
-    let eps = (step / 16.0).max(1e-3);
-    // A side's limit on the grid depends only on the box's extent across it (while the box
-    // stays clear, no blocked cell lies between the side and its limit), so it is cached per
-    // perpendicular extent. Not with shapes: their limit is bisected from the current side.
-    let cacheable = idx.shapes().is_empty();
-    let mut cache: [Option<(f64, f64, f64)>; 4] = [None; 4];
-    let mut memo = GrowthMemo::default();
-    // The limit, from the cache when it holds one for this extent; otherwise computed when
-    // `compute` (else `None`).
-    let mut limit = |b: &SafeBox, si: usize, side: Side, compute: bool| -> Option<f64> {
-        let perp = match side {
-            Side::Right | Side::Left => (b.y_min, b.y_max),
-            Side::Top | Side::Bottom => (b.x_min, b.x_max),
-        };
-        if cacheable
-            && let Some((lo, hi, lim)) = cache[si]
-            && lo == perp.0
-            && hi == perp.1
-        {
-            return Some(lim);
-        }
-        if !compute {
-            return None;
-        }
-        let lim = idx.side_limit_growing(b, side, c, &mut memo);
-        cache[si] = Some((perp.0, perp.1, lim));
-        Some(lim)
-    };
-    // On the grid a side's limit never loosens while the box grows (more lines across it,
-    // each nearer), so the last one computed bounds it: a side whose bound already falls short
-    // of its target cannot advance, and its limit need not be recomputed (not with shapes,
-    // whose bisected limit is not exactly monotone).
-    let mut known = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    let mut halving = false;
-    let mut blocked = [false; 4];
-    loop {
-        let mut moved = false;
-        let mut all_moved = true;
-        for (si, &side) in sides.iter().enumerate() {
-            let (cur, bound, up) = match side {
-                Side::Right => (b.x_max, cap.x_max, true),
-                Side::Top => (b.y_max, cap.y_max, true),
-                Side::Left => (b.x_min, cap.x_min, false),
-                Side::Bottom => (b.y_min, cap.y_min, false),
-            };
-            let target = if up {
-                (cur + st).min(bound.max(cur))
-            } else {
-                (cur - st).max(bound.min(cur))
-            };
-            let beyond = |lim: f64| if up { lim >= target } else { lim <= target };
-            let advances = if up { target > cur } else { target < cur };
-            // A side whose target is certainly within its limit (one table test) advances
-            // without computing the limit; one whose known limit falls short stays.
-            let this = advances
-                && (!cacheable || beyond(known[si]))
-                && match limit(&b, si, side, false) {
-                    Some(lim) => {
-                        known[si] = lim;
-                        beyond(lim)
-                    }
-                    None => {
-                        idx.side_reaches(&b, side, c, target) || {
-                            let lim = limit(&b, si, side, true).expect("computed");
-                            known[si] = lim;
-                            beyond(lim)
-                        }
-                    }
-                };
-            if this {
-                match side {
-                    Side::Right => b.x_max = target,
-                    Side::Top => b.y_max = target,
-                    Side::Left => b.x_min = target,
-                    Side::Bottom => b.y_min = target,
-                }
-            }
-            moved |= this;
-            if !this {
-                blocked[si] = true;
-            }
-            all_moved &= this || blocked[si];
-        }
-        if !moved {
-            if st <= eps {
-                break;
-            }
-            st *= 0.5;
-            halving = true;
-        } else if !halving && all_moved {
-            st = (st * 2.0).min(16.0 * step);
-        }
-    }
-    // Finally push every side to its exact limit (each is within `eps` of it).
-    for (si, &side) in sides.iter().enumerate() {
-        let lim = limit(&b, si, side, true).expect("computed");
-        match side {
-            Side::Right => b.x_max = lim.min(cap.x_max.max(b.x_max)),
-            Side::Top => b.y_max = lim.min(cap.y_max.max(b.y_max)),
-            Side::Left => b.x_min = lim.max(cap.x_min.min(b.x_min)),
-            Side::Bottom => b.y_min = lim.max(cap.y_min.min(b.y_min)),
-        }
-    }
-    Some(b)
 }
 
 fn bbox_of(pts: &[Vec2]) -> SafeBox {
@@ -451,7 +320,7 @@ pub fn build_corridor(
                     } else if dx.max(dy) >= best.0 {
                         continue;
                     } else {
-                        crate::obstacles::point_box_distance(p, &x)
+                        crate::corridor::obstacles::point_box_distance(p, &x)
                     };
                     if d == 0.0 {
                         zero_run = match zero_run {
@@ -519,192 +388,6 @@ pub fn build_corridor(
 mod tests {
     use super::*;
     use crate::grid_view::CellGrid;
-    use helinav_core::Shape;
-    use rand::{RngExt, SeedableRng};
-    use rand_pcg::Pcg64;
-
-    /// The growth as first written: every limit from a fresh [`ObstacleIndex::side_limit`]
-    /// (cached only per unchanged perpendicular extent, without shapes), every side's limit
-    /// queried every round. [`grow_box`] must return exactly the same boxes.
-    fn grow_box_reference(
-        idx: &ObstacleIndex,
-        init: SafeBox,
-        c: f64,
-        step: f64,
-        cap: &SafeBox,
-    ) -> Option<SafeBox> {
-        let map = idx.bounds();
-        let inside = map.contains([init.x_min, init.y_min], 0.0)
-            && map.contains([init.x_max, init.y_max], 0.0);
-        if !inside || !idx.box_is_clear(&init, c) {
-            return None;
-        }
-        let mut b = init;
-        let sides = [Side::Right, Side::Top, Side::Left, Side::Bottom];
-        let mut st = step;
-        let eps = (step / 16.0).max(1e-3);
-        let cacheable = idx.shapes().is_empty();
-        let mut cache: [Option<(f64, f64, f64)>; 4] = [None; 4];
-        let mut limit = |b: &SafeBox, si: usize, side: Side| -> f64 {
-            let perp = match side {
-                Side::Right | Side::Left => (b.y_min, b.y_max),
-                Side::Top | Side::Bottom => (b.x_min, b.x_max),
-            };
-            if cacheable
-                && let Some((lo, hi, lim)) = cache[si]
-                && lo == perp.0
-                && hi == perp.1
-            {
-                return lim;
-            }
-            let lim = idx.side_limit(b, side, c);
-            cache[si] = Some((perp.0, perp.1, lim));
-            lim
-        };
-        let mut halving = false;
-        let mut blocked = [false; 4];
-        loop {
-            let mut moved = false;
-            let mut all_moved = true;
-            for (si, &side) in sides.iter().enumerate() {
-                let lim = limit(&b, si, side);
-                let (cur, bound, up) = match side {
-                    Side::Right => (&mut b.x_max, cap.x_max, true),
-                    Side::Top => (&mut b.y_max, cap.y_max, true),
-                    Side::Left => (&mut b.x_min, cap.x_min, false),
-                    Side::Bottom => (&mut b.y_min, cap.y_min, false),
-                };
-                let mut this = false;
-                if up {
-                    let target = (*cur + st).min(bound.max(*cur));
-                    if target > *cur && lim >= target {
-                        *cur = target;
-                        this = true;
-                    }
-                } else {
-                    let target = (*cur - st).max(bound.min(*cur));
-                    if target < *cur && lim <= target {
-                        *cur = target;
-                        this = true;
-                    }
-                }
-                moved |= this;
-                if !this {
-                    blocked[si] = true;
-                }
-                all_moved &= this || blocked[si];
-            }
-            if !moved {
-                if st <= eps {
-                    break;
-                }
-                st *= 0.5;
-                halving = true;
-            } else if !halving && all_moved {
-                st = (st * 2.0).min(16.0 * step);
-            }
-        }
-        for (si, &side) in sides.iter().enumerate() {
-            let lim = limit(&b, si, side);
-            match side {
-                Side::Right => b.x_max = lim.min(cap.x_max.max(b.x_max)),
-                Side::Top => b.y_max = lim.min(cap.y_max.max(b.y_max)),
-                Side::Left => b.x_min = lim.max(cap.x_min.min(b.x_min)),
-                Side::Bottom => b.y_min = lim.max(cap.y_min.min(b.y_min)),
-            }
-        }
-        Some(b)
-    }
-
-    #[test]
-    fn grow_box_equals_the_reference_growth_bit_for_bit() {
-        let mut rng = Pcg64::seed_from_u64(21);
-        let (mut grown, mut refused) = (0, 0);
-        for m in 0..40 {
-            let (w, h) = (rng.random_range(5..80u32), rng.random_range(5..60u32));
-            let cell = [1.0, 5.0, 10.0, 40.0, 150.0][m % 5];
-            let mut g = CellGrid::new(w, h, cell);
-            for _ in 0..rng.random_range(0..25) {
-                let (c0, r0) = (rng.random_range(0..w), rng.random_range(0..h));
-                let (rw, rh) = (
-                    rng.random_range(1..w / 4 + 2),
-                    rng.random_range(1..h / 4 + 2),
-                );
-                for r in r0..(r0 + rh).min(h) {
-                    for c in c0..(c0 + rw).min(w) {
-                        g.set(c, r, true);
-                    }
-                }
-            }
-            let (wu, hu) = (w as f64 * cell, h as f64 * cell);
-            let shapes = if m % 4 == 3 {
-                vec![
-                    Shape::Circle {
-                        center: [0.3 * wu, 0.6 * hu],
-                        radius: 0.1 * wu.min(hu),
-                    },
-                    Shape::Polygon {
-                        vertices: vec![
-                            [0.6 * wu, 0.2 * hu],
-                            [0.9 * wu, 0.3 * hu],
-                            [0.7 * wu, 0.5 * hu],
-                        ],
-                    },
-                ]
-            } else {
-                vec![]
-            };
-            let idx = ObstacleIndex::new(&g, &shapes).unwrap();
-            for _ in 0..40 {
-                let p = [rng.random::<f64>() * wu, rng.random::<f64>() * hu];
-                let init = if rng.random::<bool>() {
-                    SafeBox::point(p)
-                } else {
-                    SafeBox {
-                        x_min: p[0],
-                        y_min: p[1],
-                        x_max: (p[0] + rng.random::<f64>() * 2.0 * cell).min(wu),
-                        y_max: (p[1] + rng.random::<f64>() * 0.5 * cell).min(hu),
-                    }
-                };
-                let c = rng.random::<f64>() * 60.0;
-                let step = [0.0, 0.3, 1.0, 2.5][rng.random_range(0..4)] * cell + 0.7;
-                let cap = if rng.random_range(0..3) == 0 {
-                    let r = rng.random::<f64>() * 10.0 * cell;
-                    SafeBox {
-                        x_min: p[0] - r,
-                        y_min: p[1] - r,
-                        x_max: p[0] + r,
-                        y_max: p[1] + r,
-                    }
-                } else {
-                    SafeBox {
-                        x_min: f64::NEG_INFINITY,
-                        y_min: f64::NEG_INFINITY,
-                        x_max: f64::INFINITY,
-                        y_max: f64::INFINITY,
-                    }
-                };
-                let want = grow_box_reference(&idx, init, c, step, &cap);
-                let got = grow_box(&idx, init, c, step, &cap);
-                match (want, got) {
-                    (Some(a), Some(b)) => {
-                        assert_eq!(
-                            a.to_array().map(f64::to_bits),
-                            b.to_array().map(f64::to_bits)
-                        );
-                        grown += 1;
-                    }
-                    (None, None) => refused += 1,
-                    _ => panic!("{init:?} c {c}: {want:?} vs {got:?}"),
-                }
-            }
-        }
-        assert!(
-            grown > 600 && refused > 100,
-            "{grown} grown, {refused} refused"
-        );
-    }
 
     #[test]
     fn maximal_boxes_reach_obstacles_exactly_and_chain() {

@@ -1,5 +1,5 @@
 //! The minimum-jerk QP (eqs. 5–8) assembled in closed form and solved as a cone programme:
-//! by default with the banded interior-point method of [`crate::ipm`], which exploits the
+//! by default with the banded interior-point method of [`crate::solver::ipm`], which exploits the
 //! chain structure below (and hands any problem it reaches no verdict on to Clarabel), or with
 //! Clarabel alone ([`QpSolver::Clarabel`]). Both take the same sparse data (P upper-triangular
 //! CSC, A, b, cones), so either can check the other.
@@ -51,11 +51,11 @@
 //! [`RowKey`], so that a round can start the banded solver from the previous round's iterate
 //! ([`QpWarmStart`]).
 
-use crate::ipm::{BandedIpm, Cone, IpmSettings, IpmStart, IpmStatus};
+use crate::corridor::safe_box::SafeBox;
 use crate::poly::{basis_row, congruence, gram, local_len, local_to_monomial, row_times};
-use crate::safe_box::SafeBox;
 use crate::settings::Limits;
 pub use crate::settings::QpSolver;
+use crate::solver::ipm::{BandedIpm, Cone, IpmSettings, IpmStart, IpmStatus};
 use crate::trajectory::{Segment, State, Trajectory};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -190,7 +190,7 @@ enum Entry {
 }
 
 /// Variable order along the path, so that every segment's variables are contiguous and the
-/// Newton matrix is banded ([`crate::ipm`]): for each segment k its bubbles (x then y), then the
+/// Newton matrix is banded ([`crate::solver::ipm`]): for each segment k its bubbles (x then y), then the
 /// joint k + 1 if interior (x: p, v, a; y: p, v, a).
 struct Layout {
     nb: usize,

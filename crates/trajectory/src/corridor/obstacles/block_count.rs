@@ -1,8 +1,8 @@
 //! A summed-area table of blocked cells: O(1) "is any cell of this rectangle blocked?" and
 //! O(log d) "the first blocked line in this direction" queries, for the exact clearance
-//! geometry of [`crate::obstacles`].
+//! geometry of [`crate::corridor::obstacles`].
 //!
-//! Cells are indexed as in [`crate::obstacles`]: column `c` (along x) and bottom-based row `j`
+//! Cells are indexed as in [`crate::corridor::obstacles`]: column `c` (along x) and bottom-based row `j`
 //! (along y), both from 0.
 
 /// Counts of blocked cells over every rectangle anchored at the origin.

@@ -11,8 +11,8 @@
 //! would cross. The scan only proposes points: acceptance is always the dense
 //! [`crate::verify::verify`] pass, which adds points itself where it still finds a violation.
 
+use crate::corridor::safe_box::SafeBox;
 use crate::qp::{ACCEL, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, SPEED};
-use crate::safe_box::SafeBox;
 use crate::settings::Limits;
 use crate::trajectory::{SegmentEval, Trajectory};
 

@@ -28,8 +28,10 @@
 //! runs in an AVX2 build of the same code (no FMA, so every rounding is the same): the report is
 //! identical on every machine.
 
-use crate::obstacles::ObstacleIndex;
-use crate::safe_box::SafeBox;
+pub mod screen;
+
+use crate::corridor::obstacles::ObstacleIndex;
+use crate::corridor::safe_box::SafeBox;
 use crate::settings::Limits;
 use crate::trajectory::{SegmentEval, Trajectory};
 
@@ -89,10 +91,12 @@ impl VerifyReport {
     }
 }
 
-const BOX_TOL_UM: f64 = 1e-6;
+/// How far a sample may lie outside its box before [`ViolationKind::OutsideBox`], µm.
+pub const BOX_TOL_UM: f64 = 1e-6;
 /// Largest excursion of the curve between two verification samples, µm (sets the time step).
 pub const BETWEEN_SAMPLES_UM: f64 = 1e-2;
-const LIMIT_REL_TOL: f64 = 1e-6;
+/// Relative tolerance on the speed and acceleration limits before a violation.
+pub const LIMIT_REL_TOL: f64 = 1e-6;
 /// Samples evaluated together ([`SegmentEval::eval_lanes`]).
 const LANES: usize = 8;
 
@@ -111,6 +115,19 @@ pub fn verify(
         // SAFETY: the CPU supports AVX2 (checked just above).
         return unsafe { verify_avx2(traj, boxes, idx, limits, required_clearance_um, step_um) };
     }
+    verify_body(traj, boxes, idx, limits, required_clearance_um, step_um)
+}
+
+/// [`verify`] in its portable build (no AVX2), for the tests that compare the two builds.
+#[doc(hidden)]
+pub fn verify_portable(
+    traj: &Trajectory,
+    boxes: &[SafeBox],
+    idx: &ObstacleIndex,
+    limits: &Limits,
+    required_clearance_um: f64,
+    step_um: f64,
+) -> VerifyReport {
     verify_body(traj, boxes, idx, limits, required_clearance_um, step_um)
 }
 
@@ -328,289 +345,4 @@ fn verify_body(
         }
     }
     rep
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::grid_view::CellGrid;
-    use crate::trajectory::Segment;
-    use rand::{RngExt, SeedableRng};
-    use rand_pcg::Pcg64;
-
-    /// The sample-by-sample pass as first written (one `eval` per sample, no batches); it also
-    /// returns every accepted sample. [`verify`] must give the same report bit for bit.
-    #[allow(clippy::too_many_arguments)]
-    fn verify_reference(
-        samples_out: &mut Vec<(usize, [f64; 2])>,
-        traj: &Trajectory,
-        boxes: &[SafeBox],
-        idx: &ObstacleIndex,
-        limits: &Limits,
-        required_clearance_um: f64,
-        step_um: f64,
-    ) -> VerifyReport {
-        let step = step_um.clamp(1e-3, 1.0);
-        let cap = required_clearance_um + idx.cell_um();
-        let mut rep = VerifyReport {
-            min_clearance_um: cap,
-            ..Default::default()
-        };
-        let vlim = limits.speed_um_s * (1.0 + LIMIT_REL_TOL);
-        let alim = limits.accel_um_s2 * (1.0 + LIMIT_REL_TOL);
-        let (vlim2, alim2) = (vlim * vlim, alim * alim);
-        let dt_max = (8.0 * BETWEEN_SAMPLES_UM / limits.accel_um_s2).sqrt();
-        let mut prev_p: Option<[f64; 2]> = None;
-        let mut runs: Vec<Violation> = Vec::new();
-        for (k, seg) in traj.segments.iter().enumerate() {
-            let t_len = seg.duration();
-            let ev = SegmentEval::new(seg);
-            // Coarse speed estimate → sample count; doubled until the travel gap holds.
-            let mut vmax2: f64 = 0.0;
-            for i in 0..=64 {
-                let (_, v, _) = ev.eval(t_len * i as f64 / 64.0);
-                vmax2 = vmax2.max(v[0] * v[0] + v[1] * v[1]);
-            }
-            let mut n = ((t_len * vmax2.sqrt() * 1.25 / step).ceil() as usize)
-                .max((t_len / dt_max).ceil() as usize)
-                .max(8);
-            let bx = boxes[k];
-            // Certify the box once: its exact clearance to the true geometry.
-            let box_cl = idx.box_clearance_um(&bx, cap);
-            let certified = box_cl >= required_clearance_um;
-            for _attempt in 0..6 {
-                runs.clear();
-                let mut local_gap2: f64 = 0.0;
-                let mut pts = Vec::new();
-                let mut open: [Option<Violation>; 4] = [None; 4];
-                let mut last = ev.eval(0.0).0;
-                let mut seg_rep = (cap, 0.0f64, 0.0f64, 0.0f64);
-                let inv_n = 1.0 / n as f64;
-                for i in 0..=n {
-                    let tau = i as f64 * inv_n;
-                    let (p, v, a) = ev.eval(tau * t_len);
-                    pts.push((k, p));
-                    let (gx, gy) = (p[0] - last[0], p[1] - last[1]);
-                    local_gap2 = local_gap2.max(gx * gx + gy * gy);
-                    last = p;
-                    let out = bx.outside_by(p);
-                    let sp2 = v[0] * v[0] + v[1] * v[1];
-                    let ac2 = a[0] * a[0] + a[1] * a[1];
-                    seg_rep.1 = seg_rep.1.max(sp2);
-                    seg_rep.2 = seg_rep.2.max(ac2);
-                    seg_rep.3 = seg_rep.3.max(out);
-                    let cl = if certified && out == 0.0 {
-                        // The shortest way from p to an obstacle leaves the box through a point of
-                        // it, itself ≥ box_cl from every obstacle: clearance ≥ box_cl + inset.
-                        let inset = (p[0] - bx.x_min)
-                            .min(bx.x_max - p[0])
-                            .min(p[1] - bx.y_min)
-                            .min(bx.y_max - p[1]);
-                        let bound = (box_cl + inset).min(cap);
-                        if bound >= rep.min_clearance_um.min(seg_rep.0) {
-                            // Cannot lower the minimum so far: no query needed.
-                            bound
-                        } else {
-                            idx.clearance_um(p, cap)
-                        }
-                    } else {
-                        idx.clearance_um(p, cap)
-                    };
-                    seg_rep.0 = seg_rep.0.min(cl);
-                    let bad_box = out > BOX_TOL_UM;
-                    let bad_v = sp2 > vlim2;
-                    let bad_a = ac2 > alim2;
-                    let bad_c = cl < required_clearance_um;
-                    if !(bad_box || bad_v || bad_a || bad_c || open.iter().any(Option::is_some)) {
-                        continue;
-                    }
-                    let checks = [
-                        (ViolationKind::OutsideBox, bad_box, out),
-                        (ViolationKind::Speed, bad_v, sp2.sqrt() - limits.speed_um_s),
-                        (ViolationKind::Accel, bad_a, ac2.sqrt() - limits.accel_um_s2),
-                        (ViolationKind::Clearance, bad_c, required_clearance_um - cl),
-                    ];
-                    for (ci, &(kind, bad, amount)) in checks.iter().enumerate() {
-                        if bad {
-                            let v = Violation {
-                                segment: k,
-                                tau,
-                                kind,
-                                amount,
-                                inside_box: out <= BOX_TOL_UM,
-                            };
-                            match &mut open[ci] {
-                                Some(o) if o.amount >= amount => {}
-                                slot => *slot = Some(v),
-                            }
-                        } else if let Some(v) = open[ci].take() {
-                            runs.push(v);
-                        }
-                    }
-                }
-                runs.extend(open.iter().flatten().copied());
-                let local_gap = local_gap2.sqrt();
-                if local_gap <= 1.0 || n > 50_000_000 {
-                    rep.samples += n + 1;
-                    samples_out.extend(pts.iter().copied());
-                    rep.max_gap_um = rep.max_gap_um.max(local_gap);
-                    rep.min_clearance_um = rep.min_clearance_um.min(seg_rep.0);
-                    rep.max_speed_um_s = rep.max_speed_um_s.max(seg_rep.1.sqrt());
-                    rep.max_accel_um_s2 = rep.max_accel_um_s2.max(seg_rep.2.sqrt());
-                    rep.max_box_excess_um = rep.max_box_excess_um.max(seg_rep.3);
-                    break;
-                }
-                n *= 2;
-            }
-            if let Some(pp) = prev_p {
-                let p0 = seg.eval(seg.t0).p;
-                rep.max_gap_um = rep.max_gap_um.max((p0[0] - pp[0]).hypot(p0[1] - pp[1]));
-            }
-            prev_p = Some(seg.eval(seg.t1).p);
-            // Keep the four worst runs per kind.
-            for kind in [
-                ViolationKind::OutsideBox,
-                ViolationKind::Speed,
-                ViolationKind::Accel,
-                ViolationKind::Clearance,
-            ] {
-                let mut of: Vec<Violation> =
-                    runs.iter().copied().filter(|v| v.kind == kind).collect();
-                of.sort_by(|a, b| b.amount.partial_cmp(&a.amount).unwrap());
-                rep.violations.extend(of.into_iter().take(4));
-            }
-        }
-        rep
-    }
-
-    /// A random trajectory wandering over the map: continuous segments of random durations
-    /// with random velocities (some above the limits), and boxes around each segment that are
-    /// sometimes too small.
-    fn random_case(rng: &mut Pcg64, wu: f64, hu: f64) -> (Trajectory, Vec<SafeBox>) {
-        let mut segs = Vec::new();
-        let mut boxes = Vec::new();
-        let mut p = [rng.random::<f64>() * wu, rng.random::<f64>() * hu];
-        let mut t0 = 0.0;
-        for _ in 0..rng.random_range(1..8) {
-            let t: f64 = rng.random_range(0.3..6.0);
-            let fast = if rng.random_range(0..4) == 0 {
-                2.0
-            } else {
-                1.0
-            };
-            let mut cx = vec![p[0]];
-            let mut cy = vec![p[1]];
-            for j in 1..8i32 {
-                let sc = fast * 14.0 / (t.powi(j - 1) * (j * j) as f64);
-                cx.push((rng.random::<f64>() - 0.5) * sc);
-                cy.push((rng.random::<f64>() - 0.5) * sc);
-            }
-            let seg = Segment {
-                t0,
-                t1: t0 + t,
-                coef_x: cx,
-                coef_y: cy,
-            };
-            let ev = SegmentEval::new(&seg);
-            let mut bb = SafeBox::point(p);
-            for i in 0..=200 {
-                let q = ev.eval(t * i as f64 / 200.0).0;
-                bb.x_min = bb.x_min.min(q[0]);
-                bb.x_max = bb.x_max.max(q[0]);
-                bb.y_min = bb.y_min.min(q[1]);
-                bb.y_max = bb.y_max.max(q[1]);
-            }
-            let m = rng.random_range(-0.4..3.0);
-            boxes.push(SafeBox {
-                x_min: bb.x_min - m,
-                y_min: bb.y_min - m,
-                x_max: bb.x_max + m,
-                y_max: bb.y_max + m,
-            });
-            p = seg.eval(seg.t1).p;
-            t0 = seg.t1;
-            segs.push(seg);
-        }
-        (Trajectory { segments: segs }, boxes)
-    }
-
-    #[test]
-    fn batched_verification_equals_the_sample_by_sample_pass_and_brute_force() {
-        let mut rng = Pcg64::seed_from_u64(31);
-        let (mut cases, mut with_violation, mut clearance_hits) = (0, 0, 0);
-        let mut certified = 0;
-        for m in 0..24 {
-            let cell = [2.0, 10.0, 40.0][m % 3];
-            let (w, h) = (120.0 / cell * 2.0, 90.0 / cell * 2.0);
-            let mut g = CellGrid::new(w as u32, h as u32, cell);
-            for _ in 0..rng.random_range(0..12) {
-                let (c0, r0) = (rng.random_range(0..g.width), rng.random_range(0..g.height));
-                for r in r0..(r0 + rng.random_range(1..4)).min(g.height) {
-                    for c in c0..(c0 + rng.random_range(1..4)).min(g.width) {
-                        g.set(c, r, true);
-                    }
-                }
-            }
-            let idx = ObstacleIndex::new(&g, &[]).unwrap();
-            let squares = g.blocked_squares();
-            let map = idx.bounds();
-            for _ in 0..8 {
-                let (traj, boxes) = random_case(&mut rng, map.x_max, map.y_max);
-                let limits = Limits::default();
-                let required = rng.random_range(0.0..25.0);
-                let step = [1.0, 0.5, 0.2][rng.random_range(0..3)];
-                let got = verify(&traj, &boxes, &idx, &limits, required, step);
-                let mut pts = Vec::new();
-                let want = verify_reference(&mut pts, &traj, &boxes, &idx, &limits, required, step);
-                assert_eq!(got, want);
-                // The portable build of the same pass (the one without AVX2) too.
-                let portable = verify_body(&traj, &boxes, &idx, &limits, required, step);
-                assert_eq!(portable, want);
-                assert_eq!(
-                    got.min_clearance_um.to_bits(),
-                    want.min_clearance_um.to_bits()
-                );
-                // Brute force at every sample: the exact minimum clearance (capped) and no
-                // clearance failure missed.
-                assert_eq!(pts.len(), got.samples);
-                let cap = required + cell;
-                let mut min_cl = cap;
-                for &(k, p) in &pts {
-                    let d = squares
-                        .iter()
-                        .map(|q| crate::obstacles::point_box_distance(p, q))
-                        .fold(cap, f64::min);
-                    min_cl = min_cl.min(d);
-                    if d < required - 1e-9 {
-                        assert!(
-                            got.violations
-                                .iter()
-                                .any(|v| v.segment == k && v.kind == ViolationKind::Clearance),
-                            "missed a clearance failure in segment {k} at {p:?}"
-                        );
-                    }
-                }
-                assert!(
-                    (got.min_clearance_um - min_cl).abs() < 1e-9,
-                    "{} vs {min_cl}",
-                    got.min_clearance_um
-                );
-                cases += 1;
-                // Segments whose box is certified take the batched path.
-                certified += boxes
-                    .iter()
-                    .filter(|b| idx.box_clearance_um(b, cap) >= required)
-                    .count();
-                with_violation += !got.passed() as usize;
-                clearance_hits += (min_cl < cap) as usize;
-            }
-        }
-        assert_eq!(cases, 192);
-        assert!(
-            with_violation > 30 && with_violation < 180,
-            "{with_violation}"
-        );
-        assert!(clearance_hits > 30, "{clearance_hits}");
-        assert!(certified > 200, "{certified}");
-    }
 }
