@@ -1,0 +1,78 @@
+//! Exact distances between the primitive pieces of geometry: point to box, point to segment,
+//! box to shape.
+
+use crate::corridor::safe_box::SafeBox;
+use helinav_core::{Shape, Vec2};
+
+/// Distance (µm) from a point to a closed box (0 inside).
+pub fn point_box_distance(p: Vec2, b: &SafeBox) -> f64 {
+    let dx = (b.x_min - p[0]).max(p[0] - b.x_max).max(0.0);
+    let dy = (b.y_min - p[1]).max(p[1] - b.y_max).max(0.0);
+    dx.hypot(dy)
+}
+
+fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    helinav_core::shape::distance_point_segment(p, a, b)
+}
+
+/// True when segment a–b meets the closed box (Liang–Barsky clipping).
+fn segment_meets_box(a: Vec2, b: Vec2, bx: &SafeBox) -> bool {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    let lims = [(bx.x_min, bx.x_max), (bx.y_min, bx.y_max)];
+    for k in 0..2 {
+        let (lo, hi) = lims[k];
+        if d[k].abs() < 1e-300 {
+            if a[k] < lo || a[k] > hi {
+                return false;
+            }
+        } else {
+            let (mut ta, mut tb) = ((lo - a[k]) / d[k], (hi - a[k]) / d[k]);
+            if ta > tb {
+                std::mem::swap(&mut ta, &mut tb);
+            }
+            t0 = t0.max(ta);
+            t1 = t1.min(tb);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Distance (µm) from a closed box to a shape (0 when they meet).
+pub fn box_shape_distance(b: &SafeBox, shape: &Shape) -> f64 {
+    match shape {
+        Shape::Circle { center, radius } => (point_box_distance(*center, b) - radius).max(0.0),
+        Shape::Rect { min, max } => {
+            let dx = (min[0] - b.x_max).max(b.x_min - max[0]).max(0.0);
+            let dy = (min[1] - b.y_max).max(b.y_min - max[1]).max(0.0);
+            dx.hypot(dy)
+        }
+        Shape::Polygon { vertices } => {
+            let corners = [
+                [b.x_min, b.y_min],
+                [b.x_max, b.y_min],
+                [b.x_max, b.y_max],
+                [b.x_min, b.y_max],
+            ];
+            if corners.iter().any(|&c| shape.contains(c)) {
+                return 0.0;
+            }
+            let n = vertices.len();
+            let mut d = f64::INFINITY;
+            for i in 0..n {
+                let (a, e) = (vertices[i], vertices[(i + 1) % n]);
+                if segment_meets_box(a, e, b) {
+                    return 0.0;
+                }
+                d = d.min(point_box_distance(a, b));
+                for &c in &corners {
+                    d = d.min(point_segment_distance(c, a, e));
+                }
+            }
+            d
+        }
+    }
+}
