@@ -22,6 +22,7 @@
 //! smoother, faster trajectories), need far fewer segments (a smaller QP), and do not fail in
 //! passages narrower than 3/4·l, where the paper's lower bound cannot be met.
 
+mod chain;
 pub mod grow;
 pub mod obstacles;
 pub mod safe_box;
@@ -73,17 +74,6 @@ fn densify(path: &Polyline, step: f64) -> (Vec<Vec2>, Vec<f64>) {
     (pts, arc)
 }
 
-fn bbox_of(pts: &[Vec2]) -> SafeBox {
-    let mut b = SafeBox::point(pts[0]);
-    for p in &pts[1..] {
-        b.x_min = b.x_min.min(p[0]);
-        b.y_min = b.y_min.min(p[1]);
-        b.x_max = b.x_max.max(p[0]);
-        b.y_max = b.y_max.max(p[1]);
-    }
-    b
-}
-
 /// Builds the corridor along `path` (world µm, start first, goal last).
 pub fn build_corridor(
     idx: &ObstacleIndex,
@@ -91,6 +81,40 @@ pub fn build_corridor(
     settings: &TrajectorySettings,
 ) -> Result<Corridor, TrajectoryError> {
     let poly = Polyline::new(path);
+    check_path(&poly)?;
+    let cell = idx.cell_um();
+    let c_full = settings.inflation_radius_um;
+    let g = Growth {
+        idx,
+        c_full,
+        c_min: settings.required_clearance_um(),
+        step: if settings.growth_step_um > 0.0 {
+            settings.growth_step_um
+        } else {
+            cell.max(settings.robot_length_um / 4.0)
+        },
+        probe: c_full + cell,
+        cell,
+    };
+    check_endpoints(&g, &poly)?;
+    let chain = match settings.corridor {
+        CorridorMode::Maximal => {
+            let spacing = (cell.min(c_full.max(cell * 0.5)) * 0.5).clamp(0.25, 10.0);
+            let (pts, arc) = densify(&poly, spacing);
+            chain::maximal(&g, &chain::DensePath::new(pts, arc))?
+        }
+        CorridorMode::Paper => chain::paper(&g, &poly, settings.robot_length_um)?,
+    };
+    Ok(Corridor {
+        boxes: chain.boxes,
+        clearance_um: chain.clearance_um,
+        joint_arclen_um: chain.joint_arclen_um,
+        path: poly,
+    })
+}
+
+/// The path must have a point and only finite ones.
+fn check_path(poly: &Polyline) -> Result<(), TrajectoryError> {
     if poly.points.is_empty() {
         return Err(TrajectoryError::BadInput("empty path".into()));
     }
@@ -103,21 +127,16 @@ pub fn build_corridor(
             "path has a non-finite point".into(),
         ));
     }
-    let c_full = settings.inflation_radius_um;
-    let c_min = settings.required_clearance_um();
-    let cell = idx.cell_um();
-    let step = if settings.growth_step_um > 0.0 {
-        settings.growth_step_um
-    } else {
-        cell.max(settings.robot_length_um / 4.0)
-    };
-    let probe = c_full + cell;
-    // Endpoints must keep the required clearance.
+    Ok(())
+}
+
+/// The start and the goal must lie in the map and keep the required clearance.
+fn check_endpoints(g: &Growth, poly: &Polyline) -> Result<(), TrajectoryError> {
     for (what, p) in [
         ("start", poly.points[0]),
         ("goal", *poly.points.last().unwrap()),
     ] {
-        let b = idx.bounds();
+        let b = g.idx.bounds();
         if !b.contains(p, 0.0) {
             return Err(TrajectoryError::OutsideMap {
                 what,
@@ -126,262 +145,50 @@ pub fn build_corridor(
                 height_um: b.y_max,
             });
         }
-        let cl = idx.clearance_um(p, probe);
-        if cl < c_min {
+        let cl = g.idx.clearance_um(p, g.probe);
+        if cl < g.c_min {
             return Err(TrajectoryError::TooClose {
                 what,
                 point: p,
                 clearance_um: cl,
-                required_um: c_min,
+                required_um: g.c_min,
             });
         }
     }
-    // A box seeded at p keeping the full clearance, or (relaxed) the required one.
-    let unbounded = SafeBox {
-        x_min: f64::NEG_INFINITY,
-        y_min: f64::NEG_INFINITY,
-        x_max: f64::INFINITY,
-        y_max: f64::INFINITY,
-    };
-    let grow = |init: SafeBox, cap: &SafeBox, relax: bool| -> Option<(SafeBox, f64)> {
-        let c = if relax { c_min } else { c_full };
-        grow_box(idx, init, c, step, cap).map(|b| (b, c))
-    };
-    let blocked_at = |p: Vec2| TrajectoryError::CorridorBlocked {
-        at: p,
-        clearance_um: idx.clearance_um(p, probe),
-        required_um: c_min,
-    };
-    let spacing = (cell.min(c_full.max(cell * 0.5)) * 0.5).clamp(0.25, 10.0);
-    let (pts, arc) = densify(&poly, spacing);
-    let n = pts.len();
-    let mut boxes = Vec::new();
-    let mut clear = Vec::new();
-    let mut joints = Vec::new();
-    match settings.corridor {
-        CorridorMode::Maximal => {
-            // Bounding boxes of chunks of the path: the bounding box of a run of points from
-            // those of the whole chunks it covers (min and max do not depend on the order), and
-            // a backward scan for the farthest point inside a box skips what it cannot contain.
-            const CHUNK: usize = 32;
-            let chunks: Vec<SafeBox> = pts.chunks(CHUNK).map(bbox_of).collect();
-            let range_bbox = |i: usize, j: usize| -> SafeBox {
-                let (ci, cj) = (i / CHUNK, j / CHUNK);
-                if cj <= ci + 1 {
-                    return bbox_of(&pts[i..=j]);
-                }
-                let mut b = bbox_of(&pts[i..(ci + 1) * CHUNK]);
-                let tail = bbox_of(&pts[cj * CHUNK..=j]);
-                for cb in chunks[ci + 1..cj].iter().chain(std::iter::once(&tail)) {
-                    b.x_min = b.x_min.min(cb.x_min);
-                    b.y_min = b.y_min.min(cb.y_min);
-                    b.x_max = b.x_max.max(cb.x_max);
-                    b.y_max = b.y_max.max(cb.y_max);
-                }
-                b
-            };
-            // Seed: the bounding box of the longest run of path points from `i` that is clear.
-            let seed = |i: usize, c: f64| -> SafeBox {
-                let clear = |j: usize| idx.box_is_clear(&range_bbox(i, j), c);
-                if i + 1 >= n || !clear(i + 1) {
-                    return SafeBox::point(pts[i]);
-                }
-                let mut good = i + 1;
-                let mut span = 2;
-                while good < n - 1 {
-                    let j = (i + span).min(n - 1);
-                    if clear(j) {
-                        good = j;
-                        span *= 2;
-                    } else {
-                        // Binary search in (good, j).
-                        let mut bad = j;
-                        while bad - good > 1 {
-                            let mid = (good + bad) / 2;
-                            if clear(mid) {
-                                good = mid;
-                            } else {
-                                bad = mid;
-                            }
-                        }
-                        break;
-                    }
-                }
-                range_bbox(i, good)
-            };
-            let (cur, c0) = grow(seed(0, c_full), &unbounded, false)
-                .or_else(|| grow(seed(0, c_min), &unbounded, true))
-                .ok_or_else(|| blocked_at(pts[0]))?;
-            // The farthest path point inside `b` (at least a small margin inside, so that the
-            // next box, seeded there, overlaps `b` in a set of positive area).
-            let furthest = |b: &SafeBox, from: usize| -> usize {
-                let m = (0.05f64).min(0.25 * b.width().min(b.height()));
-                let last_inside = |tol: f64| -> Option<usize> {
-                    for ch in (from / CHUNK..chunks.len()).rev() {
-                        let cb = &chunks[ch];
-                        if cb.x_max < b.x_min - tol
-                            || cb.x_min > b.x_max + tol
-                            || cb.y_max < b.y_min - tol
-                            || cb.y_min > b.y_max + tol
-                        {
-                            continue;
-                        }
-                        let lo = (ch * CHUNK).max(from);
-                        let hi = ((ch + 1) * CHUNK).min(n);
-                        if let Some(j) = (lo..hi).rev().find(|&j| b.contains(pts[j], tol)) {
-                            return Some(j);
-                        }
-                    }
-                    None
-                };
-                last_inside(-m).or_else(|| last_inside(0.0)).unwrap_or(from)
-            };
-            let mut i = furthest(&cur, 0);
-            let mut raw = vec![cur];
-            let mut raw_c = vec![c0];
-            let mut reach = vec![i];
-            while i < n - 1 {
-                let mut next = None;
-                for relax in [false, true] {
-                    let c = if relax { c_min } else { c_full };
-                    if let Some((b, c)) = grow(seed(i, c), &unbounded, relax) {
-                        let j = furthest(&b, i);
-                        if j > i {
-                            next = Some((b, c, j));
-                            break;
-                        }
-                    }
-                }
-                if next.is_none() {
-                    // The path right after the seed comes closer than c to an obstacle (a grid
-                    // path hugging an inflated corner): seed at a later point with enough
-                    // clearance whose box still meets the current one.
-                    let window = 4.0 * (c_full + cell);
-                    'outer: for relax in [false, true] {
-                        let c = if relax { c_min } else { c_full };
-                        for k in i + 1..n {
-                            if arc[k] - arc[i] > window {
-                                break;
-                            }
-                            if idx.clearance_um(pts[k], probe) < c {
-                                continue;
-                            }
-                            if let Some((b, c)) = grow(seed(k, c), &unbounded, relax) {
-                                let j = furthest(&b, k);
-                                if b.intersection(raw.last().unwrap()).is_some() && j > i {
-                                    next = Some((b, c, j));
-                                    break 'outer;
-                                }
-                            }
-                        }
-                    }
-                }
-                let Some((b, c, j)) = next else {
-                    return Err(blocked_at(pts[(i + 1).min(n - 1)]));
-                };
-                raw.push(b);
-                raw_c.push(c);
-                reach.push(j);
-                i = j;
-            }
-            // Prune: from box a jump to the farthest later box it overlaps by ≥ 1 µm in both
-            // axes (the boxes between are redundant); consecutive boxes are always allowed.
-            let mut kept = vec![0usize];
-            let mut a = 0;
-            while a + 1 < raw.len() {
-                let mut b = a + 1;
-                for cand in (a + 2..raw.len()).rev() {
-                    if raw[a]
-                        .intersection(&raw[cand])
-                        .is_some_and(|x| x.width() >= 1.0 && x.height() >= 1.0)
-                    {
-                        b = cand;
-                        break;
-                    }
-                }
-                kept.push(b);
-                a = b;
-            }
-            // Joint anchors: the path point nearest to (ideally inside) each overlap, in order.
-            let mut from = 0usize;
-            for w in kept.windows(2) {
-                let x = raw[w[0]].intersection(&raw[w[1]]).unwrap();
-                let to = reach[w[1]].max(from);
-                let mut best = (f64::INFINITY, from);
-                let mut zero_run: Option<(usize, usize)> = None;
-                for idx in from..=to {
-                    // hypot(dx, dy) ≥ max(|dx|, |dy|): the distance is only computed where it
-                    // could be 0 or below the best so far.
-                    let p = pts[idx];
-                    let dx = (x.x_min - p[0]).max(p[0] - x.x_max).max(0.0);
-                    let dy = (x.y_min - p[1]).max(p[1] - x.y_max).max(0.0);
-                    let d = if dx == 0.0 && dy == 0.0 {
-                        0.0
-                    } else if dx.max(dy) >= best.0 {
-                        continue;
-                    } else {
-                        crate::corridor::obstacles::point_box_distance(p, &x)
-                    };
-                    if d == 0.0 {
-                        zero_run = match zero_run {
-                            None => Some((idx, idx)),
-                            Some((lo, hi)) if hi + 1 == idx => Some((lo, idx)),
-                            keep => keep,
-                        };
-                    }
-                    if d < best.0 {
-                        best = (d, idx);
-                    }
-                }
-                let idx = zero_run.map_or(best.1, |(lo, hi)| (lo + hi) / 2);
-                joints.push(arc[idx]);
-                from = idx;
-            }
-            for k in kept {
-                boxes.push(raw[k]);
-                clear.push(raw_c[k]);
-            }
-        }
-        CorridorMode::Paper => {
-            let l = settings.robot_length_um;
-            let cap = 0.75 * l;
-            let total = poly.length();
-            let k = ((total / (0.5 * l)).ceil() as usize).max(1);
-            let seeds: Vec<(Vec2, f64)> = (0..=k)
-                .map(|i| {
-                    let s = total * i as f64 / k as f64;
-                    (poly.point_at(s), s)
-                })
-                .collect();
-            let mut prev_s = 0.0;
-            for &(p, s) in &seeds {
-                let capb = SafeBox {
-                    x_min: p[0] - cap,
-                    y_min: p[1] - cap,
-                    x_max: p[0] + cap,
-                    y_max: p[1] + cap,
-                };
-                let (b, c) = grow(SafeBox::point(p), &capb, false)
-                    .or_else(|| grow(SafeBox::point(p), &capb, true))
-                    .ok_or_else(|| blocked_at(p))?;
-                if let Some(last) = boxes.last() {
-                    if b.intersection(last).is_none() {
-                        return Err(blocked_at(p));
-                    }
-                    joints.push(0.5 * (prev_s + s));
-                }
-                boxes.push(b);
-                clear.push(c);
-                prev_s = s;
-            }
+    Ok(())
+}
+
+/// How boxes are grown: the index, the two clearances and the growth step.
+struct Growth<'a> {
+    idx: &'a ObstacleIndex,
+    /// The full clearance (the inflation radius), µm.
+    c_full: f64,
+    /// The required clearance (the inflation radius less the tolerance), µm.
+    c_min: f64,
+    /// Growth step, µm.
+    step: f64,
+    /// Cap of the clearance queries, µm.
+    probe: f64,
+    /// Cell size, µm.
+    cell: f64,
+}
+
+impl Growth<'_> {
+    /// A box grown from `init` within `cap` keeping the full clearance, or (`relax`) the
+    /// required one; with the clearance it keeps.
+    fn grow(&self, init: SafeBox, cap: &SafeBox, relax: bool) -> Option<(SafeBox, f64)> {
+        let c = if relax { self.c_min } else { self.c_full };
+        grow_box(self.idx, init, c, self.step, cap).map(|b| (b, c))
+    }
+
+    /// The error of a corridor that cannot continue at `p`.
+    fn blocked_at(&self, p: Vec2) -> TrajectoryError {
+        TrajectoryError::CorridorBlocked {
+            at: p,
+            clearance_um: self.idx.clearance_um(p, self.probe),
+            required_um: self.c_min,
         }
     }
-    Ok(Corridor {
-        boxes,
-        clearance_um: clear,
-        joint_arclen_um: joints,
-        path: poly,
-    })
 }
 
 #[cfg(test)]
