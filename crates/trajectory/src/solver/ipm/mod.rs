@@ -354,105 +354,21 @@ impl<'a> BandedIpm<'a> {
         let n = self.q.len();
         let m = self.b.len();
         let st = self.settings;
-        let mut x = vec![0.0; n];
-        let objective = |x: &[f64], px: &[f64]| 0.5 * dot(x, px) + dot(self.q, x);
-        let mut px = vec![0.0; n];
         if m == 0 {
-            // Unconstrained: one Cholesky of P.
-            let mut h = self.band_p();
-            let ok = h.cholesky();
-            if ok {
-                x.iter_mut().zip(self.q).for_each(|(v, q)| *v = -q);
-                h.solve(&mut x);
-            }
-            self.p_times(&x, &mut px);
-            return IpmSolution {
-                status: if ok {
-                    IpmStatus::Solved
-                } else {
-                    IpmStatus::NotConverged
-                },
-                objective: objective(&x, &px),
-                x,
-                s: Vec::new(),
-                y: Vec::new(),
-                iterations: 0,
-            };
+            return self.solve_unconstrained();
         }
-        let fail = |x: Vec<f64>, s, y, it, obj, almost: bool| IpmSolution {
-            status: if almost {
-                IpmStatus::AlmostSolved
-            } else {
-                IpmStatus::NotConverged
-            },
-            x,
-            s,
-            y,
-            iterations: it,
-            objective: obj,
-        };
+        let mut x = vec![0.0; n];
         let (mut s, mut y) = (vec![0.0; m], vec![0.0; m]);
         let mut warmed = false;
         if let Some(w) = start.filter(|w| w.x.len() == n && w.s.len() == m && w.y.len() == m) {
             x.copy_from_slice(&w.x);
             warmed = self.warm_pairs(w, &x, &mut s, &mut y);
         }
-        if !warmed {
-            // Initial point: x from (P + AᵀA) x = −q + Aᵀb (CVXOPT's), s = b − A x shifted
-            // into the interior, y centred on s (below).
-            let mut unit = Scaling {
-                w: vec![1.0; m],
-                soc_w: self.identity_blocks(),
-                soc_winv: self.identity_blocks(),
-                lambda: vec![1.0; m],
-                winv2: Vec::new(),
-            };
-            unit.finish(&self.cones);
-            let mut h = self.band_p();
-            self.add_scaled_gram(&mut h, &unit);
-            if !h.cholesky() {
-                return fail(x, vec![0.0; m], vec![0.0; m], 0, f64::NAN, false);
-            }
-            self.at_times(self.b, &mut x);
-            for j in 0..n {
-                x[j] -= self.q[j];
-            }
-            h.solve(&mut x);
-            self.a_times(&x, &mut s);
-            for r in 0..m {
-                s[r] = self.b[r] - s[r];
-            }
-            self.shift_into_cone(&mut s);
-            // y = μ₀ s⁻¹ per cone (a perfectly centred start, s∘y = μ₀e), with μ₀ chosen so that
-            // Aᵀy is of the size of the gradient P x + q it must balance: the duals of this QP
-            // scale with its objective (here ~1e-3), and a unit start (CVXOPT's shift of −s) put
-            // the first gap 6 decades above it and cost 20 iterations instead of 12.
-            self.jordan_inverse(&s, &mut y);
-            self.p_times(&x, &mut px);
-            let g: Vec<f64> = px.iter().zip(self.q).map(|(a, b)| a + b).collect();
-            let mut aty = vec![0.0; n];
-            self.at_times(&y, &mut aty);
-            let (gn, tn) = (norm_inf(&g), norm_inf(&aty));
-            let mu0 = if gn > 0.0 && tn > 0.0 { gn / tn } else { 1.0 };
-            y.iter_mut().for_each(|v| *v *= mu0);
+        if !warmed && !self.cold_start(&mut x, &mut s, &mut y) {
+            return stalled(x, vec![0.0; m], vec![0.0; m], 0, f64::NAN, false);
         }
-
-        let (bn, qn) = (norm_inf(self.b), norm_inf(self.q));
-        let mut aty = vec![0.0; n];
-        let mut rx = vec![0.0; n];
-        let mut rp = vec![0.0; m];
-        let mut ax = vec![0.0; m];
-        let (mut dxa, mut dya, mut dsa) = (vec![0.0; n], vec![0.0; m], vec![0.0; m]);
-        let (mut dx, mut dy, mut ds) = (vec![0.0; n], vec![0.0; m], vec![0.0; m]);
-        let mut dc = vec![0.0; m];
-        let mut wk = Work {
-            u: vec![0.0; m],
-            winv_u: vec![0.0; m],
-            t: vec![0.0; m],
-            e: vec![0.0; n],
-            pdx: vec![0.0; n],
-        };
-        let (mut ws, mut wy) = (vec![0.0; m], vec![0.0; m]);
+        let mut r = Residuals::new(n, m);
+        let mut dir = Directions::new(n, m);
         let mut sc = Scaling {
             w: Vec::new(),
             soc_w: Vec::new(),
@@ -462,31 +378,10 @@ impl<'a> BandedIpm<'a> {
         };
         let mut h = self.band_p();
         for it in 0..=st.max_iter {
-            self.p_times(&x, &mut px);
-            self.at_times(&y, &mut aty);
-            self.a_times(&x, &mut ax);
-            for j in 0..n {
-                rx[j] = px[j] + self.q[j] + aty[j];
-            }
-            for r in 0..m {
-                rp[r] = ax[r] + s[r] - self.b[r];
-            }
-            let gap = dot(&s, &y);
-            let obj = objective(&x, &px);
-            // Residual norms and the scales they are measured against.
-            let (pn, pscale) = (norm_inf(&rp), 1.0 + bn.max(norm_inf(&ax)).max(norm_inf(&s)));
-            let (dn, dscale) = (
-                norm_inf(&rx),
-                1.0 + qn.max(norm_inf(&px)).max(norm_inf(&aty)),
-            );
-            let feas_p = pn <= st.tol_feas * pscale;
-            let feas_d = dn <= st.tol_feas * dscale;
-            let gap_ok = gap <= st.tol_gap_abs || gap <= st.tol_gap_rel * obj.abs();
-            // Clarabel's reduced tolerances, for an iterate where the method stalls.
-            let almost = pn / pscale <= REDUCED_TOL_FEAS
-                && dn / dscale <= REDUCED_TOL_FEAS
-                && (gap <= REDUCED_TOL_GAP || gap <= REDUCED_TOL_GAP * obj.abs());
-            if feas_p && feas_d && gap_ok {
+            self.residuals(&x, &s, &y, &mut r);
+            let obj = r.obj;
+            let gap_ok = r.gap <= st.tol_gap_abs || r.gap <= st.tol_gap_rel * obj.abs();
+            if r.feas_p && r.feas_d && gap_ok {
                 return IpmSolution {
                     status: IpmStatus::Solved,
                     x,
@@ -498,7 +393,7 @@ impl<'a> BandedIpm<'a> {
             }
             // Primal infeasibility: the iterates' y diverge along a Farkas certificate.
             let by = dot(self.b, &y);
-            if by < 0.0 && norm_inf(&aty) <= st.tol_infeas * -by {
+            if by < 0.0 && norm_inf(&r.aty) <= st.tol_infeas * -by {
                 return IpmSolution {
                     status: IpmStatus::Infeasible,
                     x,
@@ -508,87 +403,308 @@ impl<'a> BandedIpm<'a> {
                     objective: obj,
                 };
             }
+            let almost = r.almost;
             if it == st.max_iter {
-                return fail(x, s, y, it, obj, almost);
+                return stalled(x, s, y, it, obj, almost);
             }
-            let mu = gap / self.degree;
-            let refine_below = 0.01 * st.tol_feas * dscale;
             if !self.scaling_into(&s, &y, &mut sc) {
-                return fail(x, s, y, it, obj, almost);
+                return stalled(x, s, y, it, obj, almost);
             }
-            let sc = &sc;
             h.v.copy_from_slice(&self.p_band);
-            self.add_scaled_gram(&mut h, sc);
+            self.add_scaled_gram(&mut h, &sc);
             if !h.cholesky() {
-                return fail(x, s, y, it, obj, almost);
+                return stalled(x, s, y, it, obj, almost);
             }
-            // Affine (predictor) direction: dc = −λ∘λ.
-            self.jordan_square_neg(&sc.lambda, &mut dc);
-            self.newton(
-                &h,
-                sc,
-                &rx,
-                &rp,
-                &dc,
-                refine_below,
-                &mut wk,
-                &mut dxa,
-                &mut dya,
-                &mut dsa,
-            );
-            let alpha_a = self
-                .max_step(&s, &dsa)
-                .min(self.max_step(&y, &dya))
-                .min(1.0);
-            let sigma = (1.0 - alpha_a).powi(3);
-            // Combined direction: dc = −λ∘λ − (W⁻¹Δs_a)∘(WΔy_a) + σμe.
-            self.apply_w(sc, &dsa, true, &mut ws);
-            self.apply_w(sc, &dya, false, &mut wy);
-            for &(c, o, _) in &self.cones {
-                let d = c.dim();
-                match c {
-                    Cone::Nonneg(_) => {
-                        for r in o..o + d {
-                            dc[r] -= ws[r] * wy[r];
-                            dc[r] += sigma * mu;
-                        }
-                    }
-                    Cone::Soc(_) => {
-                        let mut prod = [0.0; MAX_SOC];
-                        jordan_prod(&ws[o..o + d], &wy[o..o + d], &mut prod[..d]);
-                        for i in 0..d {
-                            dc[o + i] -= prod[i];
-                        }
-                        dc[o] += sigma * mu;
-                    }
-                }
-            }
-            self.newton(
-                &h,
-                sc,
-                &rx,
-                &rp,
-                &dc,
-                refine_below,
-                &mut wk,
-                &mut dx,
-                &mut dy,
-                &mut ds,
-            );
-            let alpha_max = self.max_step(&s, &ds).min(self.max_step(&y, &dy));
-            let alpha = (st.max_step_fraction * alpha_max).min(1.0);
+            let alpha = self.step(&h, &sc, &r, &s, &y, &mut dir);
             if alpha.is_nan() || alpha <= 1e-12 {
-                return fail(x, s, y, it, obj, almost);
+                return stalled(x, s, y, it, obj, almost);
             }
             for j in 0..n {
-                x[j] += alpha * dx[j];
+                x[j] += alpha * dir.dx[j];
             }
-            for r in 0..m {
-                s[r] += alpha * ds[r];
-                y[r] += alpha * dy[r];
+            for i in 0..m {
+                s[i] += alpha * dir.ds[i];
+                y[i] += alpha * dir.dy[i];
             }
         }
         unreachable!()
+    }
+
+    /// No constraints: one Cholesky of P.
+    fn solve_unconstrained(&self) -> IpmSolution {
+        let n = self.q.len();
+        let mut x = vec![0.0; n];
+        let mut px = vec![0.0; n];
+        let mut h = self.band_p();
+        let ok = h.cholesky();
+        if ok {
+            x.iter_mut().zip(self.q).for_each(|(v, q)| *v = -q);
+            h.solve(&mut x);
+        }
+        self.p_times(&x, &mut px);
+        IpmSolution {
+            status: if ok {
+                IpmStatus::Solved
+            } else {
+                IpmStatus::NotConverged
+            },
+            objective: self.objective(&x, &px),
+            x,
+            s: Vec::new(),
+            y: Vec::new(),
+            iterations: 0,
+        }
+    }
+
+    /// ½xᵀPx + qᵀx, given `px` = P x.
+    fn objective(&self, x: &[f64], px: &[f64]) -> f64 {
+        0.5 * dot(x, px) + dot(self.q, x)
+    }
+
+    /// The cold starting point: x from (P + AᵀA) x = −q + Aᵀb (CVXOPT's), s = b − A x shifted
+    /// into the interior, y centred on s. False when P + AᵀA is not positive definite.
+    fn cold_start(&self, x: &mut [f64], s: &mut [f64], y: &mut [f64]) -> bool {
+        let (n, m) = (self.q.len(), self.b.len());
+        let mut unit = Scaling {
+            w: vec![1.0; m],
+            soc_w: self.identity_blocks(),
+            soc_winv: self.identity_blocks(),
+            lambda: vec![1.0; m],
+            winv2: Vec::new(),
+        };
+        unit.finish(&self.cones);
+        let mut h = self.band_p();
+        self.add_scaled_gram(&mut h, &unit);
+        if !h.cholesky() {
+            return false;
+        }
+        self.at_times(self.b, x);
+        for j in 0..n {
+            x[j] -= self.q[j];
+        }
+        h.solve(x);
+        self.a_times(x, s);
+        for r in 0..m {
+            s[r] = self.b[r] - s[r];
+        }
+        self.shift_into_cone(s);
+        // y = μ₀ s⁻¹ per cone (a perfectly centred start, s∘y = μ₀e), with μ₀ chosen so that
+        // Aᵀy is of the size of the gradient P x + q it must balance: the duals of this QP
+        // scale with its objective (here ~1e-3), and a unit start (CVXOPT's shift of −s) put
+        // the first gap 6 decades above it and cost 20 iterations instead of 12.
+        self.jordan_inverse(s, y);
+        let mut px = vec![0.0; n];
+        self.p_times(x, &mut px);
+        let g: Vec<f64> = px.iter().zip(self.q).map(|(a, b)| a + b).collect();
+        let mut aty = vec![0.0; n];
+        self.at_times(y, &mut aty);
+        let (gn, tn) = (norm_inf(&g), norm_inf(&aty));
+        let mu0 = if gn > 0.0 && tn > 0.0 { gn / tn } else { 1.0 };
+        y.iter_mut().for_each(|v| *v *= mu0);
+        true
+    }
+
+    /// The residuals of (x, s, y), their norms and the termination tests that depend on them.
+    fn residuals(&self, x: &[f64], s: &[f64], y: &[f64], r: &mut Residuals) {
+        let (n, m) = (x.len(), s.len());
+        let st = self.settings;
+        self.p_times(x, &mut r.px);
+        self.at_times(y, &mut r.aty);
+        self.a_times(x, &mut r.ax);
+        for j in 0..n {
+            r.rx[j] = r.px[j] + self.q[j] + r.aty[j];
+        }
+        for i in 0..m {
+            r.rp[i] = r.ax[i] + s[i] - self.b[i];
+        }
+        r.gap = dot(s, y);
+        r.obj = self.objective(x, &r.px);
+        let (bn, qn) = (norm_inf(self.b), norm_inf(self.q));
+        // Residual norms and the scales they are measured against.
+        let (pn, pscale) = (
+            norm_inf(&r.rp),
+            1.0 + bn.max(norm_inf(&r.ax)).max(norm_inf(s)),
+        );
+        let (dn, dscale) = (
+            norm_inf(&r.rx),
+            1.0 + qn.max(norm_inf(&r.px)).max(norm_inf(&r.aty)),
+        );
+        r.feas_p = pn <= st.tol_feas * pscale;
+        r.feas_d = dn <= st.tol_feas * dscale;
+        // Clarabel's reduced tolerances, for an iterate where the method stalls.
+        let (gap, obj) = (r.gap, r.obj);
+        r.almost = pn / pscale <= REDUCED_TOL_FEAS
+            && dn / dscale <= REDUCED_TOL_FEAS
+            && (gap <= REDUCED_TOL_GAP || gap <= REDUCED_TOL_GAP * obj.abs());
+        r.refine_below = 0.01 * st.tol_feas * dscale;
+    }
+
+    /// Mehrotra's predictor–corrector step with the factor `h` of H at the scaling `sc`: the
+    /// combined direction in `dir` and the step length to take along it.
+    fn step(
+        &self,
+        h: &Band,
+        sc: &Scaling,
+        r: &Residuals,
+        s: &[f64],
+        y: &[f64],
+        dir: &mut Directions,
+    ) -> f64 {
+        let mu = r.gap / self.degree;
+        let d = dir;
+        // Affine (predictor) direction: dc = −λ∘λ.
+        self.jordan_square_neg(&sc.lambda, &mut d.dc);
+        self.newton(
+            h,
+            sc,
+            &r.rx,
+            &r.rp,
+            &d.dc,
+            r.refine_below,
+            &mut d.wk,
+            &mut d.dxa,
+            &mut d.dya,
+            &mut d.dsa,
+        );
+        let alpha_a = self
+            .max_step(s, &d.dsa)
+            .min(self.max_step(y, &d.dya))
+            .min(1.0);
+        let sigma = (1.0 - alpha_a).powi(3);
+        self.corrector_target(sc, sigma * mu, d);
+        self.newton(
+            h,
+            sc,
+            &r.rx,
+            &r.rp,
+            &d.dc,
+            r.refine_below,
+            &mut d.wk,
+            &mut d.dx,
+            &mut d.dy,
+            &mut d.ds,
+        );
+        let alpha_max = self.max_step(s, &d.ds).min(self.max_step(y, &d.dy));
+        (self.settings.max_step_fraction * alpha_max).min(1.0)
+    }
+
+    /// The combined direction's target: `dc = −λ∘λ − (W⁻¹Δs_a)∘(WΔy_a) + σμe` (`dc` holds
+    /// −λ∘λ on entry; `sigma_mu` = σμ).
+    fn corrector_target(&self, sc: &Scaling, sigma_mu: f64, d: &mut Directions) {
+        self.apply_w(sc, &d.dsa, true, &mut d.ws);
+        self.apply_w(sc, &d.dya, false, &mut d.wy);
+        let (dc, ws, wy) = (&mut d.dc, &d.ws, &d.wy);
+        for &(c, o, _) in &self.cones {
+            let dim = c.dim();
+            match c {
+                Cone::Nonneg(_) => {
+                    for r in o..o + dim {
+                        dc[r] -= ws[r] * wy[r];
+                        dc[r] += sigma_mu;
+                    }
+                }
+                Cone::Soc(_) => {
+                    let mut prod = [0.0; MAX_SOC];
+                    jordan_prod(&ws[o..o + dim], &wy[o..o + dim], &mut prod[..dim]);
+                    for i in 0..dim {
+                        dc[o + i] -= prod[i];
+                    }
+                    dc[o] += sigma_mu;
+                }
+            }
+        }
+    }
+}
+
+/// An ended solve without a verdict: [`IpmStatus::AlmostSolved`] when the iterate meets the
+/// reduced tolerances (`almost`), else [`IpmStatus::NotConverged`].
+fn stalled(x: Vec<f64>, s: Vec<f64>, y: Vec<f64>, it: u32, obj: f64, almost: bool) -> IpmSolution {
+    IpmSolution {
+        status: if almost {
+            IpmStatus::AlmostSolved
+        } else {
+            IpmStatus::NotConverged
+        },
+        x,
+        s,
+        y,
+        iterations: it,
+        objective: obj,
+    }
+}
+
+/// The residuals of one iterate and the tests on them.
+struct Residuals {
+    /// P x, Aᵀy (n), A x (m).
+    px: Vec<f64>,
+    aty: Vec<f64>,
+    ax: Vec<f64>,
+    /// Dual residual P x + q + Aᵀy (n), primal residual A x + s − b (m).
+    rx: Vec<f64>,
+    rp: Vec<f64>,
+    /// sᵀy and the objective.
+    gap: f64,
+    obj: f64,
+    /// The primal and dual feasibility tests, and Clarabel's reduced tolerances.
+    feas_p: bool,
+    feas_d: bool,
+    almost: bool,
+    /// Below this dual error iterative refinement stops.
+    refine_below: f64,
+}
+
+impl Residuals {
+    fn new(n: usize, m: usize) -> Self {
+        Residuals {
+            px: vec![0.0; n],
+            aty: vec![0.0; n],
+            ax: vec![0.0; m],
+            rx: vec![0.0; n],
+            rp: vec![0.0; m],
+            gap: 0.0,
+            obj: 0.0,
+            feas_p: false,
+            feas_d: false,
+            almost: false,
+            refine_below: 0.0,
+        }
+    }
+}
+
+/// The affine and combined directions of one step, the complementarity target and scratch.
+struct Directions {
+    dxa: Vec<f64>,
+    dya: Vec<f64>,
+    dsa: Vec<f64>,
+    dx: Vec<f64>,
+    dy: Vec<f64>,
+    ds: Vec<f64>,
+    dc: Vec<f64>,
+    ws: Vec<f64>,
+    wy: Vec<f64>,
+    wk: Work,
+}
+
+impl Directions {
+    fn new(n: usize, m: usize) -> Self {
+        Directions {
+            dxa: vec![0.0; n],
+            dya: vec![0.0; m],
+            dsa: vec![0.0; m],
+            dx: vec![0.0; n],
+            dy: vec![0.0; m],
+            ds: vec![0.0; m],
+            dc: vec![0.0; m],
+            ws: vec![0.0; m],
+            wy: vec![0.0; m],
+            wk: Work {
+                u: vec![0.0; m],
+                winv_u: vec![0.0; m],
+                t: vec![0.0; m],
+                e: vec![0.0; n],
+                pdx: vec![0.0; n],
+            },
+        }
     }
 }
 
