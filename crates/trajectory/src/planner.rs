@@ -10,13 +10,13 @@ use crate::grid_view::GridView;
 use crate::profile::SpeedProfile;
 use crate::qp::{
     self, ACCEL, BOX, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, QpFailure, QpInput, QpModel,
-    QpWarmStart, SPEED,
+    QpOutput, QpWarmStart, SPEED,
 };
 use crate::reference::segment_moments;
 use crate::settings::{Limits, QpSolver, TrajectorySettings};
 use crate::trajectory::{Segment, State, Trajectory};
 use crate::verify::screen::{NearBand, screen};
-use crate::verify::{VerifyReport, ViolationKind, verify};
+use crate::verify::{VerifyReport, Violation, ViolationKind, verify};
 use helinav_core::{Shape, Vec2};
 use std::time::Instant;
 
@@ -249,53 +249,15 @@ impl TrajectoryPlanner {
         let m = corridor.boxes.len();
         let path = &corridor.path;
         let goal = State::rest(*path.points.last().unwrap());
-        let profile = SpeedProfile::trapezoid(
-            path.length(),
-            start.speed(),
-            s.cruise_speed_um_s,
-            s.alloc_accel_um_s2,
-        );
-        let mut tj = vec![0.0];
-        tj.extend(corridor.joint_arclen_um.iter().map(|&a| profile.t_at(a)));
-        tj.push(profile.duration());
-        let base: Vec<f64> = (0..m)
-            .map(|k| (tj[k + 1] - tj[k]).max(s.min_segment_s))
-            .collect();
-        // Scaled coordinates.
-        let origin = start.p;
-        let mut ext: f64 = 1.0;
-        for p in &path.points {
-            ext = ext
-                .max((p[0] - origin[0]).abs())
-                .max((p[1] - origin[1]).abs());
-        }
-        let scale = ext;
-        let moments: Vec<[Vec<f64>; 2]> = (0..m)
-            .map(|k| segment_moments(path, &profile, tj[k], tj[k + 1], s.degree, origin, scale))
-            .collect();
-        let all = BOX | SPEED | ACCEL;
-        let kpts = s.constraint_points;
-        // The fixed grid: every kind at τ = 0 and `constraint_points` interior points, the box
-        // at τ = 1.
-        let grid = || -> Vec<Vec<(f64, u8)>> {
-            (0..m)
-                .map(|_| {
-                    let mut v = vec![(0.0, all)];
-                    v.extend((1..=kpts).map(|i| (i as f64 / (kpts + 1) as f64, all)));
-                    v.push((1.0, BOX));
-                    v
-                })
-                .collect()
-        };
+        let Allocation {
+            base,
+            origin,
+            scale,
+            moments,
+        } = allocate(corridor, start, s);
+        let grid = || grid_points(m, s.constraint_points);
         let mut lazy = s.lazy_constraints;
-        // The lazy start: every box side at both ends of every segment. A joint must lie in
-        // both boxes it joins, and the unconstrained optimum leaves most joints outside one of
-        // them (on the benchmark, ~70 of the first scan's violations were at τ = 0 or 1), so
-        // these rows would be added by the first round anyway; each touches one joint
-        // position variable, which makes it nearly free in the solve. (4 solves instead of 6
-        // on the benchmark.)
-        let lazy_start = || -> Vec<Vec<(f64, u8)>> { vec![vec![(0.0, BOX), (1.0, BOX)]; m] };
-        let mut points: Vec<Vec<(f64, u8)>> = if lazy { lazy_start() } else { grid() };
+        let mut points: Vec<Vec<(f64, u8)>> = if lazy { lazy_start_points(m) } else { grid() };
         let required = s.required_clearance_um();
         let mut rep = PlanReport {
             time_scale: 1.0,
@@ -372,43 +334,13 @@ impl TrajectoryPlanner {
                         break;
                     }
                 };
-                rep.solver_s += sol.solver_s;
-                rep.assembly_s += total - sol.solver_s;
-                rep.variables = sol.variables;
-                rep.constraints = sol.constraints;
-                rep.iterations = sol.iterations;
-                rep.clarabel_fallbacks += usize::from(sol.clarabel_fallback);
-                rep.solve_log
-                    .push((sol.constraints, sol.iterations, sol.solver_s));
+                record_solve(&mut rep, &sol, total);
                 warm = sol.warm.take();
                 let tv = Instant::now();
                 if lazy && round < s.max_refinements {
                     // Lazy constraints: a coarse scan proposes points where the solution comes
                     // near or past a bound; re-solve while it finds a bound violated.
-                    let cands = screen(
-                        &sol.trajectory,
-                        &corridor.boxes,
-                        &s.limits,
-                        NearBand {
-                            box_um: s.screen_band_um,
-                            limit_rel: s.screen_band_rel,
-                        },
-                        s.screen_samples,
-                    );
-                    // Only a violated bound calls for another solve: points added where the
-                    // solution merely comes near a bound are constraints it already meets, so
-                    // the same solution is optimal with them too; they stay for later rounds
-                    // (anticipating where a re-solve would cross), and the dense verification
-                    // decides now.
-                    let mut added_violated = false;
-                    for c in &cands {
-                        let pts = &mut points[c.segment];
-                        if c.violated {
-                            added_violated |= add_violated(pts, c.tau, c.bit, s.refine_bracket);
-                        } else {
-                            add_point(pts, c.tau, c.bit, s.screen_dedup_tau);
-                        }
-                    }
+                    let added_violated = screen_round(&sol.trajectory, corridor, s, &mut points);
                     rep.verify_s += tv.elapsed().as_secs_f64();
                     if added_violated {
                         rep.refinements += 1;
@@ -450,61 +382,16 @@ impl TrajectoryPlanner {
                         report: rep,
                     });
                 }
-                if let Some(v) = ver
-                    .violations
-                    .iter()
-                    .find(|v| v.kind == ViolationKind::Clearance && v.inside_box)
-                {
-                    return Err(TrajectoryError::VerificationFailed(format!(
-                        "segment {} at τ = {:.4} lies in its box but only {:.3} µm from an \
-                         obstacle ({required:.3} µm required): the box is not safe",
-                        v.segment,
-                        v.tau,
-                        required - v.amount
-                    )));
+                if let Some(e) = unsafe_box(&ver, required) {
+                    return Err(e);
                 }
-                let worst = ver
-                    .violations
-                    .iter()
-                    .max_by(|a, b| a.amount.partial_cmp(&b.amount).unwrap())
-                    .copied()
-                    .unwrap();
-                last_failure = Some(Ok(format!(
-                    "{} violation(s); worst {:?} by {:.3e} in segment {} at τ = {:.4}",
-                    ver.violations.len(),
-                    worst.kind,
-                    worst.amount,
-                    worst.segment,
-                    worst.tau
-                )));
+                last_failure = Some(Ok(worst_violation(&ver)));
                 if round == s.max_refinements {
                     break;
                 }
                 let mut added = false;
                 for v in &ver.violations {
-                    let bit = match v.kind {
-                        ViolationKind::OutsideBox | ViolationKind::Clearance => {
-                            let seg = &sol.trajectory.segments[v.segment];
-                            let p = seg.eval(seg.t0 + v.tau * seg.duration()).p;
-                            let b = &corridor.boxes[v.segment];
-                            let mut bits = 0;
-                            if p[0] < b.x_min {
-                                bits |= BOX_X_MIN;
-                            }
-                            if p[0] > b.x_max {
-                                bits |= BOX_X_MAX;
-                            }
-                            if p[1] < b.y_min {
-                                bits |= BOX_Y_MIN;
-                            }
-                            if p[1] > b.y_max {
-                                bits |= BOX_Y_MAX;
-                            }
-                            if bits == 0 { BOX } else { bits }
-                        }
-                        ViolationKind::Speed => SPEED,
-                        ViolationKind::Accel => ACCEL,
-                    };
+                    let bit = violation_bits(&sol.trajectory, corridor, v);
                     if bit & BOX != 0 && hull_allowed && !hull[v.segment] {
                         hull[v.segment] = true;
                         added = true;
@@ -544,5 +431,182 @@ impl TrajectoryPlanner {
                 rep.refinements, rep.time_retries
             )),
         })
+    }
+}
+
+/// The time allocation and the scaled data of one corridor: per segment its base duration (s,
+/// from the trapezoidal speed profile at the joints' arc lengths), the scaled coordinates'
+/// origin (µm) and length scale (µm), and the moments of f_d (eq. 8).
+struct Allocation {
+    base: Vec<f64>,
+    origin: Vec2,
+    scale: f64,
+    moments: Vec<[Vec<f64>; 2]>,
+}
+
+fn allocate(corridor: &Corridor, start: State, s: &TrajectorySettings) -> Allocation {
+    let m = corridor.boxes.len();
+    let path = &corridor.path;
+    let profile = SpeedProfile::trapezoid(
+        path.length(),
+        start.speed(),
+        s.cruise_speed_um_s,
+        s.alloc_accel_um_s2,
+    );
+    let mut tj = vec![0.0];
+    tj.extend(corridor.joint_arclen_um.iter().map(|&a| profile.t_at(a)));
+    tj.push(profile.duration());
+    let base: Vec<f64> = (0..m)
+        .map(|k| (tj[k + 1] - tj[k]).max(s.min_segment_s))
+        .collect();
+    // Scaled coordinates.
+    let origin = start.p;
+    let mut ext: f64 = 1.0;
+    for p in &path.points {
+        ext = ext
+            .max((p[0] - origin[0]).abs())
+            .max((p[1] - origin[1]).abs());
+    }
+    let scale = ext;
+    let moments: Vec<[Vec<f64>; 2]> = (0..m)
+        .map(|k| segment_moments(path, &profile, tj[k], tj[k + 1], s.degree, origin, scale))
+        .collect();
+    Allocation {
+        base,
+        origin,
+        scale,
+        moments,
+    }
+}
+
+/// The fixed grid of constraint points for `m` segments: every kind at τ = 0 and `kpts`
+/// interior points, the box at τ = 1.
+fn grid_points(m: usize, kpts: usize) -> Vec<Vec<(f64, u8)>> {
+    let all = BOX | SPEED | ACCEL;
+    (0..m)
+        .map(|_| {
+            let mut v = vec![(0.0, all)];
+            v.extend((1..=kpts).map(|i| (i as f64 / (kpts + 1) as f64, all)));
+            v.push((1.0, BOX));
+            v
+        })
+        .collect()
+}
+
+/// The lazy start: every box side at both ends of every segment. A joint must lie in both
+/// boxes it joins, and the unconstrained optimum leaves most joints outside one of them (on
+/// the benchmark, ~70 of the first scan's violations were at τ = 0 or 1), so these rows would
+/// be added by the first round anyway; each touches one joint position variable, which makes
+/// it nearly free in the solve. (4 solves instead of 6 on the benchmark.)
+fn lazy_start_points(m: usize) -> Vec<Vec<(f64, u8)>> {
+    vec![vec![(0.0, BOX), (1.0, BOX)]; m]
+}
+
+/// Adds one solve to the report (`total_s` its wall time, assembly included).
+fn record_solve(rep: &mut PlanReport, sol: &QpOutput, total_s: f64) {
+    rep.solver_s += sol.solver_s;
+    rep.assembly_s += total_s - sol.solver_s;
+    rep.variables = sol.variables;
+    rep.constraints = sol.constraints;
+    rep.iterations = sol.iterations;
+    rep.clarabel_fallbacks += usize::from(sol.clarabel_fallback);
+    rep.solve_log
+        .push((sol.constraints, sol.iterations, sol.solver_s));
+}
+
+/// One lazy round's screening: the coarse scan's candidates added to `points`; true when one
+/// of them was violated (another solve is needed).
+///
+/// Only a violated bound calls for another solve: points added where the solution merely
+/// comes near a bound are constraints it already meets, so the same solution is optimal with
+/// them too; they stay for later rounds (anticipating where a re-solve would cross), and the
+/// dense verification decides now.
+fn screen_round(
+    traj: &Trajectory,
+    corridor: &Corridor,
+    s: &TrajectorySettings,
+    points: &mut [Vec<(f64, u8)>],
+) -> bool {
+    let cands = screen(
+        traj,
+        &corridor.boxes,
+        &s.limits,
+        NearBand {
+            box_um: s.screen_band_um,
+            limit_rel: s.screen_band_rel,
+        },
+        s.screen_samples,
+    );
+    let mut added_violated = false;
+    for c in &cands {
+        let pts = &mut points[c.segment];
+        if c.violated {
+            added_violated |= add_violated(pts, c.tau, c.bit, s.refine_bracket);
+        } else {
+            add_point(pts, c.tau, c.bit, s.screen_dedup_tau);
+        }
+    }
+    added_violated
+}
+
+/// The error when a sample inside its box is closer than `required` (µm) to an obstacle: the
+/// box itself is not safe, and no refinement can help.
+fn unsafe_box(ver: &VerifyReport, required: f64) -> Option<TrajectoryError> {
+    let v = ver
+        .violations
+        .iter()
+        .find(|v| v.kind == ViolationKind::Clearance && v.inside_box)?;
+    Some(TrajectoryError::VerificationFailed(format!(
+        "segment {} at τ = {:.4} lies in its box but only {:.3} µm from an \
+         obstacle ({required:.3} µm required): the box is not safe",
+        v.segment,
+        v.tau,
+        required - v.amount
+    )))
+}
+
+/// The failed verification in one line: the count and the worst violation.
+fn worst_violation(ver: &VerifyReport) -> String {
+    let worst = ver
+        .violations
+        .iter()
+        .max_by(|a, b| a.amount.partial_cmp(&b.amount).unwrap())
+        .copied()
+        .unwrap();
+    format!(
+        "{} violation(s); worst {:?} by {:.3e} in segment {} at τ = {:.4}",
+        ver.violations.len(),
+        worst.kind,
+        worst.amount,
+        worst.segment,
+        worst.tau
+    )
+}
+
+/// The constraint kinds to add for a violation: the box sides the sample is outside of (all
+/// four when it is inside, for a clearance failure), or the limit.
+fn violation_bits(traj: &Trajectory, corridor: &Corridor, v: &Violation) -> u8 {
+    match v.kind {
+        ViolationKind::OutsideBox | ViolationKind::Clearance => {
+            let seg = &traj.segments[v.segment];
+            let p = seg.eval(seg.t0 + v.tau * seg.duration()).p;
+            let b = &corridor.boxes[v.segment];
+            let mut bits = 0;
+            if p[0] < b.x_min {
+                bits |= BOX_X_MIN;
+            }
+            if p[0] > b.x_max {
+                bits |= BOX_X_MAX;
+            }
+            if p[1] < b.y_min {
+                bits |= BOX_Y_MIN;
+            }
+            if p[1] > b.y_max {
+                bits |= BOX_Y_MAX;
+            }
+            if bits == 0 { BOX } else { bits }
+        }
+        ViolationKind::Speed => SPEED,
+        ViolationKind::Accel => ACCEL,
     }
 }

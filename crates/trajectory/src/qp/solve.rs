@@ -13,6 +13,9 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
+/// The banded solver's final (gap sᵀy, objective) and its iterate for the next warm start.
+pub(super) type BandedSolution = ((f64, f64), QpWarmStart);
+
 /// The banded solver on the rows `cr` (A = `a`): `Some((final gap, objective), iterate)` with
 /// the solution in `x`, or `None` when it reached no verdict (then Clarabel); the iterations
 /// are added to `iterations`.
@@ -23,7 +26,7 @@ pub(super) fn solve_banded(
     cr: &ConstraintRows,
     x: &mut [f64],
     iterations: &mut u32,
-) -> Result<Option<((f64, f64), QpWarmStart)>, QpFailure> {
+) -> Result<Option<BandedSolution>, QpFailure> {
     let (p, q) = (&model.p, &model.q);
     let (n, mrows) = (model.n, cr.rows.b.len());
     let (rows, m_lin, n_cones) = (&cr.rows, cr.m_lin, cr.n_cones);
