@@ -103,6 +103,32 @@ impl OccupancyGrid {
         Ok(g)
     }
 
+    /// A grid from text rows, the first row the top one (row 0): `#`, `@`, `T`, `O` and `W`
+    /// are blocked, any other character is free. Errors when there is no row, a row is empty
+    /// or the rows differ in length (as [`OccupancyGrid::new`] for the size and `cell_um`).
+    pub fn from_rows(rows: &[&str], cell_um: f64) -> Result<Self, GridError> {
+        let w = rows.first().map_or(0, |r| r.chars().count());
+        if let Some((r, line)) = rows
+            .iter()
+            .enumerate()
+            .find(|(_, l)| l.chars().count() != w)
+        {
+            return Err(GridError::BadArgument(format!(
+                "grid row {r} has {} cells, row 0 has {w}",
+                line.chars().count()
+            )));
+        }
+        let mut g = OccupancyGrid::new(w as u32, rows.len() as u32, cell_um)?;
+        for (r, line) in rows.iter().enumerate() {
+            for (c, ch) in line.chars().enumerate() {
+                if matches!(ch, '#' | '@' | 'T' | 'O' | 'W') {
+                    g.set_blocked(c as u32, r as u32, true);
+                }
+            }
+        }
+        Ok(g)
+    }
+
     /// Number of cells, `width · height`.
     pub fn len(&self) -> usize {
         self.width as usize * self.height as usize
@@ -352,5 +378,17 @@ mod tests {
         assert!(OccupancyGrid::new(3, 3, f64::NAN).is_err());
         assert!(OccupancyGrid::new(3, 3, -1.0).is_err());
         assert!(OccupancyGrid::new(1 << 16, 1 << 16, 1.0).is_err());
+    }
+
+    #[test]
+    fn from_rows_reads_blocked_characters_and_refuses_ragged_rows() {
+        let g = OccupancyGrid::from_rows(&["#.@", "TOW", ".G."], 4.0).unwrap();
+        assert_eq!((g.width, g.height, g.cell_um), (3, 3, 4.0));
+        let want = [(0, 0), (2, 0), (0, 1), (1, 1), (2, 1)];
+        assert_eq!(g.blocked_cells().collect::<Vec<_>>(), want);
+        let err = OccupancyGrid::from_rows(&["..", "..."], 1.0).unwrap_err();
+        assert!(err.to_string().contains("row 1 has 3 cells"), "{err}");
+        assert!(OccupancyGrid::from_rows(&[], 1.0).is_err());
+        assert!(OccupancyGrid::from_rows(&["."], 0.0).is_err());
     }
 }

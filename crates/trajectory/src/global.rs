@@ -1,29 +1,12 @@
 //! The whole plan on an occupancy grid: JPS on the inflated grid → corridors → QP →
-//! verification, and the adapter that lets `helinav_planning::OccupancyGrid` serve as a
-//! [`GridView`].
+//! verification.
 
 use crate::error::TrajectoryError;
-use crate::grid_view::GridView;
 use crate::planner::{PlannedTrajectory, TrajectoryPlanner};
 use crate::settings::TrajectorySettings;
 use crate::trajectory::State;
 use helinav_core::{Shape, Vec2};
 use helinav_planning::{OccupancyGrid, SearchContext};
-
-impl GridView for OccupancyGrid {
-    fn width(&self) -> u32 {
-        self.width
-    }
-    fn height(&self) -> u32 {
-        self.height
-    }
-    fn cell_um(&self) -> f64 {
-        self.cell_um
-    }
-    fn is_blocked(&self, c: u32, r: u32) -> bool {
-        OccupancyGrid::is_blocked(self, c, r)
-    }
-}
 
 /// The global path in world µm: JPS on `inflated` from the cell holding `start_um` to the cell
 /// holding `goal_um`, its turning points as cell centres, with the exact start and goal as

@@ -17,7 +17,6 @@
 pub mod corridor;
 pub mod error;
 pub mod global;
-pub mod grid_view;
 pub mod planner;
 pub mod poly;
 pub mod profile;
@@ -37,7 +36,7 @@ pub use verify::screen;
 pub use corridor::{Corridor, build_corridor};
 pub use error::TrajectoryError;
 pub use global::{global_path, global_path_with, plan_trajectory};
-pub use grid_view::{CellGrid, GridView};
+pub use helinav_planning::OccupancyGrid;
 pub use obstacles::ObstacleIndex;
 pub use planner::{PlanReport, PlannedTrajectory, TrajectoryPlanner};
 pub use safe_box::SafeBox;

@@ -6,7 +6,6 @@ use crate::corridor::obstacles::ObstacleIndex;
 use crate::corridor::safe_box::SafeBox;
 use crate::corridor::{Corridor, build_corridor};
 use crate::error::TrajectoryError;
-use crate::grid_view::GridView;
 use crate::profile::SpeedProfile;
 use crate::qp::{
     self, ACCEL, BOX, BOX_X_MAX, BOX_X_MIN, BOX_Y_MAX, BOX_Y_MIN, QpFailure, QpInput, QpModel,
@@ -18,6 +17,7 @@ use crate::trajectory::{Segment, State, Trajectory};
 use crate::verify::screen::{NearBand, screen};
 use crate::verify::{VerifyReport, Violation, ViolationKind, verify};
 use helinav_core::{Shape, Vec2};
+use helinav_planning::OccupancyGrid;
 use std::time::Instant;
 
 /// `τ` and the midpoints between it and its neighbouring constraint points (0 and 1 when it has
@@ -161,8 +161,8 @@ pub struct TrajectoryPlanner {
 
 impl TrajectoryPlanner {
     /// Indexes the *un-inflated* `grid` and `shapes` (the true obstacle geometry).
-    pub fn new<G: GridView + ?Sized>(
-        grid: &G,
+    pub fn new(
+        grid: &OccupancyGrid,
         shapes: &[Shape],
         settings: TrajectorySettings,
     ) -> Result<Self, TrajectoryError> {

@@ -1,6 +1,6 @@
 //! End-to-end on hand-built grids: corridors, QP, verification.
 
-use helinav_trajectory::{CellGrid, CorridorMode, TrajectoryPlanner, TrajectorySettings};
+use helinav_trajectory::{CorridorMode, OccupancyGrid, TrajectoryPlanner, TrajectorySettings};
 
 fn small_settings() -> TrajectorySettings {
     TrajectorySettings::default()
@@ -9,10 +9,10 @@ fn small_settings() -> TrajectorySettings {
 #[test]
 fn wall_with_gap_plan_is_verified() {
     // 60 × 40 cells of 10 µm (600 × 400 µm); a vertical wall at column 30 with a 12-cell gap.
-    let mut g = CellGrid::new(60, 40, 10.0);
+    let mut g = OccupancyGrid::new(60, 40, 10.0).unwrap();
     for r in 0..40 {
         if !(14..26).contains(&r) {
-            g.set(30, r, true);
+            g.set_blocked(30, r, true);
         }
     }
     let planner = TrajectoryPlanner::new(&g, &[], small_settings()).unwrap();

@@ -2,7 +2,9 @@
 
 mod common;
 use helinav_trajectory::reference::Polyline;
-use helinav_trajectory::{CellGrid, CorridorMode, State, TrajectoryPlanner, TrajectorySettings};
+use helinav_trajectory::{
+    CorridorMode, OccupancyGrid, State, TrajectoryPlanner, TrajectorySettings,
+};
 
 fn mean_distance(plan: &helinav_trajectory::PlannedTrajectory, path: &Polyline) -> f64 {
     let s = plan.samples(0.1);
@@ -12,10 +14,10 @@ fn mean_distance(plan: &helinav_trajectory::PlannedTrajectory, path: &Polyline) 
 #[test]
 fn large_lambda_pulls_toward_the_jps_path() {
     // An L around a block: 100 × 100 cells of 10 µm, the block in the inner corner.
-    let mut g = CellGrid::new(100, 100, 10.0);
+    let mut g = OccupancyGrid::new(100, 100, 10.0).unwrap();
     for r in 0..80 {
         for c in 0..70 {
-            g.set(c, r, true);
+            g.set_blocked(c, r, true);
         }
     }
     let path = [[100.0, 100.0], [800.0, 100.0], [800.0, 900.0]];
@@ -74,9 +76,9 @@ fn large_lambda_pulls_toward_the_jps_path() {
 
 #[test]
 fn replans_from_a_moving_state() {
-    let mut g = CellGrid::new(80, 60, 10.0);
+    let mut g = OccupancyGrid::new(80, 60, 10.0).unwrap();
     for r in 15..60 {
-        g.set(40, r, true);
+        g.set_blocked(40, r, true);
     }
     let s = TrajectorySettings::default();
     let planner = TrajectoryPlanner::new(&g, &[], s.clone()).unwrap();

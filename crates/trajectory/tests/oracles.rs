@@ -13,7 +13,7 @@ use helinav_trajectory::corridor::grow_box;
 use helinav_trajectory::obstacles::{GrowthMemo, ObstacleIndex, Side, point_box_distance};
 use helinav_trajectory::verify::verify_portable;
 use helinav_trajectory::{
-    CellGrid, Limits, SafeBox, Segment, SegmentEval, Trajectory, ViolationKind, verify,
+    Limits, OccupancyGrid, SafeBox, Segment, SegmentEval, Trajectory, ViolationKind, verify,
 };
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
@@ -25,7 +25,7 @@ fn grow_box_equals_the_reference_growth_bit_for_bit() {
     for m in 0..40 {
         let (w, h) = (rng.random_range(5..80u32), rng.random_range(5..60u32));
         let cell = [1.0, 5.0, 10.0, 40.0, 150.0][m % 5];
-        let mut g = CellGrid::new(w, h, cell);
+        let mut g = OccupancyGrid::new(w, h, cell).unwrap();
         for _ in 0..rng.random_range(0..25) {
             let (c0, r0) = (rng.random_range(0..w), rng.random_range(0..h));
             let (rw, rh) = (
@@ -34,7 +34,7 @@ fn grow_box_equals_the_reference_growth_bit_for_bit() {
             );
             for r in r0..(r0 + rh).min(h) {
                 for c in c0..(c0 + rw).min(w) {
-                    g.set(c, r, true);
+                    g.set_blocked(c, r, true);
                 }
             }
         }
@@ -109,12 +109,12 @@ fn grow_box_equals_the_reference_growth_bit_for_bit() {
 }
 
 /// A random grid: scattered cells and a few bars, `density` the chance of a scattered cell.
-fn random_grid(rng: &mut Pcg64, w: u32, h: u32, cell: f64, density: f64) -> CellGrid {
-    let mut g = CellGrid::new(w, h, cell);
+fn random_grid(rng: &mut Pcg64, w: u32, h: u32, cell: f64, density: f64) -> OccupancyGrid {
+    let mut g = OccupancyGrid::new(w, h, cell).unwrap();
     for r in 0..h {
         for c in 0..w {
             if rng.random::<f64>() < density {
-                g.set(c, r, true);
+                g.set_blocked(c, r, true);
             }
         }
     }
@@ -130,7 +130,7 @@ fn random_grid(rng: &mut Pcg64, w: u32, h: u32, cell: f64, density: f64) -> Cell
                     (c0 + t, r0 + a)
                 };
                 if c < w && r < h {
-                    g.set(c, r, true);
+                    g.set_blocked(c, r, true);
                 }
             }
         }
@@ -139,7 +139,7 @@ fn random_grid(rng: &mut Pcg64, w: u32, h: u32, cell: f64, density: f64) -> Cell
 }
 
 /// A random box inside the map; sides often on cell lines or tiny (the awkward cases).
-fn random_box(rng: &mut Pcg64, g: &CellGrid) -> SafeBox {
+fn random_box(rng: &mut Pcg64, g: &OccupancyGrid) -> SafeBox {
     let s = g.cell_um;
     let (wu, hu) = (g.width as f64 * s, g.height as f64 * s);
     let mut coord = |max: f64| -> f64 {
@@ -379,12 +379,12 @@ fn batched_verification_equals_the_sample_by_sample_pass_and_brute_force() {
     for m in 0..24 {
         let cell = [2.0, 10.0, 40.0][m % 3];
         let (w, h) = (120.0 / cell * 2.0, 90.0 / cell * 2.0);
-        let mut g = CellGrid::new(w as u32, h as u32, cell);
+        let mut g = OccupancyGrid::new(w as u32, h as u32, cell).unwrap();
         for _ in 0..rng.random_range(0..12) {
             let (c0, r0) = (rng.random_range(0..g.width), rng.random_range(0..g.height));
             for r in r0..(r0 + rng.random_range(1..4)).min(g.height) {
                 for c in c0..(c0 + rng.random_range(1..4)).min(g.width) {
-                    g.set(c, r, true);
+                    g.set_blocked(c, r, true);
                 }
             }
         }

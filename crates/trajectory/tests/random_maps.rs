@@ -3,14 +3,12 @@
 
 mod common;
 use common::*;
-use helinav_trajectory::{
-    CellGrid, GridView, TrajectoryError, TrajectoryPlanner, TrajectorySettings,
-};
+use helinav_trajectory::{OccupancyGrid, TrajectoryError, TrajectoryPlanner, TrajectorySettings};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
-fn random_map(rng: &mut Pcg64, w: u32, h: u32, cell: f64, n_rects: usize) -> CellGrid {
-    let mut g = CellGrid::new(w, h, cell);
+fn random_map(rng: &mut Pcg64, w: u32, h: u32, cell: f64, n_rects: usize) -> OccupancyGrid {
+    let mut g = OccupancyGrid::new(w, h, cell).unwrap();
     for _ in 0..n_rects {
         let (rw, rh) = (
             rng.random_range(1..w / 6 + 2),
@@ -19,7 +17,7 @@ fn random_map(rng: &mut Pcg64, w: u32, h: u32, cell: f64, n_rects: usize) -> Cel
         let (c0, r0) = (rng.random_range(0..w), rng.random_range(0..h));
         for r in r0..(r0 + rh).min(h) {
             for c in c0..(c0 + rw).min(w) {
-                g.set(c, r, true);
+                g.set_blocked(c, r, true);
             }
         }
     }

@@ -194,7 +194,7 @@ impl Growth<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid_view::CellGrid;
+    use helinav_planning::OccupancyGrid;
 
     #[test]
     fn maximal_boxes_reach_obstacles_exactly_and_chain() {
@@ -206,7 +206,7 @@ mod tests {
             }
         }
         let refs: Vec<&str> = rows.iter().map(|s| s.as_str()).collect();
-        let g = CellGrid::from_rows(&refs, 5.0);
+        let g = OccupancyGrid::from_rows(&refs, 5.0).unwrap();
         let idx = ObstacleIndex::new(&g, &[]).unwrap();
         let s = TrajectorySettings {
             inflation_radius_um: 6.0,

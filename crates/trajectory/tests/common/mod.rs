@@ -4,10 +4,10 @@
 
 pub mod oracles;
 
-use helinav_trajectory::{CellGrid, GridView, PlannedTrajectory, SafeBox};
+use helinav_trajectory::{OccupancyGrid, PlannedTrajectory, SafeBox};
 
 /// World square of cell (c, r).
-pub fn cell_square(g: &CellGrid, c: u32, r: u32) -> SafeBox {
+pub fn cell_square(g: &OccupancyGrid, c: u32, r: u32) -> SafeBox {
     let s = g.cell_um;
     SafeBox {
         x_min: c as f64 * s,
@@ -17,7 +17,7 @@ pub fn cell_square(g: &CellGrid, c: u32, r: u32) -> SafeBox {
     }
 }
 
-pub fn blocked_squares(g: &CellGrid) -> Vec<SafeBox> {
+pub fn blocked_squares(g: &OccupancyGrid) -> Vec<SafeBox> {
     let mut v = Vec::new();
     for r in 0..g.height {
         for c in 0..g.width {
@@ -51,13 +51,13 @@ pub fn clearance(squares: &[SafeBox], p: [f64; 2]) -> f64 {
 
 /// Brute-force distance from box `b` to the blocked cells of `g` within `reach` µm of it
 /// (`reach` when none is nearer).
-pub fn window_distance<G: GridView>(g: &G, b: &SafeBox, reach: f64) -> f64 {
-    let s = g.cell_um();
-    let h = g.height() as f64;
+pub fn window_distance(g: &OccupancyGrid, b: &SafeBox, reach: f64) -> f64 {
+    let s = g.cell_um;
+    let h = g.height as f64;
     let c0 = ((b.x_min - reach) / s).floor().max(0.0) as u32;
-    let c1 = (((b.x_max + reach) / s).floor() as i64).min(g.width() as i64 - 1);
+    let c1 = (((b.x_max + reach) / s).floor() as i64).min(g.width as i64 - 1);
     let r0 = ((h - (b.y_max + reach) / s).floor()).max(0.0) as u32;
-    let r1 = ((h - (b.y_min - reach) / s).floor() as i64).min(g.height() as i64 - 1);
+    let r1 = ((h - (b.y_min - reach) / s).floor() as i64).min(g.height as i64 - 1);
     let mut d = reach;
     if c1 < 0 || r1 < 0 {
         return d;
@@ -80,7 +80,7 @@ pub fn window_distance<G: GridView>(g: &G, b: &SafeBox, reach: f64) -> f64 {
 
 /// Centre-to-centre inflation (as an EDT-based inflation does): a cell is blocked when its
 /// centre is within `radius` of a blocked cell's centre.
-pub fn inflate_centres(g: &CellGrid, radius: f64) -> CellGrid {
+pub fn inflate_centres(g: &OccupancyGrid, radius: f64) -> OccupancyGrid {
     let mut out = g.clone();
     let rc = (radius / g.cell_um).ceil() as i64;
     let lim = (radius / g.cell_um).powi(2) * (1.0 + 1e-12);
@@ -96,7 +96,7 @@ pub fn inflate_centres(g: &CellGrid, radius: f64) -> CellGrid {
                         continue;
                     }
                     if ((dc * dc + dr * dr) as f64) <= lim {
-                        out.set(cc as u32, rr as u32, true);
+                        out.set_blocked(cc as u32, rr as u32, true);
                     }
                 }
             }
@@ -107,7 +107,7 @@ pub fn inflate_centres(g: &CellGrid, radius: f64) -> CellGrid {
 
 /// Octile A* on the 8-connected grid without corner cutting; returns turning points as world
 /// cell centres.
-pub fn grid_path(g: &CellGrid, start: (u32, u32), goal: (u32, u32)) -> Option<Vec<[f64; 2]>> {
+pub fn grid_path(g: &OccupancyGrid, start: (u32, u32), goal: (u32, u32)) -> Option<Vec<[f64; 2]>> {
     let free = |c: i64, r: i64| {
         c >= 0
             && r >= 0
@@ -191,14 +191,14 @@ pub fn check_plan(plan: &PlannedTrajectory, squares: &[SafeBox], required: f64) 
 }
 
 /// [`check_plan`] on a grid, with windowed brute-force distances.
-pub fn check_plan_grid<G: GridView>(plan: &PlannedTrajectory, g: &G, required: f64) {
-    let reach = required + 2.0 * g.cell_um();
+pub fn check_plan_grid(plan: &PlannedTrajectory, g: &OccupancyGrid, required: f64) {
+    let reach = required + 2.0 * g.cell_um;
     check_plan_with(
         plan,
         &|p| window_distance(g, &SafeBox::point(p), reach),
         &|b| window_distance(g, b, reach),
         required,
-        required + g.cell_um(),
+        required + g.cell_um,
     );
 }
 

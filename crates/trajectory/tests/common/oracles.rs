@@ -5,8 +5,7 @@
 use helinav_trajectory::obstacles::{ObstacleIndex, Side};
 use helinav_trajectory::verify::{BETWEEN_SAMPLES_UM, BOX_TOL_UM, LIMIT_REL_TOL};
 use helinav_trajectory::{
-    CellGrid, GridView, Limits, SafeBox, SegmentEval, Trajectory, VerifyReport, Violation,
-    ViolationKind,
+    Limits, OccupancyGrid, SafeBox, SegmentEval, Trajectory, VerifyReport, Violation, ViolationKind,
 };
 
 /// The grid's nearest blocked cell along every row and column, found by scanning the cells
@@ -25,7 +24,7 @@ pub struct Lines {
 
 impl Lines {
     /// Reads the cells of `g`.
-    pub fn new(g: &CellGrid) -> Self {
+    pub fn new(g: &OccupancyGrid) -> Self {
         let (w, h) = (g.width as usize, g.height as usize);
         let mut blocked = vec![false; w * h];
         for j in 0..h {

@@ -29,8 +29,8 @@ pub use side_limits::{GrowthMemo, Side};
 use crate::corridor::obstacles::block_count::BlockCount;
 use crate::corridor::safe_box::SafeBox;
 use crate::error::TrajectoryError;
-use crate::grid_view::GridView;
 use helinav_core::Shape;
+use helinav_planning::OccupancyGrid;
 
 /// Exact clearance queries on the un-inflated grid and the shapes.
 #[derive(Debug, Clone)]
@@ -83,14 +83,14 @@ pub(crate) fn floor_usize0(x: f64) -> usize {
 
 impl ObstacleIndex {
     /// Builds the tables from the un-inflated grid and validates the shapes.
-    pub fn new<G: GridView + ?Sized>(grid: &G, shapes: &[Shape]) -> Result<Self, TrajectoryError> {
-        let s = grid.cell_um();
+    pub fn new(grid: &OccupancyGrid, shapes: &[Shape]) -> Result<Self, TrajectoryError> {
+        let s = grid.cell_um;
         if !(s.is_finite() && s > 0.0) {
             return Err(TrajectoryError::BadInput(format!(
                 "grid cell size must be a positive finite number of µm, got {s}"
             )));
         }
-        let (w, h) = (grid.width() as usize, grid.height() as usize);
+        let (w, h) = (grid.width as usize, grid.height as usize);
         if w == 0 || h == 0 {
             return Err(TrajectoryError::BadInput("grid has no cells".into()));
         }
@@ -215,10 +215,9 @@ impl ObstacleIndex {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid_view::CellGrid;
     use helinav_core::Vec2;
 
-    fn brute_clearance(g: &CellGrid, p: Vec2) -> f64 {
+    fn brute_clearance(g: &OccupancyGrid, p: Vec2) -> f64 {
         let mut d = f64::INFINITY;
         for r in 0..g.height {
             for c in 0..g.width {
@@ -238,8 +237,8 @@ mod tests {
     }
 
     /// A 10 × 6 grid of 7 µm cells with scattered blocked cells and a 2-cell bar.
-    fn scattered_grid() -> CellGrid {
-        CellGrid::from_rows(
+    fn scattered_grid() -> OccupancyGrid {
+        OccupancyGrid::from_rows(
             &[
                 "..........",
                 "..#.......",
@@ -250,6 +249,7 @@ mod tests {
             ],
             7.0,
         )
+        .unwrap()
     }
 
     #[test]
@@ -321,7 +321,8 @@ mod tests {
             center: [100.0, 100.0],
             radius: 5.0,
         };
-        let idx2 = ObstacleIndex::new(&CellGrid::new(20, 20, 10.0), &[circle]).unwrap();
+        let idx2 =
+            ObstacleIndex::new(&OccupancyGrid::new(20, 20, 10.0).unwrap(), &[circle]).unwrap();
         let b = SafeBox {
             x_min: 10.0,
             y_min: 90.0,
@@ -334,8 +335,8 @@ mod tests {
     #[test]
     fn side_limit_is_exact_against_a_corner() {
         // One blocked cell at column 5, bottom-row 5 (cell [50,60]x[50,60] µm with s = 10).
-        let mut g = CellGrid::new(10, 10, 10.0);
-        g.set(5, 4, true);
+        let mut g = OccupancyGrid::new(10, 10, 10.0).unwrap();
+        g.set_blocked(5, 4, true);
         let idx = ObstacleIndex::new(&g, &[]).unwrap();
         // Box below-left of the cell: y range [0, 46]: vertical gap 4 µm, clearance 5 µm.
         let b = SafeBox {
@@ -374,7 +375,7 @@ mod tests {
 
     #[test]
     fn shapes_limit_growth_and_clearance() {
-        let g = CellGrid::new(20, 20, 10.0);
+        let g = OccupancyGrid::new(20, 20, 10.0).unwrap();
         let circle = Shape::Circle {
             center: [100.0, 100.0],
             radius: 20.0,
