@@ -6,7 +6,7 @@ use crate::planner::{PlannedTrajectory, TrajectoryPlanner};
 use crate::settings::TrajectorySettings;
 use crate::trajectory::State;
 use helinav_core::{Shape, Vec2};
-use helinav_planning::{OccupancyGrid, SearchContext};
+use helinav_planning::{OccupancyGrid, SearchContext, inflate};
 
 /// The global path in world µm: JPS on `inflated` from the cell holding `start_um` to the cell
 /// holding `goal_um`, its turning points as cell centres, with the exact start and goal as
@@ -55,29 +55,37 @@ pub fn global_path_with(
 
 /// Plans a verified rest-to-rest trajectory from `start_um` to `goal_um` (world µm).
 ///
-/// `grid` is the un-inflated map (the true obstacles, as squares), `inflated` the same map
-/// inflated by `settings.inflation_radius_um` (the JPS search space), `shapes` any true obstacle
-/// shapes (already rasterised into `grid`; checked exactly as well). Builds the obstacle index
-/// each call: for repeated plans on one map keep a [`TrajectoryPlanner`] and call
-/// [`TrajectoryPlanner::plan_on`].
+/// `grid` is the un-inflated map (the true obstacles, as squares; the JPS search runs on it
+/// inflated by `settings.inflation_radius_um`), `shapes` any true obstacle shapes (already
+/// rasterised into `grid`; checked exactly as well). Builds the obstacle index and the
+/// inflated map each call: for repeated plans on one map keep a [`TrajectoryPlanner`] and
+/// call [`TrajectoryPlanner::plan`].
 pub fn plan_trajectory(
     grid: &OccupancyGrid,
-    inflated: &OccupancyGrid,
     shapes: &[Shape],
     start_um: Vec2,
     goal_um: Vec2,
     settings: &TrajectorySettings,
 ) -> Result<PlannedTrajectory, TrajectoryError> {
-    TrajectoryPlanner::new(grid, shapes, settings.clone())?.plan_on(
-        inflated,
-        State::rest(start_um),
-        goal_um,
-    )
+    TrajectoryPlanner::new(grid, shapes, settings.clone())?.plan(State::rest(start_um), goal_um)
 }
 
 impl TrajectoryPlanner {
-    /// JPS on `inflated` from `start.p` to `goal_um`, then the corridor, QP and verification.
-    /// `start` may be a moving state (replanning mid-course).
+    /// The map inflated by the settings' `inflation_radius_um` (made on the first call, then
+    /// kept): the search space of [`Self::plan`].
+    pub fn inflated(&self) -> &OccupancyGrid {
+        self.inflated
+            .get_or_init(|| inflate(&self.grid, self.settings().inflation_radius_um))
+    }
+
+    /// JPS on [`Self::inflated`] from `start.p` to `goal_um`, then the corridor, QP and
+    /// verification. `start` may be a moving state (replanning mid-course).
+    pub fn plan(&self, start: State, goal_um: Vec2) -> Result<PlannedTrajectory, TrajectoryError> {
+        self.plan_on(self.inflated(), start, goal_um)
+    }
+
+    /// [`Self::plan`] on a grid the caller inflated (by the settings' `inflation_radius_um`:
+    /// prefer [`Self::plan`], which cannot be handed another radius).
     pub fn plan_on(
         &self,
         inflated: &OccupancyGrid,

@@ -148,13 +148,19 @@ impl PlannedTrajectory {
     }
 }
 
-/// Plans trajectories on one map: holds the exact obstacle index (built once) and the settings.
-/// The supervisor keeps one and calls [`TrajectoryPlanner::plan_path`] or, while moving,
-/// [`TrajectoryPlanner::plan_path_from`].
+/// Plans trajectories on one map: holds the exact obstacle index (built once), the map and the
+/// settings. The supervisor keeps one and calls [`TrajectoryPlanner::plan_path`] or, while
+/// moving, [`TrajectoryPlanner::plan_path_from`]; [`TrajectoryPlanner::plan`] adds the global
+/// search on the map inflated by the settings' `inflation_radius_um` (the one place the radius
+/// is given).
 #[derive(Debug, Clone)]
 pub struct TrajectoryPlanner {
     index: ObstacleIndex,
     settings: TrajectorySettings,
+    /// The un-inflated map.
+    pub(crate) grid: OccupancyGrid,
+    /// `grid` inflated by `settings.inflation_radius_um`, made on first use.
+    pub(crate) inflated: std::sync::OnceLock<OccupancyGrid>,
     /// The JPS context reused by [`TrajectoryPlanner::plan_on`].
     pub(crate) search: crate::global::SearchCache,
 }
@@ -170,6 +176,8 @@ impl TrajectoryPlanner {
         Ok(TrajectoryPlanner {
             index: ObstacleIndex::new(grid, shapes)?,
             settings,
+            grid: grid.clone(),
+            inflated: std::sync::OnceLock::new(),
             search: Default::default(),
         })
     }

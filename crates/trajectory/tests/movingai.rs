@@ -17,8 +17,10 @@ fn run(name: &str, cell_um: f64, len: (f64, f64), count: usize) -> (usize, usize
     let grid = read_movingai_map(format!("{DATA}{name}.map"), cell_um).unwrap();
     let scen = read_movingai_scen(format!("{DATA}{name}.map.scen")).unwrap();
     let settings = TrajectorySettings::default();
-    let inflated = inflate(&grid, settings.inflation_radius_um);
     let planner = TrajectoryPlanner::new(&grid, &[], settings.clone()).unwrap();
+    // The planner's own inflated map (by the settings' radius), the same as inflating here.
+    let inflated = planner.inflated();
+    assert_eq!(*inflated, inflate(&grid, settings.inflation_radius_um));
     let required = settings.required_clearance_um();
     let (mut ok, mut tried, mut segs) = (0, 0, 0);
     for sc in scen
@@ -36,7 +38,7 @@ fn run(name: &str, cell_um: f64, len: (f64, f64), count: usize) -> (usize, usize
         let start = inflated.cell_center_world(sc_, sr);
         let goal = inflated.cell_center_world(gc, gr);
         tried += 1;
-        match planner.plan_on(&inflated, helinav_trajectory::State::rest(start), goal) {
+        match planner.plan(helinav_trajectory::State::rest(start), goal) {
             Ok(plan) => {
                 common::check_plan_grid(&plan, &grid, required);
                 segs += plan.boxes.len();
