@@ -257,12 +257,7 @@ impl TrajectoryPlanner {
         let m = corridor.boxes.len();
         let path = &corridor.path;
         let goal = State::rest(*path.points.last().unwrap());
-        let Allocation {
-            base,
-            origin,
-            scale,
-            moments,
-        } = allocate(corridor, start, s);
+        let alloc = allocate(corridor, start, s);
         let grid = || grid_points(m, s.constraint_points);
         let mut lazy = s.lazy_constraints;
         let mut points: Vec<Vec<(f64, u8)>> = if lazy { lazy_start_points(m) } else { grid() };
@@ -281,37 +276,20 @@ impl TrajectoryPlanner {
         // (warm: a few more iterations), and each new round starts from the last iterate.
         let banded = s.qp_solver == QpSolver::Banded;
         loop {
-            let durations: Vec<f64> = base.iter().map(|t| t * time_scale).collect();
+            let durations: Vec<f64> = alloc.base.iter().map(|t| t * time_scale).collect();
             last_failure = None;
             let mut warm: Option<QpWarmStart> = None;
             let mut model: Option<QpModel> = None;
             let mut tight = !(lazy && banded);
             for round in 0..=s.max_refinements {
-                let inp = QpInput {
-                    degree: s.degree,
-                    boxes: &corridor.boxes,
+                let rows = RoundRows {
                     durations: &durations,
-                    start,
-                    goal,
-                    lambda: s.lambda,
-                    moments: &moments,
-                    origin,
-                    scale,
-                    limits: s.limits,
-                    polygon_sides: s.polygon_sides,
                     points: &points,
-                    hull_boxes: &hull,
-                    box_margin_um: s.qp_box_margin_um,
-                    limit_margin_rel: s.qp_limit_margin_rel,
-                    tol_gap: if tight {
-                        s.qp_tol_gap
-                    } else {
-                        s.qp_explore_tol_gap.max(s.qp_tol_gap)
-                    },
-                    iterative_refinement: s.qp_iterative_refinement,
-                    solver: s.qp_solver,
+                    hull: &hull,
+                    tight,
                     warm: warm.as_ref(),
                 };
+                let inp = qp_input(s, corridor, &alloc, [start, goal], rows);
                 let ta = Instant::now();
                 let model = model.get_or_insert_with(|| QpModel::new(&inp));
                 let res = qp::solve_with(&inp, model);
@@ -429,16 +407,72 @@ impl TrajectoryPlanner {
             rep.time_retries += 1;
             time_scale *= s.retry_time_factor;
         }
-        Err(match last_failure {
-            Some(Err(())) | None => TrajectoryError::Infeasible {
-                retries: rep.time_retries,
-                time_scale,
-            },
-            Some(Ok(msg)) => TrajectoryError::VerificationFailed(format!(
-                "{msg} (after {} refinements, {} time lengthenings, time scale {time_scale:.2})",
-                rep.refinements, rep.time_retries
-            )),
-        })
+        Err(exhausted(last_failure, &rep, time_scale))
+    }
+}
+
+/// What one round's QP adds to the corridor's fixed data: the durations (s), the constraint
+/// points, the hull flags, the tolerance (tight: `qp_tol_gap`, else the exploratory one) and
+/// the warm start.
+struct RoundRows<'a> {
+    durations: &'a [f64],
+    points: &'a [Vec<(f64, u8)>],
+    hull: &'a [bool],
+    tight: bool,
+    warm: Option<&'a QpWarmStart>,
+}
+
+/// The QP of one round from `start` to `goal` (`ends`).
+fn qp_input<'a>(
+    s: &TrajectorySettings,
+    corridor: &'a Corridor,
+    alloc: &'a Allocation,
+    ends: [State; 2],
+    rows: RoundRows<'a>,
+) -> QpInput<'a> {
+    QpInput {
+        degree: s.degree,
+        boxes: &corridor.boxes,
+        durations: rows.durations,
+        start: ends[0],
+        goal: ends[1],
+        lambda: s.lambda,
+        moments: &alloc.moments,
+        origin: alloc.origin,
+        scale: alloc.scale,
+        limits: s.limits,
+        polygon_sides: s.polygon_sides,
+        points: rows.points,
+        hull_boxes: rows.hull,
+        box_margin_um: s.qp_box_margin_um,
+        limit_margin_rel: s.qp_limit_margin_rel,
+        tol_gap: if rows.tight {
+            s.qp_tol_gap
+        } else {
+            s.qp_explore_tol_gap.max(s.qp_tol_gap)
+        },
+        iterative_refinement: s.qp_iterative_refinement,
+        solver: s.qp_solver,
+        warm: rows.warm,
+    }
+}
+
+/// The error once every refinement and time lengthening failed: the last failure (`Err(())`:
+/// an infeasible QP; `Ok(msg)`: a failed verification or a solver error).
+fn exhausted(
+    last_failure: Option<Result<String, ()>>,
+    rep: &PlanReport,
+    time_scale: f64,
+) -> TrajectoryError {
+    match last_failure {
+        Some(Err(())) | None => TrajectoryError::Infeasible {
+            retries: rep.time_retries,
+            time_scale,
+        },
+        Some(Ok(msg)) => TrajectoryError::VerificationFailed(format!(
+            "{msg} (after {} refinements, {} time lengthenings, time scale {time_scale:.2})",
+            rep.refinements, rep.time_retries
+        )),
     }
 }
 
