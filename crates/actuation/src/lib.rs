@@ -20,7 +20,7 @@
 //!   coils dropped.
 //! - [`field_force::allocate_field_and_force`]: field and gradient force at once (e.g. a
 //!   rotating field with zero gradient pull).
-//! - [`bank::CoilBank`]: lag, slew, saturation ([`saturation`], with [`erf`]) and hysteresis
+//! - [`bank::CoilBank`]: lag, slew, saturation ([`saturation`], erf from `libm`) and hysteresis
 //!   ([`hysteresis`]).
 //!
 //! # Modelling assumptions (all of them)
@@ -70,7 +70,6 @@
 pub mod allocation;
 pub mod bank;
 pub mod dipole;
-pub mod erf;
 pub mod error;
 pub mod field_force;
 pub mod hysteresis;
@@ -93,5 +92,5 @@ pub use rotating::{
     PhaseAccumulator, field_angular_velocity, initial_field_direction, propulsion_axis,
     rotating_field, rotating_field_rate, rotation_matrix,
 };
-pub use saturation::Saturation;
+pub use saturation::{Saturation, erf_inv};
 pub use system::{ActuationMatrix, CoilSystem};

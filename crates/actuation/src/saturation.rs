@@ -2,9 +2,42 @@
 //! eMNS cores), with a = 2·I_max and a·b = √π/2 so that the small-signal gain dI_eff/dI at 0
 //! is 1 and I_eff → ±a for large |I|. At the current limit I_eff(I_max) = 2·erf(√π/4)·I_max
 //! ≈ 0.938·I_max: a full-current coil gives 6 % less field than the linear model.
+//!
+//! erf is the `libm` crate's (a port of fdlibm/musl, < 1 ulp); its inverse, which `libm` does
+//! not have, is [`erf_inv`]: a few Newton steps on `libm::erf`.
 
 use crate::COIL_COUNT;
-use crate::erf::{erf, erf_inv};
+use libm::erf;
+use std::f64::consts::PI;
+
+/// The inverse of erf on (−1, 1): Newton's method on `libm::erf` from Winitzki's closed-form
+/// start (relative error < 2·10⁻³), to the precision of erf (|erf(x) − y| ≲ 1e-16).
+/// ±∞ at ±1, NaN for NaN or |y| > 1.
+pub fn erf_inv(y: f64) -> f64 {
+    if y.is_nan() || y.abs() > 1.0 {
+        return f64::NAN;
+    }
+    if y.abs() == 1.0 {
+        return f64::INFINITY.copysign(y);
+    }
+    if y == 0.0 {
+        return y;
+    }
+    let ay = y.abs();
+    let a = 0.147;
+    let ln = (1.0 - ay * ay).ln();
+    let t = 2.0 / (PI * a) + ln / 2.0;
+    let mut x = ((t * t - ln / a).sqrt() - t).sqrt();
+    for _ in 0..50 {
+        // d erf/dx = (2/√π)·e^{−x²}.
+        let step = (erf(x) - ay) / (2.0 / PI.sqrt() * (-x * x).exp());
+        x -= step;
+        if step.abs() <= 1e-16 * x.abs() {
+            break;
+        }
+    }
+    x.copysign(y)
+}
 
 /// The saturation curve I_eff = a·erf(b·I).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,7 +55,7 @@ impl Saturation {
         let a = 2.0 * max_current_a;
         Saturation {
             a,
-            b: std::f64::consts::PI.sqrt() / (2.0 * a),
+            b: PI.sqrt() / (2.0 * a),
         }
     }
 
@@ -34,7 +67,7 @@ impl Saturation {
     /// Slope dI_eff/dI at `current_a` (1 at 0).
     pub fn slope(&self, current_a: f64) -> f64 {
         let x = self.b * current_a;
-        self.a * self.b * 2.0 / std::f64::consts::PI.sqrt() * (-x * x).exp()
+        self.a * self.b * 2.0 / PI.sqrt() * (-x * x).exp()
     }
 
     /// The coil current that gives the effective current `effective_a` (|effective_a| < a);

@@ -1,9 +1,11 @@
-//! Coil dynamics against analytic truth: erf (tabulated values), the first-order lag's step
-//! and frequency response, the slew limit, the saturation curve, the hysteresis width.
+//! Coil dynamics against analytic truth: erf (`libm`'s, against tabulated values) and its
+//! inverse, the first-order lag's step and frequency response, the slew limit, the saturation
+//! curve, the hysteresis width.
 
-use helinav_actuation::erf::{erf, erf_inv};
+use helinav_actuation::erf_inv;
 use helinav_actuation::hysteresis::PlayOperator;
 use helinav_actuation::{ActuationError, ActuationParams, CoilBank, Saturation};
+use libm::erf;
 use std::f64::consts::{PI, TAU};
 
 /// (x, erf x) to 16 digits (A&S Table 7.1 extended; values of glibc's erf).
