@@ -65,6 +65,28 @@
 //!    caller (PHYSICS.md: m ≈ 1.3·10⁻¹² A·m², aligned with the field); the 6 × 8 system is
 //!    solved for the minimum-norm currents, and needs at least six working coils in general
 //!    position.
+//!
+//! # Example
+//!
+//! Currents for a 10 mT field along +x at the workspace centre, and the field they make:
+//!
+//! ```
+//! use helinav_actuation::{ActuationParams, CoilSystem};
+//! use nalgebra::Vector3;
+//!
+//! let coils = CoilSystem::new(&ActuationParams::default())?; // Table I, 1.5 mT/A, 5 A
+//! let centre = Vector3::zeros(); // m, the dish centre
+//! let want = Vector3::new(10.0, 0.0, 0.0); // mT
+//! let a = coils.allocate(&centre, &want)?;
+//! assert!(!a.saturated && a.scale == 1.0);
+//! assert!(a.currents_a.iter().all(|i| i.abs() <= 5.0));
+//! // The model field of those currents is the request (minimum-norm exact solution).
+//! assert!((coils.field(&centre, &a.currents_a) - want).norm() < 1e-9);
+//! // Coils 1 and 3 (on ±x) carry currents of the same size, ≈ 2.22 A.
+//! assert!((a.currents_a[0].abs() - a.currents_a[2].abs()).abs() < 1e-9);
+//! assert!((a.currents_a[0].abs() - 2.222).abs() < 0.01);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod allocation;

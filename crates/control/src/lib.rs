@@ -14,6 +14,30 @@
 //!
 //! Units (SPEC.md §2): µm, s, rad, Hz; world frame x right, y up; headings from +x, CCW.
 //! Control runs on real hardware too: this crate depends on `helinav-core` only.
+//!
+//! # Example
+//!
+//! One step of the paper's controller (`plos-pid-eso`, the default) on a straight path along
+//! +x, for a robot 20 µm left of it: the command turns right, toward the path, at a frequency
+//! below step-out.
+//!
+//! ```
+//! use helinav_control::{ControllerParams, Observation, PathProgress, ReferencePath, make_controller};
+//! use helinav_core::robot::RobotParams;
+//!
+//! let path = ReferencePath::polyline(&[[0.0, 0.0], [1000.0, 0.0]])?;
+//! let mut progress = PathProgress::new(path);
+//! let robot = RobotParams::default();
+//! let mut controller = make_controller(&ControllerParams::default(), &robot, 10.0)?; // 10 mT
+//! assert_eq!(controller.name(), "plos-pid-eso");
+//!
+//! let obs = Observation { t_s: 0.0, position_um: [100.0, 20.0], heading_rad: Some(0.0) };
+//! let cmd = controller.step(&mut progress, &obs, 1.0 / 30.0);
+//! assert!((controller.info().cross_track_um - 20.0).abs() < 1e-9); // E_d > 0: left (eq. 2)
+//! assert!(cmd.heading_rad < 0.0); // θ_C turns right, toward the path
+//! assert!(cmd.frequency_hz > 0.0 && cmd.frequency_hz < 10.0); // below f_so = 10 Hz
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod blend;

@@ -3,16 +3,13 @@
 //! does its job on real inputs (the bundled map, a Moving AI scenario file, a rendered frame,
 //! the shipped scenarios).
 
+use helinav_planning::benchmark_data::movingai_dir_or_skip;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn movingai(name: &str) -> PathBuf {
-    repo().join("../shared/data/movingai").join(name)
 }
 
 fn helinav(args: &[&str]) -> Output {
@@ -199,8 +196,11 @@ fn plan_without_a_path_exits_1() {
 
 #[test]
 fn gridbench_matches_the_moving_ai_optima() {
-    let map = movingai("arena.map");
-    let scen = movingai("arena.map.scen");
+    let Some(data) = movingai_dir_or_skip("cli test gridbench_matches_the_moving_ai_optima") else {
+        return;
+    };
+    let map = data.join("arena.map");
+    let scen = data.join("arena.map.scen");
     let o = helinav(&[
         "gridbench",
         map.to_str().unwrap(),

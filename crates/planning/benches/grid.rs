@@ -11,7 +11,8 @@
 //! street, room and maze maps), `HELINAV_BENCH_QUERIES` (queries per map, an even sample of the
 //! scenario file; default 400, `0` = all), `HELINAV_BENCH_CRITERION=0` to skip part 2.
 //!
-//! Run: `cargo bench -p helinav-planning --bench grid`.
+//! Run: `cargo bench -p helinav-planning --bench grid` (data: `HELINAV_MOVINGAI_DIR`, default
+//! `../shared/data/movingai`).
 
 use criterion::Criterion;
 use grid_pathfinding::PathingGrid;
@@ -38,11 +39,10 @@ const DEFAULT_MAPS: &[&str] = &[
     "maze512-32-0",
 ];
 
+/// The Moving AI directory (`HELINAV_MOVINGAI_DIR`, default `../shared/data/movingai`);
+/// `main` checks that it exists.
 fn data_dir() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/movingai/"
-    ))
+    helinav_planning::benchmark_data::movingai_dir()
 }
 
 /// A totally ordered f64 cost for `pathfinding`.
@@ -324,6 +324,9 @@ fn criterion_groups(maps: &[String]) {
 }
 
 fn main() {
+    if helinav_planning::benchmark_data::movingai_dir_or_skip("the grid bench").is_none() {
+        return;
+    }
     let maps: Vec<String> = std::env::var("HELINAV_BENCH_MAPS")
         .map(|v| {
             v.split(',')

@@ -7,9 +7,40 @@
 //! - [`DistanceField`]: exact Euclidean distance transform; [`inflate`] built on it.
 //! - Planners: [`astar`], [`jps`], [`jps_block`] (free functions), a reusable
 //!   [`SearchContext`], and the [`GlobalPlanner`] trait with [`PlannerKind`] / [`Planner`].
+//! - [`benchmark_data`]: where tests and benches find the Moving AI benchmarks
+//!   (`HELINAV_MOVINGAI_DIR`, default `../shared/data/movingai`).
+//!
+//! # Example
+//!
+//! A 20 × 10 grid of 10 µm cells with a wall across column 10 that leaves the bottom two rows
+//! open; the wall is inflated by 10 µm and JPS plans around it, at the cost A* finds.
+//!
+//! ```
+//! use helinav_planning::{OccupancyGrid, astar, inflate, jps};
+//!
+//! let mut grid = OccupancyGrid::new(20, 10, 10.0)?; // 200 × 100 µm, row 0 at the top
+//! for row in 0..8 {
+//!     grid.set_blocked(10, row, true);
+//! }
+//! let inflated = inflate(&grid, 10.0); // cells whose centre is within 10 µm of the wall
+//! assert!(inflated.is_blocked(9, 0) && inflated.is_blocked(11, 0));
+//! assert!(!inflated.is_blocked(10, 9)); // the gap stays open
+//!
+//! let path = jps(&inflated, (2, 2), (17, 2))?;
+//! assert_eq!(path.cells.first(), Some(&(2, 2)));
+//! assert_eq!(path.cells.last(), Some(&(17, 2)));
+//! assert!(path.cells.iter().all(|&(c, r)| !inflated.is_blocked(c, r)));
+//! assert!(path.cells.contains(&(10, 9))); // through the gap
+//! let optimum = astar(&inflated, (2, 2), (17, 2))?.cost;
+//! assert!((path.cost - optimum).abs() < 1e-9);
+//! // World coordinates: x right, y up; cell (2, 2) of a 10-row grid is centred at (25, 75) µm.
+//! assert_eq!(grid.cell_center_world(2, 2), [25.0, 75.0]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod astar;
+pub mod benchmark_data;
 pub mod distance;
 pub mod error;
 pub mod grid;

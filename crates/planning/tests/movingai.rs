@@ -7,17 +7,10 @@
 //! 300 lines, all of `arena`), JPS and block-JPS on every k-th line with k = ⌊n/600⌋ (at least
 //! 600 lines, or all). Lines 0 and every k-th after it, whatever the bucket.
 
+use helinav_planning::benchmark_data::movingai_dir_or_skip;
 use helinav_planning::{
     GridPath, OccupancyGrid, SearchContext, read_movingai_map, read_movingai_scen,
 };
-use std::path::PathBuf;
-
-fn data_dir() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/movingai/"
-    ))
-}
 
 /// Checks connectivity, collision-freedom, the corner rule and the cost of a path.
 pub fn check_path(grid: &OccupancyGrid, p: &GridPath, start: (u32, u32), goal: (u32, u32)) {
@@ -66,8 +59,10 @@ pub fn check_path(grid: &OccupancyGrid, p: &GridPath, start: (u32, u32), goal: (
     );
 }
 
-fn run_file(name: &str) -> (usize, usize) {
-    let dir = data_dir();
+/// Runs the planners on `name`'s scenario file; `None` when the benchmark data are absent
+/// (skipped loudly, or a failure under CI: `helinav_planning::benchmark_data`).
+fn run_file(name: &str) -> Option<(usize, usize)> {
+    let dir = movingai_dir_or_skip(&format!("planning/tests/movingai.rs ({name})"))?;
     let grid = read_movingai_map(dir.join(format!("{name}.map")), 1.0).unwrap();
     let scen = read_movingai_scen(dir.join(format!("{name}.map.scen"))).unwrap();
     assert!(!scen.is_empty());
@@ -118,7 +113,7 @@ fn run_file(name: &str) -> (usize, usize) {
         jps_runs >= 600.min(scen.len()),
         "{name}: JPS sample {jps_runs}"
     );
-    (scen.len(), astar_runs)
+    Some((scen.len(), astar_runs))
 }
 
 macro_rules! scen_tests {
@@ -126,7 +121,7 @@ macro_rules! scen_tests {
         $(
             #[test]
             fn $t() {
-                let (n, a) = run_file($name);
+                let Some((n, a)) = run_file($name) else { return };
                 assert!(a >= 300.min(n), "{}: A* sample {a} of {n}", $name);
             }
         )*

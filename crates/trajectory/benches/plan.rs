@@ -9,6 +9,7 @@
 //! same session; `TRAJ_BENCH_POINTS`, `TRAJ_BENCH_BRACKET=0`, `TRAJ_BENCH_HULL=1`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use helinav_planning::benchmark_data::movingai_dir_or_skip;
 use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
 use helinav_trajectory::{
     QpSolver, State, TrajectoryPlanner, TrajectorySettings, global_path_with,
@@ -16,19 +17,17 @@ use helinav_trajectory::{
 use std::hint::black_box;
 use std::time::Instant;
 
-const DATA: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/data/movingai/"
-);
-
 fn bench(c: &mut Criterion) {
     let map = std::env::var("TRAJ_BENCH_MAP").unwrap_or_else(|_| "maze512-32-0".into());
     let cell: f64 = std::env::var("TRAJ_BENCH_CELL_UM")
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(10.0);
-    let grid = read_movingai_map(format!("{DATA}{map}.map"), cell).unwrap();
-    let scen = read_movingai_scen(format!("{DATA}{map}.map.scen")).unwrap();
+    let Some(data) = movingai_dir_or_skip("the trajectory bench") else {
+        return;
+    };
+    let grid = read_movingai_map(data.join(format!("{map}.map")), cell).unwrap();
+    let scen = read_movingai_scen(data.join(format!("{map}.map.scen"))).unwrap();
     let mut settings = TrajectorySettings::default();
     if let Some(k) = std::env::var("TRAJ_BENCH_POINTS")
         .ok()

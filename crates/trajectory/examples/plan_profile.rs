@@ -1,14 +1,10 @@
 //! One instrumented plan on a Moving AI map (the benchmark's case), for profiling:
 //! `cargo run --release -p helinav-trajectory --example plan_profile [MAP] [CELL_UM] [REPEATS]`.
 
+use helinav_planning::benchmark_data::movingai_dir_or_skip;
 use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
 use helinav_trajectory::{State, TrajectoryPlanner, TrajectorySettings, global_path_with};
 use std::time::Instant;
-
-const DATA: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/data/movingai/"
-);
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -18,8 +14,11 @@ fn main() {
         .unwrap_or_else(|| "maze512-32-0".into());
     let cell: f64 = args.get(2).and_then(|v| v.parse().ok()).unwrap_or(10.0);
     let repeats: usize = args.get(3).and_then(|v| v.parse().ok()).unwrap_or(5);
-    let grid = read_movingai_map(format!("{DATA}{map}.map"), cell).unwrap();
-    let scen = read_movingai_scen(format!("{DATA}{map}.map.scen")).unwrap();
+    let Some(data) = movingai_dir_or_skip("the plan_profile example") else {
+        return;
+    };
+    let grid = read_movingai_map(data.join(format!("{map}.map")), cell).unwrap();
+    let scen = read_movingai_scen(data.join(format!("{map}.map.scen"))).unwrap();
     let mut settings = TrajectorySettings::default();
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
     if std::env::var("TRAJ_LAZY").as_deref() == Ok("0") {

@@ -1,5 +1,39 @@
 //! helinav-trajectory: safe corridors and the minimum-jerk trajectory QP (the paper's
 //! Section III-A-2, eqs. 4–8), verified collision-free in continuous world coordinates.
+//!
+//! # Example
+//!
+//! A minimum-jerk trajectory around a block on a 400 × 300 µm map (10 µm cells): JPS on the
+//! inflated grid, safe corridors, the QP of eqs. 6–8, then verification against the true
+//! geometry. What comes back is verified: rest to rest, inside the limits, clear of the block.
+//!
+//! ```
+//! use helinav_planning::{OccupancyGrid, inflate};
+//! use helinav_trajectory::{TrajectorySettings, plan_trajectory};
+//!
+//! let mut grid = OccupancyGrid::new(40, 30, 10.0)?;
+//! for c in 17..23 {
+//!     for r in 10..20 {
+//!         grid.set_blocked(c, r, true); // a 60 × 100 µm block in the middle
+//!     }
+//! }
+//! let settings = TrajectorySettings::default(); // inflation radius 45 µm
+//! let inflated = inflate(&grid, settings.inflation_radius_um);
+//! let plan = plan_trajectory(&grid, &inflated, &[], [60.0, 150.0], [340.0, 150.0], &settings)?;
+//!
+//! let traj = &plan.trajectory;
+//! let (start, end) = (traj.eval(0.0), traj.eval(traj.duration()));
+//! assert!((start.p[0] - 60.0).abs() < 1e-6 && (end.p[0] - 340.0).abs() < 1e-6);
+//! assert!(end.v[0].abs() < 1e-6 && end.v[1].abs() < 1e-6); // at rest at the goal
+//! for [t, x, y, vx, vy, ..] in traj.samples(0.1) {
+//!     assert!(vx.hypot(vy) <= plan.limits.speed_um_s + 1e-6, "too fast at t = {t}");
+//!     // The block's true outline is x ∈ [170, 230], y ∈ [100, 200]: stay clear of it.
+//!     let dx = (170.0 - x).max(x - 230.0).max(0.0);
+//!     let dy = (100.0 - y).max(y - 200.0).max(0.0);
+//!     assert!(dx.hypot(dy) >= plan.required_clearance_um - 1e-6);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 // Numerical code indexes several parallel arrays with one loop index; iterators would hide it.
 #![allow(clippy::needless_range_loop)]

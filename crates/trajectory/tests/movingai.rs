@@ -3,19 +3,21 @@
 //! independent verification of `common::check_plan_grid`.
 
 mod common;
+use helinav_planning::benchmark_data::movingai_dir_or_skip;
 use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
 use helinav_trajectory::{TrajectoryError, TrajectoryPlanner, TrajectorySettings};
 
-const DATA: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/data/movingai/"
-);
-
 /// Plans up to `count` scenarios of `name` whose optimal length lies in `len` cells, at
 /// `cell_um`; returns (planned, tried, segments seen).
-fn run(name: &str, cell_um: f64, len: (f64, f64), count: usize) -> (usize, usize, usize) {
-    let grid = read_movingai_map(format!("{DATA}{name}.map"), cell_um).unwrap();
-    let scen = read_movingai_scen(format!("{DATA}{name}.map.scen")).unwrap();
+fn run(
+    data: &std::path::Path,
+    name: &str,
+    cell_um: f64,
+    len: (f64, f64),
+    count: usize,
+) -> (usize, usize, usize) {
+    let grid = read_movingai_map(data.join(format!("{name}.map")), cell_um).unwrap();
+    let scen = read_movingai_scen(data.join(format!("{name}.map.scen"))).unwrap();
     let settings = TrajectorySettings::default();
     let inflated = inflate(&grid, settings.inflation_radius_um);
     let planner = TrajectoryPlanner::new(&grid, &[], settings.clone()).unwrap();
@@ -72,6 +74,9 @@ fn run(name: &str, cell_um: f64, len: (f64, f64), count: usize) -> (usize, usize
 
 #[test]
 fn coarse_cells_150um() {
+    let Some(data) = movingai_dir_or_skip("trajectory test coarse_cells_150um") else {
+        return;
+    };
     for (name, n) in [
         ("arena", 6),
         ("den520d", 4),
@@ -79,13 +84,16 @@ fn coarse_cells_150um() {
         ("random512-10-0", 3),
         ("maze512-32-0", 2),
     ] {
-        let (ok, tried, _) = run(name, 150.0, (10.0, 400.0), n);
+        let (ok, tried, _) = run(&data, name, 150.0, (10.0, 400.0), n);
         assert!(tried > 0 && ok == tried, "{name}: {ok}/{tried}");
     }
 }
 
 #[test]
 fn small_cells_5um() {
+    let Some(data) = movingai_dir_or_skip("trajectory test small_cells_5um") else {
+        return;
+    };
     for (name, n) in [
         ("den520d", 4),
         ("AR0011SR", 4),
@@ -93,17 +101,22 @@ fn small_cells_5um() {
         ("Berlin_0_256", 3),
         ("Boston_0_512", 3),
     ] {
-        let (ok, tried, _) = run(name, 5.0, (20.0, 400.0), n);
+        let (ok, tried, _) = run(&data, name, 5.0, (20.0, 400.0), n);
         assert!(tried > 0 && ok * 4 >= tried * 3, "{name}: {ok}/{tried}");
     }
 }
 
 #[test]
 fn a_reused_search_context_gives_the_same_paths() {
+    let Some(data) =
+        movingai_dir_or_skip("trajectory test a_reused_search_context_gives_the_same_paths")
+    else {
+        return;
+    };
     // global_path_with keeps one JPS context across queries (generation stamps instead of a
     // cleared node table): every path equals the one from a fresh context.
-    let grid = read_movingai_map(format!("{DATA}maze512-32-0.map"), 10.0).unwrap();
-    let scen = read_movingai_scen(format!("{DATA}maze512-32-0.map.scen")).unwrap();
+    let grid = read_movingai_map(data.join("maze512-32-0.map"), 10.0).unwrap();
+    let scen = read_movingai_scen(data.join("maze512-32-0.map.scen")).unwrap();
     let inflated = inflate(&grid, TrajectorySettings::default().inflation_radius_um);
     let mut ctx = helinav_planning::SearchContext::new();
     let mut n = 0;

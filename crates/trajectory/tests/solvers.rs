@@ -4,18 +4,17 @@
 //! choose different points) both plans verify and their durations agree.
 
 mod common;
+use helinav_planning::benchmark_data::movingai_dir_or_skip;
 use helinav_planning::{inflate, read_movingai_map, read_movingai_scen};
 use helinav_trajectory::{QpSolver, State, TrajectoryPlanner, TrajectorySettings};
 
-const DATA: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/data/movingai/"
-);
-
 #[test]
 fn banded_and_clarabel_plans_agree() {
-    let grid = read_movingai_map(format!("{DATA}maze512-32-0.map"), 10.0).unwrap();
-    let scen = read_movingai_scen(format!("{DATA}maze512-32-0.map.scen")).unwrap();
+    let Some(data) = movingai_dir_or_skip("trajectory test banded_and_clarabel_plans_agree") else {
+        return;
+    };
+    let grid = read_movingai_map(data.join("maze512-32-0.map"), 10.0).unwrap();
+    let scen = read_movingai_scen(data.join("maze512-32-0.map.scen")).unwrap();
     let base = TrajectorySettings::default();
     let inflated = inflate(&grid, base.inflation_radius_um);
     let required = base.required_clearance_um();

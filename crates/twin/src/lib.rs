@@ -9,6 +9,47 @@
 //! - [`render::render`] draws a camera frame of any scene on its own (for vision tests).
 //! - The robot model itself (step-out law, F(f, α), its inverse) is in
 //!   [`helinav_core::robot`], shared with the controller.
+//!
+//! # Example
+//!
+//! A twin at the default parameters with the `ideal` sensor, driven for one second (30 frames)
+//! by an 8 Hz, 10 mT field rotating about +x, through the [`helinav_core::Plant`] boundary:
+//! the robot swims ≈ F(8 Hz) ≈ 19.7 µm along +x.
+//!
+//! ```
+//! use helinav_actuation::world_um_to_m;
+//! use helinav_core::{FrameContent, Plant};
+//! use helinav_twin::{CameraParams, SensorKind, Twin, TwinConfig, rotating_field_waveform};
+//!
+//! let config = TwinConfig {
+//!     camera: CameraParams { sensor: SensorKind::Ideal, ..CameraParams::default() },
+//!     start: [300.0, 600.0],
+//!     seed: 7,
+//!     ..TwinConfig::default()
+//! };
+//! let mut twin = Twin::new(config)?;
+//! let start = twin.truth().body_center_um;
+//! // Eq. 23 as a coil waveform (heading 0, pitch 0, 8 Hz, 10 mT, coil lag 10 ms compensated).
+//! let p_m = world_um_to_m(start, twin.config().world.center_um(), 0.0); // centre = dish centre
+//! let (waveform, _scale) =
+//!     rotating_field_waveform(twin.coil_system(), &p_m, 0.0, 0.0, 8.0, 10.0, 0.0, 0.010)?;
+//! twin.command_waveform(&waveform)?;
+//! let mut last_pose = None;
+//! for k in 0..30 {
+//!     let frame = twin.next_frame()?;
+//!     assert_eq!(frame.index, k);
+//!     if let FrameContent::Pose(p) = frame.content {
+//!         last_pose = Some(p);
+//!     }
+//! }
+//! assert!((twin.time_s() - 1.0).abs() < 1e-9);
+//! let moved = twin.truth().body_center_um[0] - start[0];
+//! assert!(moved > 15.0 && moved < 22.0, "moved {moved} µm");
+//! // The sensor sees the robot one frame late, with 0.3 px of noise.
+//! let seen = last_pose.expect("a pose");
+//! assert!((seen.x_um - twin.truth().position_um[0]).abs() < 3.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod disturbance;

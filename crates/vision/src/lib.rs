@@ -14,6 +14,31 @@
 //! Conventions (SPEC.md §2): pixel (column i, row j) has its centre at (u, v) = (i, j), as
 //! OpenCV's moments report it; headings are measured from +u toward −v (counter-clockwise
 //! as seen), the same number as the world heading from +x toward +y.
+//!
+//! # Example
+//!
+//! [`locate()`] on a frame rendered by the twin's camera model (blur, pixel noise): a small
+//! 240 × 180 px sensor at 0.86 µm/px, the robot at (100, 80) µm heading 0.5 rad.
+//!
+//! ```
+//! use helinav_twin::{CameraParams, RobotPose, Scene, Region, render};
+//! use helinav_vision::{VisionParams, locate};
+//! use rand::SeedableRng;
+//!
+//! let cam = CameraParams { width_px: 240, height_px: 180, ..CameraParams::default() };
+//! let robot = RobotPose { center_um: [100.0, 80.0], heading_rad: 0.5, length_um: 75.0, width_um: 31.0 };
+//! let scene = Scene { robot: Some(robot), obstacles: &[], map: None };
+//! let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+//! let frame = render(&cam, &cam.calibration(), &scene, Region::Full, &mut rng);
+//!
+//! let params = VisionParams { sensor_height_px: 180, ..VisionParams::default() };
+//! let found = locate(&frame, &params)?;
+//! let r = found.robot.expect("the robot is in view");
+//! assert!((r.x_um - 100.0).abs() < 0.2 && (r.y_um - 80.0).abs() < 0.2);
+//! assert!((r.axis_rad - 0.5).abs() < 0.01); // body axis, 180° ambiguous
+//! assert!(found.obstacles.is_empty());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod blob;
