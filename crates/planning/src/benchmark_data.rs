@@ -20,10 +20,11 @@ pub const MOVINGAI_DIR_VAR: &str = "HELINAV_MOVINGAI_DIR";
 /// i.e. a `shared/` directory beside the checkout.
 pub const DEFAULT_MOVINGAI_DIR: &str = "../shared/data/movingai";
 
-/// The workspace root of this source tree (two levels above this crate's manifest), fixed at
-/// compile time.
+/// The workspace root of this source tree (two levels above this crate's manifest, fixed at
+/// compile time), canonicalised when it exists.
 pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    std::fs::canonicalize(&root).unwrap_or(root)
 }
 
 /// The benchmark directory the setting names, resolved against [`workspace_root`] when
