@@ -20,7 +20,7 @@
 //!   coils dropped.
 //! - [`field_force::allocate_field_and_force`]: field and gradient force at once (e.g. a
 //!   rotating field with zero gradient pull).
-//! - [`bank::CoilBank`]: lag, slew, saturation ([`saturation`], with [`erf`]) and hysteresis
+//! - [`bank::CoilBank`]: lag, slew, saturation ([`saturation`], erf from `libm`) and hysteresis
 //!   ([`hysteresis`]).
 //!
 //! # Modelling assumptions (all of them)
@@ -65,12 +65,33 @@
 //!    caller (PHYSICS.md: m ≈ 1.3·10⁻¹² A·m², aligned with the field); the 6 × 8 system is
 //!    solved for the minimum-norm currents, and needs at least six working coils in general
 //!    position.
+//!
+//! # Example
+//!
+//! Currents for a 10 mT field along +x at the workspace centre, and the field they make:
+//!
+//! ```
+//! use helinav_actuation::{ActuationParams, CoilSystem};
+//! use nalgebra::Vector3;
+//!
+//! let coils = CoilSystem::new(&ActuationParams::default())?; // Table I, 1.5 mT/A, 5 A
+//! let centre = Vector3::zeros(); // m, the dish centre
+//! let want = Vector3::new(10.0, 0.0, 0.0); // mT
+//! let a = coils.allocate(&centre, &want)?;
+//! assert!(!a.saturated && a.scale == 1.0);
+//! assert!(a.currents_a.iter().all(|i| i.abs() <= 5.0));
+//! // The model field of those currents is the request (minimum-norm exact solution).
+//! assert!((coils.field(&centre, &a.currents_a) - want).norm() < 1e-9);
+//! // Coils 1 and 3 (on ±x) carry currents of the same size, ≈ 2.22 A.
+//! assert!((a.currents_a[0].abs() - a.currents_a[2].abs()).abs() < 1e-9);
+//! assert!((a.currents_a[0].abs() - 2.222).abs() < 0.01);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod allocation;
 pub mod bank;
 pub mod dipole;
-pub mod erf;
 pub mod error;
 pub mod field_force;
 pub mod hysteresis;
@@ -93,5 +114,5 @@ pub use rotating::{
     PhaseAccumulator, field_angular_velocity, initial_field_direction, propulsion_axis,
     rotating_field, rotating_field_rate, rotation_matrix,
 };
-pub use saturation::Saturation;
+pub use saturation::{Saturation, erf_inv};
 pub use system::{ActuationMatrix, CoilSystem};
