@@ -18,6 +18,9 @@
 //! - [`rotating`]: eq. 23, B = R(A, φ)·B_ini.
 //! - [`allocation::allocate`]: minimum-norm currents, uniform scaling to the limit, failed
 //!   coils dropped.
+//! - [`field_program::rotating_field_program`]: the rotating field of eq. 23 as a
+//!   [`field_program::FieldProgram`] (a sinusoid per coil over one frame, coil lag
+//!   pre-compensated, scaled once to the limit): what the loop commands and the twin plays.
 //! - [`field_force::allocate_field_and_force`]: field and gradient force at once (e.g. a
 //!   rotating field with zero gradient pull).
 //! - [`bank::CoilBank`]: lag, slew, saturation ([`saturation`], with [`erf`]) and hysteresis
@@ -73,6 +76,7 @@ pub mod dipole;
 pub mod erf;
 pub mod error;
 pub mod field_force;
+pub mod field_program;
 pub mod hysteresis;
 pub mod layout;
 pub mod params;
@@ -87,6 +91,7 @@ pub use allocation::{Allocation, AllocationMatrix, allocate, allocation_matrix};
 pub use bank::CoilBank;
 pub use error::ActuationError;
 pub use field_force::{FieldForceAllocation, allocate_field_and_force};
+pub use field_program::{FieldCommand, FieldProgram, rotating_field_program};
 pub use layout::{Coil, world_um_to_m};
 pub use params::ActuationParams;
 pub use rotating::{

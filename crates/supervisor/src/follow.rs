@@ -24,10 +24,10 @@
 //! The run ends when the controller reports the end of the path from the estimated pose
 //! (then the currents are zeroed: mode `arrived`), or at `duration_s`.
 
-use crate::field::{FieldProgram, program_for};
 use crate::geometry::{PathGeometry, chord_direction_rad, course_error_rad};
 use crate::log::{LogRow, LoopMode};
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
+use helinav_actuation::field_program::{FieldProgram, rotating_field_program};
 use helinav_actuation::layout::world_um_to_m;
 use helinav_actuation::system::CoilSystem;
 use helinav_control::{Command, Observation, PathFollower, PathProgress};
@@ -199,7 +199,7 @@ pub fn run_follow<R: Rig + ?Sized>(
             if off || cmd.frequency_hz.is_nan() || cmd.frequency_hz <= 0.0 {
                 (FieldProgram::off(now), 1.0, false)
             } else {
-                match program_for(
+                match rotating_field_program(
                     coils,
                     &p_m,
                     cmd.heading_rad,

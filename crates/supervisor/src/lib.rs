@@ -6,7 +6,6 @@ pub mod locate;
 pub mod scenario;
 
 pub use scenario::{Scenario, ScenarioError};
-pub mod field;
 pub mod follow;
 pub mod geometry;
 pub mod log;

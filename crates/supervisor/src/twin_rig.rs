@@ -1,37 +1,18 @@
 //! The digital twin as the loop's [`Rig`], its truth probe for the metrics, and the
 //! scenario → [`TwinConfig`] mapping.
 
-use crate::field::FieldProgram;
 use crate::follow::{Rig, TruthProbe, TruthSample};
 use crate::scenario::Scenario;
+use helinav_actuation::FieldProgram;
 use helinav_core::robot::ParamError;
 use helinav_core::{PlantError, Vec2};
-use helinav_twin::{CoilWaveform, Event, MapGrid, Twin, TwinConfig, World};
+use helinav_twin::{Event, MapGrid, Twin, TwinConfig, World};
 use std::collections::VecDeque;
 
 impl Rig for Twin {
     fn command_program(&mut self, p: &FieldProgram) -> Result<(), PlantError> {
-        // The twin's waveform starts at the moment of the command, which is `p.t0_s` here.
-        let lead = self.time_s_now() - p.t0_s;
-        let w = CoilWaveform {
-            offset_a: [0.0; helinav_actuation::COIL_COUNT],
-            cos_a: p.cos_a,
-            sin_a: p.sin_a,
-            frequency_hz: p.frequency_hz,
-            phase_rad: p.phase_at(p.t0_s + lead),
-        };
-        self.command_waveform(&w)
-    }
-}
-
-/// The twin's clock through the `Plant` trait (a helper to keep the impl above readable).
-trait TimeNow {
-    fn time_s_now(&self) -> f64;
-}
-
-impl TimeNow for Twin {
-    fn time_s_now(&self) -> f64 {
-        helinav_core::Plant::time_s(self)
+        // The twin plays the program itself (its phase counted from `p.t0_s`).
+        Twin::command_program(self, p)
     }
 }
 

@@ -15,13 +15,11 @@
 //! This test runs the twin open-loop (a constant rotating field straight ahead, Brownian motion
 //! the only disturbance) through the metrics' own truth probe and checks the closed form.
 
-use helinav_actuation::{ActuationParams, world_um_to_m};
+use helinav_actuation::{ActuationParams, rotating_field_program, world_um_to_m};
 use helinav_core::Plant;
 use helinav_supervisor::follow::TruthProbe;
 use helinav_supervisor::twin_rig::TwinTruth;
-use helinav_twin::{
-    CameraParams, DisturbanceParams, SensorKind, Twin, TwinConfig, rotating_field_waveform,
-};
+use helinav_twin::{CameraParams, DisturbanceParams, SensorKind, Twin, TwinConfig};
 use std::f64::consts::{PI, TAU};
 
 fn drive(twin: &mut Twin, f_hz: f64) {
@@ -29,9 +27,10 @@ fn drive(twin: &mut Twin, f_hz: f64) {
     let c = twin.config().world.center_um();
     let p = world_um_to_m(twin.truth().body_center_um, c, 0.0);
     let tau = twin.config().actuation.coil_tau_ms * 1e-3;
-    let (w, _) =
-        rotating_field_waveform(twin.coil_system(), &p, 0.0, 0.0, f_hz, 10.0, phase, tau).unwrap();
-    twin.command_waveform(&w).unwrap();
+    let t0 = twin.time_s();
+    let cmd = rotating_field_program(twin.coil_system(), &p, 0.0, 0.0, 10.0, f_hz, t0, phase, tau)
+        .unwrap();
+    twin.command_program(&cmd.program).unwrap();
 }
 
 /// Mean |E_θ| against the straight path (direction 0) and the mean course speed, open loop.

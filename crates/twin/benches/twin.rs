@@ -2,13 +2,13 @@
 //! the full camera renderer, ≥ 2000× with the ideal sensor). Prints one line per sensor.
 //!
 //! The run: PHYSICS.md defaults (all disturbances on), the robot driven by a rotating field at
-//! 8 Hz, 10 mT whose heading turns at 0.1 rad/s (a 200-µm circle), one waveform command per
+//! 8 Hz, 10 mT whose heading turns at 0.1 rad/s (a 200-µm circle), one field-program command per
 //! camera frame (as the supervisor does), three obstacles in view.
 //! Run: `cargo bench -p helinav-twin --bench twin`.
 
-use helinav_actuation::world_um_to_m;
+use helinav_actuation::{rotating_field_program, world_um_to_m};
 use helinav_core::{FrameContent, Plant, Shape};
-use helinav_twin::{CameraParams, SensorKind, Twin, TwinConfig, World, rotating_field_waveform};
+use helinav_twin::{CameraParams, SensorKind, Twin, TwinConfig, World};
 use std::f64::consts::TAU;
 use std::time::Instant;
 
@@ -21,7 +21,7 @@ fn thread_cpu_s() -> Option<f64> {
 }
 
 /// Runs `seconds` of simulated time; returns (speed-up over the whole loop, speed-up of the
-/// twin's own calls (`command_waveform` + `next_frame`) only, speed-up per CPU second of the
+/// twin's own calls (`command_program` + `next_frame`) only, speed-up per CPU second of the
 /// whole loop, mean window pixels).
 fn run(sensor: SensorKind, seconds: f64) -> (f64, f64, f64, usize) {
     let cfg = TwinConfig {
@@ -64,11 +64,21 @@ fn run(sensor: SensorKind, seconds: f64) -> (f64, f64, f64, usize) {
         let heading = 0.1 * t;
         // The supervisor would use its estimate; the bench uses the truth for simplicity.
         let p = world_um_to_m(twin.truth().body_center_um, centre, 0.0);
-        let (w, _) =
-            rotating_field_waveform(twin.coil_system(), &p, heading, 0.0, f_hz, 10.0, phase, tau)
-                .unwrap();
+        let t_cmd = twin.time_s();
+        let cmd = rotating_field_program(
+            twin.coil_system(),
+            &p,
+            heading,
+            0.0,
+            10.0,
+            f_hz,
+            t_cmd,
+            phase,
+            tau,
+        )
+        .unwrap();
         let t1 = Instant::now();
-        twin.command_waveform(&w).unwrap();
+        twin.command_program(&cmd.program).unwrap();
         let f = twin.next_frame().unwrap();
         in_twin += t1.elapsed().as_secs_f64();
         phase = (phase + TAU * f_hz * per).rem_euclid(TAU);

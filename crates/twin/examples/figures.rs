@@ -3,16 +3,14 @@
 //!
 //! 1. The propulsion curve F(f) at 10 mT and the top speed.
 //! 2. The real field and speed at the nominal 8 Hz through the default coils, with and without
-//!    the lag pre-compensation of `rotating_field_waveform`.
+//!    the lag pre-compensation of `rotating_field_program`.
 //! 3. The field-gradient drift 5 mm off-centre (only that disturbance on).
 //! 4. The per-frame disturbance displacements at scale 1 (no propulsion).
 
-use helinav_actuation::world_um_to_m;
+use helinav_actuation::{rotating_field_program, world_um_to_m};
 use helinav_core::Plant;
 use helinav_core::robot::{RobotParams, forward_speed_um_s, frequency_for_speed_hz, top_speed};
-use helinav_twin::{
-    CameraParams, DisturbanceParams, SensorKind, Twin, TwinConfig, World, rotating_field_waveform,
-};
+use helinav_twin::{CameraParams, DisturbanceParams, SensorKind, Twin, TwinConfig, World};
 use std::f64::consts::TAU;
 
 fn drive(twin: &mut Twin, heading: f64, f: f64, compensate: bool) {
@@ -24,9 +22,20 @@ fn drive(twin: &mut Twin, heading: f64, f: f64, compensate: bool) {
         0.0
     };
     let phase = (TAU * f * twin.time_s()).rem_euclid(TAU);
-    let (w, _) =
-        rotating_field_waveform(twin.coil_system(), &p, heading, 0.0, f, 10.0, phase, tau).unwrap();
-    twin.command_waveform(&w).unwrap();
+    let t0 = twin.time_s();
+    let cmd = rotating_field_program(
+        twin.coil_system(),
+        &p,
+        heading,
+        0.0,
+        10.0,
+        f,
+        t0,
+        phase,
+        tau,
+    )
+    .unwrap();
+    twin.command_program(&cmd.program).unwrap();
 }
 
 fn config(dist: DisturbanceParams, start: [f64; 2], world: World) -> TwinConfig {
@@ -123,18 +132,19 @@ fn main() {
                 let p = world_um_to_m(t.truth().body_center_um, c, 0.0);
                 let tau = t.config().actuation.coil_tau_ms * 1e-3;
                 let ph = (TAU * 8.0 * t.time_s()).rem_euclid(TAU);
-                let (w, _) = rotating_field_waveform(
+                let cmd = rotating_field_program(
                     t.coil_system(),
                     &p,
                     std::f64::consts::FRAC_PI_2,
                     0.0,
-                    8.0,
                     10.0,
+                    8.0,
+                    t.time_s(),
                     ph,
                     tau,
                 )
                 .unwrap();
-                t.command_waveform(&w).unwrap();
+                t.command_program(&cmd.program).unwrap();
                 t.advance_period();
             }
         }

@@ -4,7 +4,7 @@
 //! - [`Twin`] implements [`helinav_core::Plant`]; build it from a [`TwinConfig`].
 //!   [`Twin::truth`] is the ground truth, **for metrics only**.
 //! - Besides `Plant::command` (currents held for a whole camera period), the twin accepts a
-//!   current waveform ([`Twin::command_waveform`], [`waveform::rotating_field_waveform`]):
+//!   field program ([`Twin::command_program`], [`helinav_actuation::rotating_field_program`]):
 //!   a rotating field at 8–10 Hz needs its currents updated far faster than 30 fps.
 //! - [`render::render`] draws a camera frame of any scene on its own (for vision tests).
 //! - The robot model itself (step-out law, F(f, α), its inverse) is in
@@ -16,12 +16,10 @@ pub mod footprint;
 pub mod params;
 pub mod render;
 pub mod twin;
-pub mod waveform;
 pub mod world;
 
 pub use footprint::Footprint;
 pub use params::{CameraParams, DisturbanceParams, KT_J, SensorKind};
 pub use render::{Region, RobotPose, Scene, render};
 pub use twin::{MAX_PHYSICS_STEP_S, Truth, Twin, TwinConfig, TwinError};
-pub use waveform::{CoilWaveform, rotating_field_waveform};
 pub use world::{Contact, Event, MapGrid, World};

@@ -2,7 +2,7 @@
 //!
 //! # One physics step (h ≤ 1 ms; `n = ceil(T/1 ms)` steps per camera period T)
 //! 1. Coil set-points: the held `Plant::command` currents, or the commanded
-//!    [`CoilWaveform`] sampled at the step's start (a DAQ at the physics rate).
+//!    [`FieldProgram`] sampled at the step's start (a DAQ at the physics rate).
 //! 2. [`CoilBank`] dynamics → effective currents I_eff (lag, slew, erf saturation, hysteresis).
 //! 3. The real field at the robot B = M(p)·I_eff (mT). M(p) and the per-coil gradients are
 //!    re-evaluated at the start of every camera period at the robot's position (the robot
@@ -53,11 +53,10 @@ use crate::disturbance::{
 use crate::footprint::Footprint;
 use crate::params::{CameraParams, DisturbanceParams, SensorKind};
 use crate::render::{Region, RobotPose, Scene, render};
-use crate::waveform::CoilWaveform;
 use crate::world::{Contact, World};
 use helinav_actuation::{
     ActuationError, ActuationMatrix, ActuationParams, COIL_COUNT, CoilBank, CoilSystem,
-    world_um_to_m,
+    FieldProgram, world_um_to_m,
 };
 use helinav_core::robot::{
     ParamError, RobotParams, axial_speed_for_step_out_um_s, rotation_rate_hz, step_out_hz,
@@ -207,7 +206,7 @@ struct Snapshot {
 #[derive(Debug, Clone, Copy)]
 enum Command {
     Constant([f64; COIL_COUNT]),
-    Wave(CoilWaveform, f64),
+    Wave(FieldProgram),
 }
 
 /// The digital twin. Implements [`Plant`]; see the module docs for the physics.
@@ -404,15 +403,17 @@ impl Twin {
         &self.last_obstacles
     }
 
-    /// Commands a current waveform (e.g. a rotating field, [`crate::waveform`]): from now on
-    /// the set-points follow it, sampled every physics step, until the next command.
-    pub fn command_waveform(&mut self, w: &CoilWaveform) -> Result<(), PlantError> {
-        if !w.is_finite() {
+    /// Commands a field program (e.g. a rotating field,
+    /// [`helinav_actuation::rotating_field_program`]): from now on the set-points follow
+    /// `program.currents_at(t)` (its phase counted from its own `t0_s`), sampled every physics
+    /// step, until the next command.
+    pub fn command_program(&mut self, program: &FieldProgram) -> Result<(), PlantError> {
+        if !program.is_finite() {
             return Err(PlantError::BadCommand(
-                "waveform has a non-finite number".into(),
+                "field program has a non-finite number".into(),
             ));
         }
-        self.command = Command::Wave(*w, self.t_s);
+        self.command = Command::Wave(*program);
         self.reset_wave_phase();
         Ok(())
     }
@@ -477,25 +478,25 @@ impl Twin {
         }
     }
 
-    /// Set-points at the start of the next step. For a waveform, the phase's (cos, sin) is
+    /// Set-points at the start of the next step. For a field program, the phase's (cos, sin) is
     /// computed exactly at each frame start and advanced by an exact rotation per step
     /// (one complex multiplication instead of a sin/cos; drift ≈ 1e-15 per frame).
     fn setpoints(&mut self) -> [f64; COIL_COUNT] {
         match &self.command {
             Command::Constant(i) => *i,
-            Command::Wave(w, _) => {
+            Command::Wave(w) => {
                 let (c, s) = (self.wave_cs[0], self.wave_cs[1]);
                 let (dc, ds) = (self.wave_step_cs[0], self.wave_step_cs[1]);
                 self.wave_cs = [c * dc - s * ds, s * dc + c * ds];
-                std::array::from_fn(|k| w.offset_a[k] + c * w.cos_a[k] + s * w.sin_a[k])
+                std::array::from_fn(|k| c * w.cos_a[k] + s * w.sin_a[k])
             }
         }
     }
 
-    /// Exact (cos, sin) of the waveform phase now, and of its per-step increment.
+    /// Exact (cos, sin) of the program phase now, and of its per-step increment.
     fn reset_wave_phase(&mut self) {
-        if let Command::Wave(w, t0) = &self.command {
-            let ph = w.phase_rad + TAU * w.frequency_hz * (self.t_s - t0);
+        if let Command::Wave(w) = &self.command {
+            let ph = w.phase_at(self.t_s);
             let (s, c) = ph.sin_cos();
             self.wave_cs = [c, s];
             let (ds, dc) = (TAU * w.frequency_hz * self.step_s).sin_cos();

@@ -3,13 +3,11 @@
 //! noise mean-squared displacements, straight-line propulsion at F(f), the yaw-rate bound,
 //! collisions on known geometry, latency and determinism.
 
-use helinav_actuation::{ActuationParams, COIL_COUNT, world_um_to_m};
+use helinav_actuation::{ActuationParams, COIL_COUNT, rotating_field_program, world_um_to_m};
 use helinav_core::robot::{RobotParams, forward_speed_um_s, rotation_rate_hz};
 use helinav_core::{FrameContent, Plant, Shape, wrap_angle};
 use helinav_twin::disturbance::OuProcess;
-use helinav_twin::{
-    CameraParams, DisturbanceParams, SensorKind, Twin, TwinConfig, World, rotating_field_waveform,
-};
+use helinav_twin::{CameraParams, DisturbanceParams, SensorKind, Twin, TwinConfig, World};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use std::f64::consts::{PI, TAU};
@@ -46,18 +44,19 @@ fn drive(twin: &mut Twin, heading: f64, f_hz: f64, amp_mt: f64) {
     let c = twin.config().world.center_um();
     let p = world_um_to_m(t.body_center_um, c, 0.0);
     let tau = twin.config().actuation.coil_tau_ms * 1e-3;
-    let (w, _) = rotating_field_waveform(
+    let cmd = rotating_field_program(
         twin.coil_system(),
         &p,
         heading,
         0.0,
-        f_hz,
         amp_mt,
+        f_hz,
+        twin.time_s(),
         phase,
         tau,
     )
     .unwrap();
-    twin.command_waveform(&w).unwrap();
+    twin.command_program(&cmd.program).unwrap();
 }
 
 #[test]
@@ -265,9 +264,9 @@ fn default_coils_without_lag_compensation_lose_field_and_step_out() {
     let mut twin = Twin::new(quiet_config()).unwrap();
     let c = twin.config().world.center_um();
     let p = world_um_to_m(twin.truth().body_center_um, c, 0.0);
-    let (w, _) =
-        rotating_field_waveform(twin.coil_system(), &p, 0.0, 0.0, 8.0, 10.0, 0.0, 0.0).unwrap();
-    twin.command_waveform(&w).unwrap();
+    let cmd =
+        rotating_field_program(twin.coil_system(), &p, 0.0, 0.0, 10.0, 8.0, 0.0, 0.0, 0.0).unwrap();
+    twin.command_program(&cmd.program).unwrap();
     for _ in 0..10 {
         twin.advance_period();
     }
