@@ -50,7 +50,7 @@ pub struct ActuationParams {
 impl Default for ActuationParams {
     fn default() -> Self {
         ActuationParams {
-            field_mt: 10.0,
+            field_mt: helinav_core::robot::DEFAULT_FIELD_MT,
             mt_per_a: 1.5,
             max_current_a: 5.0,
             coil_tau_ms: 10.0,

@@ -34,7 +34,7 @@ pub use follower::{
     Command, EsoInput, Follower, FollowerSettings, HeadingSource, Observation, PathFollower,
     StepInfo,
 };
-pub use helinav_core::robot::ParamError;
+pub use helinav_core::params::ParamError;
 pub use params::{ControllerKind, ControllerParams, make_controller};
 pub use path::{PathError, ReferencePath};
 pub use progress::{DEFAULT_WINDOW_UM, PathProgress, Projection};

@@ -13,9 +13,8 @@ use crate::lowpass::LowPass;
 use crate::pid::PidGains;
 use crate::plos::Plos;
 use crate::speed::SpeedMap;
-use helinav_core::robot::{
-    ParamError, RobotParams, check_positive, check_range, min_turn_radius_um,
-};
+use helinav_core::params::{ParamError, check_positive, check_range};
+use helinav_core::robot::{RobotParams, min_turn_radius_um};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;

@@ -5,8 +5,9 @@
 //! never above the step-out frequency.
 
 use crate::follower::Command;
+use helinav_core::params::ParamError;
 use helinav_core::robot::{
-    ParamError, RobotParams, forward_speed_um_s, rotation_rate_hz, step_out_hz, top_speed,
+    RobotParams, forward_speed_um_s, rotation_rate_hz, step_out_hz, top_speed,
     wobble_angle_for_step_out_rad,
 };
 
@@ -41,12 +42,12 @@ impl SpeedMap {
         max_frequency_hz: Option<f64>,
     ) -> Result<Self, ParamError> {
         robot.validate()?;
-        helinav_core::robot::check_positive("actuation.field_mt", field_mt)?;
+        helinav_core::params::check_positive("actuation.field_mt", field_mt)?;
         let f_so = step_out_hz(robot, field_mt);
         let (f_top, _) = top_speed(robot, field_mt);
         let mut max_hz = f_top.min(f_so);
         if let Some(m) = max_frequency_hz {
-            helinav_core::robot::check_positive("controller.max_frequency_hz", m)?;
+            helinav_core::params::check_positive("controller.max_frequency_hz", m)?;
             max_hz = max_hz.min(m);
         }
         if max_hz.is_nan() || max_hz <= 0.0 {

@@ -8,6 +8,7 @@
 pub mod angle;
 pub mod calibration;
 pub mod edt;
+pub mod params;
 pub mod plant;
 pub mod robot;
 pub mod shape;

@@ -27,56 +27,13 @@
 //! With the defaults F rises monotonically from 0 to its maximum at f_so (≈ 23.8 µm/s at
 //! 10 mT), and at the nominal 8 Hz F ≈ 19.7 µm/s.
 
+use crate::params::{ParamError, check_positive, check_range};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Why a parameter set is not valid: names the scenario key (`section.key`) and the problem.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{key}: {message}")]
-pub struct ParamError {
-    /// The scenario key, e.g. `robot.length_um`.
-    pub key: String,
-    /// What is wrong with its value.
-    pub message: String,
-}
-
-impl ParamError {
-    /// A new error for `key`.
-    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        ParamError {
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-}
-
-/// Checks that `value` is finite and within `[lo, hi]` (use ±∞ for an open side), naming `key`.
-pub fn check_range(key: &str, value: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
-    if !value.is_finite() {
-        return Err(ParamError::new(
-            key,
-            format!("must be a finite number, got {value}"),
-        ));
-    }
-    if value < lo || value > hi {
-        return Err(ParamError::new(
-            key,
-            format!("must be in [{lo}, {hi}], got {value}"),
-        ));
-    }
-    Ok(())
-}
-
-/// Checks that `value` is finite and strictly positive, naming `key`.
-pub fn check_positive(key: &str, value: f64) -> Result<(), ParamError> {
-    if !value.is_finite() || value <= 0.0 {
-        return Err(ParamError::new(
-            key,
-            format!("must be a finite number > 0, got {value}"),
-        ));
-    }
-    Ok(())
-}
+/// Field magnitude the defaults assume, mT: the `[actuation] field_mt` default (PHYSICS.md
+/// defaults; docs/physics.md), at which the default robot steps out at 10 Hz.
+pub const DEFAULT_FIELD_MT: f64 = 10.0;
 
 /// The robot's geometry and propulsion parameters (scenario section `[robot]`, PHYSICS.md).
 ///

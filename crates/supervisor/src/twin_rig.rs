@@ -4,7 +4,7 @@
 use crate::follow::{Rig, TruthProbe, TruthSample};
 use crate::scenario::Scenario;
 use helinav_actuation::FieldProgram;
-use helinav_core::robot::ParamError;
+use helinav_core::params::ParamError;
 use helinav_core::{PlantError, Vec2};
 use helinav_twin::{Event, MapGrid, Twin, TwinConfig, World};
 use std::collections::VecDeque;

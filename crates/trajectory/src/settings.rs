@@ -17,6 +17,7 @@
 //!   time allocation plans for 80 % of top speed, leaving the follower headroom to correct.
 
 use crate::error::TrajectoryError;
+use helinav_core::robot::{DEFAULT_FIELD_MT, RobotParams, step_out_hz};
 
 /// How the corridor boxes are sized.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,7 +53,7 @@ pub struct Limits {
 
 impl Limits {
     /// Limits from the robot model (see the module docs): speed κ·f_so, acceleration
-    /// speed·ω_max.
+    /// speed·ω_max (κ in µm per revolution, f_so in Hz, ω_max in rad/s).
     pub fn from_robot(advance_per_rev_um: f64, step_out_hz: f64, max_yaw_rate_rad_s: f64) -> Self {
         let speed = advance_per_rev_um * step_out_hz;
         Limits {
@@ -60,11 +61,22 @@ impl Limits {
             accel_um_s2: speed * max_yaw_rate_rad_s,
         }
     }
+
+    /// Limits of `robot` driven by a field of `field_mt` (mT): [`Limits::from_robot`] with κ,
+    /// f_so(|B|) ([`helinav_core::robot::step_out_hz`]) and ω_max from the robot model.
+    pub fn for_robot(robot: &RobotParams, field_mt: f64) -> Self {
+        Limits::from_robot(
+            robot.advance_per_rev_um,
+            step_out_hz(robot, field_mt),
+            robot.max_yaw_rate_rad_s,
+        )
+    }
 }
 
 impl Default for Limits {
+    /// The default robot at the default field (25 µm/s, 25 µm/s²).
     fn default() -> Self {
-        Limits::from_robot(2.5, 10.0, 1.0)
+        Limits::for_robot(&RobotParams::default(), DEFAULT_FIELD_MT)
     }
 }
 
@@ -169,12 +181,21 @@ pub struct TrajectorySettings {
 }
 
 impl Default for TrajectorySettings {
+    /// The settings for the default robot at the default field.
     fn default() -> Self {
+        TrajectorySettings::for_robot(&RobotParams::default(), DEFAULT_FIELD_MT)
+    }
+}
+
+impl TrajectorySettings {
+    /// The default settings with the robot length and the limits of `robot` driven by a field
+    /// of `field_mt` (mT) ([`Limits::for_robot`]).
+    pub fn for_robot(robot: &RobotParams, field_mt: f64) -> Self {
         TrajectorySettings {
-            robot_length_um: 75.0,
+            robot_length_um: robot.length_um,
             inflation_radius_um: 45.0,
             clearance_tolerance_um: 1.0,
-            limits: Limits::default(),
+            limits: Limits::for_robot(robot, field_mt),
             cruise_speed_um_s: 20.0,
             alloc_accel_um_s2: 12.5,
             corridor: CorridorMode::Maximal,
@@ -353,6 +374,27 @@ mod tests {
         assert!((s.limits.accel_um_s2 - 25.0).abs() < 1e-12);
         let l = Limits::from_robot(2.5, 20.0, 0.5);
         assert!((l.speed_um_s - 50.0).abs() < 1e-12 && (l.accel_um_s2 - 25.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn settings_for_a_robot_take_its_length_and_its_limits_at_the_field() {
+        // κ = 3 µm, f_so = 12 Hz at 10 mT with f_so ∝ B²: at 5 mT f_so = 3 Hz, so the top speed
+        // is 9 µm/s and the acceleration bound 9 µm/s × 0.5 rad/s = 4.5 µm/s².
+        let robot = RobotParams {
+            length_um: 100.0,
+            advance_per_rev_um: 3.0,
+            step_out_hz: 12.0,
+            max_yaw_rate_rad_s: 0.5,
+            ..RobotParams::default()
+        };
+        let s = TrajectorySettings::for_robot(&robot, 5.0);
+        assert_eq!(s.robot_length_um, 100.0);
+        assert!((s.limits.speed_um_s - 9.0).abs() < 1e-12);
+        assert!((s.limits.accel_um_s2 - 4.5).abs() < 1e-12);
+        // The default is the default robot at the default field: 75 µm, 25 µm/s, 25 µm/s².
+        let d = TrajectorySettings::default();
+        assert_eq!(d.robot_length_um, 75.0);
+        assert_eq!((d.limits.speed_um_s, d.limits.accel_um_s2), (25.0, 25.0));
     }
 
     #[test]

@@ -19,7 +19,7 @@ pub mod twin;
 pub mod world;
 
 pub use footprint::Footprint;
-pub use params::{CameraParams, DisturbanceParams, KT_J, SensorKind};
+pub use params::{CameraParams, DisturbanceParams, KT_J, ScaledDisturbances, SensorKind};
 pub use render::{Region, RobotPose, Scene, render};
 pub use twin::{MAX_PHYSICS_STEP_S, Truth, Twin, TwinConfig, TwinError};
 pub use world::{Contact, Event, MapGrid, World};

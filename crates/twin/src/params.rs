@@ -5,7 +5,7 @@
 //! The robot's own parameters are [`helinav_core::robot::RobotParams`] (the controller inverts
 //! that model, so it lives in core).
 
-use helinav_core::robot::{ParamError, check_positive, check_range};
+use helinav_core::params::{ParamError, check_positive, check_range};
 use serde::{Deserialize, Serialize};
 
 /// Boltzmann constant times the reference temperature 25 °C (298.15 K), J. Used with the
@@ -130,6 +130,24 @@ impl DisturbanceParams {
         }
     }
 
+    /// The magnitudes the twin applies, with `scale` applied once here (docs/physics.md
+    /// "Disturbances"): every velocity and length × scale, the Brownian diffusivity × scale².
+    pub fn scaled(&self) -> ScaledDisturbances {
+        let s = self.scale;
+        ScaledDisturbances {
+            on: s > 0.0,
+            brownian_d_um2_s: self.brownian_effective_d_um2_s(),
+            drift_sigma_um_s: s * self.drift_sigma_um_s,
+            drift_tau_s: self.drift_tau_s,
+            wall_drift_ratio: s * self.wall_drift_ratio,
+            wobble_um: s * self.wobble_um,
+            gradient_drift: self.gradient_drift && s > 0.0,
+            gradient_mobility_um_s_per_pn: self.mobility_um_s_per_pn() * s,
+            moment_a_m2: self.moment_a_m2,
+            white_noise_um_s: s * self.white_noise_um_s,
+        }
+    }
+
     /// Drag mobility of the robot on the dish bottom by the Einstein relation,
     /// μ = D_t·near_wall_factor / kT, in (µm/s) per pN. Turns the gradient force into a drift
     /// velocity (independent of `brownian` and `scale`).
@@ -137,6 +155,32 @@ impl DisturbanceParams {
         // D in m²/s / kT in J = m/(N·s); ×1e6 µm/m ×1e-12 N/pN.
         (self.brownian_d_um2_s * 1e-12 * self.near_wall_factor / KT_J) * 1e-6
     }
+}
+
+/// The disturbance magnitudes the twin applies: [`DisturbanceParams`] with its `scale`
+/// applied ([`DisturbanceParams::scaled`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaledDisturbances {
+    /// True when `scale` > 0: the deterministic drifts (wall, OU flow, gradient) are applied.
+    pub on: bool,
+    /// Effective Brownian diffusivity scale²·D_t·near-wall factor, µm²/s (0 when off).
+    pub brownian_d_um2_s: f64,
+    /// Stationary standard deviation of the OU drift flow per axis, µm/s.
+    pub drift_sigma_um_s: f64,
+    /// Correlation time of the drift flow, s (not scaled).
+    pub drift_tau_s: f64,
+    /// Wall-induced lateral drift as a fraction of the forward speed.
+    pub wall_drift_ratio: f64,
+    /// Amplitude of the centroid wobble, µm.
+    pub wobble_um: f64,
+    /// Field-gradient drift applied (on, and `scale` > 0).
+    pub gradient_drift: bool,
+    /// Drag mobility × scale, (µm/s) per pN: the gradient force's drift velocity per pN.
+    pub gradient_mobility_um_s_per_pn: f64,
+    /// Magnetic moment |m| for the gradient force, A·m² (not scaled).
+    pub moment_a_m2: f64,
+    /// White velocity noise per axis over 1 s, µm/s.
+    pub white_noise_um_s: f64,
 }
 
 /// Which sensor the twin's camera is.
@@ -316,6 +360,39 @@ mod tests {
         assert!(a_m > 14e-6 && a_m < 16e-6);
         let mu = 1.0 / (6.0 * std::f64::consts::PI * 0.89e-3 * a_m) * 1e6 * 1e-12;
         assert!((d.mobility_um_s_per_pn() - mu).abs() < 1e-12 * mu.max(1.0));
+    }
+
+    #[test]
+    fn scaled_applies_the_scale_once() {
+        let d = DisturbanceParams {
+            scale: 2.0,
+            white_noise_um_s: 0.25,
+            ..DisturbanceParams::default()
+        };
+        let e = d.scaled();
+        assert!(e.on && e.gradient_drift);
+        // Velocities and lengths × 2, the diffusivity × 4, time constant and moment unscaled.
+        assert_eq!(e.drift_sigma_um_s, 1.0);
+        assert_eq!(e.wall_drift_ratio, 0.2);
+        assert_eq!(e.wobble_um, 1.0);
+        assert_eq!(e.white_noise_um_s, 0.5);
+        assert!((e.brownian_d_um2_s - 4.0 * 0.016 * 0.5).abs() < 1e-15);
+        assert_eq!(e.drift_tau_s, 10.0);
+        assert_eq!(e.moment_a_m2, 1.3e-12);
+        assert!((e.gradient_mobility_um_s_per_pn - 2.0 * d.mobility_um_s_per_pn()).abs() < 1e-15);
+        // Scale 0: every magnitude 0 and the drifts off.
+        let z = DisturbanceParams::none().scaled();
+        assert!(!z.on && !z.gradient_drift);
+        assert_eq!(
+            [
+                z.drift_sigma_um_s,
+                z.wall_drift_ratio,
+                z.wobble_um,
+                z.brownian_d_um2_s
+            ],
+            [0.0; 4]
+        );
+        assert_eq!(z.gradient_mobility_um_s_per_pn, 0.0);
     }
 
     #[test]

@@ -22,7 +22,8 @@
 //!    F = κ·Ω(f)·cos ψ(f)·|e·n̂| (the last factor: only the part of the field's rotation about
 //!    the body axis screws it forward; 1 once aligned), and the in-plane velocity
 //!    F·cos(pitch) along the direction of travel (eq. 1).
-//! 7. Disturbances, each × `disturbance.scale` (see [`crate::params::DisturbanceParams`]):
+//! 7. Disturbances, each × `disturbance.scale`, applied once by
+//!    [`crate::params::DisturbanceParams::scaled`]:
 //!    wall-induced lateral drift (ratio × propulsion speed, to the right of travel),
 //!    Ornstein–Uhlenbeck drift flow (exact update), field-gradient drift v = μ·∇(m·B) with
 //!    m = |m|·B̂ (the moment follows the field) and the Einstein mobility μ = D_t·f_wall/kT,
@@ -51,15 +52,16 @@ use crate::disturbance::{
     OuProcess, normal, ou_coefficients, random_walk_sigma_um, wall_drift_um_s, wobble_offset_um,
 };
 use crate::footprint::Footprint;
-use crate::params::{CameraParams, DisturbanceParams, SensorKind};
+use crate::params::{CameraParams, DisturbanceParams, ScaledDisturbances, SensorKind};
 use crate::render::{Region, RobotPose, Scene, render};
 use crate::world::{Contact, World};
 use helinav_actuation::{
     ActuationError, ActuationMatrix, ActuationParams, COIL_COUNT, CoilBank, CoilSystem,
     FieldProgram, world_um_to_m,
 };
+use helinav_core::params::ParamError;
 use helinav_core::robot::{
-    ParamError, RobotParams, axial_speed_for_step_out_um_s, rotation_rate_hz, step_out_hz,
+    RobotParams, axial_speed_for_step_out_um_s, rotation_rate_hz, step_out_hz,
 };
 use helinav_core::{
     Frame, FrameContent, Plant, PlantError, PoseMeasurement, Shape, Vec2, wrap_angle,
@@ -229,8 +231,7 @@ pub struct Twin {
     pitch_cs: [f64; 2],
     heading_gain: f64,
     body_phase_rad: f64,
-    wobble_um: f64,
-    mobility_um_s_per_pn: f64,
+    dist: ScaledDisturbances,
     wave_cs: [f64; 2],
     wave_step_cs: [f64; 2],
     ou: OuProcess,
@@ -296,15 +297,11 @@ impl Twin {
             0xcafe_f00d_d15e_a5e5_u128 ^ ((c.seed as u128) << 64) ^ c.seed as u128,
             0x1b03_7387_12fa_dc35_u128,
         );
-        let d = &c.disturbance;
-        let sigma_ou = d.scale * d.drift_sigma_um_s;
+        let d = c.disturbance.scaled();
+        let sigma_ou = d.drift_sigma_um_s;
         let ou = OuProcess::stationary(sigma_ou, d.drift_tau_s, &mut rng_physics);
         let (ou_a, ou_b) = ou_coefficients(sigma_ou, d.drift_tau_s, step_s);
-        let walk_sigma_um = random_walk_sigma_um(
-            d.brownian_effective_d_um2_s(),
-            d.scale * d.white_noise_um_s,
-            step_s,
-        );
+        let walk_sigma_um = random_walk_sigma_um(d.brownian_d_um2_s, d.white_noise_um_s, step_s);
         let heading = wrap_angle(c.start_heading_rad);
         let mut twin = Twin {
             system,
@@ -326,8 +323,7 @@ impl Twin {
                 1.0
             },
             body_phase_rad: 0.0,
-            wobble_um: d.scale * d.wobble_um,
-            mobility_um_s_per_pn: d.mobility_um_s_per_pn() * d.scale,
+            dist: d,
             wave_cs: [1.0, 0.0],
             wave_step_cs: [1.0, 0.0],
             ou,
@@ -447,7 +443,7 @@ impl Twin {
         self.heading_cs = [c, s];
         let p = world_um_to_m(self.center_um, self.cfg.world.center_um(), 0.0);
         self.m_cache = self.system.actuation_matrix(&p);
-        if self.cfg.disturbance.gradient_drift && self.cfg.disturbance.scale > 0.0 {
+        if self.dist.gradient_drift {
             self.g_cache = self.system.gradient_matrices(&p);
         }
     }
@@ -568,10 +564,10 @@ impl Twin {
         let v_plane = speed_axial * self.pitch_cs[0];
         let v_prop = [v_plane * travel[0], v_plane * travel[1]];
         // Disturbances.
-        let d = &self.cfg.disturbance;
+        let d = &self.dist;
         let mut v = v_prop;
-        if d.scale > 0.0 {
-            let w = wall_drift_um_s(d.scale * d.wall_drift_ratio, v_plane, travel);
+        if d.on {
+            let w = wall_drift_um_s(d.wall_drift_ratio, v_plane, travel);
             let ou = self
                 .ou
                 .step_with(self.ou_a, self.ou_b, &mut self.rng_physics);
@@ -587,7 +583,7 @@ impl Twin {
                 // F = Gᵀ·m with G in T/m (mT/m × 1e-3), m = |m|·B̂, N → pN (× 1e12).
                 let m = b * (d.moment_a_m2 / bmag);
                 let f_pn = g.transpose() * m * 1e-3 * 1e12;
-                let mu = self.mobility_um_s_per_pn;
+                let mu = d.gradient_mobility_um_s_per_pn;
                 v[0] += mu * f_pn.x;
                 v[1] += mu * f_pn.y;
             }
@@ -599,7 +595,7 @@ impl Twin {
         }
         // Walls: the footprint's half-extents (plus the wobble) stay inside.
         let (a, bb) = (0.5 * r.length_um, 0.5 * r.width_um);
-        let wob = self.wobble_um;
+        let wob = self.dist.wobble_um;
         let he = [
             (a * a * ch * ch + bb * bb * sh * sh).sqrt() + wob,
             (a * a * sh * sh + bb * bb * ch * ch).sqrt() + wob,
@@ -632,7 +628,7 @@ impl Twin {
     /// Fills the truth's state fields at the end of a frame (the wobble offset included).
     fn finish_truth(&mut self) {
         let [ch, sh] = self.heading_cs;
-        let off = wobble_offset_um(self.wobble_um, self.body_phase_rad, [-sh, ch]);
+        let off = wobble_offset_um(self.dist.wobble_um, self.body_phase_rad, [-sh, ch]);
         let t = &mut self.truth;
         t.t_s = self.t_s;
         t.body_center_um = self.center_um;

@@ -8,7 +8,7 @@
 //! robot's footprint is kept inside.
 
 use crate::footprint::Footprint;
-use helinav_core::robot::{ParamError, check_positive};
+use helinav_core::params::{ParamError, check_positive};
 use helinav_core::{Shape, Vec2};
 
 /// An occupancy map as blocked squares in the world (SPEC.md §2 map convention): row 0 is the

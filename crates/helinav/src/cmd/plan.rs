@@ -90,15 +90,13 @@ pub struct Limits {
     pub accel_um_s2: f64,
 }
 
-/// Limits from PHYSICS.md's defaults: κ = 2.5 µm/rev, f_so = 10 Hz, ω_max = 1 rad/s.
+/// Limits of the default robot at the default field (κ = 2.5 µm/rev, f_so = 10 Hz,
+/// ω_max = 1 rad/s), from the trajectory stage's own derivation.
 pub fn default_limits() -> Limits {
-    let kappa_um = 2.5;
-    let f_so_hz = 10.0;
-    let max_yaw_rate_rad_s = 1.0;
-    let v = kappa_um * f_so_hz;
+    let l = helinav_trajectory::Limits::default();
     Limits {
-        speed_um_s: v,
-        accel_um_s2: v * max_yaw_rate_rad_s,
+        speed_um_s: l.speed_um_s,
+        accel_um_s2: l.accel_um_s2,
     }
 }
 
