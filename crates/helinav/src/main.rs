@@ -6,6 +6,7 @@
 mod cmd;
 mod error;
 mod plot;
+mod report;
 
 use clap::{Parser, Subcommand};
 use error::CliError;

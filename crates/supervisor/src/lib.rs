@@ -2,8 +2,8 @@
 //! a [`helinav_core::Plant`] (SPEC.md §1, §3.9, §4, §5).
 #![warn(missing_docs)]
 
-pub mod locate;
 pub mod scenario;
+pub mod toml_lines;
 
 pub use scenario::{Scenario, ScenarioError};
 pub mod follow;

@@ -14,12 +14,13 @@
 //!
 //! Relative map paths are resolved against the scenario file's folder.
 
-use crate::locate::KeyIndex;
+use crate::toml_lines::KeyIndex;
 use helinav_actuation::ActuationError;
 use helinav_actuation::params::ActuationParams;
 use helinav_control::ControllerParams;
 use helinav_core::Vec2;
-use helinav_core::robot::{ParamError, RobotParams, check_positive, check_range};
+use helinav_core::params::{ParamError, check_positive, check_range};
+use helinav_core::robot::RobotParams;
 use helinav_twin::{CameraParams, DisturbanceParams};
 use helinav_vision::{VisionError, VisionParams};
 use serde::{Deserialize, Serialize};

@@ -5,8 +5,10 @@
 //! Writes `DIR/compare.json`, `DIR/compare.md` (the table), `DIR/trajectory.*`,
 //! `DIR/errors.*`, and each controller's `metrics.json` and `log.csv` in `DIR/KIND/`.
 
-use super::simulate::{RunFlags, load, plot_runs, run_err, write_run};
+use super::common::{load, run_err};
+use super::flags::{OutputFlags, RunFlags, SeedFlag};
 use crate::error::CliError;
+use crate::report::{plot_runs, write_run};
 use helinav_control::ControllerKind;
 use helinav_supervisor::metrics::Metrics;
 use helinav_supervisor::{RunOptions, RunResult, run_scenario};
@@ -17,18 +19,16 @@ use std::path::PathBuf;
 pub struct Args {
     /// The scenario file (TOML, SPEC.md §4).
     pub scenario: PathBuf,
-    /// Seed instead of the scenario's.
-    #[arg(long)]
-    pub seed: Option<u64>,
+    /// `--seed`.
+    #[command(flatten)]
+    pub seed: SeedFlag,
     /// Sensor and disturbance overrides.
     #[command(flatten)]
     pub flags: RunFlags,
-    /// Output folder (default `runs/NAME-compare/`).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Print `{ "scenario", "results": [metrics, ...] }` as one JSON document on stdout.
-    #[arg(long)]
-    pub json: bool,
+    /// `--out` (default `runs/NAME-compare/`), `--json` (`{ "scenario", "results": [metrics,
+    /// ...] }`).
+    #[command(flatten)]
+    pub output: OutputFlags,
 }
 
 /// The comparison table (Markdown).
@@ -58,11 +58,8 @@ pub fn table(results: &[&Metrics]) -> String {
 /// Runs `helinav compare`.
 pub fn run(args: Args) -> Result<(), CliError> {
     let sc = load(&args.scenario)?;
-    let base = args.flags.options(None, args.seed, true)?;
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", sc.name)));
+    let base = args.flags.options(None, args.seed.seed, true)?;
+    let out = args.output.dir_or(&format!("{}-compare", sc.name));
     let mut runs: Vec<RunResult> = Vec::new();
     for kind in ControllerKind::ALL {
         eprintln!("helinav compare: {} with {kind} …", sc.name);
@@ -82,7 +79,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     std::fs::write(out.join("compare.json"), text.clone() + "\n")?;
     let tab = table(&metrics);
     std::fs::write(out.join("compare.md"), &tab)?;
-    if args.json {
+    if args.output.json {
         println!("{text}");
     } else {
         print!("{tab}");

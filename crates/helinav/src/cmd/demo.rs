@@ -2,9 +2,10 @@
 //! embedded in the binary) with the paper's controller `plos-pid-eso` and the full vision loop;
 //! writes every output to `runs/demo/` and prints a short summary.
 
+use super::common::{finish, run_err};
 use super::scenarios::shipped;
-use super::simulate::{finish, plot_runs, print_summary, run_err, write_run};
 use crate::error::CliError;
+use crate::report::{plot_runs, print_summary, write_run};
 use helinav_control::ControllerKind;
 use helinav_supervisor::{RunOptions, run_scenario};
 use std::path::PathBuf;

@@ -1,7 +1,9 @@
 //! One module per subcommand.
 
+pub mod common;
 pub mod compare;
 pub mod demo;
+pub mod flags;
 pub mod gridbench;
 pub mod locate;
 pub mod montecarlo;

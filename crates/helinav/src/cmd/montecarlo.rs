@@ -8,7 +8,8 @@
 //! per-run p99 (the worst run's tail). Exit 1 when any run failed (collision, path end not
 //! reached), 2 on bad input (checked once, before any run starts).
 
-use crate::cmd::simulate::{RunFlags, load, parse_controller, run_err};
+use crate::cmd::common::{load, run_err};
+use crate::cmd::flags::{ControllerFlag, RunFlags};
 use crate::error::CliError;
 use helinav_supervisor::metrics::Metrics;
 use helinav_supervisor::run::apply_options;
@@ -26,9 +27,9 @@ pub struct Args {
     /// Number of runs: seeds 1..=N.
     #[arg(long)]
     pub runs: u64,
-    /// Controller instead of the scenario's `controller.kind`.
-    #[arg(long)]
-    pub controller: Option<String>,
+    /// `--controller`.
+    #[command(flatten)]
+    pub controller: ControllerFlag,
     /// Sensor and disturbance overrides.
     #[command(flatten)]
     pub flags: RunFlags,
@@ -135,11 +136,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         return Err(CliError::bad("--runs: must be at least 1"));
     }
     let sc = load(&args.scenario)?;
-    let controller = args
-        .controller
-        .as_deref()
-        .map(parse_controller)
-        .transpose()?;
+    let controller = args.controller.kind()?;
     let base = args.flags.options(controller, None, false)?;
     // Bad input is found once, before any run starts.
     apply_options(&sc, &base).map_err(run_err)?;

@@ -1,0 +1,106 @@
+//! The flags the scenario subcommands share, each defined once and flattened into their
+//! `Args`: `--controller`, `--seed`, `--sensor` / `--disturbance-scale`, `--out` / `--json`.
+
+use crate::error::CliError;
+use helinav_control::ControllerKind;
+use helinav_supervisor::RunOptions;
+use helinav_twin::SensorKind;
+use std::path::{Path, PathBuf};
+
+/// `--controller KIND`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ControllerFlag {
+    /// Controller instead of the scenario's `controller.kind` (plos, pid, plos-pid,
+    /// plos-pid-eso, ilos).
+    #[arg(long)]
+    pub controller: Option<String>,
+}
+
+impl ControllerFlag {
+    /// The controller asked for (None: the scenario's); exit 2 on an unknown kind.
+    pub fn kind(&self) -> Result<Option<ControllerKind>, CliError> {
+        self.controller.as_deref().map(parse_controller).transpose()
+    }
+}
+
+/// `--seed N`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct SeedFlag {
+    /// Seed instead of the scenario's.
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// `--out DIR` and `--json`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct OutputFlags {
+    /// Output folder (default `runs/NAME/`; `runs/NAME-compare/` for compare).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the result as one JSON document on stdout (nothing else there).
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl OutputFlags {
+    /// The output folder: `--out`, else `runs/<default_name>`.
+    pub fn dir_or(&self, default_name: &str) -> PathBuf {
+        self.out
+            .clone()
+            .unwrap_or_else(|| Path::new("runs").join(default_name))
+    }
+}
+
+/// Parses `--controller`.
+pub fn parse_controller(s: &str) -> Result<ControllerKind, CliError> {
+    s.parse::<ControllerKind>()
+        .map_err(|e| CliError::bad(format!("--controller: {}", e.message)))
+}
+
+/// Parses `--sensor`.
+pub fn parse_sensor(s: &str) -> Result<SensorKind, CliError> {
+    match s {
+        "vision" => Ok(SensorKind::Vision),
+        "ideal" => Ok(SensorKind::Ideal),
+        other => Err(CliError::bad(format!(
+            "--sensor: unknown sensor `{other}`; expected vision or ideal"
+        ))),
+    }
+}
+
+/// The overrides `simulate`, `compare` and `montecarlo` share.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RunFlags {
+    /// Sensor instead of the scenario's `camera.sensor` (vision | ideal).
+    #[arg(long)]
+    pub sensor: Option<String>,
+    /// Disturbance scale instead of the scenario's `disturbance.scale`.
+    #[arg(long)]
+    pub disturbance_scale: Option<f64>,
+}
+
+impl RunFlags {
+    /// The run options these flags ask for, with `controller` and `seed`; exit 2 on a bad flag.
+    pub fn options(
+        &self,
+        controller: Option<ControllerKind>,
+        seed: Option<u64>,
+        keep_log: bool,
+    ) -> Result<RunOptions, CliError> {
+        if let Some(x) = self.disturbance_scale
+            && !(x.is_finite() && x >= 0.0)
+        {
+            return Err(CliError::bad(format!(
+                "--disturbance-scale: must be a finite number ≥ 0, got {x}"
+            )));
+        }
+        Ok(RunOptions {
+            controller,
+            seed,
+            sensor: self.sensor.as_deref().map(parse_sensor).transpose()?,
+            disturbance_scale: self.disturbance_scale,
+            duration_s: None,
+            keep_log,
+        })
+    }
+}
