@@ -2,11 +2,10 @@
 //! a [`helinav_core::Plant`] (SPEC.md §1, §3.9, §4, §5).
 #![warn(missing_docs)]
 
-pub mod locate;
 pub mod scenario;
+pub mod toml_lines;
 
 pub use scenario::{Scenario, ScenarioError};
-pub mod field;
 pub mod follow;
 pub mod geometry;
 pub mod log;
