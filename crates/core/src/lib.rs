@@ -7,6 +7,7 @@
 
 pub mod angle;
 pub mod calibration;
+pub mod capture;
 pub mod edt;
 pub mod plant;
 pub mod robot;
@@ -14,6 +15,7 @@ pub mod shape;
 
 pub use angle::wrap_angle;
 pub use calibration::Calibration;
+pub use capture::CaptureRequest;
 pub use plant::{Frame, FrameContent, ImageFrame, Plant, PlantError, PoseMeasurement};
 pub use shape::Shape;
 

@@ -3,6 +3,7 @@
 //! The digital twin implements it; so will a driver for real hardware. Nothing above this
 //! boundary may read simulator ground truth.
 
+use crate::capture::CaptureRequest;
 use image::GrayImage;
 
 /// A grayscale camera frame, or the part of it that was captured.
@@ -12,6 +13,11 @@ use image::GrayImage;
 /// outside the window reads as `fill`. A full frame has `origin_px = (0, 0)` and
 /// `window` the size of the sensor. Pixel (column i, row j) of the full frame has its centre
 /// at image coordinates (i, j) (SPEC.md §2).
+///
+/// With `binning` k > 1 each window pixel is the average of k × k sensor pixels: window pixel
+/// (i, j) covers the full-frame pixels [ox + k·i, ox + k·i + k) × [oy + k·j, oy + k·j + k)
+/// (`origin_px` = (ox, oy) stays in full-frame pixels; the window's size is in binned pixels),
+/// so its centre is at full-frame image coordinates (ox + k·i + (k−1)/2, oy + k·j + (k−1)/2).
 #[derive(Debug, Clone)]
 pub struct ImageFrame {
     /// Full sensor width, px.
@@ -24,6 +30,8 @@ pub struct ImageFrame {
     pub window: GrayImage,
     /// Value of every pixel outside the window.
     pub fill: u8,
+    /// Sensor pixels per window pixel along each axis (1 = no binning).
+    pub binning: u32,
 }
 
 impl ImageFrame {
@@ -35,24 +43,46 @@ impl ImageFrame {
             origin_px: (0, 0),
             window: image,
             fill: 255,
+            binning: 1,
         }
     }
 
-    /// True when the window covers the whole sensor.
+    /// The binning factor, at least 1 (a frame built with `binning = 0` reads as unbinned).
+    pub fn bin(&self) -> u32 {
+        self.binning.max(1)
+    }
+
+    /// The full-frame pixels the window covers: (column, row, width, height), px.
+    pub fn covered_px(&self) -> (u32, u32, u32, u32) {
+        let k = self.bin();
+        (
+            self.origin_px.0,
+            self.origin_px.1,
+            self.window.width().saturating_mul(k),
+            self.window.height().saturating_mul(k),
+        )
+    }
+
+    /// True when the window covers the whole sensor at full resolution.
     pub fn is_full(&self) -> bool {
-        self.origin_px == (0, 0)
+        self.bin() == 1
+            && self.origin_px == (0, 0)
             && self.window.width() == self.width_px
             && self.window.height() == self.height_px
     }
 
-    /// Pixel value at full-frame coordinates (column `u`, row `v`).
+    /// Pixel value at full-frame coordinates (column `u`, row `v`): with binning, the value of
+    /// the binned pixel that contains that sensor pixel.
     pub fn get(&self, u: u32, v: u32) -> u8 {
         let (ox, oy) = self.origin_px;
-        if u >= ox && v >= oy && u - ox < self.window.width() && v - oy < self.window.height() {
-            self.window.get_pixel(u - ox, v - oy).0[0]
-        } else {
-            self.fill
+        let k = self.bin();
+        if u >= ox && v >= oy {
+            let (i, j) = ((u - ox) / k, (v - oy) / k);
+            if i < self.window.width() && j < self.window.height() {
+                return self.window.get_pixel(i, j).0[0];
+            }
         }
+        self.fill
     }
 }
 
@@ -114,4 +144,42 @@ pub trait Plant {
     fn next_frame(&mut self) -> Result<Frame, PlantError>;
     /// The plant's clock, s.
     fn time_s(&self) -> f64;
+    /// Sets what the captures taken after this call hold (`docs/design.md` §3.10): a full
+    /// frame, a binned full frame or a window. Frames already captured (those still in the
+    /// camera's latency pipeline) keep the request that was in force when they were taken.
+    /// Before any call the request is [`CaptureRequest::Full`]. A plant without images (a pose
+    /// sensor) accepts and ignores it. Errors name the bad value.
+    fn request_capture(&mut self, req: CaptureRequest) -> Result<(), PlantError>;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn binned_get_reads_the_block_containing_the_pixel() {
+        // A 3×2 binned window (k = 4) at (8, 4): pixel (i, j) holds 10·i + j.
+        let img = GrayImage::from_fn(3, 2, |i, j| image::Luma([(10 * i + j) as u8]));
+        let f = ImageFrame {
+            width_px: 40,
+            height_px: 20,
+            origin_px: (8, 4),
+            window: img,
+            fill: 200,
+            binning: 4,
+        };
+        for v in 0..20 {
+            for u in 0..40 {
+                let inside = (8..20).contains(&u) && (4..12).contains(&v);
+                let want = if inside {
+                    (10 * ((u - 8) / 4) + (v - 4) / 4) as u8
+                } else {
+                    200
+                };
+                assert_eq!(f.get(u, v), want, "({u}, {v})");
+            }
+        }
+        assert_eq!(f.covered_px(), (8, 4, 12, 8));
+        assert!(!f.is_full());
+    }
 }

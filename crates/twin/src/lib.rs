@@ -21,7 +21,7 @@ pub mod world;
 
 pub use footprint::Footprint;
 pub use params::{CameraParams, DisturbanceParams, KT_J, SensorKind};
-pub use render::{Region, RobotPose, Scene, render};
+pub use render::{Region, RobotPose, Scene, render, render_binned};
 pub use twin::{MAX_PHYSICS_STEP_S, Truth, Twin, TwinConfig, TwinError};
 pub use waveform::{CoilWaveform, rotating_field_waveform};
 pub use world::{Contact, Event, MapGrid, World};

@@ -187,12 +187,6 @@ pub struct CameraParams {
     /// Rendered frames: sub-scanlines per pixel row for anti-aliasing (coverage is exact along
     /// each sub-scanline), default 16.
     pub supersample: u32,
-    /// Rendered frames: margin around the robot's footprint in the region rendered each
-    /// frame, µm (default 40).
-    pub roi_margin_um: f64,
-    /// Rendered frames: also deliver a full frame every this many frames (0 = only the first
-    /// frame and when obstacles appear; default 0).
-    pub full_frame_every: u32,
     /// Probability that a frame is lost (delivered as `FrameContent::Lost`), default 0.
     pub frame_drop_prob: f64,
 }
@@ -214,8 +208,6 @@ impl Default for CameraParams {
             robot_level: 0.2,
             obstacle_level: 0.3,
             supersample: 16,
-            roi_margin_um: 40.0,
-            full_frame_every: 0,
             frame_drop_prob: 0.0,
         }
     }
@@ -262,7 +254,6 @@ impl CameraParams {
                 format!("must be in [1, 256], got {}", self.supersample),
             ));
         }
-        check_range("camera.roi_margin_um", self.roi_margin_um, 0.0, 1e6)?;
         check_range("camera.frame_drop_prob", self.frame_drop_prob, 0.0, 1.0)?;
         Ok(())
     }

@@ -561,5 +561,55 @@ pub fn render<R: Rng + ?Sized>(
         origin_px: (u0, v0),
         window: img,
         fill: (bg * 255.0).round().clamp(0.0, 255.0) as u8,
+        binning: 1,
     }
+}
+
+/// Renders a full frame binned `factor` × `factor` (`docs/design.md` §3.8): ⌊W/k⌋ × ⌊H/k⌋
+/// pixels, each the average of the k × k sensor pixels it covers (a last partial block of
+/// columns or rows is not read out). It is rendered directly at the binned resolution, not
+/// rendered in full and averaged: the pixel is k·`pixel_um` wide, its coverage is exact as in
+/// [`render`] (so it equals the mean coverage of its k × k sensor pixels), the optical blur is
+/// the same σ in µm (σ/k binned pixels) and the pixel noise is that of a mean of k² i.i.d.
+/// pixels (σ/k), quantised once. It agrees with the k × k average of a full render up to the
+/// blur's discretisation on the coarser grid (≤ 12 % of the contrast on edge pixels, < 0.05
+/// gray levels on average, see the tests), and costs about 1/k² of a full render (k = 4:
+/// ≈ 2 ms for 512 × 384). `factor` ≤ 1 renders the full frame.
+pub fn render_binned<R: Rng + ?Sized>(
+    cam: &CameraParams,
+    calib: &Calibration,
+    scene: &Scene<'_>,
+    factor: u32,
+    rng: &mut R,
+) -> ImageFrame {
+    let k = factor.clamp(1, cam.width_px.min(cam.height_px).max(1));
+    if k == 1 {
+        return render(cam, calib, scene, Region::Full, rng);
+    }
+    let (wb, hb) = (cam.width_px / k, cam.height_px / k);
+    let kf = k as f64;
+    let coarse = CameraParams {
+        pixel_um: calib.pixel_um * kf,
+        width_px: wb,
+        height_px: hb,
+        blur_sigma_px: cam.blur_sigma_px / kf,
+        pixel_noise: cam.pixel_noise / kf,
+        ..*cam
+    };
+    // The binned grid's lower-left corner: the sensor rows below the last whole block are not
+    // read out.
+    let cal = Calibration {
+        pixel_um: calib.pixel_um * kf,
+        height_px: hb,
+        origin_um: [
+            calib.origin_um[0],
+            calib.origin_um[1] + (calib.height_px - hb * k) as f64 * calib.pixel_um,
+        ],
+    };
+    let mut f = render(&coarse, &cal, scene, Region::Full, rng);
+    f.width_px = cam.width_px;
+    f.height_px = cam.height_px;
+    f.origin_px = (0, 0);
+    f.binning = k;
+    f
 }

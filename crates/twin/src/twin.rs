@@ -37,10 +37,14 @@
 //! # Frames
 //! Every camera period the twin captures the truth; the frame delivered by
 //! `next_frame` is the capture `latency_frames` periods old (its `t_s` is its capture time).
-//! With the `vision` sensor it is rendered ([`crate::render`]): the region around the robot
-//! (plus any moving obstacle), the full frame for the first frame, whenever an obstacle
-//! appears, and every `full_frame_every` frames. With the `ideal` sensor it is the true pose
-//! plus Gaussian noise. A frame is lost with probability `frame_drop_prob`.
+//! With the `vision` sensor it is rendered ([`crate::render`]) over exactly the region and
+//! binning of the [`CaptureRequest`] that was in force when it was captured (stored with the
+//! capture: with `latency_frames` = 1 the frame delivered right after a request was captured
+//! before it, as on a real camera); the request is commanded from above the Plant boundary
+//! (`Plant::request_capture`, `docs/design.md` §3.10) and is `Full` until the first call. The
+//! twin never chooses the region from the truth. With the `ideal` sensor it is the true pose
+//! plus Gaussian noise (requests are accepted and ignored). A frame is lost with probability
+//! `frame_drop_prob`.
 //!
 //! # Randomness
 //! Two independent PCG-64 streams derived from `seed`: physics (disturbances) and camera
@@ -52,7 +56,7 @@ use crate::disturbance::{
 };
 use crate::footprint::Footprint;
 use crate::params::{CameraParams, DisturbanceParams, SensorKind};
-use crate::render::{Region, RobotPose, Scene, render};
+use crate::render::{Region, RobotPose, Scene, render, render_binned};
 use crate::waveform::CoilWaveform;
 use crate::world::{Contact, World};
 use helinav_actuation::{
@@ -63,7 +67,8 @@ use helinav_core::robot::{
     ParamError, RobotParams, axial_speed_for_step_out_um_s, rotation_rate_hz, step_out_hz,
 };
 use helinav_core::{
-    Frame, FrameContent, Plant, PlantError, PoseMeasurement, Shape, Vec2, wrap_angle,
+    CaptureRequest, Frame, FrameContent, Plant, PlantError, PoseMeasurement, Shape, Vec2,
+    wrap_angle,
 };
 use nalgebra::{Matrix3, SVector, Vector3};
 use rand_pcg::Pcg64;
@@ -202,6 +207,7 @@ struct Snapshot {
     t_s: f64,
     position_um: Vec2,
     heading_rad: f64,
+    request: CaptureRequest,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -248,7 +254,7 @@ pub struct Twin {
     // Camera.
     captures: VecDeque<Snapshot>,
     delivered: u64,
-    last_events: Option<usize>,
+    request: CaptureRequest,
     last_obstacles: Vec<Shape>,
 }
 
@@ -362,7 +368,7 @@ impl Twin {
             frame_start_pos: c.start,
             captures: VecDeque::new(),
             delivered: 0,
-            last_events: None,
+            request: CaptureRequest::Full,
             last_obstacles: Vec::new(),
             cfg: config,
         };
@@ -470,6 +476,7 @@ impl Twin {
             t_s: self.t_s,
             position_um: self.truth.position_um,
             heading_rad: self.heading_rad,
+            request: self.request,
         });
         let keep = self.cfg.camera.latency_frames as usize + 1;
         while self.captures.len() > keep {
@@ -648,9 +655,6 @@ impl Twin {
         self.delivered += 1;
         let world = &self.cfg.world;
         self.last_obstacles = world.obstacles_at(snap.t_s);
-        let events = world.events_appeared(snap.t_s);
-        let changed = self.last_events != Some(events);
-        self.last_events = Some(events);
         let cam = self.cfg.camera;
         use rand::RngExt;
         if cam.frame_drop_prob > 0.0 && self.rng_camera.random::<f64>() < cam.frame_drop_prob {
@@ -673,9 +677,6 @@ impl Twin {
                 })
             }
             SensorKind::Vision => {
-                let full = changed
-                    || (cam.full_frame_every > 0
-                        && index.is_multiple_of(cam.full_frame_every as u64));
                 let r = &self.cfg.robot;
                 let pose = RobotPose {
                     center_um: snap.position_um,
@@ -684,38 +685,27 @@ impl Twin {
                     width_um: r.width_um,
                 };
                 let calib = cam.calibration();
-                let region = if full {
-                    Region::Full
-                } else {
-                    let fp = Footprint::new(
-                        pose.center_um,
-                        pose.heading_rad,
-                        pose.length_um,
-                        pose.width_um,
-                    );
-                    let mut bb = fp.bbox();
-                    for s in world.moving_at(snap.t_s) {
-                        let sb = s.bbox();
-                        bb = [
-                            bb[0].min(sb[0]),
-                            bb[1].min(sb[1]),
-                            bb[2].max(sb[2]),
-                            bb[3].max(sb[3]),
-                        ];
-                    }
-                    let m = cam.roi_margin_um;
-                    Region::around_world_box(
-                        &cam,
-                        &calib,
-                        [bb[0] - m, bb[1] - m, bb[2] + m, bb[3] + m],
-                    )
-                };
                 let scene = Scene {
                     robot: Some(pose),
                     obstacles: &self.last_obstacles,
                     map: world.map.as_ref(),
                 };
-                FrameContent::Image(render(&cam, &calib, &scene, region, &mut self.rng_camera))
+                let rng = &mut self.rng_camera;
+                FrameContent::Image(match snap.request {
+                    CaptureRequest::Full => render(&cam, &calib, &scene, Region::Full, rng),
+                    CaptureRequest::Binned { factor } => {
+                        render_binned(&cam, &calib, &scene, factor, rng)
+                    }
+                    CaptureRequest::Window { origin_px, size_px } => {
+                        let region = Region::Window {
+                            u0: origin_px.0,
+                            v0: origin_px.1,
+                            width: size_px.0,
+                            height: size_px.1,
+                        };
+                        render(&cam, &calib, &scene, region, rng)
+                    }
+                })
             }
         };
         Frame {
@@ -793,5 +783,11 @@ impl Plant for Twin {
 
     fn time_s(&self) -> f64 {
         self.t_s
+    }
+
+    fn request_capture(&mut self, req: CaptureRequest) -> Result<(), PlantError> {
+        let cam = &self.cfg.camera;
+        self.request = req.clipped(cam.width_px, cam.height_px)?;
+        Ok(())
     }
 }

@@ -467,64 +467,89 @@ fn bad_configuration_is_named() {
 }
 
 #[test]
-fn frames_are_windows_and_full_when_an_obstacle_appears() {
+fn frames_hold_exactly_the_requested_capture() {
+    use helinav_core::CaptureRequest;
     use helinav_twin::Event;
     let cfg = TwinConfig {
         world: World {
-            events: vec![
-                Event {
-                    at_s: 0.2,
-                    shape: Shape::Circle {
-                        center: [1200.0, 900.0],
-                        radius: 30.0,
-                    },
-                    velocity_um_s: [0.0, 0.0],
+            events: vec![Event {
+                at_s: 0.2,
+                shape: Shape::Circle {
+                    center: [1200.0, 900.0],
+                    radius: 30.0,
                 },
-                Event {
-                    at_s: 0.4,
-                    shape: Shape::Circle {
-                        center: [300.0, 300.0],
-                        radius: 20.0,
-                    },
-                    velocity_um_s: [5.0, 0.0],
-                },
-            ],
+                velocity_um_s: [0.0, 0.0],
+            }],
             ..World::default()
         },
         start: [880.0, 660.0],
         ..TwinConfig::default()
     };
-    let mut twin = Twin::new(cfg).unwrap();
-    let mut kinds = Vec::new();
-    for _ in 0..20 {
+    let cal = cfg.camera.calibration();
+    let (ru, rv) = cal.world_to_image([880.0, 660.0]);
+    let (ou, ov) = cal.world_to_image([1200.0, 900.0]);
+    // Without any request every frame is full, events or not.
+    let mut twin = Twin::new(cfg.clone()).unwrap();
+    for k in 0..12 {
         let f = twin.next_frame().unwrap();
-        match f.content {
-            FrameContent::Image(im) => {
-                // The robot's centre pixel is dark in every frame.
-                let (u, v) = twin
-                    .config()
-                    .camera
-                    .calibration()
-                    .world_to_image([880.0, 660.0]);
-                assert!(im.get(u.round() as u32, v.round() as u32) < 100);
-                kinds.push((f.t_s, im.is_full(), im.window.width(), im.origin_px));
-            }
-            _ => panic!("vision sensor gives images"),
-        }
+        let FrameContent::Image(im) = f.content else {
+            panic!("vision sensor gives images")
+        };
+        assert!(im.is_full(), "frame {k}");
+        assert!(im.get(ru.round() as u32, rv.round() as u32) < 100);
     }
-    // Full: the first frame, the frame captured when the first event appeared (t ≥ 0.2 s) and
-    // when the second did (t ≥ 0.4 s); windows otherwise.
-    let full: Vec<f64> = kinds.iter().filter(|k| k.1).map(|k| k.0).collect();
-    assert_eq!(full.len(), 3, "{full:?}");
-    assert!(full[0] == 0.0 && (full[1] - 0.2).abs() < 0.034 && (full[2] - 0.4).abs() < 0.034);
-    // After the moving obstacle appears, the window stretches to include it (x ≈ 300 µm).
-    let last = kinds.last().unwrap();
-    assert!(!last.1);
-    let u_obstacle = (300.0 / 0.86) as u32;
-    assert!(last.3.0 <= u_obstacle && last.2 > 500, "{last:?}");
-    // Before it, the window is the robot's region only.
-    let early = kinds[3];
-    assert!(!early.1 && early.2 < 250, "{early:?}");
+    // Requests take effect on the captures after them: with latency 1 the frame delivered
+    // right after a request was captured before it.
+    let mut twin = Twin::new(cfg).unwrap();
+    let win = CaptureRequest::Window {
+        origin_px: (900, 700),
+        size_px: (300, 200),
+    };
+    let plan = [
+        win,
+        CaptureRequest::Binned { factor: 4 },
+        win,
+        CaptureRequest::Full,
+        win,
+        win,
+        win,
+        win,
+    ];
+    let mut expect = vec![CaptureRequest::Full, CaptureRequest::Full];
+    expect.extend_from_slice(&plan[..plan.len() - 1]);
+    for (k, req) in plan.iter().enumerate() {
+        let f = twin.next_frame().unwrap();
+        let FrameContent::Image(im) = f.content else {
+            panic!("vision sensor gives images")
+        };
+        match expect[k] {
+            CaptureRequest::Full => assert!(im.is_full(), "frame {k}"),
+            CaptureRequest::Binned { factor } => {
+                assert_eq!(im.binning, factor, "frame {k}");
+                assert_eq!((im.window.width(), im.window.height()), (512, 384));
+            }
+            CaptureRequest::Window { origin_px, size_px } => {
+                assert_eq!(im.binning, 1);
+                assert_eq!(im.origin_px, origin_px, "frame {k}");
+                assert_eq!((im.window.width(), im.window.height()), size_px);
+                // The robot (inside the window) is dark; the obstacle (outside, present
+                // from frame 6 on) reads the fill.
+                assert!(im.get(ru.round() as u32, rv.round() as u32) < 100);
+                assert_eq!(im.get(ou.round() as u32, ov.round() as u32), im.fill);
+            }
+        }
+        twin.request_capture(*req).unwrap();
+    }
+    // Bad requests are refused with the value named, and leave the request in force.
+    let e = twin
+        .request_capture(CaptureRequest::Binned { factor: 0 })
+        .unwrap_err();
+    assert!(e.to_string().contains("got 0"), "{e}");
+    let f = twin.next_frame().unwrap();
+    let FrameContent::Image(im) = f.content else {
+        panic!()
+    };
+    assert_eq!(im.origin_px, (900, 700));
 }
 
 #[test]

@@ -286,3 +286,99 @@ fn pixel_noise_has_the_configured_sigma() {
     );
     assert!((mean - 0.85 * 255.0).abs() < 0.1);
 }
+
+/// A binned frame is rendered directly at the coarse resolution; it must equal the k × k
+/// average of a full-resolution render of the same scene (both noise-free) to within 12 % of
+/// the robot's contrast (20 gray levels) on edge pixels, where the blur is discretised on the
+/// coarser grid, and to < 0.05 gray levels on average over the frame (flat background and
+/// interiors agree to the rounding). Timing is printed, not asserted.
+#[test]
+fn a_binned_frame_is_the_block_average_of_a_full_render() {
+    use helinav_twin::render_binned;
+    let cam = quiet_cam();
+    let calib = cam.calibration();
+    let mut rng = Pcg64::seed_from_u64(5);
+    let obstacles = vec![
+        Shape::Circle {
+            center: [620.0, 400.0],
+            radius: 60.0,
+        },
+        Shape::Rect {
+            min: [1200.0, 900.0],
+            max: [1330.0, 1010.0],
+        },
+    ];
+    let scene = Scene {
+        robot: Some(RobotPose {
+            center_um: [855.3, 702.7],
+            heading_rad: 0.4,
+            length_um: 75.0,
+            width_um: 31.0,
+        }),
+        obstacles: &obstacles,
+        map: None,
+    };
+    let full = render(&cam, &calib, &scene, Region::Full, &mut rng);
+    for k in [2u32, 4, 5] {
+        let t0 = std::time::Instant::now();
+        let b = render_binned(&cam, &calib, &scene, k, &mut rng);
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        assert_eq!(b.binning, k);
+        assert_eq!((b.width_px, b.height_px, b.origin_px), (2048, 1536, (0, 0)));
+        assert_eq!((b.window.width(), b.window.height()), (2048 / k, 1536 / k));
+        let (mut worst, mut sum_abs, mut dark_pixels) = (0.0f64, 0.0f64, 0usize);
+        for (i, j, p) in b.window.enumerate_pixels() {
+            let mut acc = 0.0;
+            for dv in 0..k {
+                for du in 0..k {
+                    acc += full.get(i * k + du, j * k + dv) as f64;
+                }
+            }
+            let mean = acc / (k * k) as f64;
+            let d = (p.0[0] as f64 - mean).abs();
+            worst = worst.max(d);
+            sum_abs += d;
+            if mean < 150.0 {
+                dark_pixels += 1;
+            }
+        }
+        let n = (b.window.width() * b.window.height()) as f64;
+        eprintln!(
+            "k = {k}: worst |binned − block mean| {worst:.2} gray levels, mean {:.4}, {ms:.1} ms",
+            sum_abs / n
+        );
+        assert!(dark_pixels > 100, "the scene is in the binned frame");
+        assert!(worst <= 20.0, "k = {k}: worst difference {worst}");
+        assert!(
+            sum_abs / n < 0.05,
+            "k = {k}: mean difference {}",
+            sum_abs / n
+        );
+        // Outside the last whole block nothing is read: `get` there reads the fill.
+        if 2048 % k != 0 {
+            assert_eq!(b.get(2047, 0), b.fill);
+        }
+    }
+}
+
+/// Noise of a binned pixel is that of a mean of k² pixels: σ/k.
+#[test]
+fn binned_noise_is_that_of_the_block_mean() {
+    use helinav_twin::render_binned;
+    let cam = CameraParams::default();
+    let calib = cam.calibration();
+    let mut rng = Pcg64::seed_from_u64(6);
+    let scene = Scene {
+        robot: None,
+        obstacles: &[],
+        map: None,
+    };
+    let b = render_binned(&cam, &calib, &scene, 4, &mut rng);
+    let px: Vec<f64> = b.window.pixels().map(|p| p.0[0] as f64).collect();
+    let n = px.len() as f64;
+    let m = px.iter().sum::<f64>() / n;
+    let sd = (px.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt();
+    // σ = 0.02·255/4 = 1.275 gray levels, plus the rounding's uniform 1/12 variance.
+    let want = (1.275f64.powi(2) + 1.0 / 12.0).sqrt();
+    assert!((sd - want).abs() < 0.03, "σ {sd} vs {want}");
+}

@@ -235,6 +235,7 @@ fn a_window_of_the_sensor_is_located_in_full_frame_coordinates() {
         origin_px: (150, 100),
         window: sub,
         fill: 255,
+        binning: 1,
     };
     let r = locate(&f, &params()).unwrap().robot.unwrap();
     assert!((r.u - 250.3).hypot(r.v - 180.6) < 0.1, "{r:?}");

@@ -243,7 +243,7 @@ fn tracker_on_twin_windows_resolves_heading_and_velocity() {
         let region = if k == 0 {
             Region::Full
         } else {
-            window(&c, &cal, x, y, 37.5 + c.roi_margin_um)
+            window(&c, &cal, x, y, 37.5 + 40.0)
         };
         let img = shoot(Some(pose(x, y, th)), &[], region, 700 + k);
         let res = tr.update(&Frame {
