@@ -18,7 +18,9 @@
 //! 4. the controller steps (O(1)) and returns θ_C and f;
 //! 5. the field generator builds the program for the next frame at the estimated position,
 //!    scaled when a coil would saturate (counted);
-//! 6. the plant is commanded; the frame's compute time (2–6) is recorded;
+//! 6. the plant is commanded, and the tracker's capture request for the coming capture (a
+//!    window around its prediction, a binned scan, or a full frame) is sent; the frame's
+//!    compute time (2–6) is recorded;
 //! 7. the metrics probe samples the truth.
 //!
 //! The run ends when the controller reports the end of the path from the estimated pose
@@ -31,7 +33,7 @@ use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunI
 use helinav_actuation::layout::world_um_to_m;
 use helinav_actuation::system::CoilSystem;
 use helinav_control::{Command, Observation, PathFollower, PathProgress};
-use helinav_core::{Plant, PlantError, Vec2};
+use helinav_core::{CaptureRequest, Plant, PlantError, Vec2};
 use helinav_vision::{TrackStatus, Tracker};
 use std::time::Instant;
 
@@ -221,6 +223,11 @@ pub fn run_follow<R: Rig + ?Sized>(
             .rem_euclid(std::f64::consts::TAU);
         // 6. Command.
         rig.command_program(&program)?;
+        // The coming capture is taken one period from now.
+        let req = tracker.capture_request(rig.time_s() + s.frame_period_s);
+        if rig.request_capture(req).is_err() {
+            rig.request_capture(CaptureRequest::Full)?;
+        }
         let compute_ms = t_start.elapsed().as_secs_f64() * 1e3;
         // 7. Metrics from the truth.
         let truth = probe.sample(rig);

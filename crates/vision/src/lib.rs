@@ -16,6 +16,7 @@
 //! as seen), the same number as the world heading from +x toward +y.
 #![warn(missing_docs)]
 
+pub mod binned;
 pub mod blob;
 pub mod classify;
 pub mod components;
@@ -23,6 +24,7 @@ pub mod error;
 pub mod hull;
 pub mod locate;
 pub mod moments;
+pub mod obstacle_tracks;
 pub mod params;
 pub mod region;
 pub mod source;
@@ -35,7 +37,10 @@ pub use classify::{Obstacle, robot_score};
 pub use error::VisionError;
 pub use locate::{Detections, Locate, RobotBlob, detect, locate};
 pub use moments::Moments;
-pub use params::{ThresholdMode, VisionParams};
+pub use obstacle_tracks::{
+    ObstacleTrack, ObstacleTrackParams, ObstacleTracker, SeenObstacle, TrackEvents,
+};
+pub use params::{CapturePolicy, ThresholdMode, VisionParams};
 pub use region::{PixelRect, View};
 pub use source::{FrameSource, ImageFiles, PlantFrames, decode_image, load_image};
 pub use threshold::Levels;

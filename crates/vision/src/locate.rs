@@ -85,6 +85,13 @@ pub fn check_frame(frame: &ImageFrame) -> Result<(), VisionError> {
     if w == 0 || h == 0 {
         return Err(VisionError::Corrupt("empty image window".into()));
     }
+    if frame.bin() > 1 {
+        return Err(VisionError::Corrupt(format!(
+            "binned frame (k = {}): detect works on full-resolution pixels; re-express it \
+             with binned::Unbinned first",
+            frame.bin()
+        )));
+    }
     if ox as u64 + w as u64 > frame.width_px as u64 || oy as u64 + h as u64 > frame.height_px as u64
     {
         return Err(VisionError::Corrupt(format!(
@@ -329,8 +336,24 @@ pub fn robot_blob(b: &Blob, score: f64, frame_height_px: u32, p: &VisionParams) 
 /// Robot pose and obstacles in one frame, without history (SPEC.md §5 `locate`): the robot
 /// is the blob that best matches its size and elongation; every other blob is an obstacle.
 /// Errors: invalid parameters, or a corrupt frame.
+///
+/// A binned frame is processed at its own resolution ([`crate::binned`]) and reported in
+/// full-frame pixels.
 pub fn locate(frame: &ImageFrame, p: &VisionParams) -> Result<Locate, VisionError> {
     p.validate()?;
+    if frame.bin() > 1 {
+        let ub = crate::binned::Unbinned::of(frame, p);
+        let mut l = locate(&ub.frame, &ub.params)?;
+        let kf = ub.k as f64;
+        if let Some(r) = &mut l.robot {
+            (r.u, r.v) = ub.to_full_px(r.u, r.v);
+            r.length_px *= kf;
+            r.width_px *= kf;
+            r.area_px *= kf * kf;
+        }
+        l.obstacles = l.obstacles.iter().map(|o| ub.obstacle_to_full(o)).collect();
+        return Ok(l);
+    }
     let d = detect(frame, None, None, p)?;
     let best = d
         .robot_scores

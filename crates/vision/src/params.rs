@@ -2,6 +2,7 @@
 //! PHYSICS.md "Camera and vision" and validation that names the offending key.
 
 use crate::error::VisionError;
+use crate::obstacle_tracks::ObstacleTrackParams;
 use helinav_core::Calibration;
 use serde::{Deserialize, Serialize};
 
@@ -22,6 +23,70 @@ pub enum ThresholdMode {
     Otsu,
     /// A fixed threshold: pixels ≤ this gray level (0–255) are dark.
     Fixed(u8),
+}
+
+/// What the tracker asks the camera to capture (`docs/design.md` §3.7, §3.10): the request
+/// is commanded from above the Plant boundary, never chosen from the truth.
+///
+/// Policy of [`crate::Tracker::capture_request`]: a full frame while no robot track is held
+/// (start, lost); otherwise a full-resolution window around the predicted robot position,
+/// except every `scan_every_frames`-th request, which is a full frame binned
+/// `scan_binning` × `scan_binning` (the scan for obstacles that appear anywhere in view).
+/// With the defaults (every 6th frame binned ×4: 5 Hz at 30 fps, a 512 × 384 frame) an
+/// obstacle appearing anywhere is captured by a scan within 6 frames and delivered one frame
+/// of latency later: in the obstacle tracks within 7 frames (0.23 s), confirmed (two
+/// detections) within 13 frames (0.43 s), sooner when it is also inside a window.
+///
+/// In TOML: `capture = { scan_every_frames = 6, scan_binning = 4, roi_margin_um = 40.0 }`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CapturePolicy {
+    /// Every this many requests one is a binned full-frame scan (1 = always scan; 0 = never:
+    /// obstacles are then only seen in the robot's window). Default 6.
+    pub scan_every_frames: u32,
+    /// Binning factor of the scans, 1–16 (1 = full resolution scans). Default 4.
+    pub scan_binning: u32,
+    /// Margin of the robot's window beyond its half-length and the outlier gate, µm: it
+    /// covers the prediction's error over the frame latency (the gate
+    /// `max_speed_um_s`·Δt + `gate_um` is added on top, Δt from the last measurement to the
+    /// capture). Default 40.
+    pub roi_margin_um: f64,
+    /// Confirmed moving obstacles whose predicted box comes within this distance of the
+    /// robot's window are included in it (the window is stretched to their predicted box plus
+    /// `roi_margin_um`), µm; 0 = never. Default 300.
+    pub moving_reach_um: f64,
+}
+
+impl Default for CapturePolicy {
+    fn default() -> Self {
+        CapturePolicy {
+            scan_every_frames: 6,
+            scan_binning: 4,
+            roi_margin_um: 40.0,
+            moving_reach_um: 300.0,
+        }
+    }
+}
+
+impl CapturePolicy {
+    /// Checks every field; the error names the key (`capture.KEY`).
+    pub fn validate(&self) -> Result<(), VisionError> {
+        if self.scan_every_frames > 10_000 {
+            return Err(VisionError::InvalidParam {
+                key: "capture.scan_every_frames",
+                reason: format!("must be in 0..=10000, got {}", self.scan_every_frames),
+            });
+        }
+        if self.scan_binning == 0 || self.scan_binning > helinav_core::capture::MAX_BINNING {
+            return Err(VisionError::InvalidParam {
+                key: "capture.scan_binning",
+                reason: format!("must be in 1..=16, got {}", self.scan_binning),
+            });
+        }
+        non_negative("capture.roi_margin_um", self.roi_margin_um)?;
+        non_negative("capture.moving_reach_um", self.moving_reach_um)?;
+        Ok(())
+    }
 }
 
 /// Parameters of segmentation, classification and tracking.
@@ -90,6 +155,10 @@ pub struct VisionParams {
     /// Sensor height, px (PHYSICS.md camera.height_px): places pose-only measurements (the
     /// twin's `ideal` sensor) in the image. Image frames carry their own size.
     pub sensor_height_px: u32,
+    /// What to ask the camera to capture (see [`CapturePolicy`]).
+    pub capture: CapturePolicy,
+    /// Obstacle tracks (see [`ObstacleTrackParams`]).
+    pub obstacle_tracks: ObstacleTrackParams,
     /// Threads for a large region (≥ 2¹⁸ px, i.e. full frames): the row scan and the blob
     /// measurements are shared among them. Default 1 (no extra thread: keep it so when runs
     /// are already parallel, e.g. Monte Carlo). Results do not depend on it.
@@ -123,12 +192,14 @@ impl Default for VisionParams {
             velocity_window: 10,
             min_resolve_speed_um_s: 3.0,
             sensor_height_px: 1536,
+            capture: CapturePolicy::default(),
+            obstacle_tracks: ObstacleTrackParams::default(),
             threads: 1,
         }
     }
 }
 
-fn positive(key: &'static str, v: f64) -> Result<(), VisionError> {
+pub(crate) fn positive(key: &'static str, v: f64) -> Result<(), VisionError> {
     if !v.is_finite() {
         return Err(VisionError::InvalidParam {
             key,
@@ -144,7 +215,7 @@ fn positive(key: &'static str, v: f64) -> Result<(), VisionError> {
     Ok(())
 }
 
-fn non_negative(key: &'static str, v: f64) -> Result<(), VisionError> {
+pub(crate) fn non_negative(key: &'static str, v: f64) -> Result<(), VisionError> {
     if !v.is_finite() || v < 0.0 {
         return Err(VisionError::InvalidParam {
             key,
@@ -227,6 +298,8 @@ impl VisionParams {
                 reason: "must be ≥ 1".into(),
             });
         }
+        self.capture.validate()?;
+        self.obstacle_tracks.validate()?;
         let l = self.robot_length_px();
         if l < 4.0 {
             return Err(VisionError::InvalidParam {
@@ -280,6 +353,10 @@ mod tests {
         let p: VisionParams = toml::from_str("threshold = \"otsu\"").unwrap();
         assert_eq!(p.threshold, ThresholdMode::Otsu);
         assert!(toml::from_str::<VisionParams>("pixel_size = 1.0").is_err());
+        let p: VisionParams = toml::from_str("capture = { scan_every_frames = 3 }").unwrap();
+        assert_eq!(p.capture.scan_every_frames, 3);
+        assert_eq!(p.capture.scan_binning, 4);
+        assert!(toml::from_str::<VisionParams>("capture = { scan_evry = 3 }").is_err());
     }
 
     #[test]
@@ -301,5 +378,16 @@ mod tests {
         bad(|p| p.velocity_window = 1, "velocity_window");
         bad(|p| p.origin_um = [0.0, f64::NAN], "origin_um");
         bad(|p| p.min_blob_area_px = 0, "min_blob_area_px");
+        bad(|p| p.capture.scan_binning = 0, "capture.scan_binning");
+        bad(|p| p.capture.scan_binning = 17, "capture.scan_binning");
+        bad(|p| p.capture.roi_margin_um = -1.0, "capture.roi_margin_um");
+        bad(
+            |p| p.obstacle_tracks.confirm_detections = 0,
+            "obstacle_tracks.confirm_detections",
+        );
+        bad(
+            |p| p.obstacle_tracks.drop_after_s = f64::NAN,
+            "obstacle_tracks.drop_after_s",
+        );
     }
 }

@@ -4,15 +4,38 @@
 //! measurement), report lost and corrupt frames without inventing a pose, estimate the
 //! velocity (least squares over the last accepted positions) and resolve the body axis'
 //! 180° ambiguity from the motion direction (the robot swims forward along its axis).
+//!
+//! # What the camera captures
+//! [`Tracker::capture_request`] chooses the coming capture from the track alone (never from
+//! the truth, `docs/design.md` §3.10), by the [`crate::params::CapturePolicy`]: a full frame
+//! without a track, a window around the predicted position, and periodic binned full-frame
+//! scans for obstacles. The tracker processes whatever frame arrives: with latency the
+//! frame in hand was requested frames ago, so a window is searched around the prediction at
+//! the frame's own capture time, clipped to what the window holds, and the whole window is
+//! searched when the robot is not whole there.
+//!
+//! # Binned frames
+//! A binned scan is processed whole at its own resolution ([`crate::binned`]) for the
+//! obstacles. The robot's pose is **not** taken from it while the track is fresh (the last
+//! frame gave a measurement): its blob (the robot-like blob nearest the prediction, within
+//! the gate) is left out of the obstacles and the frame reports [`TrackStatus::Scan`]; the
+//! controller coasts one frame. When the robot was missed in the previous frame, or no track
+//! is held, the binned pose is accepted (nothing better: k× coarser, yet within the gate).
+//!
+//! # Obstacles
+//! Every processed region yields world-frame obstacles ([`TrackResult::seen`], the robot's
+//! blob excluded, window-edge clipping marked) that feed the owned [`ObstacleTracker`].
 
 use std::collections::VecDeque;
 use std::f64::consts::PI;
 
-use helinav_core::{Frame, FrameContent, ImageFrame, wrap_angle};
+use helinav_core::{Calibration, CaptureRequest, Frame, FrameContent, ImageFrame, wrap_angle};
 
+use crate::binned::Unbinned;
 use crate::classify::Obstacle;
 use crate::error::VisionError;
 use crate::locate::{Detections, RobotBlob, detect, robot_blob};
+use crate::obstacle_tracks::{ObstacleTracker, SeenObstacle, TrackEvents};
 use crate::params::VisionParams;
 use crate::region::PixelRect;
 use crate::threshold::Levels;
@@ -41,6 +64,9 @@ pub enum TrackStatus {
     Ambiguous,
     /// No robot-like blob anywhere in the frame.
     NotFound,
+    /// A binned scan while the track is fresh: the robot's blob was seen near the prediction
+    /// but not measured (the scan is for obstacles; see the module documentation).
+    Scan,
 }
 
 /// The robot's estimated state after a frame with an accepted measurement.
@@ -79,8 +105,18 @@ pub struct TrackResult {
     pub t_s: f64,
     /// The robot, when this frame measured it (never a prediction).
     pub robot: Option<RobotEstimate>,
-    /// Obstacles seen in the processed region.
+    /// Obstacles seen in the processed region, full-frame px (binned frames mapped back).
     pub obstacles: Vec<Obstacle>,
+    /// The same obstacles in the world frame, the robot's own blob (and any robot-like blob
+    /// at the prediction) left out, window-edge clipping marked.
+    pub seen: Vec<SeenObstacle>,
+    /// The processed region in the world, `[x_min, y_min, x_max, y_max]` µm (`None` for lost,
+    /// corrupt and pose-only frames): where an obstacle's absence means something.
+    pub region_um: Option<[f64; 4]>,
+    /// The frame's binning (1 = full resolution).
+    pub binning: u32,
+    /// What this frame changed in the obstacle tracks.
+    pub obstacle_events: TrackEvents,
     /// What happened.
     pub status: TrackStatus,
     /// The processed region, full-frame px (`None` for lost and pose-only frames).
@@ -112,6 +148,8 @@ pub struct TrackerStats {
     pub full_frames: u64,
     /// Tracks dropped after `max_missed` misses.
     pub tracks_dropped: u64,
+    /// Binned frames processed.
+    pub scans: u64,
 }
 
 #[derive(Debug, Clone)]
@@ -195,12 +233,14 @@ pub struct Tracker {
     since_full: u32,
     levels: Option<Levels>,
     stats: TrackerStats,
+    obstacles: ObstacleTracker,
 }
 
 impl Tracker {
     /// A tracker with validated parameters.
     pub fn new(params: VisionParams) -> Result<Tracker, VisionError> {
         params.validate()?;
+        let obstacles = ObstacleTracker::new(params.obstacle_tracks)?;
         Ok(Tracker {
             params,
             track: None,
@@ -208,7 +248,66 @@ impl Tracker {
             since_full: 0,
             levels: None,
             stats: TrackerStats::default(),
+            obstacles,
         })
+    }
+
+    /// The obstacle tracks built from the frames so far.
+    pub fn obstacle_tracker(&self) -> &ObstacleTracker {
+        &self.obstacles
+    }
+
+    /// The capture to request for the coming frame, captured at `next_t_s` (s; e.g. the
+    /// plant's clock plus one camera period), by the [`crate::params::CapturePolicy`]:
+    /// - no track, or no background calibration yet: [`CaptureRequest::Full`];
+    /// - every `scan_every_frames`-th processed frame: a full frame binned `scan_binning`;
+    /// - otherwise a window around the position predicted at `next_t_s`, half-size
+    ///   robot_length/2 + `roi_margin_um` + the outlier gate at `next_t_s`
+    ///   (`max_speed_um_s`·Δt + `gate_um`), stretched over the predicted boxes (+ margin) of
+    ///   confirmed moving obstacle tracks within `moving_reach_um`.
+    ///
+    /// Only the track and the obstacle tracks are used (nothing from the plant's truth).
+    pub fn capture_request(&self, next_t_s: f64) -> CaptureRequest {
+        let p = &self.params;
+        let c = &p.capture;
+        let Some(tr) = &self.track else {
+            return CaptureRequest::Full;
+        };
+        if self.levels.is_none() || !next_t_s.is_finite() {
+            return CaptureRequest::Full;
+        }
+        if c.scan_every_frames > 0 && self.stats.frames.is_multiple_of(c.scan_every_frames as u64) {
+            return match c.scan_binning {
+                1 => CaptureRequest::Full,
+                k => CaptureRequest::Binned { factor: k },
+            };
+        }
+        let pred = tr.predict(next_t_s);
+        let half = 0.5 * p.robot_length_um + c.roi_margin_um + self.gate_um(next_t_s);
+        let mut b = [
+            pred[0] - half,
+            pred[1] - half,
+            pred[0] + half,
+            pred[1] + half,
+        ];
+        if c.moving_reach_um > 0.0 {
+            let robot_box = b;
+            for o in self.obstacles.confirmed().filter(|o| o.moving) {
+                let sb = o.predicted_shape(next_t_s).bbox();
+                let gap_x = (sb[0] - robot_box[2]).max(robot_box[0] - sb[2]).max(0.0);
+                let gap_y = (sb[1] - robot_box[3]).max(robot_box[1] - sb[3]).max(0.0);
+                if gap_x.hypot(gap_y) <= c.moving_reach_um {
+                    let m = c.roi_margin_um;
+                    b = [
+                        b[0].min(sb[0] - m),
+                        b[1].min(sb[1] - m),
+                        b[2].max(sb[2] + m),
+                        b[3].max(sb[3] + m),
+                    ];
+                }
+            }
+        }
+        window_of_box(&p.calibration(p.sensor_height_px), b)
     }
 
     /// The parameters.
@@ -242,8 +341,14 @@ impl Tracker {
         self.params.max_speed_um_s * dt + self.params.gate_um
     }
 
-    /// Processes one frame.
+    /// Processes one frame: the robot's track, then the obstacle tracks.
     pub fn update(&mut self, frame: &Frame) -> TrackResult {
+        let mut res = self.update_robot(frame);
+        res.obstacle_events = self.obstacles.update(&res);
+        res
+    }
+
+    fn update_robot(&mut self, frame: &Frame) -> TrackResult {
         self.stats.frames += 1;
         let predicted_um = self.track.as_ref().map(|tr| tr.predict(frame.t_s));
         let mut res = TrackResult {
@@ -251,6 +356,10 @@ impl Tracker {
             t_s: frame.t_s,
             robot: None,
             obstacles: Vec::new(),
+            seen: Vec::new(),
+            region_um: None,
+            binning: 1,
+            obstacle_events: TrackEvents::default(),
             status: TrackStatus::NotFound,
             region: None,
             full_frame: false,
@@ -299,7 +408,14 @@ impl Tracker {
         }
     }
 
-    fn update_image(&mut self, t_s: f64, img: &ImageFrame, mut res: TrackResult) -> TrackResult {
+    fn update_image(&mut self, t_s: f64, img: &ImageFrame, res: TrackResult) -> TrackResult {
+        if img.bin() > 1 {
+            return self.update_binned(t_s, img, res);
+        }
+        self.update_unbinned(t_s, img, res)
+    }
+
+    fn update_unbinned(&mut self, t_s: f64, img: &ImageFrame, mut res: TrackResult) -> TrackResult {
         let p = &self.params;
         let roi = match (&self.track, self.levels, res.predicted_um) {
             (Some(_), Some(_), Some(pred))
@@ -353,13 +469,19 @@ impl Tracker {
             self.since_full += 1;
         }
         let picked = self.pick(&det, res.predicted_um, t_s, img.height_px);
-        res.obstacles = det
+        let kept: Vec<(Obstacle, bool)> = det
             .blobs
             .iter()
             .enumerate()
             .filter(|(i, _)| picked.is_none_or(|(k, _)| k != *i))
-            .map(|(i, b)| Obstacle::from_blob(b, det.ambiguous[i]))
+            .map(|(i, b)| {
+                (
+                    Obstacle::from_blob(b, det.ambiguous[i]),
+                    det.robot_scores[i].is_some(),
+                )
+            })
             .collect();
+        self.fill_obstacles(&mut res, kept, det.region, img, t_s, 1);
         let Some((i, score)) = picked else {
             // Why nothing: candidates beyond the gate, an ambiguous merge, or nothing.
             res.status = self.explain_miss(&det, res.predicted_um, t_s, img.height_px);
@@ -382,6 +504,169 @@ impl Tracker {
             res.status = TrackStatus::Acquired;
         }
         res
+    }
+
+    /// A binned frame: processed whole at its own resolution (see the module documentation).
+    fn update_binned(&mut self, t_s: f64, img: &ImageFrame, mut res: TrackResult) -> TrackResult {
+        let ub = Unbinned::of(img, &self.params);
+        let k = ub.k;
+        res.binning = k;
+        self.stats.scans += 1;
+        let det = match detect(&ub.frame, None, None, &ub.params) {
+            Ok(d) => d,
+            Err(e) => {
+                res.status = TrackStatus::Corrupt(e.to_string());
+                self.stats.corrupt += 1;
+                return self.miss(res);
+            }
+        };
+        let (cx, cy, cw, ch) = img.covered_px();
+        let region = PixelRect::new(cx, cy, cw, ch);
+        res.region = Some(region);
+        res.full_frame = true;
+        // The robot: the robot-like blob nearest the prediction within the gate (plus one
+        // binned pixel), or the best match without a track.
+        let cal_v = ub.params.calibration(ub.frame.height_px);
+        let slop = k as f64 * self.params.pixel_um;
+        let picked = match res.predicted_um {
+            Some(pred) => {
+                let gate = self.gate_um(t_s) + slop;
+                det.robot_scores
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, s)| s.map(|s| (i, s)))
+                    .map(|(i, s)| {
+                        let w = cal_v.image_to_world(det.blobs[i].u, det.blobs[i].v);
+                        (i, s, (w[0] - pred[0]).hypot(w[1] - pred[1]))
+                    })
+                    .filter(|c| c.2 <= gate)
+                    .min_by(|a, b| a.2.total_cmp(&b.2))
+                    .map(|(i, s, _)| (i, s))
+            }
+            None => det
+                .robot_scores
+                .iter()
+                .enumerate()
+                .filter_map(|(i, s)| s.map(|s| (i, s)))
+                .min_by(|a, b| a.1.total_cmp(&b.1)),
+        };
+        let kept: Vec<(Obstacle, bool)> = det
+            .blobs
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| picked.is_none_or(|(j, _)| j != *i))
+            .map(|(i, b)| {
+                (
+                    ub.obstacle_to_full(&Obstacle::from_blob(b, det.ambiguous[i])),
+                    det.robot_scores[i].is_some(),
+                )
+            })
+            .collect();
+        self.fill_obstacles(&mut res, kept, region, img, t_s, k);
+        let Some((i, score)) = picked else {
+            res.status = TrackStatus::NotFound;
+            self.stats.not_found += 1;
+            return self.miss(res);
+        };
+        let use_pose = self.track.is_none() || self.missed > 0;
+        if !use_pose {
+            res.status = TrackStatus::Scan;
+            res.missed = self.missed;
+            return res;
+        }
+        let mut rb = robot_blob(&det.blobs[i], score, ub.frame.height_px, &ub.params);
+        let kf = k as f64;
+        (rb.u, rb.v) = ub.to_full_px(rb.u, rb.v);
+        rb.length_px *= kf;
+        rb.width_px *= kf;
+        rb.area_px *= kf * kf;
+        let m = Measurement {
+            position_um: [rb.x_um, rb.y_um],
+            axis_rad: rb.axis_rad,
+            heading_rad: None,
+            blob: Some(rb),
+        };
+        let acquired = self.track.is_none();
+        let mut res = self.accept(t_s, m, res);
+        if acquired {
+            res.status = TrackStatus::Acquired;
+        }
+        res
+    }
+
+    /// Sets the result's obstacles (full-frame px) and their world description: robot-like
+    /// blobs near the prediction are the robot, not obstacles; a blob cut by an edge of the
+    /// processed region that is not the sensor's edge is `clipped`.
+    fn fill_obstacles(
+        &self,
+        res: &mut TrackResult,
+        kept: Vec<(Obstacle, bool)>,
+        region: PixelRect,
+        img: &ImageFrame,
+        t_s: f64,
+        k: u32,
+    ) {
+        let cal = self.params.calibration(img.height_px);
+        res.region_um = Some(region_box_um(&cal, &region));
+        let near_robot = |o: &Obstacle| match res.predicted_um {
+            Some(pred) => {
+                let w = cal.image_to_world(o.u, o.v);
+                (w[0] - pred[0]).hypot(w[1] - pred[1])
+                    <= self.gate_um(t_s) + 0.5 * self.params.robot_length_um
+            }
+            None => false,
+        };
+        let tol = 1.0 + k as f64;
+        let (w, h) = (img.width_px as f64, img.height_px as f64);
+        let (x0, y0) = (region.x0 as f64, region.y0 as f64);
+        let (x1, y1) = (region.x1() as f64, region.y1() as f64);
+        let mut seen = Vec::new();
+        for (o, robot_like) in &kept {
+            if *robot_like && near_robot(o) {
+                continue;
+            }
+            let (mut interior, mut sensor) = (false, false);
+            if o.clipped {
+                let lo_u = o.hull_px.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
+                let hi_u = o
+                    .hull_px
+                    .iter()
+                    .map(|p| p[0])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let lo_v = o.hull_px.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+                let hi_v = o
+                    .hull_px
+                    .iter()
+                    .map(|p| p[1])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                for (touch, at_sensor) in [
+                    (lo_u <= x0 - 0.5 + tol, x0 <= 0.0),
+                    (hi_u >= x1 - 0.5 - tol, x1 >= w),
+                    (lo_v <= y0 - 0.5 + tol, y0 <= 0.0),
+                    (hi_v >= y1 - 0.5 - tol, y1 >= h),
+                ] {
+                    if touch {
+                        if at_sensor {
+                            sensor = true;
+                        } else {
+                            interior = true;
+                        }
+                    }
+                }
+                // Clipped by the region but not traced to an edge: treat as cut.
+                interior |= !sensor && !interior;
+            }
+            seen.push(SeenObstacle {
+                shape: o.to_shape(&cal),
+                center_um: o.center_um(&cal),
+                radius_um: (o.max_radius_px + 0.5 * k as f64) * cal.pixel_um,
+                clipped: interior,
+                at_sensor_edge: sensor,
+                ambiguous: o.ambiguous,
+            });
+        }
+        res.seen = seen;
+        res.obstacles = kept.into_iter().map(|(o, _)| o).collect();
     }
 
     /// The candidate to accept: with a track, the robot-like blob nearest to the prediction
@@ -559,6 +844,28 @@ impl Tracker {
         }
         res
     }
+}
+
+/// The full-resolution window covering the world box `b` = `[x_min, y_min, x_max, y_max]`
+/// (µm), its origin clamped to the sensor's top-left (the plant clips the far side).
+fn window_of_box(cal: &Calibration, b: [f64; 4]) -> CaptureRequest {
+    let (ua, va) = cal.world_to_image([b[0], b[3]]);
+    let (ub, vb) = cal.world_to_image([b[2], b[1]]);
+    let u0 = ua.min(ub).floor().max(0.0);
+    let v0 = va.min(vb).floor().max(0.0);
+    let u1 = ua.max(ub).ceil().max(u0);
+    let v1 = va.max(vb).ceil().max(v0);
+    CaptureRequest::Window {
+        origin_px: (u0 as u32, v0 as u32),
+        size_px: ((u1 - u0) as u32 + 1, (v1 - v0) as u32 + 1),
+    }
+}
+
+/// The world box `[x_min, y_min, x_max, y_max]` (µm) of a full-frame pixel rectangle.
+fn region_box_um(cal: &Calibration, r: &PixelRect) -> [f64; 4] {
+    let a = cal.image_to_world(r.x0 as f64 - 0.5, r.y1() as f64 - 0.5);
+    let b = cal.image_to_world(r.x1() as f64 - 0.5, r.y0 as f64 - 0.5);
+    [a[0], a[1], b[0], b[1]]
 }
 
 /// The body axis (−π/2, π/2] of a heading.

@@ -1,0 +1,369 @@
+//! Obstacle tracks from vision (`docs/design.md` §3.10): every obstacle the camera shows gets
+//! an id, a shape estimate (world µm), a velocity estimate with its uncertainty, and its
+//! first- and last-seen times.
+//!
+//! Per frame ([`ObstacleTracker::update`], from a [`TrackResult`]):
+//! 1. **Association**: each detection (world shape, centre, enclosing radius) goes to the
+//!    nearest track whose constant-velocity predicted centre lies within the gate
+//!    `gate_um` + `max_speed_um_s`·Δt (Δt since the track was last seen) and whose size agrees
+//!    (enclosing radii within `size_tol` relative, skipped for clipped detections); pairs are
+//!    taken nearest first, each track and detection once.
+//! 2. **Update**: an associated whole detection appends its centre to the track's history
+//!    (velocity by least squares over the last `velocity_window` centres, its standard
+//!    error from the residuals, with `position_sigma_um` as a floor on the per-point noise)
+//!    and replaces the shape. A clipped detection (cut by the edge of a window inside the
+//!    sensor, or ambiguous: possibly merged with the robot) only refreshes `last_seen_s`.
+//! 3. **New tracks** come only from whole, unambiguous detections; a track is confirmed after
+//!    `confirm_detections` associated detections. A detection cut by the sensor's own edge
+//!    is whole as far as the camera can tell: it makes a track marked `partial`.
+//! 4. **Absence** counts only where the frame's processed region covered the track's
+//!    predicted box entirely: there, an unconfirmed track is dropped at once (a speck), a
+//!    confirmed one when it has not been seen for `drop_after_s`. A track outside every
+//!    processed region (e.g. away from the robot's window, between scans) is kept.
+//!
+//! The robot's own blob never reaches this stage: the [`crate::Tracker`] leaves it out of
+//! `TrackResult::seen` (the accepted robot blob, and any robot-like blob at the prediction).
+
+use std::collections::VecDeque;
+
+use helinav_core::Shape;
+
+use crate::error::VisionError;
+use crate::params::{non_negative, positive};
+use crate::tracker::TrackResult;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the obstacle tracks (the `[vision.obstacle_tracks]` table).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ObstacleTrackParams {
+    /// A track is confirmed after this many associated detections (M). Default 2.
+    pub confirm_detections: u32,
+    /// Constant part of the association gate (centroid noise, binning), µm. Default 15.
+    pub gate_um: f64,
+    /// Largest obstacle speed, µm/s: the gate grows by this × the time since last seen.
+    /// Default 60.
+    pub max_speed_um_s: f64,
+    /// Relative tolerance on the enclosing radius for an association. Default 0.5.
+    pub size_tol: f64,
+    /// A confirmed track is dropped when a processed region covered it and it has not been
+    /// seen for this long, s. Default 1.0.
+    pub drop_after_s: f64,
+    /// Number of recent centres in the velocity fit (≥ 2). Default 15.
+    pub velocity_window: usize,
+    /// Floor of the per-detection centroid noise in the velocity's uncertainty, µm.
+    /// Default 0.5.
+    pub position_sigma_um: f64,
+    /// A track is moving when its speed exceeds both this and 3 × its velocity σ, µm/s.
+    /// Default 2.
+    pub moving_speed_um_s: f64,
+}
+
+impl Default for ObstacleTrackParams {
+    fn default() -> Self {
+        ObstacleTrackParams {
+            confirm_detections: 2,
+            gate_um: 15.0,
+            max_speed_um_s: 60.0,
+            size_tol: 0.5,
+            drop_after_s: 1.0,
+            velocity_window: 15,
+            position_sigma_um: 0.5,
+            moving_speed_um_s: 2.0,
+        }
+    }
+}
+
+impl ObstacleTrackParams {
+    /// Checks every field; the error names the key (`obstacle_tracks.KEY`).
+    pub fn validate(&self) -> Result<(), VisionError> {
+        if self.confirm_detections == 0 || self.confirm_detections > 1000 {
+            return Err(VisionError::InvalidParam {
+                key: "obstacle_tracks.confirm_detections",
+                reason: format!("must be in 1..=1000, got {}", self.confirm_detections),
+            });
+        }
+        non_negative("obstacle_tracks.gate_um", self.gate_um)?;
+        non_negative("obstacle_tracks.max_speed_um_s", self.max_speed_um_s)?;
+        positive("obstacle_tracks.size_tol", self.size_tol)?;
+        positive("obstacle_tracks.drop_after_s", self.drop_after_s)?;
+        if self.velocity_window < 2 || self.velocity_window > 1000 {
+            return Err(VisionError::InvalidParam {
+                key: "obstacle_tracks.velocity_window",
+                reason: format!("must be in 2..=1000, got {}", self.velocity_window),
+            });
+        }
+        non_negative("obstacle_tracks.position_sigma_um", self.position_sigma_um)?;
+        non_negative("obstacle_tracks.moving_speed_um_s", self.moving_speed_um_s)?;
+        Ok(())
+    }
+}
+
+/// One obstacle as a frame showed it, world frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeenObstacle {
+    /// Shape estimate, world µm (circle of the equal-area radius when round, else the hull).
+    pub shape: Shape,
+    /// Centroid, world µm.
+    pub center_um: [f64; 2],
+    /// Largest distance from the centroid to the hull, µm.
+    pub radius_um: f64,
+    /// Cut by the edge of a window inside the sensor: its true extent is unknown.
+    pub clipped: bool,
+    /// Cut by the sensor's own edge (the camera cannot see more of it).
+    pub at_sensor_edge: bool,
+    /// Possibly merged with the robot (see [`crate::Obstacle::ambiguous`]).
+    pub ambiguous: bool,
+}
+
+/// One obstacle track.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleTrack {
+    /// Id, unique over the tracker's life, from 1.
+    pub id: u32,
+    /// Shape at `shape_t_s`, world µm.
+    pub shape: Shape,
+    /// Capture time of the detection the shape comes from, s.
+    pub shape_t_s: f64,
+    /// Velocity estimate, µm/s (least squares; 0 until two whole detections).
+    pub velocity_um_s: [f64; 2],
+    /// Standard error of each velocity component, µm/s (∞ until three whole detections).
+    pub velocity_sigma_um_s: f64,
+    /// Its speed exceeds `moving_speed_um_s` and 3 σ.
+    pub moving: bool,
+    /// First detection, s.
+    pub first_seen_s: f64,
+    /// Latest detection (clipped ones included), s.
+    pub last_seen_s: f64,
+    /// Confirmed (`confirm_detections` reached).
+    pub confirmed: bool,
+    /// Associated detections so far.
+    pub detections: u32,
+    /// Its latest whole detection touched the sensor's edge: the obstacle may extend beyond.
+    pub partial: bool,
+    /// Enclosing radius, µm.
+    pub radius_um: f64,
+    history: VecDeque<(f64, [f64; 2])>,
+}
+
+impl ObstacleTrack {
+    /// The shape at time `t_s` under constant velocity (the shape itself for a track not
+    /// `moving`), world µm.
+    pub fn predicted_shape(&self, t_s: f64) -> Shape {
+        if self.moving {
+            let dt = t_s - self.shape_t_s;
+            self.shape
+                .translated([self.velocity_um_s[0] * dt, self.velocity_um_s[1] * dt])
+        } else {
+            self.shape.clone()
+        }
+    }
+
+    /// Centre at `t_s` under constant velocity (the last centre when not `moving`), µm.
+    pub fn predicted_center_um(&self, t_s: f64) -> [f64; 2] {
+        let (t0, c) = *self.history.back().expect("a track has a centre");
+        if self.moving {
+            let dt = t_s - t0;
+            [
+                c[0] + self.velocity_um_s[0] * dt,
+                c[1] + self.velocity_um_s[1] * dt,
+            ]
+        } else {
+            c
+        }
+    }
+
+    fn refit(&mut self, p: &ObstacleTrackParams) {
+        let h = &self.history;
+        let n = h.len();
+        if n < 2 {
+            return;
+        }
+        let nf = n as f64;
+        let tm = h.iter().map(|e| e.0).sum::<f64>() / nf;
+        let xm = h.iter().map(|e| e.1[0]).sum::<f64>() / nf;
+        let ym = h.iter().map(|e| e.1[1]).sum::<f64>() / nf;
+        let (mut stt, mut stx, mut sty) = (0.0, 0.0, 0.0);
+        for (t, c) in h {
+            let dt = t - tm;
+            stt += dt * dt;
+            stx += dt * (c[0] - xm);
+            sty += dt * (c[1] - ym);
+        }
+        if stt <= 1e-12 {
+            return;
+        }
+        let v = [stx / stt, sty / stt];
+        self.velocity_um_s = v;
+        self.velocity_sigma_um_s = if n >= 3 {
+            let mut ss = 0.0;
+            for (t, c) in h {
+                let dt = t - tm;
+                ss += (c[0] - xm - v[0] * dt).powi(2) + (c[1] - ym - v[1] * dt).powi(2);
+            }
+            // Per-axis residual variance (n − 2 dof per axis), floored by the centroid noise.
+            let s2 = (ss / (2.0 * (nf - 2.0))).max(p.position_sigma_um.powi(2));
+            (s2 / stt).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        let speed = v[0].hypot(v[1]);
+        self.moving =
+            n >= 3 && speed > p.moving_speed_um_s && speed > 3.0 * self.velocity_sigma_um_s;
+    }
+}
+
+/// What one update changed (track ids).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct TrackEvents {
+    /// Tracks created by this frame.
+    pub new: Vec<u32>,
+    /// Tracks updated by a detection.
+    pub updated: Vec<u32>,
+    /// Tracks that became confirmed.
+    pub confirmed: Vec<u32>,
+    /// Tracks dropped.
+    pub dropped: Vec<u32>,
+}
+
+/// The obstacle tracker (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct ObstacleTracker {
+    params: ObstacleTrackParams,
+    tracks: Vec<ObstacleTrack>,
+    next_id: u32,
+}
+
+/// True when the box `b` lies inside the box `r` (both `[x_min, y_min, x_max, y_max]`).
+fn box_inside(b: [f64; 4], r: [f64; 4]) -> bool {
+    b[0] >= r[0] && b[1] >= r[1] && b[2] <= r[2] && b[3] <= r[3]
+}
+
+impl ObstacleTracker {
+    /// A tracker with validated parameters.
+    pub fn new(params: ObstacleTrackParams) -> Result<ObstacleTracker, VisionError> {
+        params.validate()?;
+        Ok(ObstacleTracker {
+            params,
+            tracks: Vec::new(),
+            next_id: 1,
+        })
+    }
+
+    /// The tracks held, in order of creation.
+    pub fn tracks(&self) -> &[ObstacleTrack] {
+        &self.tracks
+    }
+
+    /// The confirmed tracks.
+    pub fn confirmed(&self) -> impl Iterator<Item = &ObstacleTrack> {
+        self.tracks.iter().filter(|t| t.confirmed)
+    }
+
+    /// Folds one frame's detections in: `result.seen` (world shapes), seen over the processed
+    /// region `result.region_um` at `result.t_s`. Frames without a processed region (lost,
+    /// pose-only, corrupt) change nothing.
+    pub fn update(&mut self, result: &TrackResult) -> TrackEvents {
+        let mut ev = TrackEvents::default();
+        let Some(region) = result.region_um else {
+            return ev;
+        };
+        let t = result.t_s;
+        let p = self.params;
+        // Candidate pairs (distance, track, detection), nearest first.
+        let mut pairs = Vec::new();
+        for (ti, tr) in self.tracks.iter().enumerate() {
+            let c = tr.predicted_center_um(t);
+            let gate = p.gate_um + p.max_speed_um_s * (t - tr.last_seen_s).max(0.0);
+            for (di, d) in result.seen.iter().enumerate() {
+                let dist = (d.center_um[0] - c[0]).hypot(d.center_um[1] - c[1]);
+                let whole = !d.clipped && !d.ambiguous;
+                let size_ok = !whole
+                    || (d.radius_um - tr.radius_um).abs()
+                        <= p.size_tol * tr.radius_um.max(d.radius_um) + p.gate_um;
+                // A clipped detection's centroid lies inside the true blob: gate on reach.
+                let reach = if whole { gate } else { gate + tr.radius_um };
+                if dist <= reach && size_ok {
+                    pairs.push((dist, ti, di));
+                }
+            }
+        }
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut track_used = vec![false; self.tracks.len()];
+        let mut det_used = vec![false; result.seen.len()];
+        for (_, ti, di) in pairs {
+            if track_used[ti] || det_used[di] {
+                continue;
+            }
+            track_used[ti] = true;
+            det_used[di] = true;
+            let d = &result.seen[di];
+            let tr = &mut self.tracks[ti];
+            tr.last_seen_s = tr.last_seen_s.max(t);
+            tr.detections += 1;
+            if !d.clipped && !d.ambiguous {
+                tr.shape = d.shape.clone();
+                tr.shape_t_s = t;
+                tr.radius_um = d.radius_um;
+                tr.partial = d.at_sensor_edge;
+                tr.history.push_back((t, d.center_um));
+                while tr.history.len() > p.velocity_window {
+                    tr.history.pop_front();
+                }
+                tr.refit(&p);
+            }
+            ev.updated.push(tr.id);
+            if !tr.confirmed && tr.detections >= p.confirm_detections {
+                tr.confirmed = true;
+                ev.confirmed.push(tr.id);
+            }
+        }
+        // Absence, where the processed region covered the track.
+        let mut keep = Vec::with_capacity(self.tracks.len());
+        for (ti, tr) in self.tracks.drain(..).enumerate() {
+            let covered = !track_used[ti] && {
+                let c = tr.predicted_center_um(t);
+                let r = tr.radius_um;
+                box_inside([c[0] - r, c[1] - r, c[0] + r, c[1] + r], region)
+            };
+            let drop = covered && (!tr.confirmed || t - tr.last_seen_s > p.drop_after_s);
+            if drop {
+                ev.dropped.push(tr.id);
+            } else {
+                keep.push(tr);
+            }
+        }
+        self.tracks = keep;
+        // New tracks from whole, unassociated detections.
+        for (di, d) in result.seen.iter().enumerate() {
+            if det_used[di] || d.clipped || d.ambiguous {
+                continue;
+            }
+            let id = self.next_id;
+            self.next_id += 1;
+            let mut history = VecDeque::new();
+            history.push_back((t, d.center_um));
+            let confirmed = p.confirm_detections <= 1;
+            self.tracks.push(ObstacleTrack {
+                id,
+                shape: d.shape.clone(),
+                shape_t_s: t,
+                velocity_um_s: [0.0, 0.0],
+                velocity_sigma_um_s: f64::INFINITY,
+                moving: false,
+                first_seen_s: t,
+                last_seen_s: t,
+                confirmed,
+                detections: 1,
+                partial: d.at_sensor_edge,
+                radius_um: d.radius_um,
+                history,
+            });
+            ev.new.push(id);
+            if confirmed {
+                ev.confirmed.push(id);
+            }
+        }
+        ev
+    }
+}
