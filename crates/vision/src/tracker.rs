@@ -608,13 +608,15 @@ impl Tracker {
     ) {
         let cal = self.params.calibration(img.height_px);
         res.region_um = Some(region_box_um(&cal, &region));
-        let near_robot = |o: &Obstacle| match res.predicted_um {
+        // Distance from the prediction to the blob's centre, minus the reach of the robot.
+        let robot_gap = |o: &Obstacle| match res.predicted_um {
             Some(pred) => {
                 let w = cal.image_to_world(o.u, o.v);
                 (w[0] - pred[0]).hypot(w[1] - pred[1])
-                    <= self.gate_um(t_s) + 0.5 * self.params.robot_length_um
+                    - self.gate_um(t_s)
+                    - 0.5 * self.params.robot_length_um
             }
-            None => false,
+            None => f64::INFINITY,
         };
         let tol = 1.0 + k as f64;
         let (w, h) = (img.width_px as f64, img.height_px as f64);
@@ -622,7 +624,8 @@ impl Tracker {
         let (x1, y1) = (region.x1() as f64, region.y1() as f64);
         let mut seen = Vec::new();
         for (o, robot_like) in &kept {
-            if *robot_like && near_robot(o) {
+            let gap = robot_gap(o);
+            if *robot_like && gap <= 0.0 {
                 continue;
             }
             let (mut interior, mut sensor) = (false, false);
@@ -662,7 +665,9 @@ impl Tracker {
                 radius_um: (o.max_radius_px + 0.5 * k as f64) * cal.pixel_um,
                 clipped: interior,
                 at_sensor_edge: sensor,
-                ambiguous: o.ambiguous,
+                // Only a blob the robot can reach may hide it (a lone non-convex blob far
+                // from the robot, e.g. a small disc at scan resolution, is an obstacle).
+                ambiguous: o.ambiguous && gap <= o.max_radius_px * cal.pixel_um,
             });
         }
         res.seen = seen;
