@@ -367,3 +367,168 @@ impl ObstacleTracker {
         ev
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tracker::TrackStatus;
+
+    fn disc(c: [f64; 2], r: f64) -> SeenObstacle {
+        SeenObstacle {
+            shape: Shape::Circle {
+                center: c,
+                radius: r,
+            },
+            center_um: c,
+            radius_um: r,
+            clipped: false,
+            at_sensor_edge: false,
+            ambiguous: false,
+        }
+    }
+
+    fn result(t_s: f64, seen: Vec<SeenObstacle>, region_um: [f64; 4]) -> TrackResult {
+        TrackResult {
+            index: (t_s * 30.0).round() as u64,
+            t_s,
+            robot: None,
+            obstacles: Vec::new(),
+            seen,
+            region_um: Some(region_um),
+            binning: 1,
+            obstacle_events: TrackEvents::default(),
+            status: TrackStatus::NotFound,
+            region: None,
+            full_frame: false,
+            predicted_um: None,
+            missed: 0,
+        }
+    }
+
+    const VIEW: [f64; 4] = [0.0, 0.0, 1000.0, 800.0];
+
+    #[test]
+    fn scanned_absence_drops_after_the_drop_time_unscanned_absence_keeps() {
+        let p = ObstacleTrackParams::default();
+        let mut ot = ObstacleTracker::new(p).unwrap();
+        let a = [300.0, 300.0];
+        let b = [800.0, 600.0];
+        // Seen in two scans: confirmed.
+        for t in [0.0, 0.2] {
+            ot.update(&result(t, vec![disc(a, 20.0)], VIEW));
+        }
+        assert!(ot.tracks().iter().all(|t| t.confirmed && t.detections == 2));
+        // It vanishes. Scans every 6 frames cover the whole view, windows around (100, 100)
+        // in between do not: it is dropped at the first scan more than `drop_after_s` after
+        // its last sighting, and not before.
+        let mut dropped_at = None;
+        for k in 1..100 {
+            let t = 0.2 + k as f64 / 30.0;
+            let region = if k % 6 == 0 {
+                VIEW
+            } else {
+                [40.0, 40.0, 160.0, 160.0]
+            };
+            let ev = ot.update(&result(t, vec![], region));
+            if ev.dropped.contains(&1) {
+                dropped_at = Some(t);
+                break;
+            }
+        }
+        let t_drop = dropped_at.expect("dropped");
+        assert!(
+            t_drop - 0.2 > p.drop_after_s && t_drop - 0.2 <= p.drop_after_s + 0.2 + 1e-9,
+            "dropped {} s after the last sighting",
+            t_drop - 0.2
+        );
+        assert!(ot.tracks().is_empty());
+        // An unconfirmed track (one sighting) is dropped at the first scan that misses it.
+        let ev = ot.update(&result(5.0, vec![disc(a, 20.0)], VIEW));
+        assert_eq!(ev.new, vec![2]);
+        let ev = ot.update(&result(5.2, vec![], VIEW));
+        assert_eq!(ev.dropped, vec![2]);
+
+        // Never scanned: a track outside every processed region is kept however long.
+        let mut ot = ObstacleTracker::new(p).unwrap();
+        for t in [0.0, 0.2] {
+            ot.update(&result(t, vec![disc(b, 20.0)], VIEW));
+        }
+        for k in 1..150 {
+            let t = 0.2 + k as f64 / 30.0;
+            let ev = ot.update(&result(t, vec![], [40.0, 40.0, 160.0, 160.0]));
+            assert!(ev.dropped.is_empty(), "dropped at {t}");
+        }
+        assert_eq!(ot.tracks().len(), 1);
+        // A window covering it counts: it is dropped now (unseen for > 1 s).
+        let ev = ot.update(&result(6.0, vec![], [700.0, 500.0, 900.0, 700.0]));
+        assert_eq!(ev.dropped, vec![1]);
+    }
+
+    #[test]
+    fn clipped_blobs_make_no_track_but_refresh_one() {
+        let p = ObstacleTrackParams::default();
+        let mut ot = ObstacleTracker::new(p).unwrap();
+        let mut cut = disc([150.0, 100.0], 8.0);
+        cut.clipped = true;
+        let ev = ot.update(&result(0.0, vec![cut.clone()], [100.0, 0.0, 200.0, 200.0]));
+        assert!(ev.new.is_empty() && ot.tracks().is_empty());
+        // At the sensor's edge it is a (partial) track.
+        let mut edge = disc([5.0, 100.0], 20.0);
+        edge.at_sensor_edge = true;
+        let ev = ot.update(&result(0.1, vec![edge], VIEW));
+        assert_eq!(ev.new, vec![1]);
+        assert!(ot.tracks()[0].partial);
+        // A clipped view of a known obstacle refreshes its last sighting, not its shape.
+        let mut seen_cut = disc([10.0, 100.0], 6.0);
+        seen_cut.clipped = true;
+        let ev = ot.update(&result(0.2, vec![seen_cut], [8.0, 0.0, 300.0, 300.0]));
+        assert_eq!(ev.updated, vec![1]);
+        let t = &ot.tracks()[0];
+        assert_eq!(t.last_seen_s, 0.2);
+        assert_eq!(t.radius_um, 20.0);
+        assert!(t.confirmed);
+    }
+
+    #[test]
+    fn velocity_is_the_least_squares_slope_and_static_is_not_moving() {
+        let p = ObstacleTrackParams::default();
+        let mut ot = ObstacleTracker::new(p).unwrap();
+        let v = [12.0, -5.0];
+        // Moving disc with ±0.3 µm alternating centroid error; static disc exact.
+        for k in 0..10 {
+            let t = 0.2 * k as f64;
+            let e = if k % 2 == 0 { 0.3 } else { -0.3 };
+            let c = [400.0 + v[0] * t + e, 400.0 + v[1] * t];
+            ot.update(&result(
+                t,
+                vec![disc(c, 20.0), disc([100.0, 700.0], 30.0)],
+                VIEW,
+            ));
+        }
+        let m = &ot.tracks()[0];
+        // Brute-force least squares slope of the same points.
+        let pts: Vec<(f64, f64)> = (0..10)
+            .map(|k| {
+                let t = 0.2 * k as f64;
+                (t, 400.0 + v[0] * t + if k % 2 == 0 { 0.3 } else { -0.3 })
+            })
+            .collect();
+        let tm = pts.iter().map(|p| p.0).sum::<f64>() / 10.0;
+        let xm = pts.iter().map(|p| p.1).sum::<f64>() / 10.0;
+        let num: f64 = pts.iter().map(|p| (p.0 - tm) * (p.1 - xm)).sum();
+        let den: f64 = pts.iter().map(|p| (p.0 - tm).powi(2)).sum();
+        assert!((m.velocity_um_s[0] - num / den).abs() < 1e-9);
+        assert!((m.velocity_um_s[1] - v[1]).abs() < 1e-9);
+        assert!(m.moving && m.velocity_sigma_um_s.is_finite() && m.velocity_sigma_um_s < 0.5);
+        // Constant-velocity prediction.
+        let c = m.predicted_center_um(2.8);
+        assert!((c[1] - (400.0 + v[1] * 2.8)).abs() < 1e-9);
+        let s = &ot.tracks()[1];
+        assert_eq!(s.velocity_um_s, [0.0, 0.0]);
+        assert!(!s.moving);
+        // σ floor: exact static centres give σ = position_sigma / sqrt(Σ(t − t̄)²).
+        let want = p.position_sigma_um / den.sqrt();
+        assert!((s.velocity_sigma_um_s - want).abs() < 1e-12);
+        assert_eq!(s.predicted_shape(99.0), s.shape);
+    }
+}
