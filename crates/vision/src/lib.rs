@@ -41,6 +41,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod binned;
 pub mod blob;
 pub mod classify;
 pub mod components;
@@ -48,6 +49,7 @@ pub mod error;
 pub mod hull;
 pub mod locate;
 pub mod moments;
+pub mod obstacle_tracks;
 pub mod params;
 pub mod region;
 pub mod source;
@@ -60,7 +62,10 @@ pub use classify::{Obstacle, robot_score};
 pub use error::VisionError;
 pub use locate::{Detections, Locate, RobotBlob, detect, locate};
 pub use moments::Moments;
-pub use params::{ThresholdMode, VisionParams};
+pub use obstacle_tracks::{
+    ObstacleTrack, ObstacleTrackParams, ObstacleTracker, SeenObstacle, TrackEvents,
+};
+pub use params::{CapturePolicy, ThresholdMode, VisionParams};
 pub use region::{PixelRect, View};
 pub use source::{FrameSource, ImageFiles, PlantFrames, decode_image, load_image};
 pub use threshold::Levels;
