@@ -154,6 +154,11 @@ pub struct StepInfo {
 pub trait PathFollower: Send {
     /// The controller's name (its scenario `kind`).
     fn name(&self) -> &str;
+    /// Sets the speed v the follower asks for from now on, µm/s (a trajectory's speed
+    /// profile); clamped to (0, the robot's top speed]; a non-finite value is ignored.
+    fn set_speed_um_s(&mut self, speed_um_s: f64);
+    /// The speed v the follower asks for, µm/s.
+    fn speed_um_s(&self) -> f64;
     /// Back to the initial state (observer, integrators, filters, histories).
     fn reset(&mut self);
     /// One frame: the measurement `obs`, `dt_s` seconds after the previous step; advances
@@ -403,6 +408,16 @@ impl<G: GuidanceLaw> Follower<G> {
 impl<G: GuidanceLaw> PathFollower for Follower<G> {
     fn name(&self) -> &str {
         &self.s.name
+    }
+
+    fn set_speed_um_s(&mut self, speed_um_s: f64) {
+        if speed_um_s.is_finite() && speed_um_s > 0.0 {
+            self.s.speed_um_s = speed_um_s.min(self.s.speed_map.top_speed_um_s());
+        }
+    }
+
+    fn speed_um_s(&self) -> f64 {
+        self.s.speed_um_s
     }
 
     fn reset(&mut self) {

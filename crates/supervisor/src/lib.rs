@@ -11,6 +11,8 @@ pub mod follow;
 pub mod geometry;
 pub mod log;
 pub mod metrics;
+pub mod navigate;
+pub mod randomize;
 pub mod run;
 pub mod twin_rig;
 

@@ -4,30 +4,9 @@
 use helinav_core::Vec2;
 use std::io::Write;
 
-/// The supervisor's mode in a frame (SPEC.md §3.9).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LoopMode {
-    /// Following the reference.
-    Track,
-    /// No valid pose this frame: holding the last command.
-    Coast,
-    /// The watchdog has zeroed the currents.
-    Watchdog,
-    /// The end of the path is reached; currents zeroed.
-    Arrived,
-}
-
-impl LoopMode {
-    /// Lower-case name, as written in the log.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            LoopMode::Track => "track",
-            LoopMode::Coast => "coast",
-            LoopMode::Watchdog => "watchdog",
-            LoopMode::Arrived => "arrived",
-        }
-    }
-}
+/// The supervisor's mode in a frame: the navigation state machine's modes (follow mode uses
+/// track, coast, watchdog and arrived).
+pub use crate::navigate::mode::NavMode as LoopMode;
 
 /// One control frame of the log.
 #[derive(Debug, Clone, PartialEq)]

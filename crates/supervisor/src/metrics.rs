@@ -124,6 +124,58 @@ pub struct Metrics {
     pub frame_compute_p99_ms: f64,
     /// Why the run failed (`null` when it succeeded).
     pub failure: Option<String>,
+    /// Navigation metrics (navigate mode only; absent otherwise).
+    #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<NavMetrics>,
+}
+
+/// Median and maximum.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct P50Max {
+    /// Median.
+    pub p50: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+/// Median and 99th percentile (nearest rank).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct P50P99 {
+    /// Median.
+    pub p50: f64,
+    /// 99th percentile.
+    pub p99: f64,
+}
+
+/// What a navigation run measures besides the path-following metrics (docs/design.md §5).
+/// Every field is measured; one that could not be (no replan, no obstacle appeared) is absent.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NavMetrics {
+    /// Smallest time to collision seen on the plan ahead, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_time_to_collision_s: Option<f64>,
+    /// Obstacle appears → in the world model, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub detection_latency_s: Option<P50Max>,
+    /// Wall time of the global replans (beside the loop), ms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replan_ms: Option<P50P99>,
+    /// Replans not finished by their adoption frame.
+    pub replan_overruns: u64,
+    /// Compute time of each stage of the frame, ms.
+    pub stage_compute_ms: std::collections::BTreeMap<String, P50P99>,
+    /// 99th percentile of the whole frame's compute over every frame (survey and plan
+    /// included), ms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub all_frames_compute_p99_ms: Option<f64>,
+    /// IAPF local paths planned.
+    pub local_paths: u64,
+    /// The supervisor's final mode.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_mode: Option<String>,
+    /// Why it ended there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
 }
 
 impl Metrics {
@@ -132,6 +184,13 @@ impl Metrics {
         Metrics {
             frame_compute_p50_ms: 0.0,
             frame_compute_p99_ms: 0.0,
+            navigation: self.navigation.as_ref().map(|n| NavMetrics {
+                replan_ms: None,
+                replan_overruns: 0,
+                stage_compute_ms: Default::default(),
+                all_frames_compute_p99_ms: None,
+                ..n.clone()
+            }),
             ..self.clone()
         }
     }
@@ -265,6 +324,7 @@ impl MetricsAccumulator {
             frame_compute_p50_ms: p50,
             frame_compute_p99_ms: p99,
             failure,
+            navigation: None,
         }
     }
 }

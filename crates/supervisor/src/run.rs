@@ -24,6 +24,11 @@ pub struct RunOptions {
     pub duration_s: Option<f64>,
     /// Disturbance scale instead of `disturbance.scale`.
     pub disturbance_scale: Option<f64>,
+    /// Emergency local planner instead of `replanner.kind` (navigate mode).
+    pub local_planner: Option<helinav_planning::iapf::LocalPlannerKind>,
+    /// Apply the scenario's `[randomize]` draws for the run's seed (what `helinav
+    /// montecarlo` runs; `simulate --randomize --seed N` reproduces its run N).
+    pub randomize: bool,
     /// Keep the per-frame log.
     pub keep_log: bool,
 }
@@ -48,6 +53,8 @@ pub struct RunResult {
     pub reference: Vec<[f64; 2]>,
     /// The scenario as run (overrides applied).
     pub scenario: Scenario,
+    /// Navigate mode: plans, local paths, obstacle tracks, mode changes.
+    pub nav: Option<crate::navigate::NavRecord>,
 }
 
 /// The scenario with the options applied (and re-validated).
@@ -68,6 +75,12 @@ pub fn apply_options(sc: &Scenario, opts: &RunOptions) -> Result<Scenario, RunEr
     if let Some(x) = opts.disturbance_scale {
         s.disturbance.scale = x;
     }
+    if let Some(k) = opts.local_planner {
+        s.replanner.kind = k;
+    }
+    if opts.randomize {
+        s = crate::randomize::randomized(&s, s.seed).map_err(|e| RunError::BadInput(e.to_string()))?;
+    }
     s.validate()
         .map_err(|e| RunError::BadInput(e.to_string()))?;
     Ok(s)
@@ -77,11 +90,22 @@ pub fn apply_options(sc: &Scenario, opts: &RunOptions) -> Result<Scenario, RunEr
 pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let sc = apply_options(sc, opts)?;
     if sc.mode == Mode::Navigate {
-        return Err(RunError::BadInput(
-            "mode: `navigate` is not built yet (planning → trajectory → follow is a later \
-             capability); use mode = \"follow\" with task.reference"
-                .into(),
-        ));
+        let out = crate::navigate::twin_run::run_navigation_scenario(&sc, opts.keep_log)?;
+        let reference = out
+            .record
+            .plans
+            .first()
+            .map(|p| p.trajectory_um.clone())
+            .unwrap_or_default();
+        return Ok(RunResult {
+            outcome: FollowOutcome {
+                metrics: out.metrics,
+                log: out.log,
+            },
+            reference,
+            scenario: sc,
+            nav: Some(out.record),
+        });
     }
     let bad = |e: &dyn std::fmt::Display| RunError::BadInput(e.to_string());
     let cfg = twin_config(&sc, sc.seed).map_err(|e| bad(&e))?;
@@ -144,5 +168,6 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
         outcome,
         reference,
         scenario: sc,
+        nav: None,
     })
 }

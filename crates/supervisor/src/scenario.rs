@@ -149,6 +149,24 @@ impl EventSpec {
             _ => None,
         }
     }
+
+    /// Moves the obstacle by `d_um`, µm.
+    pub fn translate(&mut self, d_um: Vec2) {
+        let add = |p: &mut Vec2| {
+            p[0] += d_um[0];
+            p[1] += d_um[1];
+        };
+        if let Some(c) = self.circle.as_mut() {
+            add(&mut c.center);
+        }
+        if let Some(r) = self.rect.as_mut() {
+            add(&mut r.min);
+            add(&mut r.max);
+        }
+        if let Some(p) = self.polygon.as_mut() {
+            p.vertices.iter_mut().for_each(add);
+        }
+    }
 }
 
 /// `[world]`: the workspace and what is in it.
@@ -369,6 +387,15 @@ pub struct Scenario {
     /// Loop settings.
     #[serde(default)]
     pub supervisor: SupervisorSpec,
+    /// Navigation settings (navigate mode).
+    #[serde(default)]
+    pub navigation: crate::navigate::NavigationSpec,
+    /// The emergency local planner (IAPF or plain APF) and its gains (navigate mode).
+    #[serde(default)]
+    pub replanner: helinav_planning::iapf::IapfParams,
+    /// What `helinav montecarlo` draws per seed (obstacle positions, pop-up times, velocities).
+    #[serde(default)]
+    pub randomize: crate::randomize::RandomizeSpec,
     /// Folder of the scenario file (for resolving relative paths); not a key.
     #[serde(skip)]
     pub base_dir: PathBuf,
@@ -391,6 +418,9 @@ impl Default for Scenario {
             vision: VisionParams::default(),
             planner: PlannerSpec::default(),
             supervisor: SupervisorSpec::default(),
+            navigation: Default::default(),
+            replanner: Default::default(),
+            randomize: Default::default(),
             base_dir: PathBuf::from("."),
         }
     }
@@ -571,6 +601,11 @@ impl Scenario {
             self.supervisor.arrive_tolerance_um,
         )?;
         check_positive("supervisor.settle_band_um", self.supervisor.settle_band_um)?;
+        self.navigation.validate()?;
+        self.replanner
+            .validate()
+            .map_err(|e| ParamError::new("replanner", e.to_string()))?;
+        self.randomize.validate()?;
         self.validate_world()?;
         self.validate_task()
     }
@@ -689,8 +724,26 @@ impl Scenario {
                 }
             }
             Mode::Navigate => {
-                if self.task.goal.is_none() {
+                let Some(goal) = self.task.goal else {
                     return Err(ParamError::new("task.goal", "navigate mode needs a goal"));
+                };
+                let r = self.navigation.inflation_radius_um;
+                for (key, p) in [("task.start", self.task.start), ("task.goal", goal)] {
+                    for (i, s) in self.world.obstacles.iter().enumerate() {
+                        let d = s.signed_distance(p);
+                        if d < r {
+                            return Err(ParamError::new(
+                                key,
+                                format!(
+                                    "[{:.1}, {:.1}] lies {} world.obstacles[{i}] inflated by \
+                                     navigation.inflation_radius_um = {r} µm ({d:.1} µm from it)",
+                                    p[0],
+                                    p[1],
+                                    if d < 0.0 { "inside" } else { "within" }
+                                ),
+                            ));
+                        }
+                    }
                 }
             }
         }

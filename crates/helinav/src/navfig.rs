@@ -1,0 +1,332 @@
+//! Navigation figures (the paper's Figs. 12 and 13): the map as the camera showed it, its
+//! inflation, the corridors and the global trajectory of every plan, the IAPF local paths,
+//! the robot's true track and the obstacles (true, and as the vision tracked them); and a
+//! timeline of the errors and the supervisor's modes.
+
+use crate::error::CliError;
+use helinav_core::Shape;
+use helinav_planning::OccupancyGrid;
+use helinav_supervisor::RunResult;
+use helinav_supervisor::navigate::NavMode;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+fn perr(e: impl std::fmt::Display) -> String {
+    format!("plot: {e}")
+}
+
+fn outline(s: &Shape) -> Vec<(f64, f64)> {
+    match s {
+        Shape::Circle { center, radius } => (0..=64)
+            .map(|i| {
+                let a = i as f64 / 64.0 * std::f64::consts::TAU;
+                (center[0] + radius * a.cos(), center[1] + radius * a.sin())
+            })
+            .collect(),
+        Shape::Rect { min, max } => vec![
+            (min[0], min[1]),
+            (max[0], min[1]),
+            (max[0], max[1]),
+            (min[0], max[1]),
+            (min[0], min[1]),
+        ],
+        Shape::Polygon { vertices } => vertices
+            .iter()
+            .chain(vertices.first())
+            .map(|v| (v[0], v[1]))
+            .collect(),
+    }
+}
+
+/// The colour of a mode in the timeline.
+pub fn mode_colour(m: NavMode) -> RGBColor {
+    match m {
+        NavMode::Survey | NavMode::Plan => RGBColor(160, 160, 160),
+        NavMode::Track => RGBColor(40, 120, 220),
+        NavMode::Emergency => RGBColor(230, 60, 30),
+        NavMode::Rejoin => RGBColor(240, 170, 0),
+        NavMode::Replan => RGBColor(150, 60, 200),
+        NavMode::Coast => RGBColor(120, 200, 220),
+        NavMode::Watchdog => RGBColor(0, 0, 0),
+        NavMode::Arrived => RGBColor(0, 160, 70),
+        NavMode::SafeStop | NavMode::Failed => RGBColor(120, 0, 0),
+    }
+}
+
+fn cells<'a>(g: &'a OccupancyGrid) -> impl Iterator<Item = [f64; 4]> + 'a {
+    g.blocked_cells().map(|(c, r)| g.cell_bounds_world(c, r))
+}
+
+fn draw_map<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    r: &RunResult,
+    size: (u32, u32),
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(perr)?;
+    let sc = &r.scenario;
+    let nav = r.nav.as_ref().ok_or("not a navigation run")?;
+    let [w, h] = sc.workspace_um();
+    let m = &r.outcome.metrics;
+    let title = format!(
+        "{}: {} — {}, mean |E_d| {:.2} µm, {} emergencies, {} replans",
+        sc.name,
+        m.controller,
+        if m.reached_goal {
+            "goal reached".to_string()
+        } else {
+            m.failure.clone().unwrap_or_default()
+        },
+        m.mean_error_um,
+        m.emergencies,
+        m.replans
+    );
+    let _ = size;
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 17))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0.0..w, 0.0..h)
+        .map_err(perr)?;
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE.mix(0.0))
+        .x_desc("x (µm)")
+        .y_desc("y (µm)")
+        .label_style(("sans-serif", 14))
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .draw()
+        .map_err(perr)?;
+    // The world model at the end: inflation, then the cells the camera showed.
+    if let Some((blocked, inflated)) = &nav.map {
+        chart
+            .draw_series(cells(inflated).map(|b| {
+                Rectangle::new([(b[0], b[1]), (b[2], b[3])], RGBColor(255, 214, 170).filled())
+            }))
+            .map_err(perr)?
+            .label("inflation (world model)")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], RGBColor(255, 214, 170).filled()));
+        chart
+            .draw_series(cells(blocked).map(|b| {
+                Rectangle::new([(b[0], b[1]), (b[2], b[3])], RGBColor(150, 150, 150).filled())
+            }))
+            .map_err(perr)?
+            .label("obstacles in the map (from the camera)")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], RGBColor(150, 150, 150).filled()));
+    }
+    // The true obstacles (outlines): static, and each event at its appearance.
+    let dark = RGBColor(40, 40, 40);
+    for s in &sc.world.obstacles {
+        chart
+            .draw_series(std::iter::once(PathElement::new(outline(s), dark.stroke_width(1))))
+            .map_err(perr)?;
+    }
+    for ev in &sc.world.events {
+        if let Some(s) = ev.shape() {
+            let col = RGBColor(200, 0, 120);
+            chart
+                .draw_series(std::iter::once(PathElement::new(outline(&s), col.stroke_width(2))))
+                .map_err(perr)?;
+            let v = ev.velocity_um_s;
+            if v[0] != 0.0 || v[1] != 0.0 {
+                let b = s.bbox();
+                let c = [0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])];
+                let t = m.time_s - ev.at_s;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(c[0], c[1]), (c[0] + v[0] * t, c[1] + v[1] * t)],
+                        col.stroke_width(1),
+                    )))
+                    .map_err(perr)?;
+            }
+        }
+    }
+    // Corridors of the first plan, every plan's trajectory.
+    if let Some(p) = nav.plans.first() {
+        chart
+            .draw_series(p.boxes_um.iter().map(|b| {
+                Rectangle::new([(b[0], b[1]), (b[2], b[3])], RGBColor(90, 150, 230).mix(0.5))
+            }))
+            .map_err(perr)?
+            .label("corridors (first plan)")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], RGBColor(90, 150, 230)));
+    }
+    for (k, p) in nav.plans.iter().enumerate() {
+        let col = if k == 0 {
+            RGBColor(20, 80, 200)
+        } else {
+            RGBColor(150, 60, 200)
+        };
+        let s = chart
+            .draw_series(std::iter::once(PathElement::new(
+                p.trajectory_um.iter().map(|q| (q[0], q[1])).collect::<Vec<_>>(),
+                col.stroke_width(2),
+            )))
+            .map_err(perr)?;
+        if k <= 1 {
+            s.label(if k == 0 {
+                "global trajectory (min-jerk QP)"
+            } else {
+                "replanned trajectory"
+            })
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], col.stroke_width(2)));
+        }
+    }
+    for (k, (_, pts, _)) in nav.local_paths.iter().enumerate() {
+        let col = RGBColor(0, 160, 70);
+        let s = chart
+            .draw_series(std::iter::once(PathElement::new(
+                pts.iter().map(|q| (q[0], q[1])).collect::<Vec<_>>(),
+                col.stroke_width(2),
+            )))
+            .map_err(perr)?;
+        if k == 0 {
+            s.label("IAPF local path")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], col.stroke_width(2)));
+        }
+    }
+    // Tracked obstacles as the vision confirmed them.
+    let blue = RGBColor(0, 90, 200);
+    for te in &nav.track_events {
+        if let Some(s) = &te.shape {
+            chart
+                .draw_series(std::iter::once(PathElement::new(outline(s), blue.mix(0.8).stroke_width(1))))
+                .map_err(perr)?;
+        }
+    }
+    let red = RGBColor(220, 20, 40);
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            nav.true_track.iter().map(|(_, q)| (q[0], q[1])).collect::<Vec<_>>(),
+            red.stroke_width(2),
+        )))
+        .map_err(perr)?
+        .label("robot (true track)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], red.stroke_width(2)));
+    let st = sc.task.start;
+    chart
+        .draw_series(std::iter::once(Circle::new((st[0], st[1]), 6, RGBColor(0, 150, 0).filled())))
+        .map_err(perr)?
+        .label("start")
+        .legend(|(x, y)| Circle::new((x + 6, y), 5, RGBColor(0, 150, 0).filled()));
+    if let Some(g) = sc.task.goal {
+        chart
+            .draw_series(std::iter::once(Cross::new((g[0], g[1]), 8, BLACK.stroke_width(3))))
+            .map_err(perr)?
+            .label("goal")
+            .legend(|(x, y)| Cross::new((x + 6, y), 5, BLACK.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .label_font(("sans-serif", 12))
+        .draw()
+        .map_err(perr)?;
+    Ok(())
+}
+
+fn draw_timeline<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &RunResult) -> Result<(), String> {
+    root.fill(&WHITE).map_err(perr)?;
+    let log = &r.outcome.log;
+    let t_end = log.last().map(|x| x.t_s).unwrap_or(1.0).max(1.0);
+    let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 * 70 / 100);
+    let e: Vec<(f64, f64)> = log
+        .iter()
+        .filter(|x| !x.mode.coils_off() && x.e_d_um.is_finite())
+        .map(|x| (x.t_s, x.e_d_um))
+        .collect();
+    let hi = e.iter().map(|p| p.1.abs()).fold(1.0, f64::max) * 1.1;
+    let mut chart = ChartBuilder::on(&top)
+        .caption(
+            format!("{}: cross-track error E_d (true) to the path being followed", r.scenario.name),
+            ("sans-serif", 16),
+        )
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..t_end, -hi..hi)
+        .map_err(perr)?;
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE.mix(0.0))
+        .y_desc("E_d (µm)")
+        .label_style(("sans-serif", 13))
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.1}"))
+        .draw()
+        .map_err(perr)?;
+    chart
+        .draw_series(LineSeries::new(e, RGBColor(220, 20, 40).stroke_width(1)))
+        .map_err(perr)?;
+    let mut lane = ChartBuilder::on(&bottom)
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..t_end, 0.0..1.0)
+        .map_err(perr)?;
+    lane.configure_mesh()
+        .disable_y_mesh()
+        .disable_y_axis()
+        .light_line_style(WHITE.mix(0.0))
+        .x_desc("t (s)")
+        .label_style(("sans-serif", 13))
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .draw()
+        .map_err(perr)?;
+    let mut seen = Vec::new();
+    for w in log.windows(2) {
+        let m = w[0].mode;
+        lane.draw_series(std::iter::once(Rectangle::new(
+            [(w[0].t_s, 0.15), (w[1].t_s, 0.85)],
+            mode_colour(m).filled(),
+        )))
+        .map_err(perr)?;
+        if !seen.contains(&m) {
+            seen.push(m);
+        }
+    }
+    for (k, m) in seen.iter().enumerate() {
+        let x = t_end * (0.01 + 0.12 * k as f64);
+        lane.draw_series(std::iter::once(Text::new(
+            m.as_str().to_string(),
+            (x, 0.97),
+            ("sans-serif", 13).into_font().color(&mode_colour(*m)),
+        )))
+        .map_err(perr)?;
+    }
+    Ok(())
+}
+
+fn save(dir: &Path, stem: &str, size: (u32, u32), f: &dyn Fn(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>, g: &dyn Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>) -> Result<(), CliError> {
+    let svg = dir.join(format!("{stem}.svg"));
+    {
+        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        f(&root).map_err(CliError::failed)?;
+        root.present().map_err(|e| CliError::failed(perr(e)))?;
+    }
+    let mut buf = vec![0u8; (size.0 * size.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+        g(&root).map_err(CliError::failed)?;
+        root.present().map_err(|e| CliError::failed(perr(e)))?;
+    }
+    let img = image::RgbImage::from_raw(size.0, size.1, buf)
+        .ok_or_else(|| CliError::failed("plot buffer has the wrong size"))?;
+    let png = dir.join(format!("{stem}.png"));
+    img.save(&png)
+        .map_err(|e| CliError::failed(format!("{}: cannot write: {e}", png.display())))
+}
+
+/// Writes `navigation.png|svg` and `timeline.png|svg` into `dir`.
+pub fn plot_navigation(dir: &Path, r: &RunResult) -> Result<(), CliError> {
+    crate::plot::init_fonts();
+    let [w, h] = r.scenario.workspace_um();
+    let size = (1200u32, (1200.0 * h / w) as u32 + 60);
+    save(dir, "navigation", size, &|a| draw_map(a, r, size), &|a| draw_map(a, r, size))?;
+    let tsize = (1200u32, 520u32);
+    save(dir, "timeline", tsize, &|a| draw_timeline(a, r), &|a| draw_timeline(a, r))
+}

@@ -1,0 +1,24 @@
+//! Navigation (docs/design.md §3.9, §3.10): the supervisor that plans a verified global
+//! trajectory from the map the camera has shown, tracks it, switches to the IAPF local planner
+//! when a new obstacle blocks the path near ahead, replans globally (beside the loop) when it
+//! blocks the path further ahead, rejoins, and ends at the goal or in a safe stop with a
+//! reason.
+//!
+//! - [`mode`]: the state machine, a pure function of what each frame established;
+//! - [`global_plan`]: a trajectory as the follower's reference (path and speed profile);
+//! - [`nav_loop`]: the loop itself, over the [`crate::follow::Rig`] boundary;
+//! - [`record`]: plans, local paths, tracks and timings for figures and metrics;
+//! - [`settings`]: the `[navigation]` section;
+//! - [`twin_run`]: a scenario run on the digital twin (and the truth-side metrics).
+
+pub mod global_plan;
+pub mod mode;
+pub mod nav_loop;
+pub mod record;
+pub mod settings;
+pub mod twin_run;
+
+pub use mode::{ModeMachine, NavMode};
+pub use nav_loop::{NavError, NavOutcome, NavSettings, run_navigation};
+pub use record::NavRecord;
+pub use settings::NavigationSpec;

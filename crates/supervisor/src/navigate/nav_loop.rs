@@ -1,0 +1,762 @@
+//! The navigation loop (docs/design.md §3.9, §3.10): per camera frame
+//!
+//! ```text
+//! plant frame ─► perceive (robot tracker, obstacle tracks) ─► update the map (local
+//!   inflation) ─► check the plan ahead (blockage, time to collision) ─► choose the mode
+//!   (state machine) ─► control (follower on the global trajectory or on the IAPF local path)
+//!   ─► actuate (field program, allocation) ─► capture request for the coming frames
+//! ```
+//!
+//! Everything here sees the rig only through [`Rig`] (frames, capture requests, coil
+//! programs). Ground truth reaches only the metrics, through the [`TruthProbe`] the caller
+//! passes, whose samples go to the metrics and the log's `true_*` columns, never back into a
+//! decision: the loop's state is built before the probe is read each frame.
+//!
+//! Global replans run on a worker thread on a snapshot of the world model and are adopted at a
+//! fixed number of frames after they were started (`navigation.replan_latency_frames`): the
+//! frame never waits for the planner unless it overran that budget (counted), and a run stays
+//! bit-for-bit repeatable whatever the machine's speed.
+
+use super::global_plan::GlobalPlan;
+use super::mode::{BlockAhead, LocalStatus, ModeInputs, ModeMachine, NavMode, ReplanStatus};
+use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKind};
+use super::settings::NavigationSpec;
+use crate::field::{FieldProgram, program_for};
+use crate::follow::{Rig, TruthProbe};
+use crate::geometry::{PathGeometry, chord_direction_rad, course_error_rad};
+use crate::log::LogRow;
+use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
+use helinav_actuation::layout::world_um_to_m;
+use helinav_actuation::system::CoilSystem;
+use helinav_control::{Command, Observation, PathFollower, PathProgress, ReferencePath};
+use helinav_core::{PlantError, Shape, Vec2};
+use helinav_planning::iapf::{self, IapfParams, LocalOutcome, MovingObstacle, Nearest};
+use helinav_planning::world_model::{MovingPrediction, WorldModel, check_blockage};
+use helinav_trajectory::{PlannedTrajectory, State, TrajectoryPlanner, TrajectorySettings};
+use helinav_vision::{ObstacleTracker, TrackStatus, Tracker};
+use std::sync::mpsc;
+use std::thread::JoinHandle;
+use std::time::Instant;
+
+/// The loop's settings.
+#[derive(Debug, Clone)]
+pub struct NavSettings {
+    /// Longest run, s.
+    pub duration_s: f64,
+    /// Camera period, s.
+    pub frame_period_s: f64,
+    /// Watchdog timeout, s.
+    pub watchdog_s: f64,
+    /// Field amplitude, mT.
+    pub field_mt: f64,
+    /// Coil current time constant pre-compensated by the field generator, s.
+    pub coil_tau_s: f64,
+    /// Propulsion-axis pitch α, rad.
+    pub pitch_rad: f64,
+    /// Where the dish centre is in the world, µm.
+    pub dish_centre_um: Vec2,
+    /// Workspace size, µm.
+    pub workspace_um: Vec2,
+    /// The goal, µm.
+    pub goal_um: Vec2,
+    /// Success: within this distance of the goal, µm.
+    pub arrive_tolerance_um: f64,
+    /// Cruise speed of the follower, µm/s.
+    pub cruise_um_s: f64,
+    /// `[navigation]`.
+    pub nav: NavigationSpec,
+    /// The trajectory planner's settings (inflation radius = `nav.inflation_radius_um`).
+    pub trajectory: TrajectorySettings,
+    /// The local planner's settings (`[replanner]`).
+    pub replanner: IapfParams,
+    /// The metrics' header.
+    pub info: RunInfo,
+    /// Keep the per-frame log.
+    pub keep_log: bool,
+}
+
+/// What a navigation run produced.
+#[derive(Debug, Clone)]
+pub struct NavOutcome {
+    /// The metrics.
+    pub metrics: Metrics,
+    /// Per-frame log (empty unless `keep_log`).
+    pub log: Vec<LogRow>,
+    /// Plans, local paths, obstacle tracks and mode changes.
+    pub record: NavRecord,
+}
+
+/// Why a run could not be carried out at all.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NavError {
+    /// The plant failed.
+    #[error("plant: {0}")]
+    Plant(#[from] PlantError),
+    /// Bad settings (names the key).
+    #[error("{0}")]
+    BadInput(String),
+}
+
+/// A replan running beside the loop.
+struct PendingReplan {
+    adopt_at_frame: u64,
+    rx: mpsc::Receiver<(Result<PlannedTrajectory, String>, f64)>,
+    handle: JoinHandle<()>,
+    started_at_s: f64,
+    initial: bool,
+}
+
+/// The emergency's local path.
+struct LocalPath {
+    progress: PathProgress,
+    geometry: PathGeometry,
+    target_um: Vec2,
+    /// Arc length of the local target on the global plan, µm.
+    target_s_um: f64,
+    outcome: LocalOutcome,
+    blocked_since_s: Option<f64>,
+}
+
+/// Runs the navigation loop on `rig` until the goal, a safe stop, a failure or the duration.
+#[allow(clippy::too_many_arguments)]
+pub fn run_navigation<R: Rig + ?Sized>(
+    rig: &mut R,
+    probe: &mut dyn TruthProbe<R>,
+    tracker: &mut Tracker,
+    obstacles: &mut ObstacleTracker,
+    controller: &mut dyn PathFollower,
+    coils: &CoilSystem,
+    s: &NavSettings,
+) -> Result<NavOutcome, NavError> {
+    let nav = &s.nav;
+    let mut world = WorldModel::new(s.workspace_um, nav.map_cell_um, nav.inflation_radius_um)
+        .map_err(|e| NavError::BadInput(format!("navigation: {e}")))?;
+    let mut machine = ModeMachine::new();
+    let mut acc = MetricsAccumulator::new();
+    let mut counts = EventCounts::default();
+    let mut record = NavRecord::default();
+    let mut stages = StageTimes::default();
+    let mut log = Vec::new();
+    let mut phase = 0.0_f64;
+    let mut last_pose_t: Option<f64> = None;
+    let mut last_t: Option<f64> = None;
+    let mut watchdog_on = false;
+    let mut scans = 0u32;
+    let mut est: Option<Vec2> = None;
+    let mut plan: Option<GlobalPlan> = None;
+    let mut global: Option<(PathProgress, PathGeometry, f64)> = None; // progress, metric path, arc offset
+    let mut local: Option<LocalPath> = None;
+    let mut pending: Option<PendingReplan> = None;
+    let mut moving: Vec<MovingPrediction> = Vec::new();
+    let mut in_map: std::collections::BTreeSet<u32> = Default::default();
+    let mut rejoin_frames = 0u32;
+    let mut metric_seg = 0usize;
+    let mut window_seg = [0usize; 2];
+    let mut metric_path_id = usize::MAX;
+    let mut min_ttc = f64::INFINITY;
+    let mut last_cmd = Command::stop(0.0);
+    rig.command_program(&FieldProgram::off(rig.time_s()))?;
+    let _ = probe.sample(rig);
+    let max_frames = (s.duration_s / s.frame_period_s).ceil() as u64 + 1;
+    for frame_no in 0..max_frames {
+        let frame = rig.next_frame()?;
+        let t0 = Instant::now();
+        let t = frame.t_s;
+        let now = rig.time_s();
+        let dt = last_t.map_or(s.frame_period_s, |a| (t - a).max(1e-6));
+        last_t = Some(t);
+        // 1. Perceive.
+        let tr = tracker.update(&frame);
+        let pose = tr
+            .robot
+            .filter(|_| matches!(tr.status, TrackStatus::Tracked | TrackStatus::Acquired));
+        match &tr.status {
+            TrackStatus::FrameLost => counts.lost_frames += 1,
+            TrackStatus::Outlier { .. } => counts.outliers += 1,
+            _ => {}
+        }
+        if pose.is_none() {
+            counts.no_pose_frames += 1;
+        }
+        let events = obstacles.update(&tr, tracker.calibration());
+        if tr.full_frame {
+            scans += 1;
+        }
+        let t_perceive = t0.elapsed();
+        // 2. Update the map: confirmed static tracks are cells of the map, moving ones are
+        // predictions, dropped ones leave.
+        for ev in &events.dropped {
+            if in_map.remove(ev) {
+                world.remove_obstacle(*ev);
+            }
+            record.track_events.push(TrackEvent {
+                t_s: now,
+                id: *ev,
+                kind: TrackEventKind::Dropped,
+                shape: None,
+                moving: false,
+            });
+        }
+        moving.clear();
+        for trk in obstacles.tracks().iter().filter(|k| k.confirmed) {
+            if trk.moving {
+                if in_map.remove(&trk.id) {
+                    world.remove_obstacle(trk.id);
+                }
+                moving.push(MovingPrediction {
+                    id: trk.id,
+                    shape: trk.shape.clone(),
+                    velocity_um_s: trk.velocity_um_s,
+                    t0_s: trk.last_seen_s,
+                });
+            } else if !in_map.contains(&trk.id) {
+                world.add_obstacle(trk.id, &trk.shape);
+                in_map.insert(trk.id);
+            } else if events.updated.contains(&trk.id) {
+                world.replace_obstacle(trk.id, &trk.shape);
+            }
+        }
+        for id in &events.confirmed {
+            if let Some(trk) = obstacles.tracks().iter().find(|k| k.id == *id) {
+                record.track_events.push(TrackEvent {
+                    t_s: now,
+                    id: *id,
+                    kind: TrackEventKind::Confirmed,
+                    shape: Some(trk.shape.clone()),
+                    moving: trk.moving,
+                });
+            }
+        }
+        let t_map = t0.elapsed();
+        // 3. Watchdog and pose.
+        if let Some(p) = pose {
+            last_pose_t = Some(t);
+            watchdog_on = false;
+            est = Some(p.position_um);
+        } else {
+            let since = last_pose_t.map_or(f64::INFINITY, |a| t - a);
+            if since > s.watchdog_s && !watchdog_on {
+                watchdog_on = true;
+                counts.watchdog_trips += 1;
+            }
+        }
+        let here = controller_position(controller, est);
+        // 4. Check the plan ahead.
+        let mut blockage = None;
+        if let (Some(p), Some((prog, _, off))) = (plan.as_ref(), global.as_ref()) {
+            let s_now = prog.last().map_or(0.0, |x| x.s_um) + off;
+            let rem = p.remaining_from(s_now, now);
+            let horizon_end = now + nav.prediction_horizon_s;
+            let preds: Vec<MovingPrediction> = moving.clone();
+            if let Some(b) = check_blockage(
+                &rem,
+                &world,
+                &preds,
+                nav.inflation_radius_um,
+                nav.moving_margin_um,
+                horizon_end,
+            ) {
+                min_ttc = min_ttc.min(b.time_to_collision_s);
+                blockage = Some((
+                    BlockAhead {
+                        time_to_collision_s: b.time_to_collision_s,
+                        within_horizon: b.time_to_collision_s <= nav.emergency_horizon_s,
+                    },
+                    b.sample_index,
+                    s_now,
+                ));
+            }
+        }
+        let t_check = t0.elapsed();
+        // 5. The replan beside the loop.
+        let mut replan_status = if pending.is_some() {
+            ReplanStatus::Pending
+        } else {
+            ReplanStatus::Idle
+        };
+        let mut arrived_plan = None;
+        if pending.as_ref().is_some_and(|p| frame_no >= p.adopt_at_frame) {
+            let p = pending.take().unwrap();
+            let waited = Instant::now();
+            let got = p.rx.recv();
+            let _ = p.handle.join();
+            if waited.elapsed().as_secs_f64() > 1e-3 {
+                record.replan_overruns += 1;
+            }
+            match got {
+                Ok((Ok(tj), ms)) => {
+                    record.replan_ms.push(ms);
+                    // Still valid from the robot's state now?
+                    let gp = GlobalPlan::new(tj, now);
+                    let rem = gp.remaining_from(0.0, now);
+                    let still = check_blockage(
+                        &rem,
+                        &world,
+                        &moving,
+                        nav.inflation_radius_um,
+                        nav.moving_margin_um,
+                        now + nav.prediction_horizon_s,
+                    );
+                    if still.is_some_and(|b| b.time_to_collision_s <= nav.emergency_horizon_s)
+                        && !p.initial
+                    {
+                        replan_status =
+                            ReplanStatus::Failed("the world changed while planning".into());
+                    } else {
+                        replan_status = ReplanStatus::Arrived;
+                        arrived_plan = Some((gp, p.started_at_s));
+                    }
+                }
+                Ok((Err(e), ms)) => {
+                    record.replan_ms.push(ms);
+                    replan_status = ReplanStatus::Failed(e);
+                }
+                Err(_) => replan_status = ReplanStatus::Failed("planner thread died".into()),
+            }
+        }
+        // 6. Local path status (emergency).
+        let local_status = match local.as_mut() {
+            Some(lp) => local_status(lp, here, now, &world, &moving, nav),
+            None => LocalStatus::Following,
+        };
+        let at_goal = match (machine.underlying(), plan.as_ref(), est) {
+            (m, Some(_), Some(p)) if !m.coils_off() => {
+                let d = (p[0] - s.goal_um[0]).hypot(p[1] - s.goal_um[1]);
+                d <= 0.5 * s.arrive_tolerance_um
+                    || (controller.info().at_end
+                        && m.follows_global()
+                        && d <= s.arrive_tolerance_um)
+            }
+            _ => false,
+        };
+        let e_est = controller.info().cross_track_um.abs();
+        if machine.underlying() == NavMode::Rejoin && e_est < nav.rejoin_band_um {
+            rejoin_frames += 1;
+        } else {
+            rejoin_frames = 0;
+        }
+        let inputs = ModeInputs {
+            pose: pose.is_some(),
+            watchdog: watchdog_on,
+            map_ready: scans >= nav.survey_scans && est.is_some(),
+            blockage: blockage.map(|b| b.0),
+            local: local_status,
+            replan: replan_status,
+            at_goal,
+            rejoined: rejoin_frames >= 10,
+            time_up: false,
+        };
+        let before = machine.mode();
+        let (mode, why, act) = machine.step(&inputs);
+        if let Some(w) = why {
+            record.mode_changes.push((now, mode, w));
+        }
+        // Actions.
+        if act.adopt_plan
+            && let Some((gp, started)) = arrived_plan.take()
+        {
+            let reference = gp.reference().map_err(|e| NavError::BadInput(e.to_string()))?;
+            let geometry = PathGeometry::new(reference_points(&reference))
+                .ok_or_else(|| NavError::BadInput("plan: degenerate path".into()))?;
+            record.plans.push(PlanRecord::new(&gp, started, now));
+            global = Some((PathProgress::new(reference), geometry, 0.0));
+            plan = Some(gp);
+            local = None;
+            if before != NavMode::Plan {
+                counts.replans += 1;
+            }
+        }
+        if act.start_replan && pending.is_none() {
+            let start = match (plan.as_ref(), global.as_ref()) {
+                (Some(p), Some((prog, _, off))) if mode != NavMode::Plan => {
+                    let mut st = p.state_at(prog.last().map_or(0.0, |x| x.s_um) + off);
+                    st.p = here;
+                    st
+                }
+                _ => State::rest(here),
+            };
+            pending = Some(spawn_replan(
+                &world,
+                start,
+                s.goal_um,
+                s.trajectory.clone(),
+                frame_no + nav.replan_latency_frames as u64,
+                now,
+                mode == NavMode::Plan,
+            ));
+        }
+        if act.enter_emergency {
+            counts.emergencies += 1;
+            let (p, gl) = (plan.as_ref().unwrap(), global.as_ref().unwrap());
+            let (_, idx, s_now) = blockage.unwrap();
+            local = Some(plan_local(
+                p, gl.2, s_now, idx, here, controller, now, &world, &moving, s,
+            )?);
+            if let Some(lp) = local.as_ref() {
+                record.local_paths.push((now, lp.geometry.points().to_vec(), lp.outcome.clone()));
+            }
+        }
+        if mode == NavMode::Rejoin && before != NavMode::Rejoin {
+            // Back onto the global plan from the local target on.
+            if let (Some(p), Some(lp)) = (plan.as_ref(), local.take()) {
+                let i = p.index_at(lp.target_s_um);
+                let pts: Vec<Vec2> = std::iter::once(here)
+                    .chain(p.samples[i..].iter().map(|x| x.1))
+                    .collect();
+                if let Ok(reference) = ReferencePath::polyline(&pts) {
+                    let geometry = PathGeometry::new(reference_points(&reference))
+                        .ok_or_else(|| NavError::BadInput("rejoin: degenerate path".into()))?;
+                    let off = p.arclen_um[i] - (pts[1][0] - here[0]).hypot(pts[1][1] - here[1]);
+                    global = Some((PathProgress::new(reference), geometry, off));
+                }
+            }
+        }
+        let t_mode = t0.elapsed();
+        // 7. Control.
+        let cmd = if mode.coils_off() {
+            Command::stop(last_cmd.heading_rad)
+        } else {
+            let progress: Option<&mut PathProgress> = match machine.underlying() {
+                NavMode::Emergency => local.as_mut().map(|l| &mut l.progress),
+                _ => global.as_mut().map(|g| &mut g.0),
+            };
+            match (progress, pose) {
+                (Some(prog), Some(p)) => {
+                    let v = if machine.underlying() == NavMode::Emergency {
+                        s.cruise_um_s
+                    } else {
+                        let (pl, off) = (plan.as_ref().unwrap(), global.as_ref().unwrap().2);
+                        pl.speed_at(prog.last().map_or(0.0, |x| x.s_um) + off, s.cruise_um_s)
+                    };
+                    controller.set_speed_um_s(v);
+                    let obs = Observation {
+                        t_s: tr.t_s,
+                        position_um: p.position_um,
+                        heading_rad: p.heading_resolved.then_some(p.heading_rad),
+                    };
+                    controller.step(prog, &obs, dt)
+                }
+                (Some(prog), None) => controller.coast(prog, dt),
+                (None, _) => Command::stop(last_cmd.heading_rad),
+            }
+        };
+        last_cmd = cmd;
+        let t_control = t0.elapsed();
+        // 8. Actuate, and ask for the coming frames.
+        let p_m = world_um_to_m(here, s.dish_centre_um, 0.0);
+        let (program, scale, saturated) = if mode.coils_off() || !(cmd.frequency_hz > 0.0) {
+            (FieldProgram::off(now), 1.0, false)
+        } else {
+            match program_for(
+                coils,
+                &p_m,
+                cmd.heading_rad,
+                s.pitch_rad,
+                s.field_mt,
+                cmd.frequency_hz,
+                now,
+                phase,
+                s.coil_tau_s,
+            ) {
+                Ok(c) => (c.program, c.scale, c.saturated),
+                Err(_) => (FieldProgram::off(now), 0.0, true),
+            }
+        };
+        phase = (phase + std::f64::consts::TAU * program.frequency_hz * s.frame_period_s)
+            .rem_euclid(std::f64::consts::TAU);
+        rig.command_program(&program)?;
+        rig.request_capture(tracker.capture_request(now + s.frame_period_s))?;
+        let t_end = t0.elapsed();
+        let compute_ms = t_end.as_secs_f64() * 1e3;
+        stages.push([
+            t_perceive.as_secs_f64() * 1e3,
+            (t_map - t_perceive).as_secs_f64() * 1e3,
+            (t_check - t_map).as_secs_f64() * 1e3,
+            (t_mode - t_check).as_secs_f64() * 1e3,
+            (t_control - t_mode).as_secs_f64() * 1e3,
+            (t_end - t_control).as_secs_f64() * 1e3,
+        ]);
+        // 9. Metrics from the truth, against the path being followed.
+        let truth = probe.sample(rig);
+        let followed: Option<(&PathGeometry, usize)> = match machine.underlying() {
+            NavMode::Emergency => local.as_ref().map(|l| (&l.geometry, 1)),
+            _ => global.as_ref().map(|g| (&g.1, 2 + record.plans.len())),
+        };
+        let (e_d, e_theta, ref_pt) = match followed {
+            Some((g, id)) => {
+                let id = id * 1000 + record.local_paths.len();
+                if id != metric_path_id {
+                    metric_path_id = id;
+                    metric_seg = 0;
+                    window_seg = [0, 0];
+                }
+                let proj = g.project(truth.position_um, metric_seg, 150.0);
+                metric_seg = proj.segment;
+                let gamma = match truth.course_window_um {
+                    Some([w0, w1]) => {
+                        let a = g.project(w0, window_seg[0], 150.0);
+                        let b = g.project(w1, window_seg[1], 150.0);
+                        window_seg = [a.segment, b.segment];
+                        chord_direction_rad(&a, &b).unwrap_or(proj.gamma_rad)
+                    }
+                    None => proj.gamma_rad,
+                };
+                (
+                    proj.e_d_um,
+                    course_error_rad(gamma, truth.course_um_s),
+                    proj.point,
+                )
+            }
+            None => (0.0, None, truth.position_um),
+        };
+        let control_frame = !mode.coils_off() && followed.is_some();
+        let course_speed = truth.course_um_s[0].hypot(truth.course_um_s[1]);
+        if control_frame || truth.collision {
+            acc.push(FrameSample {
+                t_s: truth.t_s,
+                e_d_um: e_d,
+                e_theta_rad: e_theta,
+                tracking: control_frame && pose.is_some(),
+                collision: truth.collision,
+                clearance_um: truth.clearance_um,
+                saturated,
+                course_speed_um_s: course_speed,
+                compute_ms,
+            });
+        }
+        record.compute_ms.push(compute_ms);
+        record.true_track.push((truth.t_s, truth.position_um));
+        if s.keep_log {
+            log.push(LogRow {
+                t_s: truth.t_s,
+                true_um: truth.position_um,
+                true_heading_rad: truth.heading_rad,
+                true_course_rad: if course_speed > 1e-9 {
+                    truth.course_um_s[1].atan2(truth.course_um_s[0])
+                } else {
+                    f64::NAN
+                },
+                est_um: pose.map(|p| p.position_um),
+                est_heading_rad: pose.map(|p| p.heading_rad),
+                ref_um: ref_pt,
+                e_d_um: e_d,
+                e_theta_rad: e_theta.unwrap_or(f64::NAN),
+                mode,
+                cmd_heading_rad: cmd.heading_rad,
+                cmd_speed_um_s: cmd.speed_um_s,
+                cmd_frequency_hz: cmd.frequency_hz,
+                field_scale: scale,
+                currents_a: program.currents_at(now).to_vec(),
+                compute_ms,
+            });
+        }
+        if mode.is_terminal() {
+            break;
+        }
+    }
+    if !machine.mode().is_terminal() {
+        let _ = machine.step(&ModeInputs {
+            time_up: true,
+            ..Default::default()
+        });
+        record
+            .mode_changes
+            .push((rig.time_s(), machine.mode(), machine.reason().unwrap_or("").into()));
+    }
+    if let Some(p) = pending.take() {
+        let _ = p.handle.join();
+    }
+    // Coils off at the end, whatever the reason.
+    rig.command_program(&FieldProgram::off(rig.time_s()))?;
+    let truth = probe.sample(rig);
+    let dist_goal = (truth.position_um[0] - s.goal_um[0]).hypot(truth.position_um[1] - s.goal_um[1]);
+    let collisions = acc.samples().iter().filter(|x| x.collision).count();
+    let arrived = machine.mode() == NavMode::Arrived;
+    let reached = arrived && dist_goal <= s.arrive_tolerance_um;
+    let failure = if collisions > 0 {
+        Some(format!("collision in {collisions} frames"))
+    } else if !arrived {
+        Some(format!(
+            "{}: {} ({:.1} µm from the goal)",
+            machine.mode().as_str(),
+            machine.reason().unwrap_or("stopped"),
+            dist_goal
+        ))
+    } else if !reached {
+        Some(format!(
+            "stopped {dist_goal:.1} µm from the goal (tolerance {:.1} µm)",
+            s.arrive_tolerance_um
+        ))
+    } else {
+        None
+    };
+    record.map = Some((world.blocked().clone(), world.inflated().clone()));
+    record.final_mode = Some(machine.mode());
+    record.reason = machine.reason().map(String::from);
+    record.stages = stages;
+    record.min_time_to_collision_s = min_ttc.is_finite().then_some(min_ttc);
+    let mut metrics = acc.finish(&s.info, &counts, reached && collisions == 0, failure);
+    metrics.navigation = Some(record.nav_metrics());
+    Ok(NavOutcome {
+        metrics,
+        log,
+        record,
+    })
+}
+
+fn reference_points(r: &ReferencePath) -> Vec<Vec2> {
+    r.points().to_vec()
+}
+
+/// The position the loop acts on: the controller's own estimate (observer or measurement),
+/// else the last measurement.
+fn controller_position(c: &dyn PathFollower, last: Option<Vec2>) -> Vec2 {
+    let p = c.info().position_um;
+    if p[0].is_finite() && p[1].is_finite() && (p[0] != 0.0 || p[1] != 0.0) {
+        p
+    } else {
+        last.unwrap_or([0.0, 0.0])
+    }
+}
+
+/// Starts a global replan on a snapshot of the world model (JPS + corridors + QP from the
+/// moving state `start`).
+fn spawn_replan(
+    world: &WorldModel,
+    start: State,
+    goal_um: Vec2,
+    settings: TrajectorySettings,
+    adopt_at_frame: u64,
+    now_s: f64,
+    initial: bool,
+) -> PendingReplan {
+    let snapshot = world.clone();
+    let (tx, rx) = mpsc::channel();
+    let handle = std::thread::spawn(move || {
+        let t = Instant::now();
+        let shapes: Vec<Shape> = snapshot.shapes();
+        let r = TrajectoryPlanner::new(snapshot.blocked(), &shapes, settings)
+            .and_then(|p| p.plan_on(snapshot.inflated(), start, goal_um))
+            .map_err(|e| e.to_string());
+        let _ = tx.send((r, t.elapsed().as_secs_f64() * 1e3));
+    });
+    PendingReplan {
+        adopt_at_frame,
+        rx,
+        handle,
+        started_at_s: now_s,
+        initial,
+    }
+}
+
+/// The local path around the blockage: IAPF (or plain APF) from the robot to the first free
+/// point of the global path beyond the blocked stretch.
+#[allow(clippy::too_many_arguments)]
+fn plan_local(
+    plan: &GlobalPlan,
+    arc_offset_um: f64,
+    s_now_um: f64,
+    blocked_index: usize,
+    here: Vec2,
+    controller: &dyn PathFollower,
+    now_s: f64,
+    world: &WorldModel,
+    moving: &[MovingPrediction],
+    s: &NavSettings,
+) -> Result<LocalPath, NavError> {
+    let _ = arc_offset_um;
+    let nav = &s.nav;
+    let start_i = plan.index_at(s_now_um);
+    let bi = (start_i + blocked_index).min(plan.samples.len() - 1);
+    let free = |p: Vec2| world.is_free_inflated(p) && moving_clear(p, moving, now_s, nav);
+    // Skip the blocked stretch, then the margin.
+    let mut j = bi;
+    while j + 1 < plan.samples.len() && !free(plan.samples[j].1) {
+        j += 1;
+    }
+    let target_s = (plan.arclen_um[j] + nav.local_target_beyond_um).min(plan.length_um());
+    let (target_s, target) = plan
+        .point_beyond(target_s, 0.0, free)
+        .unwrap_or((plan.length_um(), plan.goal_um()));
+    let v = controller.info().disturbance_um_s;
+    let _ = v;
+    let query = |p: Vec2| -> Option<Nearest> {
+        world
+            .nearest_obstacle(p)
+            .map(|(d, away)| Nearest {
+                distance_um: d,
+                away,
+            })
+    };
+    let movers: Vec<MovingObstacle> = moving.iter().map(|m| moving_obstacle(m, now_s)).collect();
+    let lp = iapf::rollout(&s.replanner, here, [0.0, 0.0], now_s, target, &query, &movers);
+    let mut pts: Vec<Vec2> = lp.path.iter().map(|x| x.0).collect();
+    if pts.len() < 2 || (pts[0][0] - pts[pts.len() - 1][0]).hypot(pts[0][1] - pts[pts.len() - 1][1]) < 1e-6 {
+        pts = vec![here, [here[0] + 1e-3, here[1]]];
+    }
+    let reference = ReferencePath::polyline(&pts).map_err(|e| NavError::BadInput(e.to_string()))?;
+    let geometry = PathGeometry::new(reference.points().to_vec())
+        .ok_or_else(|| NavError::BadInput("local path: degenerate".into()))?;
+    Ok(LocalPath {
+        progress: PathProgress::new(reference),
+        geometry,
+        target_um: target,
+        target_s_um: target_s,
+        outcome: lp.outcome,
+        blocked_since_s: None,
+    })
+}
+
+fn moving_obstacle(m: &MovingPrediction, now_s: f64) -> MovingObstacle {
+    let (c, r) = circle_of(&m.shape);
+    let dt = now_s - m.t0_s;
+    MovingObstacle {
+        center_um: [c[0] + m.velocity_um_s[0] * dt, c[1] + m.velocity_um_s[1] * dt],
+        radius_um: r,
+        velocity_um_s: m.velocity_um_s,
+    }
+}
+
+/// The circle that encloses a shape (centre, radius), µm.
+fn circle_of(shape: &Shape) -> (Vec2, f64) {
+    let b = shape.bbox();
+    let c = [0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])];
+    (c, 0.5 * (b[2] - b[0]).hypot(b[3] - b[1]))
+}
+
+fn moving_clear(p: Vec2, moving: &[MovingPrediction], now_s: f64, nav: &NavigationSpec) -> bool {
+    moving.iter().all(|m| {
+        let o = moving_obstacle(m, now_s);
+        let d = (p[0] - o.center_um[0]).hypot(p[1] - o.center_um[1]);
+        d > o.radius_um + nav.inflation_radius_um + nav.moving_margin_um
+    })
+}
+
+/// The emergency's state this frame.
+fn local_status(
+    lp: &mut LocalPath,
+    here: Vec2,
+    now_s: f64,
+    world: &WorldModel,
+    moving: &[MovingPrediction],
+    nav: &NavigationSpec,
+) -> LocalStatus {
+    let end = *lp.geometry.points().last().unwrap();
+    let d_end = (here[0] - end[0]).hypot(here[1] - end[1]);
+    let target_free = world.is_free_inflated(lp.target_um) && moving_clear(lp.target_um, moving, now_s, nav);
+    if !target_free {
+        let since = *lp.blocked_since_s.get_or_insert(now_s);
+        if now_s - since >= nav.local_target_blocked_s {
+            return LocalStatus::TargetBlocked;
+        }
+    } else {
+        lp.blocked_since_s = None;
+    }
+    if d_end <= nav.local_end_tolerance_um {
+        return match &lp.outcome {
+            LocalOutcome::Reached => LocalStatus::PastObstacle,
+            other => LocalStatus::Stuck(format!("{other:?}")),
+        };
+    }
+    LocalStatus::Following
+}

@@ -1,0 +1,190 @@
+//! Navigation on the twin, end to end: the shipped navigation scenarios reach their goals (or,
+//! for plain APF in the trap, stop safely with the reason), the runs are repeatable, and no
+//! decision depends on the twin's truth.
+
+use helinav_supervisor::follow::{TruthProbe, TruthSample};
+use helinav_supervisor::navigate::nav_loop::run_navigation;
+use helinav_supervisor::navigate::twin_run::nav_settings;
+use helinav_supervisor::navigate::NavMode;
+use helinav_supervisor::scenario::Scenario;
+use helinav_supervisor::twin_rig::{TwinTruth, twin_config};
+use helinav_supervisor::{RunOptions, RunResult, run_scenario};
+use helinav_twin::Twin;
+use std::path::{Path, PathBuf};
+
+fn scenario(name: &str) -> Scenario {
+    let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "..", "..", "scenarios", name]
+        .iter()
+        .collect();
+    Scenario::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn run(sc: &Scenario) -> RunResult {
+    run_scenario(
+        sc,
+        &RunOptions {
+            keep_log: true,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+fn summary(r: &RunResult) -> String {
+    let m = &r.outcome.metrics;
+    let nav = r.nav.as_ref().unwrap();
+    format!(
+        "{}: reached {} collisions {} mean {:.2} µm emergencies {} replans {} failure {:?} modes {:?}",
+        m.scenario,
+        m.reached_goal,
+        m.collisions,
+        m.mean_error_um,
+        m.emergencies,
+        m.replans,
+        m.failure,
+        nav.mode_changes
+            .iter()
+            .map(|(t, m, w)| format!("{t:.1} {} ({w})", m.as_str()))
+            .collect::<Vec<_>>()
+    )
+}
+
+#[test]
+fn static_map_is_planned_from_the_camera_and_reached() {
+    let r = run(&scenario("static-map.toml"));
+    eprintln!("{}", summary(&r));
+    let m = &r.outcome.metrics;
+    assert!(m.reached_goal, "{}", summary(&r));
+    assert_eq!(m.collisions, 0);
+    // Every static obstacle of the scenario is in the map the camera built.
+    let nav = r.nav.as_ref().unwrap();
+    let (blocked, _) = nav.map.as_ref().unwrap();
+    for s in &r.scenario.world.obstacles {
+        let b = s.bbox();
+        let c = [0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])];
+        let (cc, rr) = blocked.cell_of_world(c).unwrap();
+        assert!(blocked.is_blocked(cc, rr), "obstacle at {c:?} missing from the map");
+    }
+    assert!(m.mean_error_um <= 3.6, "mean {}", m.mean_error_um);
+    assert_eq!(nav.plans.len(), 1 + m.replans as usize);
+}
+
+#[test]
+fn popup_obstacle_is_seen_and_avoided_by_an_emergency() {
+    let r = run(&scenario("popup.toml"));
+    eprintln!("{}", summary(&r));
+    let m = &r.outcome.metrics;
+    assert!(m.reached_goal, "{}", summary(&r));
+    assert_eq!(m.collisions, 0);
+    assert!(m.emergencies >= 1);
+    assert!(m.mean_error_um <= 6.1, "mean {}", m.mean_error_um);
+    let nav = m.navigation.as_ref().unwrap();
+    // The pop-up is in the world model within 15 frames (0.5 s) of appearing.
+    let lat = nav.detection_latency_s.expect("the pop-up was detected");
+    assert!(lat.max <= 0.5, "detection latency {:?}", lat);
+    let modes: Vec<NavMode> = r.nav.as_ref().unwrap().mode_changes.iter().map(|x| x.1).collect();
+    let e = modes.iter().position(|&m| m == NavMode::Emergency).unwrap();
+    assert!(modes[e..].contains(&NavMode::Rejoin), "{modes:?}");
+}
+
+#[test]
+fn moving_obstacle_is_avoided() {
+    let r = run(&scenario("moving.toml"));
+    eprintln!("{}", summary(&r));
+    let m = &r.outcome.metrics;
+    assert!(m.reached_goal, "{}", summary(&r));
+    assert_eq!(m.collisions, 0);
+}
+
+#[test]
+fn iapf_escapes_the_trap_that_holds_plain_apf() {
+    let sc = scenario("trap.toml");
+    let r = run(&sc);
+    eprintln!("{}", summary(&r));
+    assert!(r.outcome.metrics.reached_goal, "{}", summary(&r));
+    assert_eq!(r.outcome.metrics.collisions, 0);
+    let mut apf = sc.clone();
+    apf.replanner.kind = helinav_planning::iapf::LocalPlannerKind::Apf;
+    let a = run(&apf);
+    eprintln!("{}", summary(&a));
+    let m = &a.outcome.metrics;
+    assert!(!m.reached_goal);
+    assert_eq!(m.collisions, 0, "plain APF must stop safely, not collide");
+    let nav = a.nav.as_ref().unwrap();
+    assert_eq!(nav.final_mode, Some(NavMode::SafeStop), "{}", summary(&a));
+    let why = nav.reason.clone().unwrap_or_default().to_lowercase();
+    assert!(why.contains("stuck") || why.contains("oscillat"), "{why}");
+}
+
+#[test]
+fn same_seed_same_navigation_run() {
+    let sc = scenario("popup.toml");
+    let a = run(&sc);
+    let b = run(&sc);
+    assert_eq!(
+        a.outcome.metrics.without_timing(),
+        b.outcome.metrics.without_timing()
+    );
+    let cur = |r: &RunResult| -> Vec<Vec<f64>> {
+        r.outcome.log.iter().map(|x| x.currents_a.clone()).collect()
+    };
+    assert_eq!(cur(&a), cur(&b));
+}
+
+/// A probe that lies: every truth it reports is displaced and flagged as a collision. If
+/// anything above the Plant boundary read the probe, the commands would differ.
+struct LyingProbe(TwinTruth);
+
+impl TruthProbe<Twin> for LyingProbe {
+    fn sample(&mut self, rig: &Twin) -> TruthSample {
+        let mut s = self.0.sample(rig);
+        s.position_um = [s.position_um[0] + 300.0, s.position_um[1] - 200.0];
+        s.course_um_s = [-s.course_um_s[1], s.course_um_s[0]];
+        s.collision = true;
+        s.clearance_um = 0.0;
+        s
+    }
+}
+
+#[test]
+fn no_decision_reads_the_truth() {
+    let sc = scenario("popup.toml");
+    let go = |probe: &mut dyn TruthProbe<Twin>| {
+        let cfg = twin_config(&sc, sc.seed).unwrap();
+        let mut twin = Twin::new(cfg).unwrap();
+        let coils = helinav_actuation::system::CoilSystem::new(&sc.actuation).unwrap();
+        let mut tracker = helinav_vision::Tracker::new(sc.vision.clone()).unwrap();
+        let mut obstacles =
+            helinav_vision::ObstacleTracker::new(sc.vision.obstacle_tracks.clone()).unwrap();
+        let mut controller = helinav_control::make_controller(
+            &sc.controller,
+            &sc.robot,
+            sc.actuation.field_mt,
+        )
+        .unwrap();
+        let mut s = nav_settings(&sc, true).unwrap();
+        s.duration_s = 40.0;
+        run_navigation(
+            &mut twin,
+            probe,
+            &mut tracker,
+            &mut obstacles,
+            controller.as_mut(),
+            &coils,
+            &s,
+        )
+        .unwrap()
+    };
+    let honest = go(&mut TwinTruth::new());
+    let lied = go(&mut LyingProbe(TwinTruth::new()));
+    assert!(honest.record.local_paths.len() >= 1, "the run must include the emergency");
+    assert_eq!(honest.log.len(), lied.log.len());
+    for (a, b) in honest.log.iter().zip(&lied.log) {
+        assert_eq!(a.mode, b.mode, "t = {}", a.t_s);
+        assert_eq!(a.currents_a, b.currents_a, "t = {}", a.t_s);
+        assert_eq!(a.est_um, b.est_um, "t = {}", a.t_s);
+    }
+    // The lie did reach the metrics (the probe is read), just nothing else.
+    assert!(lied.metrics.collisions > 0 && honest.metrics.collisions == 0);
+    let _ = Path::new(".");
+}
