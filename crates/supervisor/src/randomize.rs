@@ -5,9 +5,8 @@
 //! twin's physics and camera streams): the same scenario and seed give the same layout.
 
 use crate::scenario::Scenario;
-use helinav_core::robot::ParamError;
+use helinav_core::params::ParamError;
 use rand::RngExt;
-use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
@@ -59,7 +58,10 @@ impl RandomizeSpec {
         if let Some([lo, _]) = self.event_at_s
             && lo < 0.0
         {
-            return Err(ParamError::new("randomize.event_at_s", "must not be negative"));
+            return Err(ParamError::new(
+                "randomize.event_at_s",
+                "must not be negative",
+            ));
         }
         if let Some([lo, _]) = self.event_speed_um_s
             && lo < 0.0
@@ -91,7 +93,10 @@ pub fn randomized(sc: &Scenario, seed: u64) -> Result<Scenario, ParamError> {
     if spec.is_empty() {
         return Ok(out);
     }
-    let mut rng = Pcg64::new(seed as u128 ^ ((STREAM as u128) << 64), 0xa02b_dbf7_bb3c_0a7a_c28f_a16a_64ab_f96);
+    let mut rng = Pcg64::new(
+        seed as u128 ^ ((STREAM as u128) << 64),
+        0x0a02_bdbf_7bb3_c0a7_ac28_fa16_a64a_bf96,
+    );
     let goal = sc.task.goal.unwrap_or(sc.task.start);
     let (dx, dy) = (goal[0] - sc.task.start[0], goal[1] - sc.task.start[1]);
     let n = dx.hypot(dy).max(1e-9);

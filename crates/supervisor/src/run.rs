@@ -79,7 +79,8 @@ pub fn apply_options(sc: &Scenario, opts: &RunOptions) -> Result<Scenario, RunEr
         s.replanner.kind = k;
     }
     if opts.randomize {
-        s = crate::randomize::randomized(&s, s.seed).map_err(|e| RunError::BadInput(e.to_string()))?;
+        s = crate::randomize::randomized(&s, s.seed)
+            .map_err(|e| RunError::BadInput(e.to_string()))?;
     }
     s.validate()
         .map_err(|e| RunError::BadInput(e.to_string()))?;

@@ -3,9 +3,9 @@
 //! decision depends on the twin's truth.
 
 use helinav_supervisor::follow::{TruthProbe, TruthSample};
+use helinav_supervisor::navigate::NavMode;
 use helinav_supervisor::navigate::nav_loop::run_navigation;
 use helinav_supervisor::navigate::twin_run::nav_settings;
-use helinav_supervisor::navigate::NavMode;
 use helinav_supervisor::scenario::Scenario;
 use helinav_supervisor::twin_rig::{TwinTruth, twin_config};
 use helinav_supervisor::{RunOptions, RunResult, run_scenario};
@@ -63,7 +63,10 @@ fn static_map_is_planned_from_the_camera_and_reached() {
         let b = s.bbox();
         let c = [0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])];
         let (cc, rr) = blocked.cell_of_world(c).unwrap();
-        assert!(blocked.is_blocked(cc, rr), "obstacle at {c:?} missing from the map");
+        assert!(
+            blocked.is_blocked(cc, rr),
+            "obstacle at {c:?} missing from the map"
+        );
     }
     assert!(m.mean_error_um <= 3.6, "mean {}", m.mean_error_um);
     assert_eq!(nav.plans.len(), 1 + m.replans as usize);
@@ -82,7 +85,14 @@ fn popup_obstacle_is_seen_and_avoided_by_an_emergency() {
     // The pop-up is in the world model within 15 frames (0.5 s) of appearing.
     let lat = nav.detection_latency_s.expect("the pop-up was detected");
     assert!(lat.max <= 0.5, "detection latency {:?}", lat);
-    let modes: Vec<NavMode> = r.nav.as_ref().unwrap().mode_changes.iter().map(|x| x.1).collect();
+    let modes: Vec<NavMode> = r
+        .nav
+        .as_ref()
+        .unwrap()
+        .mode_changes
+        .iter()
+        .map(|x| x.1)
+        .collect();
     let e = modes.iter().position(|&m| m == NavMode::Emergency).unwrap();
     assert!(modes[e..].contains(&NavMode::Rejoin), "{modes:?}");
 }
@@ -154,21 +164,15 @@ fn no_decision_reads_the_truth() {
         let mut twin = Twin::new(cfg).unwrap();
         let coils = helinav_actuation::system::CoilSystem::new(&sc.actuation).unwrap();
         let mut tracker = helinav_vision::Tracker::new(sc.vision.clone()).unwrap();
-        let mut obstacles =
-            helinav_vision::ObstacleTracker::new(sc.vision.obstacle_tracks.clone()).unwrap();
-        let mut controller = helinav_control::make_controller(
-            &sc.controller,
-            &sc.robot,
-            sc.actuation.field_mt,
-        )
-        .unwrap();
+        let mut controller =
+            helinav_control::make_controller(&sc.controller, &sc.robot, sc.actuation.field_mt)
+                .unwrap();
         let mut s = nav_settings(&sc, true).unwrap();
         s.duration_s = 40.0;
         run_navigation(
             &mut twin,
             probe,
             &mut tracker,
-            &mut obstacles,
             controller.as_mut(),
             &coils,
             &s,
@@ -177,7 +181,10 @@ fn no_decision_reads_the_truth() {
     };
     let honest = go(&mut TwinTruth::new());
     let lied = go(&mut LyingProbe(TwinTruth::new()));
-    assert!(honest.record.local_paths.len() >= 1, "the run must include the emergency");
+    assert!(
+        !honest.record.local_paths.is_empty(),
+        "the run must include the emergency"
+    );
     assert_eq!(honest.log.len(), lied.log.len());
     for (a, b) in honest.log.iter().zip(&lied.log) {
         assert_eq!(a.mode, b.mode, "t = {}", a.t_s);

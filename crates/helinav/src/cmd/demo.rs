@@ -1,12 +1,14 @@
-//! `helinav demo [--out DIR]` (SPEC.md §5): the built-in curve scenario (`scenarios/curve.toml`,
-//! embedded in the binary) with the paper's controller `plos-pid-eso` and the full vision loop;
-//! writes every output to `runs/demo/` and prints a short summary.
+//! `helinav demo [--out DIR]` (docs/design.md §5): a navigation run on the built-in
+//! `scenarios/demo.toml` (embedded in the binary): static obstacles seen in the first camera
+//! frames, a pop-up obstacle on the path and an obstacle moving across the dish; the paper's
+//! controller `plos-pid-eso`, the full vision loop, the twin at its default physics. Writes
+//! every output to `runs/demo/` and prints a short summary. The path-following experiments
+//! stay reachable through their scenario files (`helinav simulate scenarios/curve.toml`).
 
 use super::common::{finish, run_err};
 use super::scenarios::shipped;
 use crate::error::CliError;
 use crate::report::{plot_runs, print_summary, write_run};
-use helinav_control::ControllerKind;
 use helinav_supervisor::{RunOptions, run_scenario};
 use std::path::PathBuf;
 
@@ -20,14 +22,14 @@ pub struct Args {
 
 /// Runs `helinav demo`.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let sc = shipped("curve").ok_or_else(|| CliError::failed("curve scenario not embedded"))??;
+    let sc = shipped("demo").ok_or_else(|| CliError::failed("demo scenario not embedded"))??;
     eprintln!(
-        "helinav demo: {} — a sine of two periods, the robot starting 30 µm off it, the paper's \
-         plos-pid-eso controller, rendered camera frames + vision tracker, PHYSICS.md defaults …",
+        "helinav demo: {} — navigate start → goal through static obstacles the camera shows, a \
+         pop-up obstacle on the path and a moving one; plos-pid-eso, rendered camera frames + \
+         vision, the twin's default physics …",
         sc.name
     );
     let opts = RunOptions {
-        controller: Some(ControllerKind::PlosPidEso),
         keep_log: true,
         ..Default::default()
     };
@@ -36,7 +38,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     plot_runs(&args.out, &[&r], &r.scenario.name)?;
     print_summary(&r);
     println!(
-        "wrote {0}/metrics.json, {0}/log.csv, {0}/trajectory.png|svg, {0}/errors.png|svg",
+        "wrote {0}/metrics.json, {0}/log.csv, {0}/navigation.png|svg, {0}/timeline.png|svg, \
+         {0}/trajectory.png|svg, {0}/errors.png|svg, {0}/replay.html",
         args.out.display()
     );
     finish(&r)

@@ -77,6 +77,9 @@ pub struct RunFlags {
     /// Disturbance scale instead of the scenario's `disturbance.scale`.
     #[arg(long)]
     pub disturbance_scale: Option<f64>,
+    /// Emergency local planner instead of the scenario's `replanner.kind` (iapf | apf).
+    #[arg(long)]
+    pub local_planner: Option<String>,
 }
 
 impl RunFlags {
@@ -100,6 +103,15 @@ impl RunFlags {
             sensor: self.sensor.as_deref().map(parse_sensor).transpose()?,
             disturbance_scale: self.disturbance_scale,
             duration_s: None,
+            local_planner: self
+                .local_planner
+                .as_deref()
+                .map(|k| {
+                    k.parse::<helinav_planning::iapf::LocalPlannerKind>()
+                        .map_err(|e| CliError::bad(format!("--local-planner: {e}")))
+                })
+                .transpose()?,
+            randomize: false,
             keep_log,
         })
     }

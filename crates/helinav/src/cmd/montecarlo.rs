@@ -153,6 +153,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map(|seed| {
             let opts = RunOptions {
                 seed: Some(seed),
+                randomize: true,
                 ..base.clone()
             };
             let r = run_scenario(&sc, &opts).map_err(run_err);

@@ -13,6 +13,20 @@ pub const SHIPPED: &[(&str, &str)] = &[
         "curve.toml",
         include_str!("../../../../scenarios/curve.toml"),
     ),
+    ("demo.toml", include_str!("../../../../scenarios/demo.toml")),
+    (
+        "static-map.toml",
+        include_str!("../../../../scenarios/static-map.toml"),
+    ),
+    (
+        "popup.toml",
+        include_str!("../../../../scenarios/popup.toml"),
+    ),
+    (
+        "moving.toml",
+        include_str!("../../../../scenarios/moving.toml"),
+    ),
+    ("trap.toml", include_str!("../../../../scenarios/trap.toml")),
 ];
 
 /// Arguments of `helinav scenarios`.

@@ -1,9 +1,11 @@
 //! What a scenario run leaves behind: the run folder ([`outputs`]), the plots ([`plots`]) and
 //! the HTML replay ([`replay`]), shared by `simulate`, `compare` and `demo`.
 
+pub mod nav;
 pub mod outputs;
 pub mod plots;
 pub mod replay;
 
+pub use nav::plot_navigation;
 pub use outputs::{print_summary, write_run};
 pub use plots::plot_runs;

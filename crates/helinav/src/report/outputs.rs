@@ -16,7 +16,11 @@ pub fn print_summary(r: &RunResult) {
         m.sensor,
         m.seed,
         if m.reached_goal {
-            "reached the end of the path"
+            if m.navigation.is_some() {
+                "reached the goal"
+            } else {
+                "reached the end of the path"
+            }
         } else {
             "FAILED"
         }
@@ -43,6 +47,30 @@ pub fn print_summary(r: &RunResult) {
         m.frame_compute_p50_ms,
         m.frame_compute_p99_ms
     );
+    if let Some(n) = &m.navigation {
+        println!(
+            "  navigation: {} emergencies, {} replans, {} local paths, min time to collision {}, detection latency {}, replan {}",
+            m.emergencies,
+            m.replans,
+            n.local_paths,
+            n.min_time_to_collision_s
+                .map_or("—".to_string(), |t| format!("{t:.1} s")),
+            n.detection_latency_s.map_or("—".to_string(), |d| format!(
+                "p50 {:.2} s / max {:.2} s",
+                d.p50, d.max
+            )),
+            n.replan_ms.map_or("—".to_string(), |d| format!(
+                "p50 {:.1} ms / p99 {:.1} ms",
+                d.p50, d.p99
+            )),
+        );
+        if let Some(w) = &n.reason {
+            println!(
+                "  final mode: {} ({w})",
+                n.final_mode.as_deref().unwrap_or("?")
+            );
+        }
+    }
     if let Some(f) = &m.failure {
         println!("  failure: {f}");
     }

@@ -338,8 +338,9 @@ fn draw_errors<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Draws one figure twice, as `STEM.svg` and `STEM.png`, into `dir`.
 #[allow(clippy::type_complexity)]
-fn save_both(
+pub(crate) fn save_both(
     dir: &Path,
     stem: &str,
     size: (u32, u32),
@@ -387,6 +388,11 @@ pub fn plot_runs(dir: &Path, runs: &[&RunResult], name: &str) -> Result<(), CliE
         &|a| draw_trajectory(a, runs, &title, size),
         &|a| draw_trajectory(a, runs, &title, size),
     )?;
+    if let [r] = runs
+        && r.nav.is_some()
+    {
+        crate::report::plot_navigation(dir, r)?;
+    }
     write_replay(dir, runs, name)?;
     let etitle = format!("{name}: position error E_d and steering error E_θ (true course)");
     let esize = (1100u32, 800u32);

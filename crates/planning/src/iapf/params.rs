@@ -7,7 +7,7 @@
 //! speed, so the local path runs at cruise speed until the target is within the tolerance
 //! (k_att · tolerance / damping = 20 µm/s = cruise).
 
-use helinav_core::robot::{ParamError, check_positive, check_range};
+use helinav_core::params::{ParamError, check_positive, check_range};
 use serde::{Deserialize, Serialize};
 
 /// Which local planner: the paper's IAPF (eqs. 9–14) or the plain APF baseline (eqs. 9–12 and

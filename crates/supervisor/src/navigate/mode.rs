@@ -224,7 +224,10 @@ impl ModeMachine {
             return (before, None, act);
         }
         if x.time_up {
-            return self.end(NavMode::Failed, "time up before the goal was reached".into());
+            return self.end(
+                NavMode::Failed,
+                "time up before the goal was reached".into(),
+            );
         }
         let (next, why) = self.decide(x, &mut act);
         if next.is_terminal() {
@@ -333,9 +336,10 @@ impl ModeMachine {
                             act.start_replan = true;
                             (Emergency, Some("local target blocked: replanning".into()))
                         }
-                        ReplanStatus::Failed(w) => {
-                            (SafeStop, Some(format!("local target blocked, replan failed: {w}")))
-                        }
+                        ReplanStatus::Failed(w) => (
+                            SafeStop,
+                            Some(format!("local target blocked, replan failed: {w}")),
+                        ),
                         _ => (Emergency, None),
                     },
                     LocalStatus::Following => (Emergency, None),
@@ -404,7 +408,10 @@ mod tests {
 
     #[test]
     fn no_plan_fails_with_the_reason() {
-        let seq = [ready(), with(|x| x.replan = ReplanStatus::Failed("no path".into()))];
+        let seq = [
+            ready(),
+            with(|x| x.replan = ReplanStatus::Failed("no path".into())),
+        ];
         let (modes, _, m) = run(&seq);
         assert_eq!(modes, [NavMode::Plan, NavMode::Failed]);
         assert_eq!(m.reason(), Some("no plan: no path"));
@@ -439,7 +446,12 @@ mod tests {
         seq.push(with(|x| x.rejoined = true));
         let (modes, acts, _) = run(&seq);
         use NavMode::*;
-        assert_eq!(modes, [Plan, Track, Emergency, Emergency, Emergency, Rejoin, Rejoin, Track]);
+        assert_eq!(
+            modes,
+            [
+                Plan, Track, Emergency, Emergency, Emergency, Rejoin, Rejoin, Track
+            ]
+        );
         // One emergency entered, not one per blocked frame.
         assert_eq!(acts.iter().filter(|a| a.enter_emergency).count(), 1);
         assert!(acts[2].enter_emergency);
@@ -492,12 +504,17 @@ mod tests {
     fn stuck_local_planner_stops_safely_and_stays_stopped() {
         let mut seq = to_track();
         seq.push(with(|x| x.blockage = near()));
-        seq.push(with(|x| x.local = LocalStatus::Stuck("local minimum".into())));
+        seq.push(with(|x| {
+            x.local = LocalStatus::Stuck("local minimum".into())
+        }));
         seq.push(arrived());
         seq.push(with(|x| x.at_goal = true));
         let (modes, _, m) = run(&seq);
         use NavMode::*;
-        assert_eq!(modes, [Plan, Track, Emergency, SafeStop, SafeStop, SafeStop]);
+        assert_eq!(
+            modes,
+            [Plan, Track, Emergency, SafeStop, SafeStop, SafeStop]
+        );
         assert_eq!(m.reason(), Some("local planner: local minimum"));
     }
 

@@ -21,22 +21,34 @@ use super::global_plan::GlobalPlan;
 use super::mode::{BlockAhead, LocalStatus, ModeInputs, ModeMachine, NavMode, ReplanStatus};
 use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKind};
 use super::settings::NavigationSpec;
-use crate::field::{FieldProgram, program_for};
 use crate::follow::{Rig, TruthProbe};
 use crate::geometry::{PathGeometry, chord_direction_rad, course_error_rad};
 use crate::log::LogRow;
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
 use helinav_actuation::layout::world_um_to_m;
 use helinav_actuation::system::CoilSystem;
+use helinav_actuation::{FieldProgram, rotating_field_program};
 use helinav_control::{Command, Observation, PathFollower, PathProgress, ReferencePath};
 use helinav_core::{PlantError, Shape, Vec2};
 use helinav_planning::iapf::{self, IapfParams, LocalOutcome, MovingObstacle, Nearest};
-use helinav_planning::world_model::{MovingPrediction, WorldModel, check_blockage};
+use helinav_planning::world_model::{
+    BlockCause, Blockage, MovingPrediction, WorldConfig, WorldModel, first_blockage,
+};
 use helinav_trajectory::{PlannedTrajectory, State, TrajectoryPlanner, TrajectorySettings};
-use helinav_vision::{ObstacleTracker, TrackStatus, Tracker};
+use helinav_vision::{TrackStatus, Tracker};
 use std::sync::mpsc;
 use std::thread::JoinHandle;
 use std::time::Instant;
+
+/// A static obstacle's map entry is replaced when its shape estimate has moved by more than
+/// this, µm (sub-pixel jitter of the estimate leaves the map alone).
+const SHAPE_UPDATE_UM: f64 = 2.0;
+
+/// How far two shape estimates differ: the largest change of a bounding-box side, µm.
+fn shape_moved_um(a: &Shape, b: &Shape) -> f64 {
+    let (x, y) = (a.bbox(), b.bbox());
+    (0..4).map(|k| (x[k] - y[k]).abs()).fold(0.0, f64::max)
+}
 
 /// The loop's settings.
 #[derive(Debug, Clone)]
@@ -63,6 +75,9 @@ pub struct NavSettings {
     pub arrive_tolerance_um: f64,
     /// Cruise speed of the follower, µm/s.
     pub cruise_um_s: f64,
+    /// Half the robot's body length, µm: the local planner keeps the robot's centre at least
+    /// this far beyond its clearance from the true obstacles.
+    pub robot_half_length_um: f64,
     /// `[navigation]`.
     pub nav: NavigationSpec,
     /// The trajectory planner's settings (inflation radius = `nav.inflation_radius_um`).
@@ -115,7 +130,18 @@ struct LocalPath {
     target_s_um: f64,
     outcome: LocalOutcome,
     blocked_since_s: Option<f64>,
+    /// When this local path was planned, s.
+    planned_at_s: f64,
+    /// When the emergency began, s.
+    began_s: f64,
 }
+
+/// While moving obstacles are near, or the last local path found no clearance, the local path
+/// is planned again this often from the robot's pose, s.
+const LOCAL_REPLAN_S: f64 = 0.5;
+
+/// A local path that keeps finding no clearance gives up after this long, s.
+const LOCAL_GIVE_UP_S: f64 = 20.0;
 
 /// Runs the navigation loop on `rig` until the goal, a safe stop, a failure or the duration.
 #[allow(clippy::too_many_arguments)]
@@ -123,14 +149,23 @@ pub fn run_navigation<R: Rig + ?Sized>(
     rig: &mut R,
     probe: &mut dyn TruthProbe<R>,
     tracker: &mut Tracker,
-    obstacles: &mut ObstacleTracker,
     controller: &mut dyn PathFollower,
     coils: &CoilSystem,
     s: &NavSettings,
 ) -> Result<NavOutcome, NavError> {
     let nav = &s.nav;
-    let mut world = WorldModel::new(s.workspace_um, nav.map_cell_um, nav.inflation_radius_um)
-        .map_err(|e| NavError::BadInput(format!("navigation: {e}")))?;
+    let mut world = WorldModel::new(WorldConfig {
+        width_um: s.workspace_um[0],
+        height_um: s.workspace_um[1],
+        cell_um: nav.map_cell_um,
+        inflation_radius_um: nav.inflation_radius_um,
+        distance_cap_um: nav.inflation_radius_um
+            + s.replanner.influence_um
+            + s.robot_half_length_um,
+    })
+    .map_err(|e| NavError::BadInput(format!("navigation: {e}")))?;
+    // An obstacle-free model of the same size: the moving-obstacle part of the blockage check.
+    let empty = world.clone();
     let mut machine = ModeMachine::new();
     let mut acc = MetricsAccumulator::new();
     let mut counts = EventCounts::default();
@@ -152,7 +187,9 @@ pub fn run_navigation<R: Rig + ?Sized>(
     let mut rejoin_frames = 0u32;
     let mut metric_seg = 0usize;
     let mut window_seg = [0usize; 2];
-    let mut metric_path_id = usize::MAX;
+    let mut metric_path_id = u64::MAX;
+    // Bumped whenever the global or the local path is replaced (the metrics re-project).
+    let mut path_version = 0u64;
     let mut min_ttc = f64::INFINITY;
     let mut last_cmd = Command::stop(0.0);
     rig.command_program(&FieldProgram::off(rig.time_s()))?;
@@ -178,7 +215,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         if pose.is_none() {
             counts.no_pose_frames += 1;
         }
-        let events = obstacles.update(&tr, tracker.calibration());
+        let events = tr.obstacle_events.clone();
         if tr.full_frame {
             scans += 1;
         }
@@ -187,7 +224,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         // predictions, dropped ones leave.
         for ev in &events.dropped {
             if in_map.remove(ev) {
-                world.remove_obstacle(*ev);
+                world.remove_obstacle(*ev).map_err(bad_map)?;
             }
             record.track_events.push(TrackEvent {
                 t_s: now,
@@ -198,26 +235,33 @@ pub fn run_navigation<R: Rig + ?Sized>(
             });
         }
         moving.clear();
-        for trk in obstacles.tracks().iter().filter(|k| k.confirmed) {
+        let tracks = tracker.obstacle_tracker();
+        for trk in tracks.confirmed() {
             if trk.moving {
                 if in_map.remove(&trk.id) {
-                    world.remove_obstacle(trk.id);
+                    world.remove_obstacle(trk.id).map_err(bad_map)?;
                 }
                 moving.push(MovingPrediction {
                     id: trk.id,
                     shape: trk.shape.clone(),
                     velocity_um_s: trk.velocity_um_s,
-                    t0_s: trk.last_seen_s,
+                    t0_s: trk.shape_t_s,
                 });
             } else if !in_map.contains(&trk.id) {
-                world.add_obstacle(trk.id, &trk.shape);
+                world.add_obstacle(trk.id, &trk.shape).map_err(bad_map)?;
                 in_map.insert(trk.id);
-            } else if events.updated.contains(&trk.id) {
-                world.replace_obstacle(trk.id, &trk.shape);
+            } else if events.updated.contains(&trk.id)
+                && world
+                    .shape(trk.id)
+                    .is_some_and(|old| shape_moved_um(old, &trk.shape) > SHAPE_UPDATE_UM)
+            {
+                world
+                    .replace_obstacle(trk.id, &trk.shape)
+                    .map_err(bad_map)?;
             }
         }
         for id in &events.confirmed {
-            if let Some(trk) = obstacles.tracks().iter().find(|k| k.id == *id) {
+            if let Some(trk) = tracks.tracks().iter().find(|k| k.id == *id) {
                 record.track_events.push(TrackEvent {
                     t_s: now,
                     id: *id,
@@ -246,16 +290,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         if let (Some(p), Some((prog, _, off))) = (plan.as_ref(), global.as_ref()) {
             let s_now = prog.last().map_or(0.0, |x| x.s_um) + off;
             let rem = p.remaining_from(s_now, now);
-            let horizon_end = now + nav.prediction_horizon_s;
-            let preds: Vec<MovingPrediction> = moving.clone();
-            if let Some(b) = check_blockage(
-                &rem,
-                &world,
-                &preds,
-                nav.inflation_radius_um,
-                nav.moving_margin_um,
-                horizon_end,
-            ) {
+            if let Some(b) = blockage_ahead(&world, &empty, &rem, &moving, now, s)? {
                 min_ttc = min_ttc.min(b.time_to_collision_s);
                 blockage = Some((
                     BlockAhead {
@@ -275,7 +310,10 @@ pub fn run_navigation<R: Rig + ?Sized>(
             ReplanStatus::Idle
         };
         let mut arrived_plan = None;
-        if pending.as_ref().is_some_and(|p| frame_no >= p.adopt_at_frame) {
+        if pending
+            .as_ref()
+            .is_some_and(|p| frame_no >= p.adopt_at_frame)
+        {
             let p = pending.take().unwrap();
             let waited = Instant::now();
             let got = p.rx.recv();
@@ -289,14 +327,8 @@ pub fn run_navigation<R: Rig + ?Sized>(
                     // Still valid from the robot's state now?
                     let gp = GlobalPlan::new(tj, now);
                     let rem = gp.remaining_from(0.0, now);
-                    let still = check_blockage(
-                        &rem,
-                        &world,
-                        &moving,
-                        nav.inflation_radius_um,
-                        nav.moving_margin_um,
-                        now + nav.prediction_horizon_s,
-                    );
+                    let still =
+                        static_blockage(&world, &rem, now, s.trajectory.required_clearance_um());
                     if still.is_some_and(|b| b.time_to_collision_s <= nav.emergency_horizon_s)
                         && !p.initial
                     {
@@ -314,9 +346,35 @@ pub fn run_navigation<R: Rig + ?Sized>(
                 Err(_) => replan_status = ReplanStatus::Failed("planner thread died".into()),
             }
         }
-        // 6. Local path status (emergency).
+        // 6. The local path: planned again from the pose while moving obstacles are near or
+        // while it found no clearance; then its status (emergency).
+        if machine.underlying() == NavMode::Emergency
+            && let Some(lp) = local.as_mut()
+            && (!moving.is_empty() || matches!(lp.outcome, LocalOutcome::Collision { .. }))
+            && now - lp.planned_at_s >= LOCAL_REPLAN_S
+        {
+            let (outcome, reference, geometry) =
+                local_rollout(here, now, lp.target_um, &world, &moving, s)?;
+            lp.outcome = outcome;
+            lp.progress = PathProgress::new(reference);
+            lp.geometry = geometry;
+            lp.planned_at_s = now;
+            path_version += 1;
+            record
+                .local_paths
+                .push((now, lp.geometry.points().to_vec(), lp.outcome));
+        }
         let local_status = match local.as_mut() {
-            Some(lp) => local_status(lp, here, now, &world, &moving, nav),
+            Some(lp) => local_status(
+                lp,
+                here,
+                now,
+                &world,
+                &moving,
+                nav,
+                s.trajectory.required_clearance_um(),
+                controller.info().at_end,
+            ),
             None => LocalStatus::Following,
         };
         let at_goal = match (machine.underlying(), plan.as_ref(), est) {
@@ -335,8 +393,11 @@ pub fn run_navigation<R: Rig + ?Sized>(
         } else {
             rejoin_frames = 0;
         }
+        // A binned scan frame measures the obstacles, not the robot: the controller coasts one
+        // frame on its prediction, but the mode does not change for it.
+        let scan = matches!(tr.status, TrackStatus::Scan);
         let inputs = ModeInputs {
-            pose: pose.is_some(),
+            pose: pose.is_some() || scan,
             watchdog: watchdog_on,
             map_ready: scans >= nav.survey_scans && est.is_some(),
             blockage: blockage.map(|b| b.0),
@@ -355,11 +416,14 @@ pub fn run_navigation<R: Rig + ?Sized>(
         if act.adopt_plan
             && let Some((gp, started)) = arrived_plan.take()
         {
-            let reference = gp.reference().map_err(|e| NavError::BadInput(e.to_string()))?;
+            let reference = gp
+                .reference()
+                .map_err(|e| NavError::BadInput(e.to_string()))?;
             let geometry = PathGeometry::new(reference_points(&reference))
                 .ok_or_else(|| NavError::BadInput("plan: degenerate path".into()))?;
             record.plans.push(PlanRecord::new(&gp, started, now));
             global = Some((PathProgress::new(reference), geometry, 0.0));
+            path_version += 1;
             plan = Some(gp);
             local = None;
             if before != NavMode::Plan {
@@ -392,8 +456,11 @@ pub fn run_navigation<R: Rig + ?Sized>(
             local = Some(plan_local(
                 p, gl.2, s_now, idx, here, controller, now, &world, &moving, s,
             )?);
+            path_version += 1;
             if let Some(lp) = local.as_ref() {
-                record.local_paths.push((now, lp.geometry.points().to_vec(), lp.outcome.clone()));
+                record
+                    .local_paths
+                    .push((now, lp.geometry.points().to_vec(), lp.outcome));
             }
         }
         if mode == NavMode::Rejoin && before != NavMode::Rejoin {
@@ -408,11 +475,18 @@ pub fn run_navigation<R: Rig + ?Sized>(
                         .ok_or_else(|| NavError::BadInput("rejoin: degenerate path".into()))?;
                     let off = p.arclen_um[i] - (pts[1][0] - here[0]).hypot(pts[1][1] - here[1]);
                     global = Some((PathProgress::new(reference), geometry, off));
+                    path_version += 1;
                 }
             }
         }
         let t_mode = t0.elapsed();
         // 7. Control.
+        let v_want = match (machine.underlying(), plan.as_ref(), global.as_ref()) {
+            (NavMode::Emergency, _, _) | (_, None, _) | (_, _, None) => s.cruise_um_s,
+            (_, Some(pl), Some(g)) => {
+                pl.speed_at(g.0.last().map_or(0.0, |x| x.s_um) + g.2, s.cruise_um_s)
+            }
+        };
         let cmd = if mode.coils_off() {
             Command::stop(last_cmd.heading_rad)
         } else {
@@ -422,13 +496,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
             };
             match (progress, pose) {
                 (Some(prog), Some(p)) => {
-                    let v = if machine.underlying() == NavMode::Emergency {
-                        s.cruise_um_s
-                    } else {
-                        let (pl, off) = (plan.as_ref().unwrap(), global.as_ref().unwrap().2);
-                        pl.speed_at(prog.last().map_or(0.0, |x| x.s_um) + off, s.cruise_um_s)
-                    };
-                    controller.set_speed_um_s(v);
+                    controller.set_speed_um_s(v_want);
                     let obs = Observation {
                         t_s: tr.t_s,
                         position_um: p.position_um,
@@ -444,24 +512,25 @@ pub fn run_navigation<R: Rig + ?Sized>(
         let t_control = t0.elapsed();
         // 8. Actuate, and ask for the coming frames.
         let p_m = world_um_to_m(here, s.dish_centre_um, 0.0);
-        let (program, scale, saturated) = if mode.coils_off() || !(cmd.frequency_hz > 0.0) {
-            (FieldProgram::off(now), 1.0, false)
-        } else {
-            match program_for(
-                coils,
-                &p_m,
-                cmd.heading_rad,
-                s.pitch_rad,
-                s.field_mt,
-                cmd.frequency_hz,
-                now,
-                phase,
-                s.coil_tau_s,
-            ) {
-                Ok(c) => (c.program, c.scale, c.saturated),
-                Err(_) => (FieldProgram::off(now), 0.0, true),
-            }
-        };
+        let (program, scale, saturated) =
+            if mode.coils_off() || cmd.frequency_hz.is_nan() || cmd.frequency_hz <= 0.0 {
+                (FieldProgram::off(now), 1.0, false)
+            } else {
+                match rotating_field_program(
+                    coils,
+                    &p_m,
+                    cmd.heading_rad,
+                    s.pitch_rad,
+                    s.field_mt,
+                    cmd.frequency_hz,
+                    now,
+                    phase,
+                    s.coil_tau_s,
+                ) {
+                    Ok(c) => (c.program, c.scale, c.saturated),
+                    Err(_) => (FieldProgram::off(now), 0.0, true),
+                }
+            };
         phase = (phase + std::f64::consts::TAU * program.frequency_hz * s.frame_period_s)
             .rem_euclid(std::f64::consts::TAU);
         rig.command_program(&program)?;
@@ -478,13 +547,13 @@ pub fn run_navigation<R: Rig + ?Sized>(
         ]);
         // 9. Metrics from the truth, against the path being followed.
         let truth = probe.sample(rig);
-        let followed: Option<(&PathGeometry, usize)> = match machine.underlying() {
-            NavMode::Emergency => local.as_ref().map(|l| (&l.geometry, 1)),
-            _ => global.as_ref().map(|g| (&g.1, 2 + record.plans.len())),
+        let followed: Option<(&PathGeometry, u64)> = match machine.underlying() {
+            NavMode::Emergency => local.as_ref().map(|l| (&l.geometry, path_version)),
+            _ => global.as_ref().map(|g| (&g.1, path_version)),
         };
         let (e_d, e_theta, ref_pt) = match followed {
             Some((g, id)) => {
-                let id = id * 1000 + record.local_paths.len();
+                let id = id * 2 + u64::from(machine.underlying() == NavMode::Emergency);
                 if id != metric_path_id {
                     metric_path_id = id;
                     metric_seg = 0;
@@ -559,9 +628,11 @@ pub fn run_navigation<R: Rig + ?Sized>(
             time_up: true,
             ..Default::default()
         });
-        record
-            .mode_changes
-            .push((rig.time_s(), machine.mode(), machine.reason().unwrap_or("").into()));
+        record.mode_changes.push((
+            rig.time_s(),
+            machine.mode(),
+            machine.reason().unwrap_or("").into(),
+        ));
     }
     if let Some(p) = pending.take() {
         let _ = p.handle.join();
@@ -569,7 +640,8 @@ pub fn run_navigation<R: Rig + ?Sized>(
     // Coils off at the end, whatever the reason.
     rig.command_program(&FieldProgram::off(rig.time_s()))?;
     let truth = probe.sample(rig);
-    let dist_goal = (truth.position_um[0] - s.goal_um[0]).hypot(truth.position_um[1] - s.goal_um[1]);
+    let dist_goal =
+        (truth.position_um[0] - s.goal_um[0]).hypot(truth.position_um[1] - s.goal_um[1]);
     let collisions = acc.samples().iter().filter(|x| x.collision).count();
     let arrived = machine.mode() == NavMode::Arrived;
     let reached = arrived && dist_goal <= s.arrive_tolerance_um;
@@ -601,6 +673,80 @@ pub fn run_navigation<R: Rig + ?Sized>(
         metrics,
         log,
         record,
+    })
+}
+
+fn bad_map(e: impl std::fmt::Display) -> NavError {
+    NavError::BadInput(format!("world model: {e}"))
+}
+
+/// Is `p` clear of the known static obstacles by `required_um` (less 2 µm of shape-estimate
+/// jitter)? The inflated grid answers where it can (a free inflated cell is clear: the blocked
+/// cells cover every shape); elsewhere the exact distance to the shapes decides, so that a
+/// trajectory verified against the shapes is not called blocked by the cells' discretisation.
+fn statically_clear(world: &WorldModel, p: Vec2, required_um: f64) -> bool {
+    if world.is_free_inflated(p).unwrap_or(false) {
+        return true;
+    }
+    let inside_map = p[0] >= 0.0
+        && p[1] >= 0.0
+        && p[0] <= world.blocked().width_um()
+        && p[1] <= world.blocked().height_um();
+    inside_map
+        && world
+            .obstacles()
+            .all(|(_, sh)| sh.signed_distance(p) >= required_um - 2.0)
+}
+
+/// The first static blockage of the remaining samples `rem` (see [`statically_clear`]).
+fn static_blockage(
+    world: &WorldModel,
+    rem: &[(f64, Vec2)],
+    now_s: f64,
+    required_um: f64,
+) -> Option<Blockage> {
+    rem.iter()
+        .enumerate()
+        .find(|(_, (_, p))| !statically_clear(world, *p, required_um))
+        .map(|(i, &(t, p))| Blockage {
+            t_s: t,
+            point_um: p,
+            time_to_collision_s: (t - now_s).max(0.0),
+            cause: BlockCause::Static,
+            sample_index: i,
+        })
+}
+
+/// The first blockage of the remaining samples `rem`: the static obstacles over all of it, the
+/// moving obstacles' predictions (with the extra margin) over the prediction horizon. A moving
+/// obstacle's blockage counts only within the emergency horizon: further ahead its prediction
+/// is too uncertain to replan around (and a global replan does not know moving obstacles).
+fn blockage_ahead(
+    world: &WorldModel,
+    empty: &WorldModel,
+    rem: &[(f64, Vec2)],
+    moving: &[MovingPrediction],
+    now_s: f64,
+    s: &NavSettings,
+) -> Result<Option<Blockage>, NavError> {
+    let nav = &s.nav;
+    let stat = static_blockage(world, rem, now_s, s.trajectory.required_clearance_um());
+    if moving.is_empty() {
+        return Ok(stat);
+    }
+    let end = rem
+        .partition_point(|x| x.0 <= now_s + nav.prediction_horizon_s.min(nav.emergency_horizon_s));
+    let mov = first_blockage(
+        empty,
+        &rem[..end],
+        moving,
+        nav.inflation_radius_um + nav.moving_margin_um,
+        now_s,
+    )
+    .map_err(bad_map)?;
+    Ok(match (stat, mov) {
+        (Some(a), Some(b)) => Some(if b.t_s < a.t_s { b } else { a }),
+        (a, b) => a.or(b),
     })
 }
 
@@ -668,7 +814,9 @@ fn plan_local(
     let nav = &s.nav;
     let start_i = plan.index_at(s_now_um);
     let bi = (start_i + blocked_index).min(plan.samples.len() - 1);
-    let free = |p: Vec2| world.is_free_inflated(p) && moving_clear(p, moving, now_s, nav);
+    let required = s.trajectory.required_clearance_um();
+    let free =
+        |p: Vec2| statically_clear(world, p, required) && moving_clear(p, moving, now_s, nav);
     // Skip the blocked stretch, then the margin.
     let mut j = bi;
     while j + 1 < plan.samples.len() && !free(plan.samples[j].1) {
@@ -678,40 +826,90 @@ fn plan_local(
     let (target_s, target) = plan
         .point_beyond(target_s, 0.0, free)
         .unwrap_or((plan.length_um(), plan.goal_um()));
-    let v = controller.info().disturbance_um_s;
-    let _ = v;
-    let query = |p: Vec2| -> Option<Nearest> {
-        world
-            .nearest_obstacle(p)
-            .map(|(d, away)| Nearest {
-                distance_um: d,
-                away,
-            })
-    };
-    let movers: Vec<MovingObstacle> = moving.iter().map(|m| moving_obstacle(m, now_s)).collect();
-    let lp = iapf::rollout(&s.replanner, here, [0.0, 0.0], now_s, target, &query, &movers);
-    let mut pts: Vec<Vec2> = lp.path.iter().map(|x| x.0).collect();
-    if pts.len() < 2 || (pts[0][0] - pts[pts.len() - 1][0]).hypot(pts[0][1] - pts[pts.len() - 1][1]) < 1e-6 {
-        pts = vec![here, [here[0] + 1e-3, here[1]]];
-    }
-    let reference = ReferencePath::polyline(&pts).map_err(|e| NavError::BadInput(e.to_string()))?;
-    let geometry = PathGeometry::new(reference.points().to_vec())
-        .ok_or_else(|| NavError::BadInput("local path: degenerate".into()))?;
+    let _ = controller;
+    let (outcome, reference, geometry) = local_rollout(here, now_s, target, world, moving, s)?;
     Ok(LocalPath {
         progress: PathProgress::new(reference),
         geometry,
         target_um: target,
         target_s_um: target_s,
-        outcome: lp.outcome,
+        outcome,
         blocked_since_s: None,
+        planned_at_s: now_s,
+        began_s: now_s,
     })
+}
+
+/// The IAPF (or plain APF) rollout from `here` to `target` (eqs. 9–14). Distances are taken
+/// from the robot's body: the query reports the distance to the nearest map cell less half
+/// the body length, and moving obstacles are inflated by `replanner.moving_inflation_um`;
+/// where the robot is already closer than that (a moving obstacle came near), the offsets
+/// shrink to what it has, so that the repulsion pushes it out instead of the rollout
+/// refusing to start.
+fn local_rollout(
+    here: Vec2,
+    now_s: f64,
+    target: Vec2,
+    world: &WorldModel,
+    moving: &[MovingPrediction],
+    s: &NavSettings,
+) -> Result<(LocalOutcome, ReferencePath, PathGeometry), NavError> {
+    let d_here = world
+        .nearest_obstacle(here)
+        .ok()
+        .flatten()
+        .map_or(f64::INFINITY, |x| x.0);
+    let half = s.robot_half_length_um.min((d_here - 2.0).max(0.0));
+    let query = |p: Vec2| -> Option<Nearest> {
+        world
+            .nearest_obstacle(p)
+            .ok()
+            .flatten()
+            .map(|(d, away)| Nearest {
+                distance_um: d - half,
+                away,
+            })
+    };
+    let movers: Vec<MovingObstacle> = moving.iter().map(|m| moving_obstacle(m, now_s)).collect();
+    let mut params = s.replanner;
+    for m in &movers {
+        let d = (here[0] - m.center_um[0]).hypot(here[1] - m.center_um[1]) - m.radius_um;
+        params.moving_inflation_um = params.moving_inflation_um.min((d - 2.0).max(0.0));
+    }
+    let dist = (target[0] - here[0]).hypot(target[1] - here[1]);
+    let horizon = params.horizon_s.max(4.0 * dist / params.speed_um_s + 20.0);
+    let lp = iapf::rollout(
+        &params,
+        params.kind,
+        here,
+        [0.0, 0.0],
+        now_s,
+        target,
+        &query,
+        &movers,
+        horizon,
+    )
+    .map_err(|e| NavError::BadInput(e.to_string()))?;
+    let mut pts: Vec<Vec2> = lp.path.iter().map(|x| x.0).collect();
+    let n = pts.len();
+    if n < 2 || (pts[0][0] - pts[n - 1][0]).hypot(pts[0][1] - pts[n - 1][1]) < 1e-3 {
+        // No motion: a stub path to hold on (the follower stops at its end).
+        pts = vec![here, [here[0] + 1e-2, here[1]]];
+    }
+    let reference = ReferencePath::polyline(&pts).map_err(|e| NavError::BadInput(e.to_string()))?;
+    let geometry = PathGeometry::new(reference.points().to_vec())
+        .ok_or_else(|| NavError::BadInput("local path: degenerate".into()))?;
+    Ok((lp.outcome, reference, geometry))
 }
 
 fn moving_obstacle(m: &MovingPrediction, now_s: f64) -> MovingObstacle {
     let (c, r) = circle_of(&m.shape);
     let dt = now_s - m.t0_s;
     MovingObstacle {
-        center_um: [c[0] + m.velocity_um_s[0] * dt, c[1] + m.velocity_um_s[1] * dt],
+        center_um: [
+            c[0] + m.velocity_um_s[0] * dt,
+            c[1] + m.velocity_um_s[1] * dt,
+        ],
         radius_um: r,
         velocity_um_s: m.velocity_um_s,
     }
@@ -733,6 +931,7 @@ fn moving_clear(p: Vec2, moving: &[MovingPrediction], now_s: f64, nav: &Navigati
 }
 
 /// The emergency's state this frame.
+#[allow(clippy::too_many_arguments)]
 fn local_status(
     lp: &mut LocalPath,
     here: Vec2,
@@ -740,10 +939,13 @@ fn local_status(
     world: &WorldModel,
     moving: &[MovingPrediction],
     nav: &NavigationSpec,
+    required_um: f64,
+    follower_at_end: bool,
 ) -> LocalStatus {
     let end = *lp.geometry.points().last().unwrap();
     let d_end = (here[0] - end[0]).hypot(here[1] - end[1]);
-    let target_free = world.is_free_inflated(lp.target_um) && moving_clear(lp.target_um, moving, now_s, nav);
+    let _ = moving;
+    let target_free = statically_clear(world, lp.target_um, required_um);
     if !target_free {
         let since = *lp.blocked_since_s.get_or_insert(now_s);
         if now_s - since >= nav.local_target_blocked_s {
@@ -752,11 +954,32 @@ fn local_status(
     } else {
         lp.blocked_since_s = None;
     }
-    if d_end <= nav.local_end_tolerance_um {
-        return match &lp.outcome {
-            LocalOutcome::Reached => LocalStatus::PastObstacle,
-            other => LocalStatus::Stuck(format!("{other:?}")),
-        };
+    let at_end = d_end <= nav.local_end_tolerance_um || follower_at_end;
+    match (&lp.outcome, at_end) {
+        (LocalOutcome::Reached, true) => return LocalStatus::PastObstacle,
+        (LocalOutcome::Collision { at_um }, _) if now_s - lp.began_s >= LOCAL_GIVE_UP_S => {
+            return LocalStatus::Stuck(format!(
+                "no clearance for a local path for {LOCAL_GIVE_UP_S} s (last at [{:.1}, {:.1}] µm)",
+                at_um[0], at_um[1]
+            ));
+        }
+        (LocalOutcome::Collision { .. }, _) => {}
+        (LocalOutcome::Stuck { at_um, reason }, true) => {
+            return LocalStatus::Stuck(format!(
+                "stuck at [{:.1}, {:.1}] µm ({reason:?})",
+                at_um[0], at_um[1]
+            ));
+        }
+        (LocalOutcome::Oscillating { at_um }, true) => {
+            return LocalStatus::Stuck(format!(
+                "oscillating at [{:.1}, {:.1}] µm",
+                at_um[0], at_um[1]
+            ));
+        }
+        (LocalOutcome::Horizon, true) => {
+            return LocalStatus::Stuck("the local path ended before its target".into());
+        }
+        _ => {}
     }
     LocalStatus::Following
 }

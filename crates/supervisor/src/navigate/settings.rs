@@ -1,6 +1,6 @@
 //! `[navigation]`: the navigation supervisor's own settings (docs/design.md §3.9, §3.10).
 
-use helinav_core::robot::ParamError;
+use helinav_core::params::ParamError;
 use serde::{Deserialize, Serialize};
 
 /// `[navigation]` in a scenario file. Every time is in s, every length in µm.

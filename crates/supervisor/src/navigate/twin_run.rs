@@ -12,7 +12,7 @@ use helinav_control::make_controller;
 use helinav_core::{Shape, Vec2};
 use helinav_trajectory::{Limits, TrajectorySettings};
 use helinav_twin::{SensorKind, Twin};
-use helinav_vision::{ObstacleTracker, Tracker};
+use helinav_vision::Tracker;
 
 /// The loop settings of a navigate-mode scenario.
 pub fn nav_settings(sc: &Scenario, keep_log: bool) -> Result<NavSettings, RunError> {
@@ -23,7 +23,7 @@ pub fn nav_settings(sc: &Scenario, keep_log: bool) -> Result<NavSettings, RunErr
         .ok_or_else(|| RunError::BadInput("task.goal: missing (navigate mode)".into()))?;
     sc.navigation.validate().map_err(|e| bad(&e))?;
     let r = &sc.robot;
-    let limits = Limits::from_robot(r.advance_per_rev_um, r.step_out_hz, r.max_yaw_rate_rad_s);
+    let limits = Limits::for_robot(r, sc.actuation.field_mt);
     let cruise = sc
         .controller
         .nominal_speed_um_s(r, sc.actuation.field_mt)
@@ -35,7 +35,9 @@ pub fn nav_settings(sc: &Scenario, keep_log: bool) -> Result<NavSettings, RunErr
         cruise_speed_um_s: cruise.min(limits.speed_um_s),
         ..TrajectorySettings::default()
     };
-    trajectory.validate().map_err(|e| bad(&format!("navigation: {e}")))?;
+    trajectory
+        .validate()
+        .map_err(|e| bad(&format!("navigation: {e}")))?;
     let [w, h] = sc.workspace_um();
     Ok(NavSettings {
         duration_s: sc.duration_s,
@@ -49,9 +51,10 @@ pub fn nav_settings(sc: &Scenario, keep_log: bool) -> Result<NavSettings, RunErr
         goal_um: goal,
         arrive_tolerance_um: sc.supervisor.arrive_tolerance_um,
         cruise_um_s: trajectory.cruise_speed_um_s,
+        robot_half_length_um: 0.5 * r.length_um,
         nav: sc.navigation.clone(),
         trajectory,
-        replanner: sc.replanner.clone(),
+        replanner: sc.replanner,
         info: RunInfo {
             scenario: sc.name.clone(),
             controller: sc.controller.kind.as_str().to_string(),
@@ -79,7 +82,6 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
     let mut twin = Twin::new(cfg).map_err(|e| bad(&e))?;
     let coils = CoilSystem::new(&sc.actuation).map_err(|e| bad(&e))?;
     let mut tracker = Tracker::new(sc.vision.clone()).map_err(|e| bad(&e))?;
-    let mut obstacles = ObstacleTracker::new(sc.vision.obstacle_tracks.clone()).map_err(|e| bad(&e))?;
     let mut controller =
         make_controller(&sc.controller, &sc.robot, sc.actuation.field_mt).map_err(|e| bad(&e))?;
     let mut probe = TwinTruth::new();
@@ -87,7 +89,6 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
         &mut twin,
         &mut probe,
         &mut tracker,
-        &mut obstacles,
         controller.as_mut(),
         &coils,
         &settings,

@@ -3,6 +3,7 @@
 //! the robot's true track and the obstacles (true, and as the vision tracked them); and a
 //! timeline of the errors and the supervisor's modes.
 
+use super::plots::save_both;
 use crate::error::CliError;
 use helinav_core::Shape;
 use helinav_planning::OccupancyGrid;
@@ -103,31 +104,53 @@ fn draw_map<DB: DrawingBackend>(
     if let Some((blocked, inflated)) = &nav.map {
         chart
             .draw_series(cells(inflated).map(|b| {
-                Rectangle::new([(b[0], b[1]), (b[2], b[3])], RGBColor(255, 214, 170).filled())
+                Rectangle::new(
+                    [(b[0], b[1]), (b[2], b[3])],
+                    RGBColor(255, 214, 170).filled(),
+                )
             }))
             .map_err(perr)?
             .label("inflation (world model)")
-            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], RGBColor(255, 214, 170).filled()));
+            .legend(|(x, y)| {
+                Rectangle::new(
+                    [(x, y - 5), (x + 12, y + 5)],
+                    RGBColor(255, 214, 170).filled(),
+                )
+            });
         chart
             .draw_series(cells(blocked).map(|b| {
-                Rectangle::new([(b[0], b[1]), (b[2], b[3])], RGBColor(150, 150, 150).filled())
+                Rectangle::new(
+                    [(b[0], b[1]), (b[2], b[3])],
+                    RGBColor(150, 150, 150).filled(),
+                )
             }))
             .map_err(perr)?
             .label("obstacles in the map (from the camera)")
-            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], RGBColor(150, 150, 150).filled()));
+            .legend(|(x, y)| {
+                Rectangle::new(
+                    [(x, y - 5), (x + 12, y + 5)],
+                    RGBColor(150, 150, 150).filled(),
+                )
+            });
     }
     // The true obstacles (outlines): static, and each event at its appearance.
     let dark = RGBColor(40, 40, 40);
     for s in &sc.world.obstacles {
         chart
-            .draw_series(std::iter::once(PathElement::new(outline(s), dark.stroke_width(1))))
+            .draw_series(std::iter::once(PathElement::new(
+                outline(s),
+                dark.stroke_width(1),
+            )))
             .map_err(perr)?;
     }
     for ev in &sc.world.events {
         if let Some(s) = ev.shape() {
             let col = RGBColor(200, 0, 120);
             chart
-                .draw_series(std::iter::once(PathElement::new(outline(&s), col.stroke_width(2))))
+                .draw_series(std::iter::once(PathElement::new(
+                    outline(&s),
+                    col.stroke_width(2),
+                )))
                 .map_err(perr)?;
             let v = ev.velocity_um_s;
             if v[0] != 0.0 || v[1] != 0.0 {
@@ -147,7 +170,10 @@ fn draw_map<DB: DrawingBackend>(
     if let Some(p) = nav.plans.first() {
         chart
             .draw_series(p.boxes_um.iter().map(|b| {
-                Rectangle::new([(b[0], b[1]), (b[2], b[3])], RGBColor(90, 150, 230).mix(0.5))
+                Rectangle::new(
+                    [(b[0], b[1]), (b[2], b[3])],
+                    RGBColor(90, 150, 230).mix(0.5),
+                )
             }))
             .map_err(perr)?
             .label("corridors (first plan)")
@@ -161,7 +187,10 @@ fn draw_map<DB: DrawingBackend>(
         };
         let s = chart
             .draw_series(std::iter::once(PathElement::new(
-                p.trajectory_um.iter().map(|q| (q[0], q[1])).collect::<Vec<_>>(),
+                p.trajectory_um
+                    .iter()
+                    .map(|q| (q[0], q[1]))
+                    .collect::<Vec<_>>(),
                 col.stroke_width(2),
             )))
             .map_err(perr)?;
@@ -183,8 +212,9 @@ fn draw_map<DB: DrawingBackend>(
             )))
             .map_err(perr)?;
         if k == 0 {
-            s.label("IAPF local path")
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], col.stroke_width(2)));
+            s.label("IAPF local path").legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 14, y)], col.stroke_width(2))
+            });
         }
     }
     // Tracked obstacles as the vision confirmed them.
@@ -192,14 +222,20 @@ fn draw_map<DB: DrawingBackend>(
     for te in &nav.track_events {
         if let Some(s) = &te.shape {
             chart
-                .draw_series(std::iter::once(PathElement::new(outline(s), blue.mix(0.8).stroke_width(1))))
+                .draw_series(std::iter::once(PathElement::new(
+                    outline(s),
+                    blue.mix(0.8).stroke_width(1),
+                )))
                 .map_err(perr)?;
         }
     }
     let red = RGBColor(220, 20, 40);
     chart
         .draw_series(std::iter::once(PathElement::new(
-            nav.true_track.iter().map(|(_, q)| (q[0], q[1])).collect::<Vec<_>>(),
+            nav.true_track
+                .iter()
+                .map(|(_, q)| (q[0], q[1]))
+                .collect::<Vec<_>>(),
             red.stroke_width(2),
         )))
         .map_err(perr)?
@@ -207,13 +243,21 @@ fn draw_map<DB: DrawingBackend>(
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], red.stroke_width(2)));
     let st = sc.task.start;
     chart
-        .draw_series(std::iter::once(Circle::new((st[0], st[1]), 6, RGBColor(0, 150, 0).filled())))
+        .draw_series(std::iter::once(Circle::new(
+            (st[0], st[1]),
+            6,
+            RGBColor(0, 150, 0).filled(),
+        )))
         .map_err(perr)?
         .label("start")
         .legend(|(x, y)| Circle::new((x + 6, y), 5, RGBColor(0, 150, 0).filled()));
     if let Some(g) = sc.task.goal {
         chart
-            .draw_series(std::iter::once(Cross::new((g[0], g[1]), 8, BLACK.stroke_width(3))))
+            .draw_series(std::iter::once(Cross::new(
+                (g[0], g[1]),
+                8,
+                BLACK.stroke_width(3),
+            )))
             .map_err(perr)?
             .label("goal")
             .legend(|(x, y)| Cross::new((x + 6, y), 5, BLACK.stroke_width(2)));
@@ -229,7 +273,10 @@ fn draw_map<DB: DrawingBackend>(
     Ok(())
 }
 
-fn draw_timeline<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &RunResult) -> Result<(), String> {
+fn draw_timeline<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    r: &RunResult,
+) -> Result<(), String> {
     root.fill(&WHITE).map_err(perr)?;
     let log = &r.outcome.log;
     let t_end = log.last().map(|x| x.t_s).unwrap_or(1.0).max(1.0);
@@ -242,7 +289,10 @@ fn draw_timeline<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &RunResul
     let hi = e.iter().map(|p| p.1.abs()).fold(1.0, f64::max) * 1.1;
     let mut chart = ChartBuilder::on(&top)
         .caption(
-            format!("{}: cross-track error E_d (true) to the path being followed", r.scenario.name),
+            format!(
+                "{}: cross-track error E_d (true) to the path being followed",
+                r.scenario.name
+            ),
             ("sans-serif", 16),
         )
         .margin(10)
@@ -301,32 +351,16 @@ fn draw_timeline<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &RunResul
     Ok(())
 }
 
-fn save(dir: &Path, stem: &str, size: (u32, u32), f: &dyn Fn(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>, g: &dyn Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>) -> Result<(), CliError> {
-    let svg = dir.join(format!("{stem}.svg"));
-    {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
-        f(&root).map_err(CliError::failed)?;
-        root.present().map_err(|e| CliError::failed(perr(e)))?;
-    }
-    let mut buf = vec![0u8; (size.0 * size.1 * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
-        g(&root).map_err(CliError::failed)?;
-        root.present().map_err(|e| CliError::failed(perr(e)))?;
-    }
-    let img = image::RgbImage::from_raw(size.0, size.1, buf)
-        .ok_or_else(|| CliError::failed("plot buffer has the wrong size"))?;
-    let png = dir.join(format!("{stem}.png"));
-    img.save(&png)
-        .map_err(|e| CliError::failed(format!("{}: cannot write: {e}", png.display())))
-}
-
 /// Writes `navigation.png|svg` and `timeline.png|svg` into `dir`.
 pub fn plot_navigation(dir: &Path, r: &RunResult) -> Result<(), CliError> {
     crate::plot::init_fonts();
     let [w, h] = r.scenario.workspace_um();
     let size = (1200u32, (1200.0 * h / w) as u32 + 60);
-    save(dir, "navigation", size, &|a| draw_map(a, r, size), &|a| draw_map(a, r, size))?;
+    save_both(dir, "navigation", size, &|a| draw_map(a, r, size), &|a| {
+        draw_map(a, r, size)
+    })?;
     let tsize = (1200u32, 520u32);
-    save(dir, "timeline", tsize, &|a| draw_timeline(a, r), &|a| draw_timeline(a, r))
+    save_both(dir, "timeline", tsize, &|a| draw_timeline(a, r), &|a| {
+        draw_timeline(a, r)
+    })
 }
