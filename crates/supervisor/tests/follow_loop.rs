@@ -118,9 +118,12 @@ fn lost_frames_are_counted_and_survived() {
 
 #[test]
 fn short_vision_run_tracks_the_rendered_robot() {
-    // The full loop with rendered frames and the vision tracker, 6 s.
+    // The full loop with rendered frames and the vision tracker, 6 s. Without obstacle scans
+    // (a binned scan frame gives no robot pose while the track is fresh: 1 frame in 6).
+    let mut sc = short_line();
+    sc.vision.capture.scan_every_frames = 0;
     let r = run_scenario(
-        &short_line(),
+        &sc,
         &RunOptions {
             sensor: Some(SensorKind::Vision),
             duration_s: Some(6.0),

@@ -553,6 +553,29 @@ fn frames_hold_exactly_the_requested_capture() {
 }
 
 #[test]
+fn the_ideal_sensor_ignores_capture_requests() {
+    use helinav_core::CaptureRequest;
+    let mut cfg = TwinConfig::default();
+    cfg.camera.sensor = SensorKind::Ideal;
+    let mut a = Twin::new(cfg.clone()).unwrap();
+    let mut b = Twin::new(cfg).unwrap();
+    b.request_capture(CaptureRequest::Window {
+        origin_px: (10, 10),
+        size_px: (20, 20),
+    })
+    .unwrap();
+    for k in 0..5 {
+        let (fa, fb) = (a.next_frame().unwrap(), b.next_frame().unwrap());
+        match (fa.content, fb.content) {
+            (FrameContent::Pose(pa), FrameContent::Pose(pb)) => assert_eq!(pa, pb, "frame {k}"),
+            other => panic!("the ideal sensor gives poses: {other:?}"),
+        }
+        b.request_capture(CaptureRequest::Binned { factor: 4 })
+            .unwrap();
+    }
+}
+
+#[test]
 fn map_cells_collide_like_obstacles() {
     use helinav_twin::MapGrid;
     // A 10-µm map over the workspace with a blocked column band at x ∈ [1000, 1020].

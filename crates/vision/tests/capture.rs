@@ -350,3 +350,99 @@ fn moving_and_static_obstacle_velocities() {
     // The static rectangle's shape: its hull polygon covers the true rectangle's centre.
     assert!(st.shape.contains([190.0, 530.0]));
 }
+
+/// A confirmed moving obstacle near the robot is taken into the robot's window (its
+/// predicted box plus the margin); a static one is not.
+#[test]
+fn windows_stretch_over_nearby_moving_obstacles() {
+    let v = [-10.0, 0.0];
+    let world = World {
+        robot: Box::new(|t| Some(robot_at(moving_robot(t), 0.5))),
+        obstacles: Box::new(move |t| {
+            vec![
+                Shape::Circle {
+                    center: [560.0 + v[0] * t, 300.0 + v[1] * t],
+                    radius: 20.0,
+                },
+                Shape::Circle {
+                    center: [300.0, 450.0],
+                    radius: 20.0,
+                },
+            ]
+        }),
+    };
+    let mut camera = Camera::new(3);
+    let mut tr = Tracker::new(params()).unwrap();
+    let mut stretched = 0;
+    for k in 0..90 {
+        let (frame, _) = camera.next(&world);
+        tr.update(&frame);
+        let t_next = camera.next_capture_s();
+        let req = tr.capture_request(t_next);
+        camera.request = req;
+        let moving_known = tr
+            .obstacle_tracker()
+            .confirmed()
+            .any(|o| o.moving && o.shape.bbox()[0] > 400.0);
+        if let (true, Some(b)) = (moving_known, window_box_um(&req)) {
+            // The moving disc's true box at the capture time is inside the window.
+            let c = [560.0 + v[0] * t_next, 300.0];
+            assert!(
+                b[0] <= c[0] - 20.0 && b[2] >= c[0] + 20.0 && b[1] <= 280.0 && b[3] >= 320.0,
+                "request {k}: window {b:?} misses the moving disc at {c:?}"
+            );
+            // The static disc (150 µm above the robot's window) is not taken in.
+            assert!(
+                b[3] < 430.0,
+                "request {k}: window {b:?} reaches the static disc"
+            );
+            stretched += 1;
+        }
+    }
+    assert!(stretched > 30, "only {stretched} stretched windows");
+}
+
+/// A binned scan gives no robot pose while the track is fresh, but does when the frame
+/// before it gave none (nothing better): then its position is within 1 µm of the truth
+/// (×4 binning: 3.44 µm pixels).
+#[test]
+fn a_scan_measures_the_robot_only_after_a_miss() {
+    let world = World {
+        robot: Box::new(|t| Some(robot_at(moving_robot(t), 0.5))),
+        obstacles: Box::new(|_| vec![]),
+    };
+    let mut camera = Camera::new(4);
+    let mut tr = Tracker::new(params()).unwrap();
+    let (mut fresh_scans, mut after_miss) = (0, 0);
+    let mut prev_lost = false;
+    for k in 0..80u64 {
+        let (mut frame, held) = camera.next(&world);
+        let next_is_scan = matches!(camera.pending, Some((_, _, CaptureRequest::Binned { .. })));
+        // Drop the frame before every second scan.
+        let lose = k > 10 && next_is_scan && (k / 6) % 2 == 0;
+        if lose {
+            frame.content = FrameContent::Lost;
+        }
+        let res = tr.update(&frame);
+        if let CaptureRequest::Binned { .. } = held {
+            if prev_lost {
+                assert_eq!(res.status, TrackStatus::Tracked, "frame {k}");
+                let truth = moving_robot(frame.t_s);
+                let r = res.robot.unwrap();
+                let e = (r.position_um[0] - truth[0]).hypot(r.position_um[1] - truth[1]);
+                assert!(e < 1.0, "frame {k}: binned pose error {e} µm");
+                after_miss += 1;
+            } else {
+                assert_eq!(res.status, TrackStatus::Scan, "frame {k}");
+                assert!(res.robot.is_none());
+                fresh_scans += 1;
+            }
+        }
+        prev_lost = lose;
+        camera.request = tr.capture_request(camera.next_capture_s());
+    }
+    assert!(
+        fresh_scans >= 3 && after_miss >= 3,
+        "{fresh_scans} {after_miss}"
+    );
+}
