@@ -49,6 +49,13 @@
 //! at the horizon, on a collision (a path point with clearance ≤ 0 to any obstacle), or when
 //! stuck: the APF at the first detected local minimum or oscillation, the IAPF after
 //! `max_attempts` rotating-force attempts without progress.
+//!
+//! # Limits
+//! A concave pocket facing the robot (a U deeper than it is wide) traps the IAPF too: in its
+//! corners the nearest obstacle point jumps between the two walls, and the rotating force with
+//! it. The planner then ends [`LocalOutcome::Stuck`] with
+//! [`StuckReason::AttemptsExhausted`] after at most `max_attempts` × `attempt_timeout_s` of
+//! trying (the caller replans globally), never in an endless oscillation.
 
 pub mod forces;
 pub mod params;

@@ -51,7 +51,9 @@ impl LocalPlanner {
     /// local target `q_t_um` over `params.horizon_s`. `moving` obstacles' centres refer to `t_s`.
     /// The measured sample updates the persistent detector (a stuck point engages the rotating
     /// force on the freer side and holds it across frames until escaped); the look-ahead runs
-    /// on a copy. Frames not later than the previous one do not update the detector.
+    /// on a copy. Frames not later than the previous one do not update the detector. Keep
+    /// `q_t_um` fixed during one emergency (the progress and escape tests measure the distance
+    /// to it) and call [`Self::reset`] when choosing a new one.
     ///
     /// Errors name the bad argument (non-finite position, velocity, time or target, a bad
     /// moving obstacle, a non-finite query answer).
