@@ -195,3 +195,65 @@ fn no_decision_reads_the_truth() {
     assert!(lied.metrics.collisions > 0 && honest.metrics.collisions == 0);
     let _ = Path::new(".");
 }
+
+#[test]
+fn a_replan_from_the_moving_state_is_continuous_and_avoids_the_new_obstacle() {
+    use helinav_core::Shape;
+    use helinav_planning::world_model::{WorldConfig, WorldModel};
+    use helinav_trajectory::{State, TrajectoryPlanner, TrajectorySettings};
+    let settings = TrajectorySettings::default();
+    let mut world = WorldModel::new(WorldConfig {
+        width_um: 1200.0,
+        height_um: 800.0,
+        cell_um: 5.0,
+        inflation_radius_um: settings.inflation_radius_um,
+        distance_cap_um: 120.0,
+    })
+    .unwrap();
+    world
+        .add_obstacle(
+            1,
+            &Shape::Circle {
+                center: [400.0, 250.0],
+                radius: 80.0,
+            },
+        )
+        .unwrap();
+    let plan = |w: &WorldModel, start: State| {
+        TrajectoryPlanner::new(w.blocked(), &w.shapes(), settings.clone())
+            .unwrap()
+            .plan_on(w.inflated(), start, [1100.0, 400.0])
+            .unwrap()
+    };
+    let first = plan(&world, State::rest([100.0, 400.0]));
+    let t_mid = 0.35 * first.duration();
+    let mid = first.eval(t_mid);
+    assert!(
+        mid.speed() > 5.0,
+        "moving at the replan: {} µm/s",
+        mid.speed()
+    );
+    // An obstacle appears on the rest of the path.
+    let ahead = first.eval(0.7 * first.duration()).p;
+    let popup = Shape::Circle {
+        center: ahead,
+        radius: 60.0,
+    };
+    world.add_obstacle(2, &popup).unwrap();
+    let re = plan(&world, mid);
+    let st = re.eval(0.0);
+    for (a, b, what) in [(st.p, mid.p, "p"), (st.v, mid.v, "v"), (st.a, mid.a, "a")] {
+        assert!(
+            (a[0] - b[0]).abs() < 1e-6 && (a[1] - b[1]).abs() < 1e-6,
+            "{what}: {a:?} vs {b:?}"
+        );
+    }
+    // The replan keeps its clearance from both obstacles, sampled every 10 ms.
+    let need = settings.required_clearance_um() - 1e-6;
+    for [t, x, y, ..] in re.samples(0.01) {
+        for s in world.shapes() {
+            let d = s.signed_distance([x, y]);
+            assert!(d >= need, "t = {t}: {d} µm from {s:?}");
+        }
+    }
+}
