@@ -26,10 +26,11 @@
 //! The run ends when the controller reports the end of the path from the estimated pose
 //! (then the currents are zeroed: mode `arrived`), or at `duration_s`.
 
-use crate::geometry::{PathGeometry, chord_direction_rad, course_error_rad};
+use crate::frame_steps::{FieldGenerator, TruthProjector, control_position, log_row};
+use crate::geometry::PathGeometry;
 use crate::log::{LogRow, LoopMode};
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
-use helinav_actuation::field_program::{FieldProgram, rotating_field_program};
+use helinav_actuation::field_program::FieldProgram;
 use helinav_actuation::layout::world_um_to_m;
 use helinav_actuation::system::CoilSystem;
 use helinav_control::{Command, Observation, PathFollower, PathProgress};
@@ -128,11 +129,15 @@ pub fn run_follow<R: Rig + ?Sized>(
     let mut acc = MetricsAccumulator::new();
     let mut counts = EventCounts::default();
     let mut log = Vec::new();
-    let mut phase = 0.0_f64;
+    let mut generator = FieldGenerator::new(
+        s.field_mt,
+        s.pitch_rad,
+        s.coil_tau_s,
+        s.frame_period_s,
+    );
     let mut last_pose_t: Option<f64> = None;
     let mut last_t: Option<f64> = None;
-    let mut metric_seg = 0usize;
-    let mut window_seg = [0usize; 2];
+    let mut projector = TruthProjector::default();
     let mut last_cmd = Command::stop(0.0);
     let mut watchdog_on = false;
     let mut arrived = false;
@@ -193,34 +198,12 @@ pub fn run_follow<R: Rig + ?Sized>(
         }
         last_cmd = cmd;
         // 5. Field program for the coming frame, allocated at the estimated position.
-        let est_p = controller_position(controller, last_est, s.dish_centre_um);
+        let est_p = control_position(controller, last_est, s.dish_centre_um);
         let p_m = world_um_to_m(est_p, s.dish_centre_um, 0.0);
         let off = matches!(mode, LoopMode::Watchdog | LoopMode::Arrived) || arrived;
         let now = rig.time_s();
-        let (program, scale, saturated) =
-            if off || cmd.frequency_hz.is_nan() || cmd.frequency_hz <= 0.0 {
-                (FieldProgram::off(now), 1.0, false)
-            } else {
-                match rotating_field_program(
-                    coils,
-                    &p_m,
-                    cmd.heading_rad,
-                    s.pitch_rad,
-                    s.field_mt,
-                    cmd.frequency_hz,
-                    now,
-                    phase,
-                    s.coil_tau_s,
-                ) {
-                    Ok(c) => (c.program, c.scale, c.saturated),
-                    // The coils cannot make the field here (failed coils, rank loss): off, and
-                    // counted as saturated: never a silently wrong command.
-                    Err(_) => (FieldProgram::off(now), 0.0, true),
-                }
-            };
-        // The commanded (uncompensated) field phase advances at 2πf over the coming period.
-        phase = (phase + std::f64::consts::TAU * program.frequency_hz * s.frame_period_s)
-            .rem_euclid(std::f64::consts::TAU);
+        let field = generator.program(coils, off, &cmd, &p_m, now);
+        let (program, saturated) = (field.program, field.saturated);
         // 6. Command.
         rig.command_program(&program)?;
         // The coming capture is taken one period from now.
@@ -231,55 +214,29 @@ pub fn run_follow<R: Rig + ?Sized>(
         let compute_ms = t_start.elapsed().as_secs_f64() * 1e3;
         // 7. Metrics from the truth.
         let truth = probe.sample(rig);
-        let proj = metrics_path.project(truth.position_um, metric_seg, 150.0);
-        metric_seg = proj.segment;
-        // The path's mean direction over the course window (the chord between the window's
-        // end points projected on the path), so that curvature adds no lag to E_θ.
-        let gamma_course = match truth.course_window_um {
-            Some([w0, w1]) => {
-                let a = metrics_path.project(w0, window_seg[0], 150.0);
-                let b = metrics_path.project(w1, window_seg[1], 150.0);
-                window_seg = [a.segment, b.segment];
-                chord_direction_rad(&a, &b).unwrap_or(proj.gamma_rad)
-            }
-            None => proj.gamma_rad,
-        };
-        let e_theta = course_error_rad(gamma_course, truth.course_um_s);
-        let course_speed = truth.course_um_s[0].hypot(truth.course_um_s[1]);
+        let err = projector.measure(metrics_path, &truth);
         acc.push(FrameSample {
             t_s: truth.t_s,
-            e_d_um: proj.e_d_um,
-            e_theta_rad: e_theta,
+            e_d_um: err.e_d_um,
+            e_theta_rad: err.e_theta_rad,
             tracking: mode == LoopMode::Track,
             collision: truth.collision,
             clearance_um: truth.clearance_um,
             saturated,
-            course_speed_um_s: course_speed,
+            course_speed_um_s: err.course_speed_um_s,
             compute_ms,
         });
         if s.keep_log {
-            log.push(LogRow {
-                t_s: truth.t_s,
-                true_um: truth.position_um,
-                true_heading_rad: truth.heading_rad,
-                true_course_rad: if course_speed > 1e-9 {
-                    truth.course_um_s[1].atan2(truth.course_um_s[0])
-                } else {
-                    f64::NAN
-                },
-                est_um: pose.map(|p| p.position_um),
-                est_heading_rad: pose.map(|p| p.heading_rad),
-                ref_um: proj.point,
-                e_d_um: proj.e_d_um,
-                e_theta_rad: e_theta.unwrap_or(f64::NAN),
+            log.push(log_row(
+                &truth,
+                pose.as_ref(),
+                &err,
                 mode,
-                cmd_heading_rad: cmd.heading_rad,
-                cmd_speed_um_s: cmd.speed_um_s,
-                cmd_frequency_hz: cmd.frequency_hz,
-                field_scale: scale,
-                currents_a: program.currents_at(now).to_vec(),
+                &cmd,
+                &field,
+                now,
                 compute_ms,
-            });
+            ));
         }
         if arrived {
             break;
@@ -307,14 +264,4 @@ pub fn run_follow<R: Rig + ?Sized>(
     };
     let metrics = acc.finish(&s.info, &counts, reached && collisions == 0, failure);
     Ok(FollowOutcome { metrics, log })
-}
-
-/// The position to allocate at: the controller's own estimate (observer or measurement).
-fn controller_position(c: &dyn PathFollower, last: Option<Vec2>, centre: Vec2) -> Vec2 {
-    let p = c.info().position_um;
-    if p[0].is_finite() && p[1].is_finite() && (p[0] != 0.0 || p[1] != 0.0) {
-        p
-    } else {
-        last.unwrap_or(centre)
-    }
 }

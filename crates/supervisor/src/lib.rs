@@ -7,6 +7,7 @@ pub mod toml_lines;
 
 pub use scenario::{Scenario, ScenarioError};
 pub mod follow;
+pub mod frame_steps;
 pub mod geometry;
 pub mod log;
 pub mod metrics;

@@ -17,7 +17,8 @@ fn perr(e: impl std::fmt::Display) -> String {
     format!("plot: {e}")
 }
 
-fn outline(s: &Shape) -> Vec<(f64, f64)> {
+/// A shape's closed outline (a circle as 64 chords), µm.
+pub(crate) fn outline(s: &Shape) -> Vec<(f64, f64)> {
     match s {
         Shape::Circle { center, radius } => (0..=64)
             .map(|i| {

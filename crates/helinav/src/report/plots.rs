@@ -38,21 +38,7 @@ fn draw_shapes<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let grey = RGBColor(90, 90, 90);
     for s in shapes {
-        let poly: Vec<(f64, f64)> = match s {
-            Shape::Circle { center, radius } => (0..64)
-                .map(|i| {
-                    let a = i as f64 / 64.0 * std::f64::consts::TAU;
-                    (center[0] + radius * a.cos(), center[1] + radius * a.sin())
-                })
-                .collect(),
-            Shape::Rect { min, max } => vec![
-                (min[0], min[1]),
-                (max[0], min[1]),
-                (max[0], max[1]),
-                (min[0], max[1]),
-            ],
-            Shape::Polygon { vertices } => vertices.iter().map(|v| (v[0], v[1])).collect(),
-        };
+        let poly = super::nav::outline(s);
         chart
             .draw_series(std::iter::once(Polygon::new(poly, grey.filled())))
             .map_err(plot_err)?;

@@ -22,12 +22,15 @@ use super::mode::{BlockAhead, LocalStatus, ModeInputs, ModeMachine, NavMode, Rep
 use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKind};
 use super::settings::NavigationSpec;
 use crate::follow::{Rig, TruthProbe};
-use crate::geometry::{PathGeometry, chord_direction_rad, course_error_rad};
+use crate::frame_steps::{
+    FieldGenerator, TruthErrors, TruthProjector, control_position, log_row,
+};
+use crate::geometry::PathGeometry;
 use crate::log::LogRow;
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
 use helinav_actuation::layout::world_um_to_m;
 use helinav_actuation::system::CoilSystem;
-use helinav_actuation::{FieldProgram, rotating_field_program};
+use helinav_actuation::FieldProgram;
 use helinav_control::{Command, Observation, PathFollower, PathProgress, ReferencePath};
 use helinav_core::{PlantError, Shape, Vec2};
 use helinav_planning::iapf::{self, IapfParams, LocalOutcome, MovingObstacle, Nearest};
@@ -172,7 +175,8 @@ pub fn run_navigation<R: Rig + ?Sized>(
     let mut record = NavRecord::default();
     let mut stages = StageTimes::default();
     let mut log = Vec::new();
-    let mut phase = 0.0_f64;
+    let mut generator =
+        FieldGenerator::new(s.field_mt, s.pitch_rad, s.coil_tau_s, s.frame_period_s);
     let mut last_pose_t: Option<f64> = None;
     let mut last_t: Option<f64> = None;
     let mut watchdog_on = false;
@@ -185,8 +189,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
     let mut moving: Vec<MovingPrediction> = Vec::new();
     let mut in_map: std::collections::BTreeSet<u32> = Default::default();
     let mut rejoin_frames = 0u32;
-    let mut metric_seg = 0usize;
-    let mut window_seg = [0usize; 2];
+    let mut projector = TruthProjector::default();
     let mut metric_path_id = u64::MAX;
     // Bumped whenever the global or the local path is replaced (the metrics re-project).
     let mut path_version = 0u64;
@@ -284,7 +287,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
                 counts.watchdog_trips += 1;
             }
         }
-        let here = controller_position(controller, est);
+        let here = control_position(controller, est, s.dish_centre_um);
         // 4. Check the plan ahead.
         let mut blockage = None;
         if let (Some(p), Some((prog, _, off))) = (plan.as_ref(), global.as_ref()) {
@@ -512,27 +515,8 @@ pub fn run_navigation<R: Rig + ?Sized>(
         let t_control = t0.elapsed();
         // 8. Actuate, and ask for the coming frames.
         let p_m = world_um_to_m(here, s.dish_centre_um, 0.0);
-        let (program, scale, saturated) =
-            if mode.coils_off() || cmd.frequency_hz.is_nan() || cmd.frequency_hz <= 0.0 {
-                (FieldProgram::off(now), 1.0, false)
-            } else {
-                match rotating_field_program(
-                    coils,
-                    &p_m,
-                    cmd.heading_rad,
-                    s.pitch_rad,
-                    s.field_mt,
-                    cmd.frequency_hz,
-                    now,
-                    phase,
-                    s.coil_tau_s,
-                ) {
-                    Ok(c) => (c.program, c.scale, c.saturated),
-                    Err(_) => (FieldProgram::off(now), 0.0, true),
-                }
-            };
-        phase = (phase + std::f64::consts::TAU * program.frequency_hz * s.frame_period_s)
-            .rem_euclid(std::f64::consts::TAU);
+        let field = generator.program(coils, mode.coils_off(), &cmd, &p_m, now);
+        let program = field.program;
         rig.command_program(&program)?;
         rig.request_capture(tracker.capture_request(now + s.frame_period_s))?;
         let t_end = t0.elapsed();
@@ -551,73 +535,49 @@ pub fn run_navigation<R: Rig + ?Sized>(
             NavMode::Emergency => local.as_ref().map(|l| (&l.geometry, path_version)),
             _ => global.as_ref().map(|g| (&g.1, path_version)),
         };
-        let (e_d, e_theta, ref_pt) = match followed {
+        let err = match followed {
             Some((g, id)) => {
                 let id = id * 2 + u64::from(machine.underlying() == NavMode::Emergency);
                 if id != metric_path_id {
                     metric_path_id = id;
-                    metric_seg = 0;
-                    window_seg = [0, 0];
+                    projector.reset();
                 }
-                let proj = g.project(truth.position_um, metric_seg, 150.0);
-                metric_seg = proj.segment;
-                let gamma = match truth.course_window_um {
-                    Some([w0, w1]) => {
-                        let a = g.project(w0, window_seg[0], 150.0);
-                        let b = g.project(w1, window_seg[1], 150.0);
-                        window_seg = [a.segment, b.segment];
-                        chord_direction_rad(&a, &b).unwrap_or(proj.gamma_rad)
-                    }
-                    None => proj.gamma_rad,
-                };
-                (
-                    proj.e_d_um,
-                    course_error_rad(gamma, truth.course_um_s),
-                    proj.point,
-                )
+                projector.measure(g, &truth)
             }
-            None => (0.0, None, truth.position_um),
+            None => TruthErrors {
+                e_d_um: 0.0,
+                e_theta_rad: None,
+                ref_um: truth.position_um,
+                course_speed_um_s: truth.course_um_s[0].hypot(truth.course_um_s[1]),
+            },
         };
         let control_frame = !mode.coils_off() && followed.is_some();
-        let course_speed = truth.course_um_s[0].hypot(truth.course_um_s[1]);
         if control_frame || truth.collision {
             acc.push(FrameSample {
                 t_s: truth.t_s,
-                e_d_um: e_d,
-                e_theta_rad: e_theta,
+                e_d_um: err.e_d_um,
+                e_theta_rad: err.e_theta_rad,
                 tracking: control_frame && pose.is_some(),
                 collision: truth.collision,
                 clearance_um: truth.clearance_um,
-                saturated,
-                course_speed_um_s: course_speed,
+                saturated: field.saturated,
+                course_speed_um_s: err.course_speed_um_s,
                 compute_ms,
             });
         }
         record.compute_ms.push(compute_ms);
         record.true_track.push((truth.t_s, truth.position_um));
         if s.keep_log {
-            log.push(LogRow {
-                t_s: truth.t_s,
-                true_um: truth.position_um,
-                true_heading_rad: truth.heading_rad,
-                true_course_rad: if course_speed > 1e-9 {
-                    truth.course_um_s[1].atan2(truth.course_um_s[0])
-                } else {
-                    f64::NAN
-                },
-                est_um: pose.map(|p| p.position_um),
-                est_heading_rad: pose.map(|p| p.heading_rad),
-                ref_um: ref_pt,
-                e_d_um: e_d,
-                e_theta_rad: e_theta.unwrap_or(f64::NAN),
+            log.push(log_row(
+                &truth,
+                pose.as_ref(),
+                &err,
                 mode,
-                cmd_heading_rad: cmd.heading_rad,
-                cmd_speed_um_s: cmd.speed_um_s,
-                cmd_frequency_hz: cmd.frequency_hz,
-                field_scale: scale,
-                currents_a: program.currents_at(now).to_vec(),
+                &cmd,
+                &field,
+                now,
                 compute_ms,
-            });
+            ));
         }
         if mode.is_terminal() {
             break;
@@ -752,17 +712,6 @@ fn blockage_ahead(
 
 fn reference_points(r: &ReferencePath) -> Vec<Vec2> {
     r.points().to_vec()
-}
-
-/// The position the loop acts on: the controller's own estimate (observer or measurement),
-/// else the last measurement.
-fn controller_position(c: &dyn PathFollower, last: Option<Vec2>) -> Vec2 {
-    let p = c.info().position_um;
-    if p[0].is_finite() && p[1].is_finite() && (p[0] != 0.0 || p[1] != 0.0) {
-        p
-    } else {
-        last.unwrap_or([0.0, 0.0])
-    }
 }
 
 /// Starts a global replan on a snapshot of the world model (JPS + corridors + QP from the
