@@ -1,4 +1,4 @@
-//! Prints the actuation system's key figures at the PHYSICS.md defaults:
+//! Prints the actuation system's key figures at the docs/physics.md defaults:
 //! `cargo run --release -p helinav-actuation --example figures`.
 
 use helinav_actuation::{ActuationParams, CoilSystem, rotating_field};
@@ -58,7 +58,7 @@ fn main() -> Result<(), helinav_actuation::ActuationError> {
         "largest field deviation at the FOV corners (currents allocated at the centre): {:.3} %",
         worst * 100.0
     );
-    // Gradient force on the robot's moment (PHYSICS.md: m ≈ 1.3e-12 A·m²) at 5 mm off-centre,
+    // Gradient force on the robot's moment (docs/physics.md: m ≈ 1.3e-12 A·m²) at 5 mm off-centre,
     // allocation done at the robot's position, moment aligned with the field (it follows it).
     let mut fmax = 0.0f64;
     let mut fmean_max = 0.0f64;

@@ -1,5 +1,5 @@
 //! Current allocation: the minimum-norm currents that make a desired field at a position,
-//! scaled uniformly to the current limit (SPEC.md §3.6).
+//! scaled uniformly to the current limit (docs/design.md §3.6).
 
 use crate::COIL_COUNT;
 use crate::error::ActuationError;

@@ -18,7 +18,7 @@ use crate::hysteresis::PlayOperator;
 use crate::params::ActuationParams;
 use crate::saturation::Saturation;
 
-/// Longest internal integration step, s (1 ms, the physics rate of issue 4). Longer calls to
+/// Longest internal integration step, s (1 ms, the twin's physics rate). Longer calls to
 /// [`CoilBank::step`] are split into equal sub-steps no longer than this.
 pub const MAX_SUBSTEP_S: f64 = 1e-3;
 

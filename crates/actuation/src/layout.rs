@@ -1,7 +1,7 @@
-//! The eight-coil layout of Table I (PHYSICS.md, after the ETH OctoMag configuration).
+//! The eight-coil layout of Table I (docs/physics.md, after the ETH OctoMag configuration).
 //!
 //! Coordinates of this crate: metres, origin at the dish centre (= the workspace centre),
-//! x right, y up in the dish plane (the world axes of SPEC.md §2), z out of the dish toward
+//! x right, y up in the dish plane (the world axes of docs/design.md §2), z out of the dish toward
 //! the upper coils (the microscope is below).
 //!
 //! | coil | where | azimuth | axis |
@@ -86,7 +86,7 @@ impl Coil {
     }
 }
 
-/// The eight coils of Table I as PHYSICS.md places them (see the module docs), from the
+/// The eight coils of Table I as docs/physics.md places them (see the module docs), from the
 /// geometry keys of `params` (`in_plane_face_mm`, `tilted_face_radius_mm`, `tilt_deg`,
 /// `dipole_setback_mm`) and calibrated to `params.mt_per_a` at the centre.
 pub fn table_i_layout(params: &ActuationParams) -> Result<[Coil; COIL_COUNT], ActuationError> {
@@ -124,7 +124,7 @@ pub fn table_i_layout(params: &ActuationParams) -> Result<[Coil; COIL_COUNT], Ac
     Ok(coils.try_into().expect("exactly eight coils"))
 }
 
-/// Maps a world point (µm, SPEC.md §2 frame) to this crate's coordinates (m, dish centre at
+/// Maps a world point (µm, docs/design.md §2 frame) to this crate's coordinates (m, dish centre at
 /// the origin), given where the dish centre lies in the world (`centre_um`, normally the
 /// centre of the workspace) and the height above the dish floor `z_um`.
 pub fn world_um_to_m(p_um: [f64; 2], centre_um: [f64; 2], z_um: f64) -> Vector3<f64> {

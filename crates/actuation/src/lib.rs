@@ -5,14 +5,14 @@
 //!
 //! # Units and frames
 //! - Positions in **metres**, origin at the dish centre (= the workspace centre), x right,
-//!   y up in the dish plane (SPEC.md §2 world axes), z out of the dish toward the upper coils.
+//!   y up in the dish plane (docs/design.md §2 world axes), z out of the dish toward the upper coils.
 //!   [`layout::world_um_to_m`] maps a world point in µm onto this frame.
 //! - Field in mT, field gradient in mT/m, current in A, force in N, moment in A·m², time in s
 //!   (parameters named `_ms` in ms), angles in rad (parameters named `_deg` in degrees).
 //! - Coils are numbered 1–8 as in Table I; arrays of per-coil values are indexed 0–7.
 //!
 //! # What is where
-//! - [`params::ActuationParams`]: the `[actuation]` keys and the PHYSICS.md defaults.
+//! - [`params::ActuationParams`]: the `[actuation]` keys and the docs/physics.md defaults.
 //! - [`dipole`]: the point-dipole field and gradient (free functions).
 //! - [`layout`]: the Table I layout; [`system::CoilSystem`]: B(p) = M(p)·I, ∇B, force.
 //! - [`rotating`]: eq. 23, B = R(A, φ)·B_ini.
@@ -65,7 +65,7 @@
 //! 8. **Failed coils**: an open circuit — zero current, no field — known to the allocator,
 //!    which re-allocates over the other coils.
 //! 9. **Field + force allocation** (beyond the paper): the robot's moment is supplied by the
-//!    caller (PHYSICS.md: m ≈ 1.3·10⁻¹² A·m², aligned with the field); the 6 × 8 system is
+//!    caller (docs/physics.md: m ≈ 1.3·10⁻¹² A·m², aligned with the field); the 6 × 8 system is
 //!    solved for the minimum-norm currents, and needs at least six working coils in general
 //!    position.
 //!

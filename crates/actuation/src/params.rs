@@ -1,4 +1,4 @@
-//! `[actuation]` parameters of a scenario, with the defaults of PHYSICS.md.
+//! `[actuation]` parameters of a scenario, with the defaults of docs/physics.md.
 
 use crate::COIL_COUNT;
 use crate::error::ActuationError;
@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// Parameters of the eight-coil actuation system (scenario section `[actuation]`).
 ///
-/// `Default` gives the reference conditions of PHYSICS.md ("Electromagnetic actuation").
+/// `Default` gives the reference conditions of docs/physics.md ("Electromagnetic actuation").
 /// Unknown keys are an error when deserialising; missing keys take their default.
 /// Call [`ActuationParams::validate`] (done by every constructor of this crate) before use.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

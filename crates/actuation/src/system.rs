@@ -27,7 +27,7 @@ pub struct CoilSystem {
 }
 
 impl CoilSystem {
-    /// The Table I system of PHYSICS.md with `params`' geometry, calibration, current limit
+    /// The Table I system of docs/physics.md with `params`' geometry, calibration, current limit
     /// and failed coils. Fails on invalid parameters, or when the coils left after removing
     /// `failed_coils` cannot make an arbitrary 3-D field at the centre (key `failed_coils`).
     pub fn new(params: &ActuationParams) -> Result<CoilSystem, ActuationError> {

@@ -179,7 +179,7 @@ fn in_plane_coils_alone_cannot_make_a_vertical_field() {
 
 #[test]
 fn saturation_is_reported_with_the_exact_scale() {
-    // 10 mT along +x needs 2.222 A in coils 1 and 3 (PHYSICS.md: ≈ 2.2 A); 30 mT needs 6.67 A,
+    // 10 mT along +x needs 2.222 A in coils 1 and 3 (docs/physics.md: ≈ 2.2 A); 30 mT needs 6.67 A,
     // so the scale is 5 / 6.667 = 0.75.
     let s = sys();
     let a10 = s

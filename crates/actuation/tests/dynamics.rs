@@ -135,7 +135,7 @@ fn first_order_lag_matches_the_analytic_step_response() {
 
 #[test]
 fn lag_gives_the_analytic_amplitude_and_phase_at_10_hz() {
-    // PHYSICS.md: τ = 10 ms at 10 Hz → amplitude 1/√(1+(ωτ)²) = 0.847, phase lag atan(ωτ) = 32.1°.
+    // docs/physics.md: τ = 10 ms at 10 Hz → amplitude 1/√(1+(ωτ)²) = 0.847, phase lag atan(ωτ) = 32.1°.
     let mut bank = CoilBank::new(&params(10.0, 1e6, false, 0.0)).unwrap();
     let (f, dt) = (10.0, 1e-5);
     let w = TAU * f;

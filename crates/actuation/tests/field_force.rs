@@ -23,7 +23,7 @@ fn force_fd(s: &CoilSystem, p: &Vector3<f64>, i: &[f64; 8], m: &Vector3<f64>) ->
     })
 }
 
-const M_ROBOT: f64 = 1.3e-12; // A·m², PHYSICS.md
+const M_ROBOT: f64 = 1.3e-12; // A·m², docs/physics.md
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]

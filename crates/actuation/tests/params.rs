@@ -1,4 +1,4 @@
-//! `[actuation]` parameters: PHYSICS.md defaults, TOML keys, validation naming the key.
+//! `[actuation]` parameters: docs/physics.md defaults, TOML keys, validation naming the key.
 
 use helinav_actuation::{ActuationError, ActuationParams, CoilBank, CoilSystem};
 

@@ -119,7 +119,7 @@ fn force_is_the_gradient_of_the_energy() {
 
 #[test]
 fn field_is_uniform_to_one_percent_over_the_field_of_view() {
-    // PHYSICS.md: uniform to about 1 % over a 1–2 mm field of view. Measured (example
+    // docs/physics.md: uniform to about 1 % over a 1–2 mm field of view. Measured (example
     // `figures`): at most 1.24 % at the corners of the 1761 × 1321 µm view (1.1 mm from the
     // centre) for currents allocated at the centre; the bound below is 1.5 %, and within
     // 0.5 mm of the centre it is about half (≈ 0.56 %: it grows linearly with distance, the

@@ -77,7 +77,7 @@ pub enum HeadingSource {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum EsoInput {
-    /// The commanded heading θ_C that was acting during the predicted interval (SPEC.md §3.5).
+    /// The commanded heading θ_C that was acting during the predicted interval (docs/design.md §3.5).
     #[default]
     Command,
     /// The measured body axis, with the commanded speed (falls back to `command`).

@@ -2,7 +2,7 @@
 //! desired course, as a deviation from the path direction γ).
 //!
 //! Working in deviations from γ (not absolute headings) keeps blends and filters free of
-//! wrap-around errors (SPEC.md §3.5).
+//! wrap-around errors (docs/design.md §3.5).
 
 use crate::pid::{Pid, PidGains};
 use helinav_core::Vec2;

@@ -12,7 +12,7 @@
 //! - [`PathFollower`]: one camera frame in ([`Observation`]), one field command out
 //!   ([`Command`]); [`make_controller`] builds the named controllers from [`ControllerParams`].
 //!
-//! Units (SPEC.md §2): µm, s, rad, Hz; world frame x right, y up; headings from +x, CCW.
+//! Units (docs/design.md §2): µm, s, rad, Hz; world frame x right, y up; headings from +x, CCW.
 //! Control runs on real hardware too: this crate depends on `helinav-core` only.
 //!
 //! # Example

@@ -94,7 +94,7 @@ pub struct ControllerParams {
     /// Which controller (default `plos-pid-eso`, the paper's).
     pub kind: ControllerKind,
     /// Nominal rotation frequency, Hz; the nominal speed is F at this frequency (eq. 1).
-    /// Default 8 Hz (planner.nominal_hz in PHYSICS.md: 0.8·f_so → ≈ 20 µm/s).
+    /// Default 8 Hz (planner.nominal_hz in docs/physics.md: 0.8·f_so → ≈ 20 µm/s).
     pub nominal_hz: f64,
     /// Look-ahead factor: L = factor·R_min with R_min = v/ω_max (eq. 17: factor 2).
     pub lookahead_factor: f64,

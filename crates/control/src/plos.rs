@@ -1,4 +1,4 @@
-//! Pure pursuit with line of sight (PLOS), eqs. 17–18, as SPEC.md §3.5 writes it:
+//! Pure pursuit with line of sight (PLOS), eqs. 17–18, as docs/design.md §3.5 writes it:
 //! ψ_PLOS = γ − atan2(d, b) − K_LOS·d, with γ the path direction at the projection, d the signed
 //! cross-track distance and b the distance from the projection to the look-ahead point L = 2·R_min
 //! along the path. (The paper writes the same law relative to the current advance direction.)

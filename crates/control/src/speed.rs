@@ -1,6 +1,6 @@
 //! From a desired velocity to a field command (eq. 21 in velocity space, then eq. 1 inverted).
 //!
-//! SPEC.md §3.5: v_d = v·[cos ψ, sin ψ] − D̂; θ_C = atan2(v_d); the rotation frequency follows
+//! docs/design.md §3.5: v_d = v·[cos ψ, sin ψ] − D̂; θ_C = atan2(v_d); the rotation frequency follows
 //! from |v_d| through the inverse of F(f, α) ([`helinav_core::robot::frequency_for_speed_hz`]),
 //! never above the step-out frequency.
 

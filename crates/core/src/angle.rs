@@ -1,4 +1,4 @@
-//! Angle helpers (SPEC.md §2: headings from +x, counter-clockwise, wrapped to (−π, π]).
+//! Angle helpers (docs/design.md §2: headings from +x, counter-clockwise, wrapped to (−π, π]).
 
 use std::f64::consts::PI;
 

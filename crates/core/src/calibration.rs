@@ -1,4 +1,4 @@
-//! Image ↔ world calibration, in one place (SPEC.md §2).
+//! Image ↔ world calibration, in one place (docs/design.md §2).
 //!
 //! Image frame O_i: pixel (u, v), u right, v down; the centre of pixel (column i, row j) is
 //! (i, j), as OpenCV's moments report it. World frame O_b: x right, y up. The image's top pixel

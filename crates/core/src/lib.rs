@@ -1,6 +1,6 @@
 //! helinav-core: the plain data every stage of helinav shares.
 //!
-//! Units follow SPEC.md §2: lengths in µm, time in s, angles in rad, field in mT,
+//! Units follow docs/design.md §2: lengths in µm, time in s, angles in rad, field in mT,
 //! current in A. World frame: x right, y up, origin at the workspace's lower-left corner.
 //! Nothing here depends on any other helinav crate; every other crate may depend on this one.
 #![warn(missing_docs)]

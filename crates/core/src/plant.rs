@@ -1,4 +1,4 @@
-//! The `Plant` boundary of SPEC.md §1: everything above it (vision, control, supervisor)
+//! The `Plant` boundary of docs/design.md §1: everything above it (vision, control, supervisor)
 //! sees only coil-current commands going down and timestamped camera frames coming up.
 //! The digital twin implements it; so will a driver for real hardware. Nothing above this
 //! boundary may read simulator ground truth.
@@ -12,7 +12,7 @@ use image::GrayImage;
 /// window's top-left pixel is `origin_px` in full-frame pixel coordinates, and every pixel
 /// outside the window reads as `fill`. A full frame has `origin_px = (0, 0)` and
 /// `window` the size of the sensor. Pixel (column i, row j) of the full frame has its centre
-/// at image coordinates (i, j) (SPEC.md §2).
+/// at image coordinates (i, j) (docs/design.md §2).
 ///
 /// With `binning` k > 1 each window pixel is the average of k × k sensor pixels: window pixel
 /// (i, j) covers the full-frame pixels [ox + k·i, ox + k·i + k) × [oy + k·j, oy + k·j + k)
@@ -130,7 +130,7 @@ pub enum PlantError {
     Stopped(String),
 }
 
-/// The boundary between helinav's software and the rig (SPEC.md §1).
+/// The boundary between helinav's software and the rig (docs/design.md §1).
 ///
 /// A control cycle is: `command` the coil currents, then `next_frame` to advance the rig by one
 /// camera period and receive the frame captured meanwhile (it may show the world one or more

@@ -1,4 +1,4 @@
-//! The helical robot's propulsion model (paper eq. 1, PHYSICS.md "Robot and propulsion").
+//! The helical robot's propulsion model (paper eq. 1, docs/physics.md "Robot and propulsion").
 //!
 //! Pure functions over plain data, shared by the digital twin (which integrates the model) and
 //! the controller (which inverts it). Nothing here is random or stateful.
@@ -22,7 +22,7 @@
 //! The wobble angle ψ: in the wobbling regime at low frequency the helix axis precesses about
 //! the rotation axis with ψ ∝ 1/f (Man & Lauga, Phys. Fluids 2013); near step-out the growing
 //! phase lag lets the body tilt again. The 1/f term is calibrated by `wobble_deg_at_2hz`
-//! (ψ_2); the step-out term is ψ_2·(f/f_so)^4 (an assumption, PHYSICS.md [assume]: it adds
+//! (ψ_2); the step-out term is ψ_2·(f/f_so)^4 (an assumption, docs/physics.md [assume]: it adds
 //! ψ_2 at step-out and is negligible below ½·f_so); the sum is capped at `wobble_max_deg`.
 //! With the defaults F rises monotonically from 0 to its maximum at f_so (≈ 23.8 µm/s at
 //! 10 mT), and at the nominal 8 Hz F ≈ 19.7 µm/s.
@@ -31,13 +31,13 @@ use crate::params::{ParamError, check_positive, check_range};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Field magnitude the defaults assume, mT: the `[actuation] field_mt` default (PHYSICS.md
+/// Field magnitude the defaults assume, mT: the `[actuation] field_mt` default (docs/physics.md
 /// defaults; docs/physics.md), at which the default robot steps out at 10 Hz.
 pub const DEFAULT_FIELD_MT: f64 = 10.0;
 
-/// The robot's geometry and propulsion parameters (scenario section `[robot]`, PHYSICS.md).
+/// The robot's geometry and propulsion parameters (scenario section `[robot]`, docs/physics.md).
 ///
-/// Every key is optional in a scenario file; missing keys take the PHYSICS.md defaults.
+/// Every key is optional in a scenario file; missing keys take the docs/physics.md defaults.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RobotParams {
@@ -116,7 +116,7 @@ impl RobotParams {
 }
 
 /// Mean body rotation rate Ω(f) under a field rotating at `f_hz`, for step-out frequency
-/// `step_out_hz` (PHYSICS.md step-out law), Hz.
+/// `step_out_hz` (docs/physics.md step-out law), Hz.
 ///
 /// Odd in f (a reversed field turns the body backwards). A non-positive step-out frequency
 /// (no field) gives Ω = 0.

@@ -1,4 +1,4 @@
-//! Obstacle shapes in world coordinates (µm), as a scenario file writes them (SPEC.md §4):
+//! Obstacle shapes in world coordinates (µm), as a scenario file writes them (docs/design.md §4):
 //! `{ circle = { center = [x, y], radius = r } }`, `{ rect = { min = [..], max = [..] } }`,
 //! `{ polygon = { vertices = [[x, y], ...] } }`.
 //!

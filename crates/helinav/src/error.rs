@@ -1,4 +1,4 @@
-//! The binary's error type: every failure maps to an exit code of SPEC.md §5.
+//! The binary's error type: every failure maps to an exit code of docs/design.md §5.
 
 use std::fmt;
 

@@ -1,4 +1,4 @@
-//! `helinav`: the command-line tool (SPEC.md §5).
+//! `helinav`: the command-line tool (docs/design.md §5).
 //!
 //! Exit codes: 0 done; 1 the task failed (no path, goal not reached, collision); 2 bad input,
 //! with a message naming the file, key or line. No input may make it panic.

@@ -1,4 +1,4 @@
-//! End-to-end tests of the `helinav` binary: exit codes (SPEC.md §5: 0 done, 1 task failed,
+//! End-to-end tests of the `helinav` binary: exit codes (docs/design.md §5: 0 done, 1 task failed,
 //! 2 bad input naming the file/key/line), the JSON documents' shapes, and that each command
 //! does its job on real inputs (the bundled map, a Moving AI scenario file, a rendered frame,
 //! the shipped scenarios).

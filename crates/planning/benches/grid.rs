@@ -1,4 +1,4 @@
-//! Grid planner benchmark on the large Moving AI maps (SPEC.md §3.2): our A*, JPS and
+//! Grid planner benchmark on the large Moving AI maps (docs/design.md §3.2): our A*, JPS and
 //! block-based JPS against two peers on the same queries in the same run:
 //! `pathfinding::directed::astar::astar` (same rules: 8-connected, √2 diagonals, no corner
 //! cutting) and `grid_pathfinding`'s JPS (which allows corner cutting and costs moves 70/99, so

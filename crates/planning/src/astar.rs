@@ -1,4 +1,4 @@
-//! A* on the 8-connected grid (SPEC.md §3.2): orthogonal cost 1, diagonal √2, a diagonal move
+//! A* on the 8-connected grid (docs/design.md §3.2): orthogonal cost 1, diagonal √2, a diagonal move
 //! only when both orthogonally adjacent cells are free (the Moving AI rule), octile heuristic
 //! (admissible and consistent under these rules, so the first expansion of the goal is optimal).
 

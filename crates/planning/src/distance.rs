@@ -1,5 +1,5 @@
 //! Exact Euclidean distance transform of an occupancy grid and inflation built on it
-//! (SPEC.md §3.1; the paper's Section III-A-1 grows every obstacle point by a fixed volume).
+//! (docs/design.md §3.1; the paper's Section III-A-1 grows every obstacle point by a fixed volume).
 //!
 //! **What the distance is:** for every cell, the Euclidean distance in µm from the cell's
 //! centre to the centre of the nearest blocked cell (0 on a blocked cell, +∞ when the grid has
@@ -12,7 +12,7 @@
 use crate::grid::OccupancyGrid;
 
 /// Default inflation radius, µm: half the 75 µm robot length plus a 7.5 µm margin
-/// (SPEC.md §3.1, PHYSICS.md).
+/// (docs/design.md §3.1, docs/physics.md).
 pub const DEFAULT_INFLATION_UM: f64 = 45.0;
 
 /// Exact squared distances (in cells²) from each cell centre to the nearest blocked cell centre.

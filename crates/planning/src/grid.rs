@@ -1,4 +1,4 @@
-//! The occupancy grid: a rectangle of square cells, each free or blocked (SPEC.md §2, §3.1).
+//! The occupancy grid: a rectangle of square cells, each free or blocked (docs/design.md §2, §3.1).
 //!
 //! Cell (column `c`, row `r`) of an `H`-row grid with cell size `s` (µm) covers
 //! x ∈ [c·s, (c+1)·s], y ∈ [(H−1−r)·s, (H−r)·s]: row 0 is the top row (largest y), as the first

@@ -1,4 +1,4 @@
-//! Grayscale image maps (SPEC.md §3.1): PNG (any colour type; converted to 8-bit luma) and
+//! Grayscale image maps (docs/design.md §3.1): PNG (any colour type; converted to 8-bit luma) and
 //! PGM (`P2` ASCII or `P5` binary, maxval up to 65535, scaled to 8 bits). A pixel darker than the
 //! threshold (`value < threshold`) is an obstacle; each pixel becomes one cell of `cell_um` µm,
 //! and the image's top pixel row is the grid's row 0 (the world's top edge).

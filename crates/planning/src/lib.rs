@@ -1,5 +1,5 @@
 //! helinav-planning: occupancy grids, inflation and optimal grid planners (A*, JPS, block-based
-//! JPS) — SPEC.md §3.1–3.2, the paper's Section III-A-1.
+//! JPS) — docs/design.md §3.1–3.2, the paper's Section III-A-1.
 //!
 //! - [`OccupancyGrid`]: cells of `cell_um` µm, row 0 at the top (largest y), world ↔ cell.
 //! - Sources: [`read_movingai_map`], [`read_image_map`] (PNG/PGM, dark = obstacle),

@@ -1,10 +1,10 @@
 //! Moving AI Lab benchmark files (Sturtevant 2012): `.map` grids and `.map.scen` problem lists,
-//! as described in `shared/data/movingai/README.md`.
+//! read from the directory of docs/design.md §7 (`HELINAV_MOVINGAI_DIR`).
 //!
 //! `.map`: four header lines `type octile`, `height H`, `width W`, `map`, then `H` rows of exactly
 //! `W` characters; `.`, `G`, `S` are passable, `@`, `O`, `T`, `W` blocked. A trailing `\r` is
 //! stripped from every line (the street maps use CRLF). Row 0 of the file is the grid's row 0,
-//! the top edge of the world (SPEC.md §2).
+//! the top edge of the world (docs/design.md §2).
 
 use crate::error::GridError;
 use crate::grid::OccupancyGrid;

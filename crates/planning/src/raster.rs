@@ -1,4 +1,4 @@
-//! Scenario shapes (circles, axis-aligned rectangles, polygons; SPEC.md §4) rasterised into a
+//! Scenario shapes (circles, axis-aligned rectangles, polygons; docs/design.md §4) rasterised into a
 //! grid. Conservative: a cell is blocked when the shape's interior overlaps the cell's open
 //! square in a set of positive area (touching an edge or a corner is not overlap).
 

@@ -1,5 +1,5 @@
 //! Every shipped Moving AI scenario file: A*, JPS and block-JPS return the file's optimal length
-//! (within max(1e-4, 5e-6·length), shared/data/movingai/README.md) and the same cost as each
+//! (within max(1e-4, 5e-6·length), docs/design.md §3.2) and the same cost as each
 //! other (1e-9 relative); every path is connected, collision-free and obeys the corner rule.
 //!
 //! The full files hold 83 282 problems, too many for the CI budget with A* on 1024² maps, so each

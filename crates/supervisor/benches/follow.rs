@@ -1,4 +1,4 @@
-//! Closed-loop speed: the curve scenario (PHYSICS.md defaults) with the ideal sensor and with
+//! Closed-loop speed: the curve scenario (docs/physics.md defaults) with the ideal sensor and with
 //! rendered frames + the vision tracker. Prints simulated seconds per wall second and the
 //! per-frame compute time (tracking, control, field, allocation: p50 / p99).
 //!

@@ -1,4 +1,4 @@
-//! Follow mode (SPEC.md §3.9, issue 6 item 4): the closed loop at the camera rate.
+//! Follow mode (docs/design.md §3.9): the closed loop at the camera rate.
 //!
 //! ```text
 //! plant frame ─► tracker (vision, or the ideal pose) ─► watchdog ─► controller ─► field
@@ -44,7 +44,7 @@ pub trait Rig: Plant {
     fn command_program(&mut self, program: &FieldProgram) -> Result<(), PlantError>;
 }
 
-/// Ground truth for the metrics only (SPEC.md §1: nothing else above the plant reads it).
+/// Ground truth for the metrics only (docs/design.md §1: nothing else above the plant reads it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TruthSample {
     /// Plant time, s.

@@ -2,7 +2,7 @@
 //! bug in a controller's projection cannot hide in its own score).
 //!
 //! E_d (eq. 2): signed distance from a point to the path, positive when the point is left of
-//! the path direction (SPEC.md §2). The projection runs on a polyline with monotone progress:
+//! the path direction (docs/design.md §2). The projection runs on a polyline with monotone progress:
 //! the current segment never moves backwards, and each query searches forward only within a
 //! bounded arc-length window, so a path that comes back near itself is not confused with its
 //! later part.
@@ -106,7 +106,7 @@ impl PathGeometry {
     }
 }
 
-/// Course-angle error E_θ (eq. 3 with the true course, PHYSICS.md "Metrics use ground truth"):
+/// Course-angle error E_θ (eq. 3 with the true course, docs/physics.md "Metrics use ground truth"):
 /// the signed angle from the path direction `gamma_rad` to the velocity `course_um_s`, rad in
 /// (−π, π]. `None` when the robot does not move (the angle is undefined).
 pub fn course_error_rad(gamma_rad: f64, course_um_s: Vec2) -> Option<f64> {

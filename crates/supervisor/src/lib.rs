@@ -1,5 +1,5 @@
 //! helinav-supervisor: scenario files and the navigation supervisor that closes the loop through
-//! a [`helinav_core::Plant`] (SPEC.md §1, §3.9, §4, §5).
+//! a [`helinav_core::Plant`] (docs/design.md §1, §3.9, §4, §5).
 #![warn(missing_docs)]
 
 pub mod scenario;

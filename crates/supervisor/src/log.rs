@@ -1,4 +1,4 @@
-//! The per-frame run log (`log.csv`, SPEC.md §5): time, true and estimated pose, reference
+//! The per-frame run log (`log.csv`, docs/design.md §5): time, true and estimated pose, reference
 //! point, E_d, E_θ, mode, command, currents.
 
 use helinav_core::Vec2;

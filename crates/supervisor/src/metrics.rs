@@ -1,4 +1,4 @@
-//! Run metrics (SPEC.md §5), computed from the twin's ground truth, never from estimates.
+//! Run metrics (docs/design.md §5), computed from the twin's ground truth, never from estimates.
 //!
 //! Per control frame the loop hands a [`FrameSample`] (true E_d and E_θ from
 //! [`crate::geometry`], collision, clearance, saturation, compute time…) to a

@@ -1,7 +1,7 @@
-//! Scenario files (SPEC.md §4): one TOML file describes one run.
+//! Scenario files (docs/design.md §4): one TOML file describes one run.
 //!
 //! Every table is `deny_unknown_fields`; every missing key takes its documented default (the
-//! PHYSICS.md defaults live in the parameter structs of the crates that own them: `[robot]` in
+//! docs/physics.md defaults live in the parameter structs of the crates that own them: `[robot]` in
 //! `helinav_core::robot`, `[actuation]` in `helinav_actuation`, `[disturbance]` and `[camera]` in
 //! `helinav_twin`, `[controller]` in `helinav_control`, `[vision]` in `helinav_vision`; the
 //! supervisor's own keys are here). [`Scenario::defaults_toml`] prints all of them as one
@@ -54,7 +54,7 @@ impl std::fmt::Display for ScenarioError {
     }
 }
 
-/// What a run does (SPEC.md §4 `mode`).
+/// What a run does (docs/design.md §4 `mode`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Mode {
@@ -275,7 +275,7 @@ impl Default for TaskSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlannerSpec {
-    /// Nominal rotation frequency, Hz (PHYSICS.md `planner.nominal_hz`, default 8: 0.8·f_so,
+    /// Nominal rotation frequency, Hz (docs/physics.md `planner.nominal_hz`, default 8: 0.8·f_so,
     /// ≈ 20 µm/s). The controllers' nominal speed is F(nominal_hz) (eq. 1).
     pub nominal_hz: f64,
 }
@@ -296,7 +296,8 @@ pub struct SupervisorSpec {
     /// The task is done when the true robot is within this distance of the end of the
     /// reference, µm (default 15, a fifth of the body length) [assume].
     pub arrive_tolerance_um: f64,
-    /// The settling band for the settling-time metric, µm (default 5, issue 6).
+    /// The settling band for the settling-time metric, µm (default 5,
+    /// docs/physics.md "Metrics use ground truth").
     pub settle_band_um: f64,
 }
 
@@ -340,7 +341,7 @@ fn default_duration() -> f64 {
     120.0
 }
 
-/// One scenario file (SPEC.md §4).
+/// One scenario file (docs/design.md §4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
@@ -362,16 +363,16 @@ pub struct Scenario {
     /// Start and task.
     #[serde(default)]
     pub task: TaskSpec,
-    /// Robot model (PHYSICS.md "Robot and propulsion").
+    /// Robot model (docs/physics.md "Robot and propulsion").
     #[serde(default)]
     pub robot: RobotParams,
-    /// Coils and field (PHYSICS.md "Electromagnetic actuation").
+    /// Coils and field (docs/physics.md "Electromagnetic actuation").
     #[serde(default)]
     pub actuation: ActuationParams,
-    /// Disturbances (PHYSICS.md "Disturbances").
+    /// Disturbances (docs/physics.md "Disturbances").
     #[serde(default)]
     pub disturbance: DisturbanceParams,
-    /// Camera and sensor mode (PHYSICS.md "Camera and vision").
+    /// Camera and sensor mode (docs/physics.md "Camera and vision").
     #[serde(default)]
     pub camera: CameraParams,
     /// Controller kind and gains (`helinav_control::ControllerParams`).
@@ -434,7 +435,7 @@ impl Scenario {
     pub fn defaults_toml() -> Result<String, String> {
         let body = toml::to_string_pretty(&Scenario::default()).map_err(|e| e.to_string())?;
         Ok(format!(
-            "# helinav scenario keys and their defaults (PHYSICS.md reference conditions).\n\
+            "# helinav scenario keys and their defaults (docs/physics.md reference conditions).\n\
              # Every key is optional. Not shown because they have no default: world.width_um /\n\
              # height_um (default: the camera's field of view), world.map = {{ file, cell_um,\n\
              # threshold = 128 }}, task.goal (navigate mode), task.reference (follow mode:\n\
@@ -506,7 +507,7 @@ impl Scenario {
         Ok(sc)
     }
 
-    /// Keys that two sections share take one value: `planner.nominal_hz` (PHYSICS.md) is the
+    /// Keys that two sections share take one value: `planner.nominal_hz` (docs/physics.md) is the
     /// controllers' nominal frequency (`controller.nominal_hz` is accepted as a synonym; both
     /// written with different values is an error); `controller.latency_frames` defaults to
     /// `camera.latency_frames`; the vision pipeline's calibration and robot size default to

@@ -1,5 +1,5 @@
 //! Mapping scenario-file keys to lines and byte offsets to keys, so that every error can say
-//! `file:line: key: message` (SPEC.md §4, §6).
+//! `file:line: key: message` (docs/design.md §4, §6).
 //!
 //! The TOML text is parsed once more into `toml::de::DeTable`, which keeps the byte span of
 //! every key and value. Two questions are answered from it: "which key holds this byte offset"

@@ -17,7 +17,7 @@ impl Rig for Twin {
 }
 
 /// The twin's ground truth, reduced to what the metrics need. The course is the velocity of
-/// the true centroid averaged over one rotation period of the real field (PHYSICS.md "Metrics
+/// the true centroid averaged over one rotation period of the real field (docs/physics.md "Metrics
 /// use ground truth"): the wobble is periodic in the rotation phase and cancels over a period,
 /// so the average equals the displacement of the wobble-free body centre over that period,
 /// which is interpolated linearly between camera-period samples.

@@ -1,5 +1,5 @@
 //! The floor that Brownian motion puts under the steady heading error E_θ, as the metrics
-//! measure it (PHYSICS.md "Metrics use ground truth": the true course averaged over one field
+//! measure it (docs/physics.md "Metrics use ground truth": the true course averaged over one field
 //! rotation period T = 1/f).
 //!
 //! Over one period the robot advances v·T = κ (one advance per revolution, 2.5 µm), while
@@ -10,7 +10,7 @@
 //! interpolated linearly between camera frames (h = 1/fps, a fraction `a` of a frame after a
 //! sample), which lowers the variance to 2·D·(T − a(1 − a)·h).
 //!
-//! At the PHYSICS.md defaults (D = 0.016·0.5 µm²/s, f = 8 Hz, v = F(8 Hz)) the closed form gives
+//! At the docs/physics.md defaults (D = 0.016·0.5 µm²/s, f = 8 Hz, v = F(8 Hz)) the closed form gives
 //! mean |E_θ| ≈ 0.0141 rad: above the paper's 0.013 rad before any control error is added.
 //! This test runs the twin open-loop (a constant rotating field straight ahead, Brownian motion
 //! the only disturbance) through the metrics' own truth probe and checks the closed form.

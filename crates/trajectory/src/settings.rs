@@ -1,6 +1,6 @@
 //! Settings of the corridor builder and the trajectory optimiser, with validated defaults.
 //!
-//! # Where the limits come from (PHYSICS.md)
+//! # Where the limits come from (docs/physics.md)
 //! - **Speed** `max_speed_um_s = κ·f_so = 2.5 µm × 10 Hz = 25 µm/s`: above the step-out
 //!   frequency the body's rotation falls behind the field and the forward speed drops (eq. 1),
 //!   so κ·f_so is the robot's top speed at the default 10 mT field.

@@ -39,7 +39,7 @@ impl State {
 ///
 /// Coefficient order: ascending powers of the *local* time `t − t0` in seconds, so
 /// `coef_x[0]` is x(t0) in µm, `coef_x[1]` the x-velocity at t0 in µm/s, `2·coef_x[2]` the
-/// x-acceleration in µm/s², and `coef_x[j]` has units µm/sʲ (the paper's n_ij). SPEC.md §5's
+/// x-acceleration in µm/s², and `coef_x[j]` has units µm/sʲ (the paper's n_ij). docs/design.md §5's
 /// `plan --json` prints them in this order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Segment {
@@ -201,7 +201,7 @@ impl Trajectory {
     }
 
     /// Samples every `dt` s from 0 to the end (the end included), as
-    /// `[t, x, y, vx, vy, ax, ay]` (SPEC.md §5's `samples`). `dt` must be > 0.
+    /// `[t, x, y, vx, vy, ax, ay]` (docs/design.md §5's `samples`). `dt` must be > 0.
     pub fn samples(&self, dt: f64) -> Vec<[f64; 7]> {
         let total = self.duration();
         if !(dt.is_finite() && dt > 0.0) || self.segments.is_empty() {

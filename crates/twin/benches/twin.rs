@@ -1,7 +1,7 @@
-//! Simulated seconds per wall-clock second of a 120-s twin run (issue 4 targets: ≥ 50× with
-//! the full camera renderer, ≥ 2000× with the ideal sensor). Prints one line per sensor.
+//! Simulated seconds per wall-clock second of a 120-s twin run (targets: ≥ 50× with the
+//! full camera renderer, ≥ 2000× with the ideal sensor). Prints one line per sensor.
 //!
-//! The run: PHYSICS.md defaults (all disturbances on), the robot driven by a rotating field at
+//! The run: docs/physics.md defaults (all disturbances on), the robot driven by a rotating field at
 //! 8 Hz, 10 mT whose heading turns at 0.1 rad/s (a 200-µm circle), one field-program command per
 //! camera frame (as the supervisor does), three obstacles in view.
 //! Run: `cargo bench -p helinav-twin --bench twin`.

@@ -1,4 +1,4 @@
-//! Figures of the twin at the PHYSICS.md defaults, for the README:
+//! Figures of the twin at the docs/physics.md defaults, for docs/twin.md:
 //! `cargo run --release -p helinav-twin --example figures`.
 //!
 //! 1. The propulsion curve F(f) at 10 mT and the top speed.

@@ -1,4 +1,4 @@
-//! Stochastic disturbance processes (D in eq. 1; PHYSICS.md "Disturbances"), each a free
+//! Stochastic disturbance processes (D in eq. 1; docs/physics.md "Disturbances"), each a free
 //! function or a small state over plain data, all driven by a caller-supplied seeded RNG.
 
 use rand::Rng;
@@ -63,7 +63,7 @@ pub fn random_walk_sigma_um(d_um2_s: f64, white_um_s: f64, dt_s: f64) -> f64 {
     (2.0 * d_um2_s * dt_s + white_um_s * white_um_s * dt_s).sqrt()
 }
 
-/// Wall-induced lateral drift (PHYSICS.md; Zhang et al. 2009): `ratio`·|v| perpendicular to the
+/// Wall-induced lateral drift (docs/physics.md; Zhang et al. 2009): `ratio`·|v| perpendicular to the
 /// direction of travel `travel` (a unit vector), to its right (clockwise normal) for a positive
 /// ratio, µm/s. `speed_um_s` is the propulsion speed (its sign is carried by `travel`).
 pub fn wall_drift_um_s(ratio: f64, speed_um_s: f64, travel: [f64; 2]) -> [f64; 2] {

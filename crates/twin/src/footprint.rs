@@ -1,5 +1,5 @@
 //! The robot's true footprint (an ellipse, length × width along the body axis) and its exact
-//! geometry against obstacle shapes: overlap tests and clearance (SPEC.md §3.8: collisions are
+//! geometry against obstacle shapes: overlap tests and clearance (docs/design.md §3.8: collisions are
 //! checked on the true footprint against the true, not inflated, obstacles).
 //!
 //! Exactness: the point–ellipse distance is Eberly's robust bisection ("Distance from a Point to

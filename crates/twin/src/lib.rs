@@ -1,4 +1,4 @@
-//! helinav-twin: the digital twin of the rig (SPEC.md §3.8, PHYSICS.md): robot dynamics,
+//! helinav-twin: the digital twin of the rig (docs/design.md §3.8, docs/physics.md): robot dynamics,
 //! disturbances, world and collisions, the camera renderer, behind the `Plant` boundary.
 //!
 //! - [`Twin`] implements [`helinav_core::Plant`]; build it from a [`TwinConfig`].

@@ -1,7 +1,7 @@
-//! The twin's parameter sections `[disturbance]` and `[camera]` (PHYSICS.md, SPEC.md §3.8).
+//! The twin's parameter sections `[disturbance]` and `[camera]` (docs/physics.md, docs/design.md §3.8).
 //!
 //! Every key is optional in a scenario file (`#[serde(default)]`); missing keys take the
-//! PHYSICS.md defaults, unknown keys are an error. `validate()` names the first bad key.
+//! docs/physics.md defaults, unknown keys are an error. `validate()` names the first bad key.
 //! The robot's own parameters are [`helinav_core::robot::RobotParams`] (the controller inverts
 //! that model, so it lives in core).
 
@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 /// Einstein relation to turn the Brownian diffusivity into a drag mobility.
 pub const KT_J: f64 = 1.380_649e-23 * 298.15;
 
-/// Disturbances D in eq. 1 (PHYSICS.md "Disturbances"). Every magnitude is multiplied by
+/// Disturbances D in eq. 1 (docs/physics.md "Disturbances"). Every magnitude is multiplied by
 /// `scale`; each term can be switched off (a boolean, or a zero magnitude).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -43,10 +43,10 @@ pub struct DisturbanceParams {
     pub gradient_drift: bool,
     /// Magnetic moment |m| of the robot for the gradient force, A·m² (default 1.3e-12).
     pub moment_a_m2: f64,
-    /// Gaussian white velocity noise (SPEC.md §3.8) on top of the Brownian motion: the standard
+    /// Gaussian white velocity noise (docs/design.md §3.8) on top of the Brownian motion: the standard
     /// deviation, per axis, of the noise velocity averaged over 1 s, µm/s; over a time T the
     /// displacement it causes has standard deviation `white_noise_um_s`·sqrt(T·1 s) per axis,
-    /// i.e. a random walk with diffusivity σ²/2. Default 0 (off): PHYSICS.md gives this term no
+    /// i.e. a random walk with diffusivity σ²/2. Default 0 (off): docs/physics.md gives this term no
     /// magnitude, and the white velocity noise it does fix is the Brownian motion above
     /// (Stokes–Einstein; the overdamped Langevin equation's noise *is* a white velocity). A
     /// non-zero value is a stress case, e.g. 0.5 (≈ 2.5 % of 20 µm/s over 1 s, a diffusivity of
@@ -194,7 +194,7 @@ pub enum SensorKind {
     Ideal,
 }
 
-/// The camera (PHYSICS.md "Camera and vision"; SPEC.md §3.8).
+/// The camera (docs/physics.md "Camera and vision"; docs/design.md §3.8).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CameraParams {

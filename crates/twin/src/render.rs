@@ -1,5 +1,5 @@
 //! The camera renderer: a bright-field microscope image of the robot and the obstacles
-//! (SPEC.md §3.8; PHYSICS.md "Camera and vision"). Usable on its own, e.g. by the vision
+//! (docs/design.md §3.8; docs/physics.md "Camera and vision"). Usable on its own, e.g. by the vision
 //! crate's tests, with any calibration.
 //!
 //! # Image model
@@ -17,7 +17,7 @@
 //! - Pixel noise: i.i.d. Gaussian of σ = `pixel_noise`·255 on every window pixel, then
 //!   rounding to u8 with clamping to [0, 255].
 //!
-//! Pixel (i, j) spans u ∈ [i − ½, i + ½], v ∈ [j − ½, j + ½] (its centre is (i, j), SPEC.md §2);
+//! Pixel (i, j) spans u ∈ [i − ½, i + ½], v ∈ [j − ½, j + ½] (its centre is (i, j), docs/design.md §2);
 //! world ↔ image through [`helinav_core::Calibration`].
 
 use crate::disturbance::normal;

@@ -1,4 +1,4 @@
-//! The digital twin behind the `Plant` boundary (SPEC.md §1, §3.8; issue 4 items 5–9).
+//! The digital twin behind the `Plant` boundary (docs/design.md §1, §3.8).
 //!
 //! # One physics step (h ≤ 1 ms; `n = ceil(T/1 ms)` steps per camera period T)
 //! 1. Coil set-points: the held `Plant::command` currents, or the commanded
@@ -76,7 +76,7 @@ use rand_pcg::Pcg64;
 use std::collections::VecDeque;
 use std::f64::consts::TAU;
 
-/// Longest physics step, s (issue 4: ≤ 1 ms).
+/// Longest physics step, s (≤ 1 ms, docs/physics.md "Disturbances").
 pub const MAX_PHYSICS_STEP_S: f64 = 1e-3;
 
 /// Below this real field rotation rate the body holds its heading, Hz.
@@ -93,7 +93,7 @@ pub enum TwinError {
     Actuation(#[from] ActuationError),
 }
 
-/// Everything the twin needs (SPEC.md §4 sections `robot`, `actuation`, `disturbance`,
+/// Everything the twin needs (docs/design.md §4 sections `robot`, `actuation`, `disturbance`,
 /// `camera`, `world`, `task.start`, `seed`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwinConfig {

@@ -1,7 +1,7 @@
 //! The twin's world: the workspace rectangle (its edges are walls), static obstacle shapes, an
 //! optional occupancy map of blocked squares, and events (obstacles that appear at a time and
 //! may move at a constant velocity). Collision and clearance of the robot's true footprint
-//! against the true geometry (SPEC.md §3.8).
+//! against the true geometry (docs/design.md §3.8).
 //!
 //! Obstacles do not push the robot: overlap is detected and reported (the metrics count the
 //! frames with overlap), the robot is not stopped. The workspace edges are hard walls: the
@@ -11,7 +11,7 @@ use crate::footprint::Footprint;
 use helinav_core::params::{ParamError, check_positive};
 use helinav_core::{Shape, Vec2};
 
-/// An occupancy map as blocked squares in the world (SPEC.md §2 map convention): row 0 is the
+/// An occupancy map as blocked squares in the world (docs/design.md §2 map convention): row 0 is the
 /// top row; cell (column c, row r) covers x ∈ [x0 + c·s, x0 + (c+1)·s],
 /// y ∈ [y0 + (H−1−r)·s, y0 + (H−r)·s] with s = `cell_um`, (x0, y0) = `origin_um`.
 #[derive(Debug, Clone, PartialEq)]
@@ -300,7 +300,7 @@ impl Contact {
     }
 }
 
-/// An obstacle that appears at `at_s` and then moves at `velocity_um_s` (SPEC.md §4 `events`).
+/// An obstacle that appears at `at_s` and then moves at `velocity_um_s` (docs/design.md §4 `events`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
     /// Time of appearance, s.
@@ -330,7 +330,7 @@ impl Event {
     }
 }
 
-/// The world of the twin. Lengths µm, world frame (SPEC.md §2).
+/// The world of the twin. Lengths µm, world frame (docs/design.md §2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct World {
     /// Workspace width, µm (the walls are x = 0 and x = width).

@@ -1,4 +1,4 @@
-//! helinav-vision: the robot's pose and the obstacles from camera frames (SPEC.md §3.7,
+//! helinav-vision: the robot's pose and the obstacles from camera frames (docs/design.md §3.7,
 //! the paper's Section V, where frames were processed with OpenCV at 30 fps).
 //!
 //! Pipeline per frame: gray-level [`threshold`] (calibrated background or Otsu) →
@@ -11,7 +11,7 @@
 //! velocity and the resolution of the heading's 180° ambiguity. Image ↔ world goes through
 //! [`helinav_core::Calibration`] only. Frames come through a [`FrameSource`].
 //!
-//! Conventions (SPEC.md §2): pixel (column i, row j) has its centre at (u, v) = (i, j), as
+//! Conventions (docs/design.md §2): pixel (column i, row j) has its centre at (u, v) = (i, j), as
 //! OpenCV's moments report it; headings are measured from +u toward −v (counter-clockwise
 //! as seen), the same number as the world heading from +x toward +y.
 //!

@@ -1,5 +1,5 @@
 //! One frame, no history: segment, label, split touching blobs, measure, classify
-//! (`helinav locate`, SPEC.md §5).
+//! (`helinav locate`, docs/design.md §5).
 
 use helinav_core::ImageFrame;
 
@@ -333,7 +333,7 @@ pub fn robot_blob(b: &Blob, score: f64, frame_height_px: u32, p: &VisionParams) 
     }
 }
 
-/// Robot pose and obstacles in one frame, without history (SPEC.md §5 `locate`): the robot
+/// Robot pose and obstacles in one frame, without history (docs/design.md §5 `locate`): the robot
 /// is the blob that best matches its size and elongation; every other blob is an obstacle.
 /// Errors: invalid parameters, or a corrupt frame.
 ///

@@ -1,5 +1,5 @@
 //! Vision parameters (the `[vision]` table of a scenario file), with defaults from
-//! PHYSICS.md "Camera and vision" and validation that names the offending key.
+//! docs/physics.md "Camera and vision" and validation that names the offending key.
 
 use crate::error::VisionError;
 use crate::obstacle_tracks::ObstacleTrackParams;
@@ -96,7 +96,7 @@ impl CapturePolicy {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct VisionParams {
-    /// Size of one (square) pixel in the dish plane, µm/px (PHYSICS.md: 0.86).
+    /// Size of one (square) pixel in the dish plane, µm/px (docs/physics.md: 0.86).
     pub pixel_um: f64,
     /// World position of the image's lower-left corner, µm (see [`Calibration`]).
     pub origin_um: [f64; 2],
@@ -152,7 +152,7 @@ pub struct VisionParams {
     pub velocity_window: usize,
     /// Below this speed the motion does not resolve the 180° heading ambiguity, µm/s.
     pub min_resolve_speed_um_s: f64,
-    /// Sensor height, px (PHYSICS.md camera.height_px): places pose-only measurements (the
+    /// Sensor height, px (docs/physics.md camera.height_px): places pose-only measurements (the
     /// twin's `ideal` sensor) in the image. Image frames carry their own size.
     pub sensor_height_px: u32,
     /// What to ask the camera to capture (see [`CapturePolicy`]).

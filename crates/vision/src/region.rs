@@ -1,5 +1,5 @@
 //! Pixel rectangles and read-only views of a frame's pixels, in full-frame pixel coordinates
-//! (column u, row v; pixel (i, j) has its centre at (i, j), SPEC.md §2).
+//! (column u, row v; pixel (i, j) has its centre at (i, j), docs/design.md §2).
 
 use helinav_core::ImageFrame;
 

@@ -74,7 +74,7 @@ pub enum TrackStatus {
 pub struct RobotEstimate {
     /// Measured centroid, world µm.
     pub position_um: [f64; 2],
-    /// Body heading, rad, (−π, π] (world; equal to the image heading, SPEC.md §2).
+    /// Body heading, rad, (−π, π] (world; equal to the image heading, docs/design.md §2).
     pub heading_rad: f64,
     /// The 180° ambiguity is resolved (from the motion, or carried from an earlier frame).
     pub heading_resolved: bool,

@@ -1,6 +1,6 @@
 //! Known truth from the digital twin's camera renderer (`helinav_twin::render`, the frames the
 //! supervisor's vision loop sees), at the twin's default camera: 0.86 µm/px, blur σ 1.2 px,
-//! pixel noise 0.02 of full scale, 16 sub-scanlines of anti-aliasing. Requirements of issue 5:
+//! pixel noise 0.02 of full scale, 16 sub-scanlines of anti-aliasing. Requirements:
 //! centroid ≤ 0.1 px, heading ≤ 0.01 rad, obstacle centres ≤ 1 px, `robot: None` without a
 //! robot, touching blobs separated or flagged, tracking through the twin's windows.
 

@@ -1,4 +1,4 @@
-//! `helinav compare SCENARIO.toml [--out DIR] [--json]` (SPEC.md §5): every controller (the
+//! `helinav compare SCENARIO.toml [--out DIR] [--json]` (docs/design.md §5): every controller (the
 //! paper's four and the outside baseline, integral LOS) on one scenario, same seed; one plot
 //! with every trajectory and error curve overlaid, and a table.
 //!
@@ -17,7 +17,7 @@ use std::path::PathBuf;
 /// Arguments of `helinav compare`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The scenario file (TOML, SPEC.md §4).
+    /// The scenario file (TOML, docs/design.md §4).
     pub scenario: PathBuf,
     /// `--seed`.
     #[command(flatten)]
@@ -85,7 +85,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         print!("{tab}");
         println!("outputs in {}/", out.display());
     }
-    // Every output is written; then exit 1 if any controller failed its task (SPEC.md §5).
+    // Every output is written; then exit 1 if any controller failed its task (docs/design.md §5).
     let failed: Vec<String> = metrics
         .iter()
         .filter_map(|m| m.failure.as_ref().map(|f| format!("{}: {f}", m.controller)))

@@ -1,5 +1,5 @@
 //! `helinav gridbench MAP.map SCEN.map.scen [--planner jps|astar|jps-block|all] [--json]`
-//! (SPEC.md §5): runs the grid planners on every problem of a Moving AI scenario file, checks
+//! (docs/design.md §5): runs the grid planners on every problem of a Moving AI scenario file, checks
 //! each length against the file's optimum and reports times.
 //!
 //! Exit codes: 0 when every planner found every path at the optimal length; 1 when a length
@@ -25,7 +25,7 @@ pub struct Args {
     /// Planner: `astar`, `jps`, `jps-block`, or `all` (the three, on the same queries).
     #[arg(long, default_value = "all")]
     pub planner: String,
-    /// Print one JSON document on stdout (SPEC.md §5).
+    /// Print one JSON document on stdout (docs/design.md §5).
     #[arg(long)]
     pub json: bool,
 }

@@ -1,4 +1,4 @@
-//! `helinav locate FRAME.png [--pixel-um P] [--json]` (SPEC.md §5): the robot's pose and the
+//! `helinav locate FRAME.png [--pixel-um P] [--json]` (docs/design.md §5): the robot's pose and the
 //! obstacles in one camera image (PNG or PGM), without history.
 
 use std::path::PathBuf;

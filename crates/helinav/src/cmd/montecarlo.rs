@@ -1,4 +1,4 @@
-//! `helinav montecarlo SCENARIO.toml --runs N [--json]` (SPEC.md §5): the same scenario with
+//! `helinav montecarlo SCENARIO.toml --runs N [--json]` (docs/design.md §5): the same scenario with
 //! seeds 1..N, in parallel (rayon), with a progress bar on stderr (indicatif).
 //!
 //! Each run is an independent `helinav simulate` without the per-frame log; the summary is
@@ -22,7 +22,7 @@ use std::path::PathBuf;
 /// Arguments of `helinav montecarlo`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The scenario file (TOML, SPEC.md §4).
+    /// The scenario file (TOML, docs/design.md §4).
     pub scenario: PathBuf,
     /// Number of runs: seeds 1..=N.
     #[arg(long)]
@@ -60,7 +60,7 @@ pub struct Spread {
     pub max: f64,
 }
 
-/// The summary of SPEC.md §5.
+/// The summary of docs/design.md §5.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
     /// Scenario name.

@@ -1,4 +1,4 @@
-//! `helinav plan` (SPEC.md §5): plan a path on a map.
+//! `helinav plan` (docs/design.md §5): plan a path on a map.
 //!
 //! Pipeline, one function per stage so that later stages (corridors, the minimum-jerk QP) slot
 //! in between `search` and `output`:
@@ -43,7 +43,7 @@ pub struct Args {
     /// Write `plan.png` and `plan.svg` into this directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Print one JSON document on stdout (SPEC.md §5).
+    /// Print one JSON document on stdout (docs/design.md §5).
     #[arg(long)]
     pub json: bool,
     /// Corridor boxes: `maximal` (grown until blocked, default) or `paper` (eq. 4).
@@ -80,7 +80,7 @@ pub struct PlanRequest {
     pub threshold: u8,
 }
 
-/// Kinematic limits of the robot (PHYSICS.md), µm/s and µm/s².
+/// Kinematic limits of the robot (docs/physics.md), µm/s and µm/s².
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Limits {
     /// Top speed: κ·f_so = 2.5 µm × 10 Hz = 25 µm/s (no speed above step-out).
@@ -113,7 +113,7 @@ pub struct SegmentOut {
     pub coef_y: Vec<f64>,
 }
 
-/// The JSON document of `plan --json` (SPEC.md §5), world µm.
+/// The JSON document of `plan --json` (docs/design.md §5), world µm.
 #[derive(Debug, Clone, Serialize)]
 pub struct PlanOutput {
     /// Start, interior turning points (cell centres) and goal, µm.

@@ -1,4 +1,4 @@
-//! `helinav scenarios` (SPEC.md §5): lists the shipped scenarios, one line each; with
+//! `helinav scenarios` (docs/design.md §5): lists the shipped scenarios, one line each; with
 //! `--defaults`, prints every scenario key with its default value as one TOML document (the one
 //! place where all defaults are documented, generated from the code that applies them).
 

@@ -26,7 +26,7 @@ impl SafeBox {
         }
     }
 
-    /// `[x_min, y_min, x_max, y_max]` (the order of SPEC.md §5's `boxes`).
+    /// `[x_min, y_min, x_max, y_max]` (the order of docs/design.md §5's `boxes`).
     pub fn to_array(&self) -> [f64; 4] {
         [self.x_min, self.y_min, self.x_max, self.y_max]
     }

@@ -1,6 +1,6 @@
 //! A reference renderer for tests and benchmarks: exact-coverage shapes (16×16 supersampling
 //! per pixel), optional Gaussian blur and Gaussian pixel noise from a seeded generator.
-//! Pixel (i, j) covers [i − ½, i + ½] × [j − ½, j + ½] (SPEC.md §2).
+//! Pixel (i, j) covers [i − ½, i + ½] × [j − ½, j + ½] (docs/design.md §2).
 #![allow(dead_code)]
 
 use image::GrayImage;
@@ -83,7 +83,7 @@ pub struct Scene {
 }
 
 /// Default test levels: background 220, robot 40, obstacles 70 (of 255); noise 0.02 of
-/// full scale (PHYSICS.md camera.pixel_noise), blur σ 1 px.
+/// full scale (docs/physics.md camera.pixel_noise), blur σ 1 px.
 pub const BG: f64 = 220.0;
 pub const ROBOT_LEVEL: f64 = 40.0;
 pub const OBSTACLE_LEVEL: f64 = 70.0;
