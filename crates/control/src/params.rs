@@ -1,8 +1,8 @@
 //! Controller settings as a scenario file writes them (section `[controller]`), their defaults,
 //! validation, and the factory [`make_controller`].
 //!
-//! Every key is optional; the defaults are the values below (and in the README's controller
-//! table). Gains are in the units their names carry: cross-track errors in µm, headings in rad.
+//! Every key is optional; the defaults are the values below (and in the controller table of
+//! docs/path-following.md). Gains are in the units their names carry: cross-track errors in µm, headings in rad.
 
 use crate::blend::PlosPid;
 use crate::eso::Discretisation;

@@ -69,7 +69,7 @@ fn add_point(pts: &mut Vec<(f64, u8)>, tau: f64, bit: u8, dedup: f64) -> bool {
     true
 }
 
-/// How a plan was obtained (for logs, benchmarks and the README's figures).
+/// How a plan was obtained (for logs, benchmarks and docs/trajectory.md's figures).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct PlanReport {
     /// QP solves run (all retries and refinements included).
