@@ -18,7 +18,7 @@
 //! geometry. What comes back is verified: rest to rest, inside the limits, clear of the block.
 //!
 //! ```
-//! use helinav_planning::{OccupancyGrid, inflate};
+//! use helinav_planning::OccupancyGrid;
 //! use helinav_trajectory::{TrajectorySettings, plan_trajectory};
 //!
 //! let mut grid = OccupancyGrid::new(40, 30, 10.0)?;
@@ -28,8 +28,7 @@
 //!     }
 //! }
 //! let settings = TrajectorySettings::default(); // inflation radius 45 µm
-//! let inflated = inflate(&grid, settings.inflation_radius_um);
-//! let plan = plan_trajectory(&grid, &inflated, &[], [60.0, 150.0], [340.0, 150.0], &settings)?;
+//! let plan = plan_trajectory(&grid, &[], [60.0, 150.0], [340.0, 150.0], &settings)?;
 //!
 //! let traj = &plan.trajectory;
 //! let (start, end) = (traj.eval(0.0), traj.eval(traj.duration()));

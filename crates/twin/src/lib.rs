@@ -17,9 +17,9 @@
 //! the robot swims ≈ F(8 Hz) ≈ 19.7 µm along +x.
 //!
 //! ```
-//! use helinav_actuation::world_um_to_m;
+//! use helinav_actuation::{rotating_field_program, world_um_to_m};
 //! use helinav_core::{FrameContent, Plant};
-//! use helinav_twin::{CameraParams, SensorKind, Twin, TwinConfig, rotating_field_waveform};
+//! use helinav_twin::{CameraParams, SensorKind, Twin, TwinConfig};
 //!
 //! let config = TwinConfig {
 //!     camera: CameraParams { sensor: SensorKind::Ideal, ..CameraParams::default() },
@@ -29,11 +29,12 @@
 //! };
 //! let mut twin = Twin::new(config)?;
 //! let start = twin.truth().body_center_um;
-//! // Eq. 23 as a coil waveform (heading 0, pitch 0, 8 Hz, 10 mT, coil lag 10 ms compensated).
+//! // Eq. 23 as a coil program (heading 0, pitch 0, 10 mT, 8 Hz, from t = 0 at phase 0, coil
+//! // lag 10 ms compensated).
 //! let p_m = world_um_to_m(start, twin.config().world.center_um(), 0.0); // centre = dish centre
-//! let (waveform, _scale) =
-//!     rotating_field_waveform(twin.coil_system(), &p_m, 0.0, 0.0, 8.0, 10.0, 0.0, 0.010)?;
-//! twin.command_waveform(&waveform)?;
+//! let sys = twin.coil_system();
+//! let cmd = rotating_field_program(sys, &p_m, 0.0, 0.0, 10.0, 8.0, 0.0, 0.0, 0.010)?;
+//! twin.command_program(&cmd.program)?;
 //! let mut last_pose = None;
 //! for k in 0..30 {
 //!     let frame = twin.next_frame()?;
