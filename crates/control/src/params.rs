@@ -1,8 +1,8 @@
 //! Controller settings as a scenario file writes them (section `[controller]`), their defaults,
 //! validation, and the factory [`make_controller`].
 //!
-//! Every key is optional; the defaults are the values below (and in the README's controller
-//! table). Gains are in the units their names carry: cross-track errors in µm, headings in rad.
+//! Every key is optional; the defaults are the values below (and in the controller table of
+//! docs/path-following.md). Gains are in the units their names carry: cross-track errors in µm, headings in rad.
 
 use crate::blend::PlosPid;
 use crate::eso::Discretisation;
@@ -94,7 +94,7 @@ pub struct ControllerParams {
     /// Which controller (default `plos-pid-eso`, the paper's).
     pub kind: ControllerKind,
     /// Nominal rotation frequency, Hz; the nominal speed is F at this frequency (eq. 1).
-    /// Default 8 Hz (planner.nominal_hz in PHYSICS.md: 0.8·f_so → ≈ 20 µm/s).
+    /// Default 8 Hz (planner.nominal_hz in docs/physics.md: 0.8·f_so → ≈ 20 µm/s).
     pub nominal_hz: f64,
     /// Look-ahead factor: L = factor·R_min with R_min = v/ω_max (eq. 17: factor 2).
     pub lookahead_factor: f64,

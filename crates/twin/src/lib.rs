@@ -1,4 +1,4 @@
-//! helinav-twin: the digital twin of the rig (SPEC.md §3.8, PHYSICS.md): robot dynamics,
+//! helinav-twin: the digital twin of the rig (docs/design.md §3.8, docs/physics.md): robot dynamics,
 //! disturbances, world and collisions, the camera renderer, behind the `Plant` boundary.
 //!
 //! - [`Twin`] implements [`helinav_core::Plant`]; build it from a [`TwinConfig`].
@@ -29,10 +29,11 @@
 //! };
 //! let mut twin = Twin::new(config)?;
 //! let start = twin.truth().body_center_um;
-//! // Eq. 23 as a field program (heading 0, pitch 0, 10 mT, 8 Hz, from t = 0, phase 0, coil lag
-//! // 10 ms compensated).
+//! // Eq. 23 as a coil program (heading 0, pitch 0, 10 mT, 8 Hz, from t = 0 at phase 0, coil
+//! // lag 10 ms compensated).
 //! let p_m = world_um_to_m(start, twin.config().world.center_um(), 0.0); // centre = dish centre
-//! let cmd = rotating_field_program(twin.coil_system(), &p_m, 0.0, 0.0, 10.0, 8.0, 0.0, 0.0, 0.010)?;
+//! let sys = twin.coil_system();
+//! let cmd = rotating_field_program(sys, &p_m, 0.0, 0.0, 10.0, 8.0, 0.0, 0.0, 0.010)?;
 //! twin.command_program(&cmd.program)?;
 //! let mut last_pose = None;
 //! for k in 0..30 {
