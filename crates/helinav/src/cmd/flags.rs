@@ -80,6 +80,10 @@ pub struct RunFlags {
     /// Emergency local planner instead of the scenario's `replanner.kind` (iapf | apf).
     #[arg(long)]
     pub local_planner: Option<String>,
+    /// Apply the scenario's `[randomize]` draws for the seed (`montecarlo` always does:
+    /// `simulate --randomize --seed N` reruns its run N).
+    #[arg(long)]
+    pub randomize: bool,
 }
 
 impl RunFlags {
@@ -111,7 +115,7 @@ impl RunFlags {
                         .map_err(|e| CliError::bad(format!("--local-planner: {e}")))
                 })
                 .transpose()?,
-            randomize: false,
+            randomize: self.randomize,
             keep_log,
         })
     }

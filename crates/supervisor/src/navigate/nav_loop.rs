@@ -730,9 +730,19 @@ fn spawn_replan(
     let handle = std::thread::spawn(move || {
         let t = Instant::now();
         let shapes: Vec<Shape> = snapshot.shapes();
-        let r = TrajectoryPlanner::new(snapshot.blocked(), &shapes, settings)
-            .and_then(|p| p.plan_on(snapshot.inflated(), start, goal_um))
-            .map_err(|e| e.to_string());
+        // From the moving state; where its velocity and acceleration leave the QP no feasible
+        // trajectory, from rest at the same point (the follower re-projects onto whatever it
+        // is given, so continuity of the command does not depend on it).
+        let r = TrajectoryPlanner::new(snapshot.blocked(), &shapes, settings).and_then(|p| {
+            p.plan_on(snapshot.inflated(), start, goal_um).or_else(|e| {
+                if start.speed() > 0.0 || start.accel() > 0.0 {
+                    p.plan_on(snapshot.inflated(), State::rest(start.p), goal_um)
+                } else {
+                    Err(e)
+                }
+            })
+        });
+        let r = r.map_err(|e| e.to_string());
         let _ = tx.send((r, t.elapsed().as_secs_f64() * 1e3));
     });
     PendingReplan {
