@@ -18,6 +18,7 @@ use criterion::Criterion;
 use grid_pathfinding::PathingGrid;
 use grid_util::grid::ValueGrid;
 use grid_util::point::Point;
+use helinav_core::grid8::NEIGHBOURS_8;
 use helinav_planning::{
     OccupancyGrid, Scenario, SearchContext, read_movingai_map, read_movingai_scen,
 };
@@ -86,21 +87,12 @@ fn peer_astar(grid: &OccupancyGrid, s: (u32, u32), g: (u32, u32)) -> Option<f64>
         |&(c, r)| {
             let (c, r) = (c as i64, r as i64);
             let mut out: Vec<((u32, u32), Cost)> = Vec::with_capacity(8);
-            for (dx, dy) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-            ] {
+            for (dx, dy, diagonal) in NEIGHBOURS_8 {
                 let (nc, nr) = (c + dx, r + dy);
                 if !free(nc, nr) {
                     continue;
                 }
-                if dx != 0 && dy != 0 {
+                if diagonal {
                     if !free(c + dx, r) || !free(c, r + dy) {
                         continue;
                     }

@@ -18,6 +18,7 @@
 use crate::grid::OccupancyGrid;
 use crate::path::{GridPath, PlanError};
 use crate::search::{SearchContext, run_cost};
+use helinav_core::grid8::NEIGHBOURS_8;
 
 /// Optimal path by JPS with cell-by-cell jumps (allocates a fresh [`SearchContext`]).
 pub fn jps(
@@ -36,18 +37,6 @@ pub fn jps_block(
 ) -> Result<GridPath, PlanError> {
     SearchContext::new().jps_block(grid, start, goal)
 }
-
-/// The eight directions (dx, dy); y (row) grows downward.
-const DIRS: [(i64, i64); 8] = [
-    (1, 0),
-    (-1, 0),
-    (0, 1),
-    (0, -1),
-    (1, 1),
-    (1, -1),
-    (-1, 1),
-    (-1, -1),
-];
 
 pub(crate) fn run(
     ctx: &mut SearchContext,
@@ -84,7 +73,8 @@ fn search<const BLOCK: bool>(
         let g = ctx.g_of(i);
         let nd = match ctx.parent_of(i) {
             None => {
-                dirs = DIRS;
+                // The start expands in all eight directions (y, the row, grows downward).
+                dirs = NEIGHBOURS_8.map(|(dx, dy, _)| (dx, dy));
                 8
             }
             Some(p) => {

@@ -6,7 +6,7 @@ use crate::scenario::Scenario;
 use helinav_actuation::FieldProgram;
 use helinav_core::params::ParamError;
 use helinav_core::{PlantError, Vec2};
-use helinav_twin::{Event, MapGrid, Twin, TwinConfig, World};
+use helinav_twin::{Event, Twin, TwinConfig, World, WorldMap};
 use std::collections::VecDeque;
 
 impl Rig for Twin {
@@ -109,14 +109,8 @@ pub fn twin_config(sc: &Scenario, seed: u64) -> Result<TwinConfig, ParamError> {
             helinav_planning::read_image_map(&path, spec.threshold, spec.cell_um)
         }
         .map_err(|e| ParamError::new("world.map.file", e.to_string()))?;
-        let (cols, rows) = (grid.width as usize, grid.height as usize);
-        let mut blocked = Vec::with_capacity(cols * rows);
-        for r in 0..rows {
-            for c in 0..cols {
-                blocked.push(grid.is_blocked(c as u32, r as u32));
-            }
-        }
-        world.map = Some(MapGrid::new(spec.cell_um, cols, rows, [0.0, 0.0], blocked)?);
+        // The planner's grid itself, in the world frame (no copy into another grid type).
+        world.map = Some(WorldMap::new(grid));
     }
     Ok(TwinConfig {
         robot: sc.robot,

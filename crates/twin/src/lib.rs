@@ -63,4 +63,4 @@ pub use footprint::Footprint;
 pub use params::{CameraParams, DisturbanceParams, KT_J, ScaledDisturbances, SensorKind};
 pub use render::{Region, RobotPose, Scene, render, render_binned};
 pub use twin::{MAX_PHYSICS_STEP_S, Truth, Twin, TwinConfig, TwinError};
-pub use world::{Contact, Event, MapGrid, World};
+pub use world::{Contact, Event, World, WorldMap};

@@ -22,7 +22,7 @@
 
 use crate::disturbance::normal;
 use crate::params::CameraParams;
-use crate::world::MapGrid;
+use crate::world::WorldMap;
 use helinav_core::{Calibration, ImageFrame, Shape, Vec2};
 use image::GrayImage;
 use rand::Rng;
@@ -48,7 +48,7 @@ pub struct Scene<'a> {
     /// Obstacle shapes, world µm.
     pub obstacles: &'a [Shape],
     /// Blocked map cells, drawn as obstacles.
-    pub map: Option<&'a MapGrid>,
+    pub map: Option<&'a WorldMap>,
 }
 
 /// Which part of the sensor to render.
@@ -311,7 +311,7 @@ impl Coverage {
 fn rasterize(
     cov: &mut Coverage,
     shapes: &[PxShape],
-    map: Option<(&MapGrid, &Calibration)>,
+    map: Option<(&WorldMap, &Calibration)>,
     ss: u32,
 ) {
     let weight = 1.0 / ss as f32;
@@ -369,35 +369,34 @@ fn rasterize(
 
 /// Blocked runs of the map row under image row coordinate `v`, as u-intervals.
 fn map_chords(
-    m: &MapGrid,
+    m: &WorldMap,
     calib: &Calibration,
     v: f64,
     wu0: f64,
     wu1: f64,
     out: &mut Vec<(f64, f64)>,
 ) {
+    let g = m.grid();
     let y = calib.image_to_world(0.0, v)[1];
-    let s = m.cell_um();
-    let o = m.origin_um();
-    let ry = ((y - o[1]) / s).floor();
-    if ry < 0.0 || ry >= m.rows() as f64 {
+    let Some((_, r)) = g.cell_of_world([0.0, y]) else {
         return;
-    }
-    let r = m.rows() - 1 - ry as usize;
+    };
+    let s = g.cell_um;
+    let cols = g.width as usize;
     // Column range under the window.
     let x0 = calib.image_to_world(wu0, v)[0];
     let x1 = calib.image_to_world(wu1, v)[0];
-    let c0 = (((x0 - o[0]) / s).floor().max(0.0) as usize).min(m.cols());
-    let c1 = ((((x1 - o[0]) / s).ceil()).max(0.0) as usize).min(m.cols());
+    let c0 = ((x0 / s).floor().max(0.0) as usize).min(cols);
+    let c1 = (((x1 / s).ceil()).max(0.0) as usize).min(cols);
     let mut c = c0;
     while c < c1 {
-        if m.is_blocked(c, r) {
+        if g.is_blocked(c as u32, r) {
             let start = c;
-            while c < c1 && m.is_blocked(c, r) {
+            while c < c1 && g.is_blocked(c as u32, r) {
                 c += 1;
             }
-            let xa = o[0] + start as f64 * s;
-            let xb = o[0] + c as f64 * s;
+            let xa = g.cell_bounds_world(start as u32, r)[0];
+            let xb = g.cell_bounds_world(c as u32 - 1, r)[2];
             let (ua, _) = calib.world_to_image([xa, y]);
             let (ub, _) = calib.world_to_image([xb, y]);
             out.push((ua, ub));
@@ -484,9 +483,9 @@ pub fn render<R: Rng + ?Sized>(
             mark(o.bbox());
         }
         if let Some(m) = map_in_view {
-            let o = m.origin_um();
-            let (ua, va) = calib.world_to_image([o[0], o[1] + m.rows() as f64 * m.cell_um()]);
-            let (ub, vb) = calib.world_to_image([o[0] + m.cols() as f64 * m.cell_um(), o[1]]);
+            let g = m.grid();
+            let (ua, va) = calib.world_to_image([0.0, g.height_um()]);
+            let (ub, vb) = calib.world_to_image([g.width_um(), 0.0]);
             mark([ua, va, ub, vb]);
         }
         let mut cov = Coverage::new(pu0, pv0, pw, ph);

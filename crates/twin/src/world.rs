@@ -1,7 +1,7 @@
 //! The twin's world: the workspace rectangle (its edges are walls), static obstacle shapes, an
 //! optional occupancy map of blocked squares, and events (obstacles that appear at a time and
 //! may move at a constant velocity). Collision and clearance of the robot's true footprint
-//! against the true geometry (SPEC.md §3.8).
+//! against the true geometry (docs/design.md §3.8).
 //!
 //! Obstacles do not push the robot: overlap is detected and reported (the metrics count the
 //! frames with overlap), the robot is not stopped. The workspace edges are hard walls: the
@@ -10,79 +10,45 @@
 use crate::footprint::Footprint;
 use helinav_core::params::{ParamError, check_positive};
 use helinav_core::{Shape, Vec2};
+use helinav_planning::OccupancyGrid;
 
-/// An occupancy map as blocked squares in the world (SPEC.md §2 map convention): row 0 is the
-/// top row; cell (column c, row r) covers x ∈ [x0 + c·s, x0 + (c+1)·s],
-/// y ∈ [y0 + (H−1−r)·s, y0 + (H−r)·s] with s = `cell_um`, (x0, y0) = `origin_um`.
+/// The twin's occupancy map: planning's [`OccupancyGrid`] itself (docs/design.md §2 map
+/// convention: row 0 is the top row, cell (c, r) covers x ∈ [c·s, (c+1)·s],
+/// y ∈ [(H−1−r)·s, (H−r)·s], the grid's lower-left corner at the world origin), with the
+/// nearest-blocked-cell index the contact test needs.
+///
+/// Why the twin holds planning's grid rather than a grid of its own (or a trait in
+/// helinav-core over two grids): the map the planner reads and the map the twin collides with
+/// are the same data in the same frame, so one type with one set of cell ↔ world functions
+/// ([`OccupancyGrid::cell_of_world`], [`OccupancyGrid::cell_bounds_world`]) removes both the
+/// copy and the chance of two frame conventions. The dependency twin → planning adds no
+/// cycle: planning depends on helinav-core only.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MapGrid {
-    cell_um: f64,
-    cols: usize,
-    rows: usize,
-    origin_um: Vec2,
-    blocked: Vec<bool>,
-    /// For each cell, the index of the nearest blocked cell (by centre distance), or
-    /// `usize::MAX` when no cell is blocked.
+pub struct WorldMap {
+    grid: OccupancyGrid,
+    /// For each cell (row-major from the top row), the index `r·W + c` of the nearest blocked
+    /// cell (by centre distance), or `usize::MAX` when no cell is blocked.
     nearest: Vec<usize>,
 }
 
-impl MapGrid {
-    /// A map of `cols` × `rows` cells of `cell_um` µm, row-major from the top row, its
-    /// lower-left corner at `origin_um`. Errors name the bad argument.
-    pub fn new(
-        cell_um: f64,
-        cols: usize,
-        rows: usize,
-        origin_um: Vec2,
-        blocked: Vec<bool>,
-    ) -> Result<MapGrid, ParamError> {
-        check_positive("world.map.cell_um", cell_um)?;
-        if cols == 0 || rows == 0 {
-            return Err(ParamError::new(
-                "world.map",
-                format!("map must have at least one cell, got {cols} × {rows}"),
-            ));
-        }
-        if blocked.len() != cols * rows {
-            return Err(ParamError::new(
-                "world.map",
-                format!("{} cells given for a {cols} × {rows} map", blocked.len()),
-            ));
-        }
-        if !(origin_um[0].is_finite() && origin_um[1].is_finite()) {
-            return Err(ParamError::new("world.map.origin_um", "must be finite"));
-        }
-        let nearest = nearest_blocked(cols, rows, &blocked);
-        Ok(MapGrid {
-            cell_um,
-            cols,
-            rows,
-            origin_um,
-            blocked,
-            nearest,
-        })
+impl From<OccupancyGrid> for WorldMap {
+    fn from(grid: OccupancyGrid) -> Self {
+        WorldMap::new(grid)
+    }
+}
+
+impl WorldMap {
+    /// The map of `grid` (its cells are µm squares of `grid.cell_um`, its lower-left corner at
+    /// the world origin). The grid checked its own size and cell size.
+    pub fn new(grid: OccupancyGrid) -> WorldMap {
+        let (cols, rows) = (grid.width as usize, grid.height as usize);
+        let nearest = nearest_blocked(cols, rows, |c, r| grid.is_blocked(c as u32, r as u32));
+        WorldMap { grid, nearest }
     }
 
-    /// Cell size, µm.
-    pub fn cell_um(&self) -> f64 {
-        self.cell_um
-    }
-    /// Number of columns.
-    pub fn cols(&self) -> usize {
-        self.cols
-    }
-    /// Number of rows.
-    pub fn rows(&self) -> usize {
-        self.rows
-    }
-    /// World position of the map's lower-left corner, µm.
-    pub fn origin_um(&self) -> Vec2 {
-        self.origin_um
-    }
-
-    /// True when cell (column `c`, row `r` from the top) is blocked; false outside the map.
-    pub fn is_blocked(&self, c: usize, r: usize) -> bool {
-        c < self.cols && r < self.rows && self.blocked[r * self.cols + c]
+    /// The occupancy grid.
+    pub fn grid(&self) -> &OccupancyGrid {
+        &self.grid
     }
 
     /// True when any cell is blocked.
@@ -90,22 +56,25 @@ impl MapGrid {
         self.nearest.first().is_some_and(|&n| n != usize::MAX)
     }
 
-    /// The square of cell (c, r) as `(min, max)` corners, µm.
-    pub fn cell_rect(&self, c: usize, r: usize) -> (Vec2, Vec2) {
-        let s = self.cell_um;
-        let x0 = self.origin_um[0] + c as f64 * s;
-        let y0 = self.origin_um[1] + (self.rows - 1 - r) as f64 * s;
-        ([x0, y0], [x0 + s, y0 + s])
+    /// The square of cell (c, r) as a rectangle, µm.
+    fn cell_square(&self, c: usize, r: usize) -> Shape {
+        let [x0, y0, x1, y1] = self.grid.cell_bounds_world(c as u32, r as u32);
+        Shape::Rect {
+            min: [x0, y0],
+            max: [x1, y1],
+        }
     }
 
-    /// The cell (column, row) containing world point `p`, clamped to the map.
-    pub fn cell_of(&self, p: Vec2) -> (usize, usize) {
-        let s = self.cell_um;
-        let c = ((p[0] - self.origin_um[0]) / s).floor();
-        let ry = ((p[1] - self.origin_um[1]) / s).floor();
-        let c = c.clamp(0.0, (self.cols - 1) as f64) as usize;
-        let ry = ry.clamp(0.0, (self.rows - 1) as f64) as usize;
-        (c, self.rows - 1 - ry)
+    /// The cell (column, row) containing world point `p`, µm, the point first clamped onto the
+    /// grid's rectangle (a point that is not finite gives cell (0, 0)).
+    fn cell_clamped(&self, p: Vec2) -> (usize, usize) {
+        let g = &self.grid;
+        let q = [
+            p[0].clamp(0.0, g.width_um()),
+            p[1].clamp(0.0, g.height_um()),
+        ];
+        let (c, r) = g.cell_of_world(q).unwrap_or((0, 0));
+        (c as usize, r as usize)
     }
 
     /// Exact collision and clearance of `fp` against the blocked cells. The overlap test is
@@ -116,23 +85,21 @@ impl MapGrid {
         if !self.any_blocked() {
             return Contact::clear();
         }
+        let g = &self.grid;
+        let (cols, rows) = (g.width as usize, g.height as usize);
         // Overlap: every blocked cell under the footprint's bounding box.
         let bb = fp.bbox();
-        let (c0, r1) = self.cell_of([bb[0], bb[1]]);
-        let (c1, r0) = self.cell_of([bb[2], bb[3]]);
-        let inside_map = bb[2] >= self.origin_um[0]
-            && bb[3] >= self.origin_um[1]
-            && bb[0] <= self.origin_um[0] + self.cols as f64 * self.cell_um
-            && bb[1] <= self.origin_um[1] + self.rows as f64 * self.cell_um;
+        let (c0, r1) = self.cell_clamped([bb[0], bb[1]]);
+        let (c1, r0) = self.cell_clamped([bb[2], bb[3]]);
+        let inside_map =
+            bb[2] >= 0.0 && bb[3] >= 0.0 && bb[0] <= g.width_um() && bb[1] <= g.height_um();
         let mut depth: f64 = 0.0;
         let mut hit = false;
         if inside_map {
             for r in r0..=r1 {
                 for c in c0..=c1 {
-                    if self.is_blocked(c, r) {
-                        let (mn, mx) = self.cell_rect(c, r);
-                        let sq = Shape::Rect { min: mn, max: mx };
-                        let (h, cl) = fp.contact(&sq);
+                    if g.is_blocked(c as u32, r as u32) {
+                        let (h, cl) = fp.contact(&self.cell_square(c, r));
                         if h {
                             hit = true;
                             depth = depth.min(cl);
@@ -151,13 +118,12 @@ impl MapGrid {
         const N: usize = 48;
         for i in 0..N {
             let t = std::f64::consts::TAU * i as f64 / N as f64;
-            let (c, r) = self.cell_of(fp.boundary_point(t));
+            let (c, r) = self.cell_clamped(fp.boundary_point(t));
             for dr in -1i64..=1 {
                 for dc in -1i64..=1 {
                     let (cc, rr) = (c as i64 + dc, r as i64 + dr);
-                    if cc >= 0 && rr >= 0 && (cc as usize) < self.cols && (rr as usize) < self.rows
-                    {
-                        let n = self.nearest[rr as usize * self.cols + cc as usize];
+                    if cc >= 0 && rr >= 0 && (cc as usize) < cols && (rr as usize) < rows {
+                        let n = self.nearest[rr as usize * cols + cc as usize];
                         if n != usize::MAX && !cand.contains(&n) {
                             cand.push(n);
                         }
@@ -167,8 +133,7 @@ impl MapGrid {
         }
         let mut d = f64::INFINITY;
         for n in cand {
-            let (mn, mx) = self.cell_rect(n % self.cols, n / self.cols);
-            d = d.min(fp.contact(&Shape::Rect { min: mn, max: mx }).1);
+            d = d.min(fp.contact(&self.cell_square(n % cols, n / cols)).1);
         }
         Contact {
             collision: false,
@@ -179,21 +144,21 @@ impl MapGrid {
 
 /// Exact Euclidean nearest-blocked-cell transform (cell centres), Felzenszwalb & Huttenlocher's
 /// separable lower-envelope algorithm with arg-min tracking.
-fn nearest_blocked(cols: usize, rows: usize, blocked: &[bool]) -> Vec<usize> {
+fn nearest_blocked(cols: usize, rows: usize, blocked: impl Fn(usize, usize) -> bool) -> Vec<usize> {
     const NONE: usize = usize::MAX;
     // Pass 1, along each column: nearest blocked row in the same column.
     let mut col_near = vec![NONE; cols * rows];
     for c in 0..cols {
         let mut last = NONE;
         for r in 0..rows {
-            if blocked[r * cols + c] {
+            if blocked(c, r) {
                 last = r;
             }
             col_near[r * cols + c] = last;
         }
         let mut next = NONE;
         for r in (0..rows).rev() {
-            if blocked[r * cols + c] {
+            if blocked(c, r) {
                 next = r;
             }
             let cur = col_near[r * cols + c];
@@ -300,7 +265,7 @@ impl Contact {
     }
 }
 
-/// An obstacle that appears at `at_s` and then moves at `velocity_um_s` (SPEC.md §4 `events`).
+/// An obstacle that appears at `at_s` and then moves at `velocity_um_s` (docs/design.md §4 `events`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
     /// Time of appearance, s.
@@ -330,7 +295,7 @@ impl Event {
     }
 }
 
-/// The world of the twin. Lengths µm, world frame (SPEC.md §2).
+/// The world of the twin. Lengths µm, world frame (docs/design.md §2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct World {
     /// Workspace width, µm (the walls are x = 0 and x = width).
@@ -340,7 +305,7 @@ pub struct World {
     /// Static obstacles.
     pub obstacles: Vec<Shape>,
     /// Optional occupancy map of blocked squares.
-    pub map: Option<MapGrid>,
+    pub map: Option<WorldMap>,
     /// Obstacles appearing during the run.
     pub events: Vec<Event>,
 }
@@ -506,7 +471,7 @@ mod tests {
                 (s >> 33).is_multiple_of(13)
             })
             .collect();
-        let near = nearest_blocked(cols, rows, &blocked);
+        let near = nearest_blocked(cols, rows, |c, r| blocked[r * cols + c]);
         for (i, &n) in near.iter().enumerate() {
             let d = ((n % cols) as f64 - (i % cols) as f64)
                 .hypot((n / cols) as f64 - (i / cols) as f64);
@@ -521,14 +486,13 @@ mod tests {
     #[test]
     fn map_contact_matches_the_equivalent_rects() {
         // A 10-µm map with a 3 × 2 block of cells; compare with the block as one rectangle.
-        let (cols, rows) = (30, 20);
-        let mut blocked = vec![false; cols * rows];
+        let mut grid = OccupancyGrid::new(30, 20, 10.0).unwrap();
         for r in 5..7 {
             for c in 12..15 {
-                blocked[r * cols + c] = true;
+                grid.set_blocked(c, r, true);
             }
         }
-        let map = MapGrid::new(10.0, cols, rows, [0.0, 0.0], blocked).unwrap();
+        let map = WorldMap::new(grid);
         // Rows 5–6 from the top of 20 → y ∈ [130, 150]; columns 12–14 → x ∈ [120, 150].
         let rect = Shape::Rect {
             min: [120.0, 130.0],
@@ -590,5 +554,91 @@ mod tests {
         assert!((c[0] - 37.5).abs() < 1e-12 && (c[1] - 34.5).abs() < 1e-12);
         let fp2 = Footprint::new(c, 0.0, 75.0, 31.0);
         assert!(w.wall_clearance_um(&fp2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn text_row_zero_is_the_top_edge_of_the_world() {
+        // The first text row (as in a Moving AI file) is the top of the world: a footprint
+        // near y = height touches its cell, the same footprint mirrored to y ≈ 0 does not.
+        let grid =
+            OccupancyGrid::from_rows(&["#.........", "..........", ".........."], 20.0).unwrap();
+        // Cell (0, 0) covers x ∈ [0, 20], y ∈ [40, 60].
+        assert_eq!(grid.cell_bounds_world(0, 0), [0.0, 40.0, 20.0, 60.0]);
+        let map = WorldMap::new(grid);
+        let square = Shape::Rect {
+            min: [0.0, 40.0],
+            max: [20.0, 60.0],
+        };
+        let top = Footprint::new([40.0, 50.0], 0.0, 30.0, 10.0);
+        let bottom = Footprint::new([40.0, 10.0], 0.0, 30.0, 10.0);
+        // Tip at x = 25: 5 µm from the square's right edge.
+        assert!(!map.contact(&top).collision);
+        assert!((map.contact(&top).clearance_um - 5.0).abs() < 1e-9);
+        assert!((map.contact(&top).clearance_um - top.clearance(&square)).abs() < 1e-12);
+        let over = Footprint::new([30.0, 50.0], 0.0, 30.0, 10.0);
+        assert!(map.contact(&over).collision);
+        // Bottom: the square is 25 µm above the footprint's top (y ≤ 15); with the rows
+        // flipped the cell would lie under it.
+        let b = map.contact(&bottom);
+        assert!(!b.collision && b.clearance_um >= 25.0 - 1e-9, "{b:?}");
+        assert!((b.clearance_um - bottom.clearance(&square)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn map_contact_agrees_with_brute_force_over_all_blocked_cells() {
+        // Seeded random maps and footprints: the collision flag is exact; the clearance is
+        // never below the true one and over-estimates by less than one cell diagonal.
+        let mut s: u64 = 777;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (cols, rows, cell) = (24u32, 18u32, 10.0);
+        let (mut exact, mut total) = (0, 0);
+        for _ in 0..6 {
+            let mut grid = OccupancyGrid::new(cols, rows, cell).unwrap();
+            for r in 0..rows {
+                for c in 0..cols {
+                    if next() < 0.06 {
+                        grid.set_blocked(c, r, true);
+                    }
+                }
+            }
+            let squares: Vec<Shape> = grid
+                .blocked_cells()
+                .map(|(c, r)| {
+                    let [x0, y0, x1, y1] = grid.cell_bounds_world(c, r);
+                    Shape::Rect {
+                        min: [x0, y0],
+                        max: [x1, y1],
+                    }
+                })
+                .collect();
+            let map = WorldMap::new(grid);
+            for _ in 0..60 {
+                let p = [next() * 260.0 - 10.0, next() * 200.0 - 10.0];
+                let fp = Footprint::new(p, next() * 6.3, 40.0, 14.0);
+                let got = map.contact(&fp);
+                let hit = squares.iter().any(|q| fp.overlaps(q));
+                assert_eq!(got.collision, hit, "{p:?}");
+                if !hit {
+                    let want = squares
+                        .iter()
+                        .map(|q| fp.clearance(q))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(got.clearance_um >= want - 1e-9, "{p:?}");
+                    assert!(got.clearance_um - want < cell * std::f64::consts::SQRT_2);
+                    exact += ((got.clearance_um - want).abs() < 1e-9) as usize;
+                    total += 1;
+                }
+            }
+        }
+        // Over-estimates are rare.
+        assert!(
+            total > 100 && exact * 20 >= total * 19,
+            "{exact} of {total}"
+        );
     }
 }

@@ -576,18 +576,19 @@ fn the_ideal_sensor_ignores_capture_requests() {
 
 #[test]
 fn map_cells_collide_like_obstacles() {
-    use helinav_twin::MapGrid;
+    use helinav_planning::OccupancyGrid;
+    use helinav_twin::WorldMap;
     // A 10-µm map over the workspace with a blocked column band at x ∈ [1000, 1020].
     let (cols, rows) = (176, 132);
-    let mut blocked = vec![false; cols * rows];
+    let mut grid = OccupancyGrid::new(cols, rows, 10.0).unwrap();
     for r in 0..rows {
         for c in 100..102 {
-            blocked[r * cols + c] = true;
+            grid.set_blocked(c, r, true);
         }
     }
     let mut cfg = quiet_config();
     cfg.actuation = ideal_coils();
-    cfg.world.map = Some(MapGrid::new(10.0, cols, rows, [0.0, 0.0], blocked).unwrap());
+    cfg.world.map = Some(WorldMap::new(grid));
     let mut twin = Twin::new(cfg).unwrap();
     let mut hit = None;
     for _ in 0..600 {

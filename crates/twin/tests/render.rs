@@ -4,7 +4,8 @@
 //! frame, obstacles are drawn where they are, and pixel noise has the configured σ.
 
 use helinav_core::{Calibration, ImageFrame, Shape};
-use helinav_twin::{CameraParams, MapGrid, Region, RobotPose, Scene, render};
+use helinav_planning::OccupancyGrid;
+use helinav_twin::{CameraParams, Region, RobotPose, Scene, WorldMap, render};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 
@@ -202,14 +203,13 @@ fn map_cells_render_as_their_squares() {
     // A 20-µm map with one blocked 2 × 3 block: same image as the equivalent rectangle.
     let cam = quiet_cam();
     let calib = cam.calibration();
-    let (cols, rows) = (40, 30);
-    let mut blocked = vec![false; cols * rows];
+    let mut grid = OccupancyGrid::new(40, 30, 20.0).unwrap();
     for r in 10..13 {
         for c in 20..22 {
-            blocked[r * cols + c] = true;
+            grid.set_blocked(c, r, true);
         }
     }
-    let map = MapGrid::new(20.0, cols, rows, [0.0, 0.0], blocked).unwrap();
+    let map = WorldMap::new(grid);
     // Rows 10–12 of 30 → y ∈ [340, 400]; columns 20–21 → x ∈ [400, 440].
     let rect = [Shape::Rect {
         min: [400.0, 340.0],

@@ -8,6 +8,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use crate::components::Run;
+use helinav_core::grid8::NEIGHBOURS_8;
 
 /// A blob's pixels as a 0/1 mask over its bounding box padded by one background pixel.
 struct LocalMask {
@@ -42,22 +43,12 @@ pub fn squared_edt(zero: &[bool], w: usize, h: usize) -> Vec<f64> {
     helinav_core::edt::squared_edt(w, h, |x, y| zero[y * w + x])
 }
 
-const NEIGHBOURS: [(i64, i64); 8] = [
-    (-1, -1),
-    (0, -1),
-    (1, -1),
-    (-1, 0),
-    (1, 0),
-    (-1, 1),
-    (0, 1),
-    (1, 1),
-];
-
 /// The 8-neighbours of pixel `p` (row-major index) that lie inside the `w` × `h` grid.
 #[inline]
 fn neighbours(p: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
     let (px, py) = ((p % w) as i64, (p / w) as i64);
-    NEIGHBOURS.into_iter().filter_map(move |(dx, dy)| {
+    // Raster order: the flood's tie-break (first labelled neighbour of equal distance) uses it.
+    NEIGHBOURS_8.into_iter().filter_map(move |(dx, dy, _)| {
         let (qx, qy) = (px + dx, py + dy);
         (qx >= 0 && qy >= 0 && qx < w as i64 && qy < h as i64)
             .then(|| qy as usize * w + qx as usize)
