@@ -123,3 +123,47 @@ pub fn twin_config(sc: &Scenario, seed: u64) -> Result<TwinConfig, ParamError> {
         seed,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::MapSpec;
+    use helinav_twin::Footprint;
+
+    #[test]
+    fn the_twin_collides_with_the_planners_map_first_text_row_on_top() {
+        // A Moving AI map whose only blocked cell is the first character of the first text
+        // row: docs/design.md §2 puts it at the top-left of the world, x ∈ [0, 50],
+        // y ∈ [150, 200] for 50-µm cells on 4 rows.
+        let dir = std::env::temp_dir().join(format!("helinav_twin_rig_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("top_left.map");
+        let text = "type octile\nheight 4\nwidth 6\nmap\n@.....\n......\n......\n......\n";
+        std::fs::write(&path, text).unwrap();
+        let mut sc = Scenario::default();
+        sc.world.map = Some(MapSpec {
+            file: path.clone(),
+            cell_um: 50.0,
+            threshold: 128,
+        });
+        let cfg = twin_config(&sc, 1).unwrap();
+        let planner_grid = helinav_planning::read_movingai_map(&path, 50.0).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let map = cfg.world.map.as_ref().expect("the scenario's map");
+        assert_eq!(map.grid(), &planner_grid);
+        // Body 75 × 31 µm along +x. Tail at x = 32.5 over the cell's row: collision.
+        let over = Footprint::new([70.0, 175.0], 0.0, 75.0, 31.0);
+        assert!(cfg.world.contact(&over, 0.0).collision);
+        // Tail at x = 62.5: 12.5 µm right of the cell.
+        let beside = Footprint::new([100.0, 175.0], 0.0, 75.0, 31.0);
+        let c = cfg.world.contact(&beside, 0.0);
+        assert!(
+            !c.collision && (c.clearance_um - 12.5).abs() < 1e-9,
+            "{c:?}"
+        );
+        // The same body mirrored to the bottom edge is far from it (the cell is not there).
+        let mirrored = Footprint::new([70.0, 25.0], 0.0, 75.0, 31.0);
+        let c = cfg.world.contact(&mirrored, 0.0);
+        assert!(!c.collision && c.clearance_um > 100.0, "{c:?}");
+    }
+}
