@@ -26,7 +26,9 @@
 //! The run ends when the controller reports the end of the path from the estimated pose
 //! (then the currents are zeroed: mode `arrived`), or at `duration_s`.
 
-use crate::frame_steps::{FieldGenerator, TruthProjector, control_position, log_row};
+use crate::frame_steps::{
+    FieldGenerator, TruthProjector, Watchdog, control_position, log_row, perceive,
+};
 use crate::geometry::PathGeometry;
 use crate::log::{LogRow, LoopMode};
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
@@ -35,7 +37,7 @@ use helinav_actuation::layout::world_um_to_m;
 use helinav_actuation::system::CoilSystem;
 use helinav_control::{Command, Observation, PathFollower, PathProgress};
 use helinav_core::{CaptureRequest, Plant, PlantError, Vec2};
-use helinav_vision::{TrackStatus, Tracker};
+use helinav_vision::Tracker;
 use std::time::Instant;
 
 /// A rig the loop can drive: a [`Plant`] that can also hold a rotating-field program between
@@ -129,17 +131,12 @@ pub fn run_follow<R: Rig + ?Sized>(
     let mut acc = MetricsAccumulator::new();
     let mut counts = EventCounts::default();
     let mut log = Vec::new();
-    let mut generator = FieldGenerator::new(
-        s.field_mt,
-        s.pitch_rad,
-        s.coil_tau_s,
-        s.frame_period_s,
-    );
-    let mut last_pose_t: Option<f64> = None;
+    let mut generator =
+        FieldGenerator::new(s.field_mt, s.pitch_rad, s.coil_tau_s, s.frame_period_s);
     let mut last_t: Option<f64> = None;
     let mut projector = TruthProjector::default();
     let mut last_cmd = Command::stop(0.0);
-    let mut watchdog_on = false;
+    let mut watchdog = Watchdog::default();
     let mut arrived = false;
     let mut last_est: Option<Vec2> = None;
     // Start with the coils off until the first frame is seen.
@@ -153,29 +150,9 @@ pub fn run_follow<R: Rig + ?Sized>(
         let dt = last_t.map_or(s.frame_period_s, |t0| (t - t0).max(1e-6));
         last_t = Some(t);
         // 2. Perception.
-        let tr = tracker.update(&frame);
-        let pose = tr
-            .robot
-            .filter(|_| matches!(tr.status, TrackStatus::Tracked | TrackStatus::Acquired));
-        match &tr.status {
-            TrackStatus::FrameLost => counts.lost_frames += 1,
-            TrackStatus::Outlier { .. } => counts.outliers += 1,
-            _ => {}
-        }
-        if pose.is_none() {
-            counts.no_pose_frames += 1;
-        }
+        let (tr, pose) = perceive(tracker, &frame, &mut counts);
         // 3. Watchdog.
-        if pose.is_some() {
-            last_pose_t = Some(t);
-            watchdog_on = false;
-        } else {
-            let since = last_pose_t.map_or(f64::INFINITY, |t0| t - t0);
-            if since > s.watchdog_s && !watchdog_on {
-                watchdog_on = true;
-                counts.watchdog_trips += 1;
-            }
-        }
+        let watchdog_on = watchdog.update(pose.is_some(), t, s.watchdog_s, &mut counts);
         // 4. Control.
         let (mode, cmd) = if arrived {
             (LoopMode::Arrived, Command::stop(last_cmd.heading_rad))

@@ -6,11 +6,13 @@
 use crate::follow::TruthSample;
 use crate::geometry::{PathGeometry, chord_direction_rad, course_error_rad};
 use crate::log::{LogRow, LoopMode};
+use crate::metrics::EventCounts;
 use helinav_actuation::system::CoilSystem;
 use helinav_actuation::{FieldProgram, rotating_field_program};
 use helinav_control::{Command, PathFollower};
+use helinav_core::Frame;
 use helinav_core::Vec2;
-use helinav_vision::RobotEstimate;
+use helinav_vision::{RobotEstimate, TrackResult, TrackStatus, Tracker};
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
 
@@ -198,5 +200,59 @@ pub fn log_row(
         field_scale: field.scale,
         currents_a: field.program.currents_at(now_s).to_vec(),
         compute_ms,
+    }
+}
+
+/// The robot's pose from one frame (a measurement the tracker accepted, never a prediction),
+/// with the frame's losses counted.
+pub fn perceive(
+    tracker: &mut Tracker,
+    frame: &Frame,
+    counts: &mut EventCounts,
+) -> (TrackResult, Option<RobotEstimate>) {
+    let tr = tracker.update(frame);
+    let pose = tr
+        .robot
+        .filter(|_| matches!(tr.status, TrackStatus::Tracked | TrackStatus::Acquired));
+    match &tr.status {
+        TrackStatus::FrameLost => counts.lost_frames += 1,
+        TrackStatus::Outlier { .. } => counts.outliers += 1,
+        _ => {}
+    }
+    if pose.is_none() {
+        counts.no_pose_frames += 1;
+    }
+    (tr, pose)
+}
+
+/// The watchdog (docs/design.md §3.9): trips when no valid pose has arrived for its timeout,
+/// and stays tripped until one arrives.
+#[derive(Debug, Clone, Default)]
+pub struct Watchdog {
+    last_pose_s: Option<f64>,
+    tripped: bool,
+}
+
+impl Watchdog {
+    /// One frame at `t_s`: whether it brought a pose; returns whether the watchdog is tripped
+    /// (a trip is counted once, when it happens).
+    pub fn update(
+        &mut self,
+        pose: bool,
+        t_s: f64,
+        timeout_s: f64,
+        counts: &mut EventCounts,
+    ) -> bool {
+        if pose {
+            self.last_pose_s = Some(t_s);
+            self.tripped = false;
+        } else {
+            let since = self.last_pose_s.map_or(f64::INFINITY, |t0| t_s - t0);
+            if since > timeout_s && !self.tripped {
+                self.tripped = true;
+                counts.watchdog_trips += 1;
+            }
+        }
+        self.tripped
     }
 }

@@ -23,14 +23,14 @@ use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKin
 use super::settings::NavigationSpec;
 use crate::follow::{Rig, TruthProbe};
 use crate::frame_steps::{
-    FieldGenerator, TruthErrors, TruthProjector, control_position, log_row,
+    FieldGenerator, TruthErrors, TruthProjector, Watchdog, control_position, log_row, perceive,
 };
 use crate::geometry::PathGeometry;
 use crate::log::LogRow;
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
+use helinav_actuation::FieldProgram;
 use helinav_actuation::layout::world_um_to_m;
 use helinav_actuation::system::CoilSystem;
-use helinav_actuation::FieldProgram;
 use helinav_control::{Command, Observation, PathFollower, PathProgress, ReferencePath};
 use helinav_core::{PlantError, Shape, Vec2};
 use helinav_planning::iapf::{self, IapfParams, LocalOutcome, MovingObstacle, Nearest};
@@ -177,9 +177,8 @@ pub fn run_navigation<R: Rig + ?Sized>(
     let mut log = Vec::new();
     let mut generator =
         FieldGenerator::new(s.field_mt, s.pitch_rad, s.coil_tau_s, s.frame_period_s);
-    let mut last_pose_t: Option<f64> = None;
     let mut last_t: Option<f64> = None;
-    let mut watchdog_on = false;
+    let mut watchdog = Watchdog::default();
     let mut scans = 0u32;
     let mut est: Option<Vec2> = None;
     let mut plan: Option<GlobalPlan> = None;
@@ -206,18 +205,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         let dt = last_t.map_or(s.frame_period_s, |a| (t - a).max(1e-6));
         last_t = Some(t);
         // 1. Perceive.
-        let tr = tracker.update(&frame);
-        let pose = tr
-            .robot
-            .filter(|_| matches!(tr.status, TrackStatus::Tracked | TrackStatus::Acquired));
-        match &tr.status {
-            TrackStatus::FrameLost => counts.lost_frames += 1,
-            TrackStatus::Outlier { .. } => counts.outliers += 1,
-            _ => {}
-        }
-        if pose.is_none() {
-            counts.no_pose_frames += 1;
-        }
+        let (tr, pose) = perceive(tracker, &frame, &mut counts);
         let events = tr.obstacle_events.clone();
         if tr.full_frame {
             scans += 1;
@@ -276,16 +264,9 @@ pub fn run_navigation<R: Rig + ?Sized>(
         }
         let t_map = t0.elapsed();
         // 3. Watchdog and pose.
+        let watchdog_on = watchdog.update(pose.is_some(), t, s.watchdog_s, &mut counts);
         if let Some(p) = pose {
-            last_pose_t = Some(t);
-            watchdog_on = false;
             est = Some(p.position_um);
-        } else {
-            let since = last_pose_t.map_or(f64::INFINITY, |a| t - a);
-            if since > s.watchdog_s && !watchdog_on {
-                watchdog_on = true;
-                counts.watchdog_trips += 1;
-            }
         }
         let here = control_position(controller, est, s.dish_centre_um);
         // 4. Check the plan ahead.
