@@ -143,6 +143,9 @@ struct LocalPath {
 /// is planned again this often from the robot's pose, s.
 const LOCAL_REPLAN_S: f64 = 0.5;
 
+/// Points of a local path are at least this far apart, µm.
+const LOCAL_PATH_SPACING_UM: f64 = 2.0;
+
 /// A local path that keeps finding no clearance gives up after this long, s.
 const LOCAL_GIVE_UP_S: f64 = 20.0;
 
@@ -471,7 +474,13 @@ pub fn run_navigation<R: Rig + ?Sized>(
                 pl.speed_at(g.0.last().map_or(0.0, |x| x.s_um) + g.2, s.cruise_um_s)
             }
         };
-        let cmd = if mode.coils_off() {
+        // A local path without clearance holds the robot where it is (f = 0) until the next
+        // local plan finds one.
+        let hold = machine.underlying() == NavMode::Emergency
+            && local
+                .as_ref()
+                .is_some_and(|l| matches!(l.outcome, LocalOutcome::Collision { .. }));
+        let cmd = if mode.coils_off() || hold {
             Command::stop(last_cmd.heading_rad)
         } else {
             let progress: Option<&mut PathProgress> = match machine.underlying() {
@@ -830,7 +839,23 @@ fn local_rollout(
         horizon,
     )
     .map_err(|e| NavError::BadInput(e.to_string()))?;
-    let mut pts: Vec<Vec2> = lp.path.iter().map(|x| x.0).collect();
+    // The rollout's points, at least LOCAL_PATH_SPACING_UM apart: where the virtual point
+    // stalls (a local minimum before the rotating force frees it) it jitters back and forth
+    // by fractions of a micrometre, which as a path would reverse direction at every point.
+    let mut pts: Vec<Vec2> = Vec::with_capacity(lp.path.len());
+    for &(p, _) in &lp.path {
+        let far = pts
+            .last()
+            .is_none_or(|q: &Vec2| (p[0] - q[0]).hypot(p[1] - q[1]) >= LOCAL_PATH_SPACING_UM);
+        if far {
+            pts.push(p);
+        }
+    }
+    if pts.len() > 1
+        && let (Some(&(end, _)), Some(last)) = (lp.path.last(), pts.last_mut())
+    {
+        *last = end;
+    }
     let n = pts.len();
     if n < 2 || (pts[0][0] - pts[n - 1][0]).hypot(pts[0][1] - pts[n - 1][1]) < 1e-3 {
         // No motion: a stub path to hold on (the follower stops at its end).
