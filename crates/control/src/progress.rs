@@ -85,6 +85,12 @@ pub fn project_on_segment(path: &ReferencePath, k: usize, p: Vec2) -> Projection
     }
 }
 
+/// The projection lies at its segment's end vertex (not past the path's end).
+fn clamped_at_end(path: &ReferencePath, pr: &Projection) -> bool {
+    let k = pr.segment;
+    !pr.at_end && pr.s_um >= path.segment_start_um(k) + path.segment_length_um(k) - 1e-9
+}
+
 /// A reference path together with the follower's monotone progress along it.
 ///
 /// Replacing the path (a replan, an IAPF local path) means building a new `PathProgress`.
@@ -167,7 +173,13 @@ impl PathProgress {
                 break;
             }
             let cand = project_on_segment(path, k, p);
-            if cand.distance_um < best.distance_um - 1e-12 {
+            // Past a convex vertex the robot is beside both segments' ends: the current one's
+            // projection is clamped at its end and the next one's at its start, the same point.
+            // The tie goes forward, so that the path direction is the next segment's and the
+            // follower turns (kept back, it would steer along the segment it has left).
+            let tie_forward =
+                clamped_at_end(path, &best) && cand.distance_um <= best.distance_um + 1e-9;
+            if cand.distance_um < best.distance_um - 1e-12 || tie_forward {
                 best = cand;
             }
             k += 1;
@@ -259,6 +271,19 @@ mod tests {
         assert!((p.distance_um - 5.0).abs() < 1e-12);
         assert!((p.cross_track_um + 5.0).abs() < 1e-12, "{p:?}");
         assert_eq!(p.point_um, [50.0, 0.0]);
+    }
+
+    #[test]
+    fn past_a_right_angle_corner_progress_moves_to_the_next_segment() {
+        // East, then south: a robot 3 µm past the corner on the first segment's line is as
+        // far from both segments' ends (the corner); it must follow the southward segment.
+        let path = ReferencePath::polyline(&[[0.0, 0.0], [100.0, 0.0], [100.0, -100.0]]).unwrap();
+        let mut pp = PathProgress::new(path);
+        let _ = pp.update([90.0, 0.5]);
+        assert_eq!(pp.segment(), 0);
+        let pr = pp.update([103.0, 0.0]);
+        assert_eq!(pr.segment, 1, "{pr:?}");
+        assert!((pr.gamma_rad + std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     }
 
     #[test]
