@@ -357,7 +357,6 @@ pub fn run_navigation<R: Rig + ?Sized>(
                 here,
                 now,
                 &world,
-                &moving,
                 nav,
                 s.trajectory.required_clearance_um(),
                 controller.info().at_end,
@@ -438,11 +437,9 @@ pub fn run_navigation<R: Rig + ?Sized>(
         }
         if act.enter_emergency {
             counts.emergencies += 1;
-            let (p, gl) = (plan.as_ref().unwrap(), global.as_ref().unwrap());
+            let p = plan.as_ref().unwrap();
             let (_, idx, s_now) = blockage.unwrap();
-            local = Some(plan_local(
-                p, gl.2, s_now, idx, here, controller, now, &world, &moving, s,
-            )?);
+            local = Some(plan_local(p, s_now, idx, here, now, &world, &moving, s)?);
             path_version += 1;
             if let Some(lp) = local.as_ref() {
                 record
@@ -749,17 +746,14 @@ fn spawn_replan(
 #[allow(clippy::too_many_arguments)]
 fn plan_local(
     plan: &GlobalPlan,
-    arc_offset_um: f64,
     s_now_um: f64,
     blocked_index: usize,
     here: Vec2,
-    controller: &dyn PathFollower,
     now_s: f64,
     world: &WorldModel,
     moving: &[MovingPrediction],
     s: &NavSettings,
 ) -> Result<LocalPath, NavError> {
-    let _ = arc_offset_um;
     let nav = &s.nav;
     let start_i = plan.index_at(s_now_um);
     let bi = (start_i + blocked_index).min(plan.samples.len() - 1);
@@ -775,7 +769,6 @@ fn plan_local(
     let (target_s, target) = plan
         .point_beyond(target_s, 0.0, free)
         .unwrap_or((plan.length_um(), plan.goal_um()));
-    let _ = controller;
     let (outcome, reference, geometry) = local_rollout(here, now_s, target, world, moving, s)?;
     Ok(LocalPath {
         progress: PathProgress::new(reference),
@@ -896,20 +889,17 @@ fn moving_clear(p: Vec2, moving: &[MovingPrediction], now_s: f64, nav: &Navigati
 }
 
 /// The emergency's state this frame.
-#[allow(clippy::too_many_arguments)]
 fn local_status(
     lp: &mut LocalPath,
     here: Vec2,
     now_s: f64,
     world: &WorldModel,
-    moving: &[MovingPrediction],
     nav: &NavigationSpec,
     required_um: f64,
     follower_at_end: bool,
 ) -> LocalStatus {
     let end = *lp.geometry.points().last().unwrap();
     let d_end = (here[0] - end[0]).hypot(here[1] - end[1]);
-    let _ = moving;
     let target_free = statically_clear(world, lp.target_um, required_um);
     if !target_free {
         let since = *lp.blocked_since_s.get_or_insert(now_s);
