@@ -1,18 +1,20 @@
 //! Grayscale image maps (docs/design.md §3.1): PNG (any colour type; converted to 8-bit luma) and
-//! PGM (`P2` ASCII or `P5` binary, maxval up to 65535, scaled to 8 bits). A pixel darker than the
+//! PGM (`P2` ASCII or `P5` binary, maxval up to 65535, scaled to 8 bits), decoded by
+//! `helinav_core::gray_image` (the `image` crate). A pixel darker than the
 //! threshold (`value < threshold`) is an obstacle; each pixel becomes one cell of `cell_um` µm,
 //! and the image's top pixel row is the grid's row 0 (the world's top edge).
 
 use crate::error::GridError;
 use crate::grid::OccupancyGrid;
+use helinav_core::gray_image::GrayLimits;
 use std::path::Path;
 
-/// An 8-bit grayscale raster, row-major from the top-left pixel.
-struct Gray {
-    width: u32,
-    height: u32,
-    pixels: Vec<u8>,
-}
+/// The largest image map accepted: 16384 px a side and [`crate::grid::MAX_CELLS`] pixels,
+/// checked against the header before any pixel is decoded.
+pub const MAP_LIMITS: GrayLimits = GrayLimits {
+    max_side_px: 16384,
+    max_pixels: crate::grid::MAX_CELLS,
+};
 
 /// Reads a PNG or PGM image (chosen by content, not by file name) into a grid: pixels with
 /// value `< threshold` are blocked. `cell_um` is the side of one pixel, µm.
@@ -38,138 +40,27 @@ pub fn decode_image_map(
     cell_um: f64,
     file: &str,
 ) -> Result<OccupancyGrid, GridError> {
-    let img = if bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
-        decode_png(bytes, file)?
-    } else if bytes.starts_with(b"P5") || bytes.starts_with(b"P2") {
-        decode_pgm(bytes, file)?
-    } else {
-        return Err(GridError::Image {
+    let img = helinav_core::gray_image::decode_gray8(bytes, MAP_LIMITS).map_err(|msg| {
+        GridError::Image {
             file: file.to_string(),
-            msg: "not a PNG or PGM (P2/P5) image".into(),
-        });
-    };
-    let mut grid = OccupancyGrid::new(img.width, img.height, cell_um).map_err(|e| match e {
+            msg,
+        }
+    })?;
+    let mut grid = OccupancyGrid::new(img.width(), img.height(), cell_um).map_err(|e| match e {
         GridError::BadArgument(m) => GridError::Image {
             file: file.to_string(),
             msg: m,
         },
         e => e,
     })?;
-    for r in 0..img.height {
-        for c in 0..img.width {
-            if img.pixels[(r * img.width + c) as usize] < threshold {
+    for r in 0..img.height() {
+        for c in 0..img.width() {
+            if img.get_pixel(c, r).0[0] < threshold {
                 grid.set_blocked(c, r, true);
             }
         }
     }
     Ok(grid)
-}
-
-fn decode_png(bytes: &[u8], file: &str) -> Result<Gray, GridError> {
-    let img = image::load_from_memory_with_format(bytes, image::ImageFormat::Png).map_err(|e| {
-        GridError::Image {
-            file: file.to_string(),
-            msg: format!("cannot decode PNG: {e}"),
-        }
-    })?;
-    let g = img.to_luma8();
-    Ok(Gray {
-        width: g.width(),
-        height: g.height(),
-        pixels: g.into_raw(),
-    })
-}
-
-/// Netpbm PGM: magic, whitespace-separated width, height, maxval (with `#` comments), then one
-/// whitespace byte and the samples (P5: binary, 1 or 2 bytes big-endian; P2: ASCII numbers).
-fn decode_pgm(bytes: &[u8], file: &str) -> Result<Gray, GridError> {
-    let err = |msg: String| GridError::Image {
-        file: file.to_string(),
-        msg: format!("PGM: {msg}"),
-    };
-    let binary = bytes[1] == b'5';
-    let mut pos = 2;
-    let next_token = |pos: &mut usize| -> Option<String> {
-        loop {
-            while *pos < bytes.len() && bytes[*pos].is_ascii_whitespace() {
-                *pos += 1;
-            }
-            if *pos < bytes.len() && bytes[*pos] == b'#' {
-                while *pos < bytes.len() && bytes[*pos] != b'\n' {
-                    *pos += 1;
-                }
-                continue;
-            }
-            break;
-        }
-        let start = *pos;
-        while *pos < bytes.len() && !bytes[*pos].is_ascii_whitespace() && bytes[*pos] != b'#' {
-            *pos += 1;
-        }
-        (start < *pos).then(|| String::from_utf8_lossy(&bytes[start..*pos]).into_owned())
-    };
-    let mut header = [0u32; 3];
-    for (i, name) in ["width", "height", "maxval"].iter().enumerate() {
-        let t = next_token(&mut pos).ok_or_else(|| err(format!("missing {name}")))?;
-        header[i] = t
-            .parse()
-            .map_err(|_| err(format!("{name} must be a positive integer, got `{t}`")))?;
-        if header[i] == 0 {
-            return Err(err(format!("{name} must be ≥ 1")));
-        }
-    }
-    let [width, height, maxval] = header;
-    if maxval > 65535 {
-        return Err(err(format!("maxval {maxval} exceeds 65535")));
-    }
-    let n = width as u64 * height as u64;
-    if n > crate::grid::MAX_CELLS {
-        return Err(err(format!(
-            "image of {width} × {height} pixels is too large"
-        )));
-    }
-    let n = n as usize;
-    let scale =
-        |v: u32| -> u8 { ((v.min(maxval) as u64 * 255 + maxval as u64 / 2) / maxval as u64) as u8 };
-    let mut pixels = Vec::with_capacity(n);
-    if binary {
-        // Exactly one whitespace byte after maxval.
-        pos += 1;
-        let bps = if maxval < 256 { 1 } else { 2 };
-        let need = n * bps;
-        if bytes.len() < pos + need {
-            return Err(err(format!(
-                "pixel data truncated: {} bytes, need {need}",
-                bytes.len().saturating_sub(pos)
-            )));
-        }
-        let data = &bytes[pos..pos + need];
-        for i in 0..n {
-            let v = if bps == 1 {
-                data[i] as u32
-            } else {
-                ((data[2 * i] as u32) << 8) | data[2 * i + 1] as u32
-            };
-            pixels.push(scale(v));
-        }
-    } else {
-        for i in 0..n {
-            let t = next_token(&mut pos)
-                .ok_or_else(|| err(format!("pixel data ends after {i} of {n} samples")))?;
-            let v: u32 = t
-                .parse()
-                .map_err(|_| err(format!("sample {i} is not a number: `{t}`")))?;
-            if v > maxval {
-                return Err(err(format!("sample {i} = {v} exceeds maxval {maxval}")));
-            }
-            pixels.push(scale(v));
-        }
-    }
-    Ok(Gray {
-        width,
-        height,
-        pixels,
-    })
 }
 
 #[cfg(test)]
@@ -205,6 +96,11 @@ mod tests {
         assert!(decode_image_map(b"GIF89a", 128, 1.0, "x").is_err());
         assert!(decode_image_map(b"P5 3 2 255\n\x00\x01", 128, 1.0, "x").is_err());
         assert!(decode_image_map(b"P2 2 1 255\n0 300", 128, 1.0, "x").is_err());
+        let e = decode_image_map(b"P5 90000 90000 255\n", 128, 1.0, "big.pgm").unwrap_err();
+        assert!(
+            e.to_string().contains("big.pgm") && e.to_string().contains("too large"),
+            "{e}"
+        );
         assert!(decode_image_map(b"P2 0 1 255\n", 128, 1.0, "x").is_err());
         assert!(decode_image_map(b"\x89PNG\r\n\x1a\nbroken", 128, 1.0, "x").is_err());
         assert!(decode_image_map(b"P2 1 1 255\n0", 128, -1.0, "x").is_err());

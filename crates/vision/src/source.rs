@@ -118,130 +118,15 @@ pub fn load_image(path: &Path) -> Result<GrayImage, VisionError> {
     })
 }
 
-/// Decodes PNG or PGM bytes (recognised by their signature) to 8-bit gray.
+/// Decodes PNG or PGM bytes (recognised by their signature) to 8-bit gray, through
+/// `helinav_core::gray_image` (the `image` crate's decoders): a declared size beyond
+/// [`MAX_SIDE_PX`] a side is refused before any pixel is decoded.
 pub fn decode_image(bytes: &[u8]) -> Result<GrayImage, VisionError> {
-    if bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
-        decode_png(bytes)
-    } else if bytes.starts_with(b"P5") || bytes.starts_with(b"P2") {
-        decode_pgm(bytes)
-    } else {
-        Err(VisionError::Decode(
-            "not a PNG or PGM image (unknown signature)".into(),
-        ))
-    }
-}
-
-fn decode_png(bytes: &[u8]) -> Result<GrayImage, VisionError> {
-    let mut reader =
-        image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Png);
-    let mut limits = image::Limits::default();
-    limits.max_image_width = Some(MAX_SIDE_PX);
-    limits.max_image_height = Some(MAX_SIDE_PX);
-    limits.max_alloc = Some(1 << 30);
-    reader.limits(limits);
-    let img = reader
-        .decode()
-        .map_err(|e| VisionError::Decode(format!("invalid PNG: {e}")))?;
-    Ok(img.into_luma8())
-}
-
-/// A PGM header or body token reader: skips whitespace and `#` comments.
-struct Tokens<'a> {
-    b: &'a [u8],
-    i: usize,
-}
-
-impl Tokens<'_> {
-    fn skip_space(&mut self) {
-        while self.i < self.b.len() {
-            match self.b[self.i] {
-                b'#' => {
-                    while self.i < self.b.len()
-                        && self.b[self.i] != b'\n'
-                        && self.b[self.i] != b'\r'
-                    {
-                        self.i += 1;
-                    }
-                }
-                c if c.is_ascii_whitespace() => self.i += 1,
-                _ => break,
-            }
-        }
-    }
-
-    fn number(&mut self, what: &str) -> Result<u64, VisionError> {
-        self.skip_space();
-        let s = self.i;
-        while self.i < self.b.len() && self.b[self.i].is_ascii_digit() {
-            self.i += 1;
-        }
-        if s == self.i || self.i - s > 12 {
-            return Err(VisionError::Decode(format!("invalid PGM: bad {what}")));
-        }
-        std::str::from_utf8(&self.b[s..self.i])
-            .ok()
-            .and_then(|t| t.parse().ok())
-            .ok_or_else(|| VisionError::Decode(format!("invalid PGM: bad {what}")))
-    }
-}
-
-fn decode_pgm(bytes: &[u8]) -> Result<GrayImage, VisionError> {
-    let binary = bytes[1] == b'5';
-    let mut t = Tokens { b: bytes, i: 2 };
-    let w = t.number("width")?;
-    let h = t.number("height")?;
-    let maxval = t.number("maxval")?;
-    if w == 0 || h == 0 || w > MAX_SIDE_PX as u64 || h > MAX_SIDE_PX as u64 {
-        return Err(VisionError::Decode(format!(
-            "invalid PGM: size {w}×{h} (each side must be 1..={MAX_SIDE_PX})"
-        )));
-    }
-    if maxval == 0 || maxval > 65535 {
-        return Err(VisionError::Decode(format!(
-            "invalid PGM: maxval {maxval} (must be 1..=65535)"
-        )));
-    }
-    let n = (w * h) as usize;
-    let scale = |x: u64| -> u8 { ((x.min(maxval) * 255 + maxval / 2) / maxval) as u8 };
-    let mut px = Vec::with_capacity(n);
-    if binary {
-        // Exactly one whitespace byte after maxval.
-        if t.i >= bytes.len() || !bytes[t.i].is_ascii_whitespace() {
-            return Err(VisionError::Decode(
-                "invalid PGM: no data after header".into(),
-            ));
-        }
-        let data = &bytes[t.i + 1..];
-        let bpp = if maxval < 256 { 1 } else { 2 };
-        if data.len() < n * bpp {
-            return Err(VisionError::Decode(format!(
-                "invalid PGM: {} data bytes for {w}×{h} pixels (need {})",
-                data.len(),
-                n * bpp
-            )));
-        }
-        if bpp == 1 {
-            px.extend(data[..n].iter().map(|&b| scale(b as u64)));
-        } else {
-            px.extend(
-                data[..2 * n]
-                    .chunks_exact(2)
-                    .map(|c| scale(((c[0] as u64) << 8) | c[1] as u64)),
-            );
-        }
-    } else {
-        for _ in 0..n {
-            let v = t.number("pixel value")?;
-            if v > maxval {
-                return Err(VisionError::Decode(format!(
-                    "invalid PGM: pixel value {v} above maxval {maxval}"
-                )));
-            }
-            px.push(scale(v));
-        }
-    }
-    GrayImage::from_raw(w as u32, h as u32, px)
-        .ok_or_else(|| VisionError::Decode("invalid PGM: size mismatch".into()))
+    let limits = helinav_core::gray_image::GrayLimits {
+        max_side_px: MAX_SIDE_PX,
+        max_pixels: MAX_SIDE_PX as u64 * MAX_SIDE_PX as u64,
+    };
+    helinav_core::gray_image::decode_gray8(bytes, limits).map_err(VisionError::Decode)
 }
 
 #[cfg(test)]
@@ -261,7 +146,8 @@ mod tests {
         b.extend_from_slice(&[0x80, 0x00]);
         assert_eq!(decode_image(&b).unwrap().as_raw(), &vec![128]);
         assert!(decode_image(b"P5 3 2 255\n\x00").is_err());
-        assert!(decode_image(b"P2 2 1 4\n0 5").is_err());
+        assert!(decode_image(b"P2 2 1 255\n0 256").is_err());
+        assert!(decode_image(b"P5 20000 10 255\n").is_err());
         assert!(decode_image(b"GIF89a").is_err());
     }
 
