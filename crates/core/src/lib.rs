@@ -8,7 +8,6 @@
 pub mod angle;
 pub mod calibration;
 pub mod capture;
-pub mod edt;
 pub mod gray_image;
 pub mod grid8;
 pub mod params;

@@ -4,8 +4,8 @@
 //! **What the distance is:** for every cell, the Euclidean distance in µm from the cell's
 //! centre to the centre of the nearest blocked cell (0 on a blocked cell, +∞ when the grid has
 //! no blocked cell). It is computed exactly (Felzenszwalb & Huttenlocher 2012, "Distance
-//! Transforms of Sampled Functions": two passes of the 1-D lower envelope of parabolas), in
-//! O(width·height). Since a blocked cell's square reaches at most `cell_um/√2` from its centre,
+//! Transforms of Sampled Functions": two passes of the 1-D lower envelope of parabolas, as
+//! imageproc implements it), in O(width·height). Since a blocked cell's square reaches at most `cell_um/√2` from its centre,
 //! the true distance from a cell centre to the blocked squares is at least
 //! `distance_um − cell_um/√2` ([`DistanceField::clearance_lower_bound_um`]).
 
@@ -14,6 +14,25 @@ use crate::grid::OccupancyGrid;
 /// Default inflation radius, µm: half the 75 µm robot length plus a 7.5 µm margin
 /// (docs/design.md §3.1, docs/physics.md).
 pub const DEFAULT_INFLATION_UM: f64 = 45.0;
+
+/// Squared distance, in cells², from each cell centre of a `w` × `h` grid (row-major,
+/// `y * w + x`, centres one unit apart) to the nearest cell where `is_zero(x, y)` holds;
+/// `f64::INFINITY` everywhere when there is none. Exact (the values are integers): imageproc's
+/// `euclidean_squared_distance_transform` (Felzenszwalb & Huttenlocher), which measured faster
+/// than our own two-pass version on a 2048 × 1536 frame (docs/vision.md, "Why these steps are
+/// our own").
+pub fn squared_edt(w: u32, h: u32, is_zero: impl Fn(u32, u32) -> bool) -> Vec<f64> {
+    let mut any = false;
+    let mask = image::GrayImage::from_fn(w, h, |x, y| {
+        let z = is_zero(x, y);
+        any |= z;
+        image::Luma([u8::from(z) * 255])
+    });
+    if !any {
+        return vec![f64::INFINITY; w as usize * h as usize];
+    }
+    imageproc::distance_transform::euclidean_squared_distance_transform(&mask).into_raw()
+}
 
 /// Exact squared distances (in cells²) from each cell centre to the nearest blocked cell centre.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,10 +50,7 @@ pub struct DistanceField {
 impl DistanceField {
     /// The exact distance transform of `grid` (see the module docs for what it measures).
     pub fn compute(grid: &OccupancyGrid) -> Self {
-        let out =
-            helinav_core::edt::squared_edt(grid.width as usize, grid.height as usize, |c, r| {
-                grid.bit(c as i64, r as i64)
-            });
+        let out = squared_edt(grid.width, grid.height, |c, r| grid.bit(c as i64, r as i64));
         DistanceField {
             width: grid.width,
             height: grid.height,

@@ -42,6 +42,7 @@
 pub mod astar;
 pub mod benchmark_data;
 pub mod distance;
+pub mod edt_1d;
 pub mod error;
 pub mod grid;
 pub mod iapf;

@@ -1,51 +1,28 @@
-//! Convex hull of a blob's pixel squares (Andrew's monotone chain) and polygon area.
+//! Convex hull of a blob's pixel squares (imageproc's `convex_hull`) and polygon area.
 
 use crate::components::Run;
-
-fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-}
-
-/// Convex hull of a point set, counter-clockwise in (u, v) coordinates as stored (which is
-/// clockwise as seen, v pointing down), without repeated end point. Fewer than three distinct
-/// points give them back.
-pub fn convex_hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
-    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    pts.dedup();
-    if pts.len() < 3 {
-        return pts;
-    }
-    let mut lower: Vec<[f64; 2]> = Vec::new();
-    for &p in &pts {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(p);
-    }
-    let mut upper: Vec<[f64; 2]> = Vec::new();
-    for &p in pts.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(p);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
-}
+use imageproc::point::Point;
 
 /// Hull of the pixel squares of a set of runs: pixel (i, j) is the square
 /// [i − ½, i + ½] × [j − ½, j + ½]. Only each run's two outer corners per edge can be hull
-/// vertices.
+/// vertices; they are doubled to integers for imageproc's exact integer hull and halved back.
+/// Vertices in (u, v) pixel coordinates, without repeated end point.
 pub fn runs_hull(runs: &[Run]) -> Vec<[f64; 2]> {
     let mut pts = Vec::with_capacity(runs.len() * 4);
     for r in runs {
-        let (a, b) = (r.x0 as f64 - 0.5, r.x1 as f64 - 0.5);
-        let (top, bot) = (r.y as f64 - 0.5, r.y as f64 + 0.5);
-        pts.extend_from_slice(&[[a, top], [a, bot], [b, top], [b, bot]]);
+        let (a, b) = (2 * r.x0 as i64 - 1, 2 * r.x1 as i64 - 1);
+        let (top, bot) = (2 * r.y as i64 - 1, 2 * r.y as i64 + 1);
+        pts.extend_from_slice(&[
+            Point::new(a, top),
+            Point::new(a, bot),
+            Point::new(b, top),
+            Point::new(b, bot),
+        ]);
     }
-    convex_hull(pts)
+    imageproc::geometry::convex_hull(pts)
+        .iter()
+        .map(|p| [p.x as f64 / 2.0, p.y as f64 / 2.0])
+        .collect()
 }
 
 /// Area of a simple polygon (shoelace), always ≥ 0.

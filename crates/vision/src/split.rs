@@ -39,8 +39,15 @@ impl LocalMask {
 
 /// Exact squared Euclidean distance from each cell to the nearest cell where `zero` is true,
 /// on a `w` × `h` grid (row-major), cell centres one unit apart; `f64::INFINITY` without any.
+/// Computed by imageproc's `euclidean_squared_distance_transform`.
 pub fn squared_edt(zero: &[bool], w: usize, h: usize) -> Vec<f64> {
-    helinav_core::edt::squared_edt(w, h, |x, y| zero[y * w + x])
+    if !zero.iter().any(|&z| z) {
+        return vec![f64::INFINITY; w * h];
+    }
+    let mask = image::GrayImage::from_fn(w as u32, h as u32, |x, y| {
+        image::Luma([u8::from(zero[y as usize * w + x as usize]) * 255])
+    });
+    imageproc::distance_transform::euclidean_squared_distance_transform(&mask).into_raw()
 }
 
 /// The 8-neighbours of pixel `p` (row-major index) that lie inside the `w` × `h` grid.

@@ -185,7 +185,7 @@ pub(crate) fn refresh_window(
     let stride = w as usize;
     for y in 0..n1 {
         let r = w1.r0 + y as i64;
-        helinav_core::edt::edt_1d(&vert[y * ww..(y + 1) * ww], &mut out, &mut v, &mut z);
+        crate::edt_1d::edt_1d(&vert[y * ww..(y + 1) * ww], &mut out, &mut v, &mut z);
         for c in w1.c0..=w1.c1 {
             let d2 = out[(c - w2.c0) as usize];
             dist2[r as usize * stride + c as usize] = if d2 <= caps.cap2 {
