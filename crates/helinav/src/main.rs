@@ -34,6 +34,8 @@ enum Command {
     Compare(cmd::compare::Args),
     /// Run one scenario with seeds 1..N in parallel and summarise.
     Montecarlo(cmd::montecarlo::Args),
+    /// Combine the partial results of `montecarlo --shard` into the single-run summary.
+    Merge(cmd::merge::Args),
     /// The main job on a built-in scenario.
     Demo(cmd::demo::Args),
     /// List the shipped scenarios.
@@ -60,6 +62,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Compare(a) => cmd::compare::run(a),
         Command::Montecarlo(a) => cmd::montecarlo::run(a),
+        Command::Merge(a) => cmd::merge::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Scenarios(a) => cmd::scenarios::run(a),
     };

@@ -12,6 +12,7 @@ pub mod geometry;
 pub mod log;
 pub mod metrics;
 pub mod navigate;
+pub mod overrides;
 pub mod randomize;
 pub mod run;
 pub mod twin_rig;

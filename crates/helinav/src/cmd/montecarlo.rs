@@ -7,11 +7,18 @@
 //! "frame_compute_p99_ms" }` with counts summed over runs. `frame_compute_p99_ms` is the largest
 //! per-run p99 (the worst run's tail). Exit 1 when any run failed (collision, path end not
 //! reached), 2 on bad input (checked once, before any run starts).
+//!
+//! `--set KEY=V1,V2,...` runs a grid of scenario overrides (one summary per grid point:
+//! `{ "scenario", "grid": [ { "set": { KEY: VALUE, ... }, "summary": SUMMARY } ] }`);
+//! `--shard K/N --out DIR` runs one share of the (grid point, seed) units and writes partial
+//! results for `helinav merge` instead of a summary (exit 0 once written; docs/cluster.md).
 
-use crate::cmd::common::{load, run_err};
+use crate::cmd::common::run_err;
 use crate::cmd::flags::{ControllerFlag, RunFlags};
+use crate::cmd::sweep::{self, Partial, Row, Sweep, SweepFlags};
 use crate::error::CliError;
 use helinav_supervisor::metrics::Metrics;
+use helinav_supervisor::overrides::GridPoint;
 use helinav_supervisor::run::apply_options;
 use helinav_supervisor::{RunOptions, run_scenario};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -36,6 +43,9 @@ pub struct Args {
     /// Print the summary as one JSON document on stdout (nothing else there).
     #[arg(long)]
     pub json: bool,
+    /// `--set`, `--shard`, `--out`.
+    #[command(flatten)]
+    pub sweep: SweepFlags,
 }
 
 /// One failed run.
@@ -130,68 +140,194 @@ pub fn summarise(scenario: &str, runs: &[(u64, Metrics)]) -> Summary {
     }
 }
 
+/// The batch's options as stored in a partial results file (compared by `helinav merge`).
+fn parameters(args: &Args) -> serde_json::Value {
+    serde_json::json!({
+        "runs": args.runs,
+        "controller": args.controller.controller,
+        "sensor": args.flags.sensor,
+        "disturbance_scale": args.flags.disturbance_scale,
+        "local_planner": args.flags.local_planner,
+    })
+}
+
 /// Runs `helinav montecarlo`.
 pub fn run(args: Args) -> Result<(), CliError> {
     if args.runs == 0 {
         return Err(CliError::bad("--runs: must be at least 1"));
     }
-    let sc = load(&args.scenario)?;
+    let sweep = Sweep::load(&args.scenario, &args.sweep.set, args.runs)?;
     let controller = args.controller.kind()?;
     let base = args.flags.options(controller, None, false)?;
     // Bad input is found once, before any run starts.
-    apply_options(&sc, &base).map_err(run_err)?;
+    for (_, sc) in &sweep.points {
+        apply_options(sc, &base).map_err(run_err)?;
+    }
+    let shard = match (&args.sweep.shard, &args.sweep.out) {
+        (Some(s), Some(_)) => Some(sweep::parse_shard(s, &|k| std::env::var(k).ok())?),
+        (Some(_), None) => return Err(CliError::bad("--shard: needs --out DIR")),
+        (None, Some(_)) => Some(sweep::Shard { index: 1, count: 1 }),
+        (None, None) => None,
+    };
+    let units = shard.map_or(0..sweep.units(), |s| sweep::share(sweep.units(), s));
 
-    let bar = ProgressBar::new(args.runs);
+    let bar = ProgressBar::new(units.end - units.start);
     bar.set_style(
         ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} runs, {elapsed} (eta {eta})")
             .map_err(CliError::failed)?
             .progress_chars("=> "),
     );
-    bar.set_prefix(format!("helinav montecarlo: {}", sc.name));
-    let results: Vec<Result<(u64, Metrics), CliError>> = (1..=args.runs)
+    bar.set_prefix(format!("helinav montecarlo: {}", sweep.name));
+    let results: Vec<Result<Row, CliError>> = units
+        .clone()
         .into_par_iter()
-        .map(|seed| {
+        .map(|u| {
+            let (point, seed) = sweep.unit(u);
             let opts = RunOptions {
                 seed: Some(seed),
                 randomize: true,
                 ..base.clone()
             };
-            let r = run_scenario(&sc, &opts).map_err(run_err);
+            let r = run_scenario(&sweep.points[point].1, &opts).map_err(run_err);
             bar.inc(1);
-            r.map(|r| (seed, r.outcome.metrics))
+            r.map(|r| Row {
+                point,
+                seed,
+                metrics: r.outcome.metrics,
+            })
         })
         .collect();
     bar.finish_and_clear();
-    let runs: Vec<(u64, Metrics)> = results.into_iter().collect::<Result<_, _>>()?;
-    let summary = summarise(&sc.name, &runs);
-    if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&summary).map_err(CliError::failed)?
+    let rows: Vec<Row> = results.into_iter().collect::<Result<_, _>>()?;
+    if let (Some(shard), Some(dir)) = (shard, &args.sweep.out) {
+        let part = Partial {
+            format: sweep::FORMAT.to_string(),
+            scenario: sweep.name.clone(),
+            scenario_file: args.scenario.display().to_string(),
+            scenario_hash: sweep.scenario_hash.clone(),
+            parameters: parameters(&args),
+            sets: sweep::sets_text(&sweep.sets),
+            shard,
+            runs: sweep.runs,
+            units: sweep.units(),
+            rows,
+        };
+        let path = dir.join(sweep::partial_name(shard));
+        let text = serde_json::to_string(&part).map_err(CliError::failed)?;
+        sweep::write_atomic(&path, text.as_bytes())?;
+        eprintln!(
+            "helinav montecarlo: shard {} of {}: units {}..{} of {}, wrote {}",
+            shard.index,
+            shard.count,
+            units.start,
+            units.end,
+            sweep.units(),
+            path.display()
         );
+        return Ok(());
+    }
+    report(&sweep.name, &sweep.labels(), &rows, args.json)
+}
+
+/// One grid point's summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointSummary {
+    /// The overridden keys and their values.
+    pub set: serde_json::Map<String, serde_json::Value>,
+    /// The summary over this point's seeds.
+    pub summary: Summary,
+}
+
+/// The summaries of a `--set` grid.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GridSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// One entry per grid point, in grid order.
+    pub grid: Vec<PointSummary>,
+}
+
+/// The summaries of `rows` (sorted by grid point, then seed), one per grid point.
+pub fn summarise_grid(scenario: &str, points: &[GridPoint], rows: &[Row]) -> GridSummary {
+    let grid = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let runs: Vec<(u64, Metrics)> = rows
+                .iter()
+                .filter(|r| r.point == i)
+                .map(|r| (r.seed, r.metrics.clone()))
+                .collect();
+            PointSummary {
+                set: p
+                    .iter()
+                    .map(|(k, v)| {
+                        (
+                            k.clone(),
+                            serde_json::to_value(v).unwrap_or(serde_json::Value::Null),
+                        )
+                    })
+                    .collect(),
+                summary: summarise(scenario, &runs),
+            }
+        })
+        .collect();
+    GridSummary {
+        scenario: scenario.to_string(),
+        grid,
+    }
+}
+
+fn print_summary(s: &Summary) {
+    println!("scenario        {}", s.scenario);
+    println!("runs            {}", s.runs);
+    println!("reached         {} / {}", s.reached, s.runs);
+    println!("collision runs  {}", s.collision_runs);
+    println!(
+        "mean_error_um   mean {:.3}  p50 {:.3}  p95 {:.3}  max {:.3}",
+        s.mean_error_um.mean, s.mean_error_um.p50, s.mean_error_um.p95, s.mean_error_um.max
+    );
+    println!("emergencies     {}   replans {}", s.emergencies, s.replans);
+    println!("frame p99 (max) {:.3} ms", s.frame_compute_p99_ms);
+    for f in &s.failures {
+        println!("failed: seed {}: {}", f.seed, f.reason);
+    }
+}
+
+/// Prints the summary of `rows` (sorted by grid point, then seed) as `montecarlo` does: the
+/// plain summary without a grid (`points` = one empty point), else one per grid point; exit 1
+/// when any run failed. `helinav merge` ends here too.
+pub fn report(
+    scenario: &str,
+    points: &[GridPoint],
+    rows: &[Row],
+    json: bool,
+) -> Result<(), CliError> {
+    let g = summarise_grid(scenario, points, rows);
+    let plain = points.len() == 1 && points[0].is_empty();
+    if json {
+        let text = if plain {
+            serde_json::to_string_pretty(&g.grid[0].summary)
+        } else {
+            serde_json::to_string_pretty(&g)
+        };
+        println!("{}", text.map_err(CliError::failed)?);
     } else {
-        let s = &summary;
-        println!("scenario        {}", s.scenario);
-        println!("runs            {}", s.runs);
-        println!("reached         {} / {}", s.reached, s.runs);
-        println!("collision runs  {}", s.collision_runs);
-        println!(
-            "mean_error_um   mean {:.3}  p50 {:.3}  p95 {:.3}  max {:.3}",
-            s.mean_error_um.mean, s.mean_error_um.p50, s.mean_error_um.p95, s.mean_error_um.max
-        );
-        println!("emergencies     {}   replans {}", s.emergencies, s.replans);
-        println!("frame p99 (max) {:.3} ms", s.frame_compute_p99_ms);
-        for f in &s.failures {
-            println!("failed: seed {}: {}", f.seed, f.reason);
+        for p in &g.grid {
+            if !plain {
+                let set: Vec<String> = p.set.iter().map(|(k, v)| format!("{k}={v}")).collect();
+                println!("--set {}", set.join(" --set "));
+            }
+            print_summary(&p.summary);
         }
     }
-    if summary.failures.is_empty() {
+    let failed: usize = g.grid.iter().map(|p| p.summary.failures.len()).sum();
+    if failed == 0 {
         Ok(())
     } else {
         Err(CliError::failed(format!(
-            "{} of {} runs failed",
-            summary.failures.len(),
-            summary.runs
+            "{failed} of {} runs failed",
+            rows.len()
         )))
     }
 }
