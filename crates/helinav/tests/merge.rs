@@ -193,15 +193,32 @@ fn merge_refuses_what_is_not_one_batch() {
     expect_bad(&["merge", o], "shard-2-of-3.json missing", "missing shard");
     // The same shard twice (two folders).
     expect_bad(&["merge", d, o], "given twice", "shard twice");
-    // A seed twice: shard 3's first row relabelled as shard 2's last seed.
+    // A seed twice in one file, and a seed of shard 2's share in shard 3's file.
+    std::fs::copy(shard(2), other.join("shard-2-of-3.json")).unwrap();
+    let bad = other.join("shard-3-of-3.json");
+    let mut p3 = read(3);
+    p3["rows"][1] = p3["rows"][0].clone();
+    std::fs::write(&bad, p3.to_string()).unwrap();
+    expect_bad(
+        &["merge", o],
+        "shard-3-of-3.json: point 1 seed",
+        "seed twice",
+    );
+    expect_bad(&["merge", o], "twice (also in", "seed twice");
     let mut p3 = read(3);
     let last2 = read(2)["rows"].as_array().unwrap().last().unwrap().clone();
     p3["rows"][0]["point"] = last2["point"].clone();
     p3["rows"][0]["seed"] = last2["seed"].clone();
-    let bad = other.join("shard-3-of-3.json");
     std::fs::write(&bad, p3.to_string()).unwrap();
-    std::fs::copy(shard(2), other.join("shard-2-of-3.json")).unwrap();
-    expect_bad(&["merge", o], "shard-3-of-3.json", "seed twice");
+    expect_bad(
+        &["merge", o],
+        "outside shard 3's share",
+        "seed of another shard",
+    );
+    // The untouched copies merge.
+    std::fs::copy(shard(3), &bad).unwrap();
+    let ok = helinav(&["merge", o, "--json"]);
+    assert_eq!(code(&ok), 0, "{}", stderr(&ok));
     // Another scenario file (hash) or other parameters.
     for (field, value) in [
         ("scenario_hash", Value::from("0000000000000000")),

@@ -116,7 +116,7 @@ fn slurm_array_sweep_merges_to_the_single_run() {
     let ci = std::env::var("CI").is_ok_and(|v| v == "true");
     let repo = repo();
     if is_root() && have("apt-get") {
-        let s = out(Command::new(repo.join(".ci/setup-slurm.sh")));
+        let s = out(&mut Command::new(repo.join(".ci/setup-slurm.sh")));
         assert!(
             s.status.success(),
             "setup-slurm.sh: {}",
