@@ -26,6 +26,7 @@
 //! The run ends when the controller reports the end of the path from the estimated pose
 //! (then the currents are zeroed: mode `arrived`), or at `duration_s`.
 
+use crate::capture_log::CaptureLog;
 use crate::frame_steps::{
     FieldGenerator, TruthProjector, Watchdog, control_position, log_row, perceive,
 };
@@ -106,6 +107,8 @@ pub struct FollowOutcome {
     pub metrics: Metrics,
     /// Per-frame log (empty unless `keep_log`).
     pub log: Vec<LogRow>,
+    /// The captured camera windows, decimated (empty unless `keep_log`).
+    pub captures: CaptureLog,
 }
 
 /// Why a run could not be carried out at all (not a task failure).
@@ -131,6 +134,11 @@ pub fn run_follow<R: Rig + ?Sized>(
     let mut acc = MetricsAccumulator::new();
     let mut counts = EventCounts::default();
     let mut log = Vec::new();
+    let mut captures = if s.keep_log {
+        CaptureLog::for_camera(s.frame_period_s)
+    } else {
+        CaptureLog::default()
+    };
     let mut generator =
         FieldGenerator::new(s.field_mt, s.pitch_rad, s.coil_tau_s, s.frame_period_s);
     let mut last_t: Option<f64> = None;
@@ -145,6 +153,7 @@ pub fn run_follow<R: Rig + ?Sized>(
     let max_frames = (s.duration_s / s.frame_period_s).ceil() as u64 + 1;
     for _ in 0..max_frames {
         let frame = rig.next_frame()?;
+        captures.push(&frame);
         let t_start = Instant::now();
         let t = frame.t_s;
         let dt = last_t.map_or(s.frame_period_s, |t0| (t - t0).max(1e-6));
@@ -240,5 +249,9 @@ pub fn run_follow<R: Rig + ?Sized>(
         None
     };
     let metrics = acc.finish(&s.info, &counts, reached && collisions == 0, failure);
-    Ok(FollowOutcome { metrics, log })
+    Ok(FollowOutcome {
+        metrics,
+        log,
+        captures,
+    })
 }

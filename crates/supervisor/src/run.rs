@@ -102,6 +102,7 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
             outcome: FollowOutcome {
                 metrics: out.metrics,
                 log: out.log,
+                captures: out.captures,
             },
             reference,
             scenario: sc,

@@ -39,7 +39,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     print_summary(&r);
     println!(
         "wrote {0}/metrics.json, {0}/log.csv, {0}/navigation.png|svg, {0}/timeline.png|svg, \
-         {0}/trajectory.png|svg, {0}/errors.png|svg, {0}/replay.html",
+         {0}/trajectory.png|svg, {0}/errors.png|svg, {0}/replay.html, {0}/run.mcap",
         args.out.display()
     );
     finish(&r)

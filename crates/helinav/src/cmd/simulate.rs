@@ -2,7 +2,7 @@
 //! (docs/design.md §5): one scenario through the digital twin.
 //!
 //! Writes into `--out` (default `runs/NAME/`): `metrics.json`, `log.csv`, `trajectory.png` /
-//! `.svg`, `errors.png` / `.svg` and `replay.html` ([`crate::report`]).
+//! `.svg`, `errors.png` / `.svg`, `replay.html` and `run.mcap` ([`crate::report`]).
 
 use super::common::{finish, load, run_err};
 use super::flags::{ControllerFlag, OutputFlags, RunFlags, SeedFlag};

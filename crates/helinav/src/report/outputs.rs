@@ -82,7 +82,7 @@ pub fn create_dir(dir: &Path) -> Result<(), CliError> {
         .map_err(|e| CliError::failed(format!("{}: cannot create: {e}", dir.display())))
 }
 
-/// Writes `metrics.json` and `log.csv` of one run into `dir`.
+/// Writes `metrics.json`, `log.csv` and `run.mcap` of one run into `dir`.
 pub fn write_run(dir: &Path, r: &RunResult) -> Result<(), CliError> {
     create_dir(dir)?;
     let mpath = dir.join("metrics.json");
@@ -94,5 +94,6 @@ pub fn write_run(dir: &Path, r: &RunResult) -> Result<(), CliError> {
         .map_err(|e| CliError::failed(format!("{}: cannot write: {e}", lpath.display())))?;
     write_csv(&r.outcome.log, f)
         .map_err(|e| CliError::failed(format!("{}: cannot write: {e}", lpath.display())))?;
+    super::mcap_log::write_mcap(dir, r)?;
     Ok(())
 }

@@ -21,6 +21,7 @@ use super::global_plan::GlobalPlan;
 use super::mode::{BlockAhead, LocalStatus, ModeInputs, ModeMachine, NavMode, ReplanStatus};
 use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKind};
 use super::settings::NavigationSpec;
+use crate::capture_log::CaptureLog;
 use crate::follow::{Rig, TruthProbe};
 use crate::frame_steps::{
     FieldGenerator, TruthErrors, TruthProjector, Watchdog, control_position, log_row, perceive,
@@ -102,6 +103,8 @@ pub struct NavOutcome {
     pub log: Vec<LogRow>,
     /// Plans, local paths, obstacle tracks and mode changes.
     pub record: NavRecord,
+    /// The captured camera windows, decimated (empty unless `keep_log`).
+    pub captures: CaptureLog,
 }
 
 /// Why a run could not be carried out at all.
@@ -197,11 +200,17 @@ pub fn run_navigation<R: Rig + ?Sized>(
     let mut path_version = 0u64;
     let mut min_ttc = f64::INFINITY;
     let mut last_cmd = Command::stop(0.0);
+    let mut captures = if s.keep_log {
+        CaptureLog::for_camera(s.frame_period_s)
+    } else {
+        CaptureLog::default()
+    };
     rig.command_program(&FieldProgram::off(rig.time_s()))?;
     let _ = probe.sample(rig);
     let max_frames = (s.duration_s / s.frame_period_s).ceil() as u64 + 1;
     for frame_no in 0..max_frames {
         let frame = rig.next_frame()?;
+        captures.push(&frame);
         let t0 = Instant::now();
         let t = frame.t_s;
         let now = rig.time_s();
@@ -620,6 +629,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         metrics,
         log,
         record,
+        captures,
     })
 }
 
