@@ -199,3 +199,86 @@ pub(crate) fn collect(c: &mut Collector, r: &RunResult) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn occupancy_rows_are_flipped_to_start_at_the_smallest_y() {
+        let mut blocked = Grid::new(3, 2, 10.0).unwrap();
+        let mut inflated = Grid::new(3, 2, 10.0).unwrap();
+        blocked.set_blocked(0, 0, true); // top-left cell (largest y)
+        inflated.set_blocked(0, 0, true);
+        inflated.set_blocked(2, 1, true); // bottom-right cell, inflation only
+        let g = occupancy(1.0, &blocked, &inflated);
+        assert_eq!((g.info.width, g.info.height), (3, 2));
+        assert!((f64::from(g.info.resolution) - 1e-5).abs() < 1e-12);
+        assert_eq!(g.data, vec![0, 0, 50, 100, 0, 0]);
+        // Cell k of the ROS grid is centred where the planner's grid puts that cell.
+        for (k, &v) in g.data.iter().enumerate() {
+            let (c, ros_row) = ((k % 3) as u32, (k / 3) as u32);
+            let res = f64::from(g.info.resolution);
+            let ros_centre = [(c as f64 + 0.5) * res, (ros_row as f64 + 0.5) * res];
+            let r = 1 - ros_row;
+            let want = blocked.cell_center_world(c, r);
+            assert!((ros_centre[0] - m(want[0])).abs() < 1e-9);
+            assert!((ros_centre[1] - m(want[1])).abs() < 1e-9);
+            let expect = if blocked.is_blocked(c, r) {
+                100
+            } else if inflated.is_blocked(c, r) {
+                50
+            } else {
+                0
+            };
+            assert_eq!(v, expect);
+        }
+    }
+
+    #[test]
+    fn path_poses_face_the_next_point_in_metres() {
+        let p = path(2.0, &[[0.0, 0.0], [0.0, 10.0], [10.0, 10.0]]);
+        assert_eq!(p.poses.len(), 3);
+        let yaw = |k: usize| {
+            let q = p.poses[k].pose.orientation;
+            2.0 * q.z.atan2(q.w)
+        };
+        assert!((yaw(0) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert!(yaw(1).abs() < 1e-12);
+        assert!(yaw(2).abs() < 1e-12); // the last keeps the last segment's direction
+        assert!((p.poses[1].pose.position.y - 1e-5).abs() < 1e-18);
+        assert_eq!(p.header.stamp.sec, 2);
+    }
+
+    #[test]
+    fn camera_roi_is_the_window_in_full_resolution_pixels() {
+        let frame = CapturedFrame {
+            index: 3,
+            t_s: 0.1,
+            image: helinav_core::ImageFrame {
+                width_px: 100,
+                height_px: 80,
+                origin_px: (8, 4),
+                window: image::GrayImage::from_fn(5, 3, |i, j| image::Luma([(10 * i + j) as u8])),
+                fill: 255,
+                binning: 4,
+            },
+        };
+        let (im, ci) = camera(&frame);
+        assert_eq!((im.width, im.height, im.step), (5, 3, 5));
+        assert_eq!(im.data[5 + 2], 21); // row 1, column 2
+        assert_eq!(
+            (ci.width, ci.height, ci.binning_x, ci.binning_y),
+            (100, 80, 4, 4)
+        );
+        assert_eq!(
+            (
+                ci.roi.x_offset,
+                ci.roi.y_offset,
+                ci.roi.width,
+                ci.roi.height
+            ),
+            (8, 4, 20, 12)
+        );
+    }
+}
