@@ -27,7 +27,7 @@
 //! (then the currents are zeroed: mode `arrived`), or at `duration_s`.
 
 use crate::frame_steps::{
-    FieldGenerator, TruthProjector, Watchdog, control_position, log_row, perceive,
+    FieldGenerator, TruthProjector, Watchdog, capture_px, control_position, log_row, perceive,
 };
 use crate::geometry::PathGeometry;
 use crate::log::{LogRow, LoopMode};
@@ -145,6 +145,7 @@ pub fn run_follow<R: Rig + ?Sized>(
     let max_frames = (s.duration_s / s.frame_period_s).ceil() as u64 + 1;
     for _ in 0..max_frames {
         let frame = rig.next_frame()?;
+        let capture = capture_px(&frame);
         let t_start = Instant::now();
         let t = frame.t_s;
         let dt = last_t.map_or(s.frame_period_s, |t0| (t - t0).max(1e-6));
@@ -206,6 +207,7 @@ pub fn run_follow<R: Rig + ?Sized>(
         if s.keep_log {
             log.push(log_row(
                 &truth,
+                capture,
                 pose.as_ref(),
                 &err,
                 mode,

@@ -10,7 +10,7 @@ use crate::metrics::EventCounts;
 use helinav_actuation::system::CoilSystem;
 use helinav_actuation::{FieldProgram, rotating_field_program};
 use helinav_control::{Command, PathFollower};
-use helinav_core::Frame;
+use helinav_core::{Frame, FrameContent};
 use helinav_core::Vec2;
 use helinav_vision::{RobotEstimate, TrackResult, TrackStatus, Tracker};
 use nalgebra::Vector3;
@@ -167,10 +167,12 @@ impl TruthProjector {
     }
 }
 
-/// The log row of one frame.
+/// The log row of one frame; `capture_px` is the frame's covered full-frame pixels
+/// (column, row, width, height), px, when it carried an image.
 #[allow(clippy::too_many_arguments)]
 pub fn log_row(
     truth: &TruthSample,
+    capture_px: Option<[u32; 4]>,
     pose: Option<&RobotEstimate>,
     err: &TruthErrors,
     mode: LoopMode,
@@ -200,6 +202,20 @@ pub fn log_row(
         field_scale: field.scale,
         currents_a: field.program.currents_at(now_s).to_vec(),
         compute_ms,
+        capture_px,
+        collision: truth.collision,
+    }
+}
+
+/// The full-frame pixels a frame's image covers, (column, row, width, height), px (`None`
+/// for pose and lost frames).
+pub fn capture_px(frame: &Frame) -> Option<[u32; 4]> {
+    match &frame.content {
+        FrameContent::Image(img) => {
+            let (c, r, w, h) = img.covered_px();
+            Some([c, r, w, h])
+        }
+        _ => None,
     }
 }
 

@@ -43,6 +43,12 @@ pub struct LogRow {
     pub currents_a: Vec<f64>,
     /// Frame compute time, ms.
     pub compute_ms: f64,
+    /// The full-frame pixels the frame's image covered: (column, row, width, height), px
+    /// (`None`: a pose-sensor or lost frame). Not in the CSV.
+    pub capture_px: Option<[u32; 4]>,
+    /// The robot's true footprint overlapped an obstacle at the frame (twin truth). Not in
+    /// the CSV.
+    pub collision: bool,
 }
 
 fn f(x: f64) -> String {
@@ -132,6 +138,8 @@ mod tests {
             field_scale: 1.0,
             currents_a: vec![0.5; 8],
             compute_ms: 0.1,
+            capture_px: None,
+            collision: false,
         };
         let mut buf = Vec::new();
         write_csv(&[row], &mut buf).unwrap();

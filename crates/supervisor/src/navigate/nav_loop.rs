@@ -23,7 +23,7 @@ use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKin
 use super::settings::NavigationSpec;
 use crate::follow::{Rig, TruthProbe};
 use crate::frame_steps::{
-    FieldGenerator, TruthErrors, TruthProjector, Watchdog, control_position, log_row, perceive,
+    FieldGenerator, TruthErrors, TruthProjector, Watchdog, capture_px, control_position, log_row, perceive,
 };
 use crate::geometry::PathGeometry;
 use crate::log::LogRow;
@@ -202,6 +202,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
     let max_frames = (s.duration_s / s.frame_period_s).ceil() as u64 + 1;
     for frame_no in 0..max_frames {
         let frame = rig.next_frame()?;
+        let capture = capture_px(&frame);
         let t0 = Instant::now();
         let t = frame.t_s;
         let now = rig.time_s();
@@ -557,6 +558,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         if s.keep_log {
             log.push(log_row(
                 &truth,
+                capture,
                 pose.as_ref(),
                 &err,
                 mode,
