@@ -26,10 +26,6 @@ function frameAt(run, tt) { // last kept frame with t ≤ tt
   while (lo < hi) { const m = (lo + hi + 1) >> 1; if (ts[m] <= tt) lo = m; else hi = m - 1; }
   return lo;
 }
-function modeAt(run, tt) {
-  for (const s of run.seg) if (tt >= s[0] && tt < s[1]) return D.modes[s[2]];
-  const i = frameAt(run, tt); return i < 0 ? '—' : D.modes[run.m[i]];
-}
 function shapeAt(ev, tt) { // an event's shape at tt (null before it appears)
   if (tt < ev.t) return null;
   const dx = ev.v[0] * (tt - ev.t), dy = ev.v[1] * (tt - ev.t);
@@ -106,7 +102,7 @@ function ellipse(c, x, y, th, fill) {
   c.save(); c.translate(X(x), Y(y)); c.rotate(-th);
   c.beginPath(); c.ellipse(0, 0, D.robot[0] / 2 * S, D.robot[1] / 2 * S, 0, 0, TAU);
   if (fill) c.fill(); else c.stroke();
-  c.beginPath(); c.moveTo(0, 0); c.lineTo(D.robot[0] / 2 * S, 0); c.stroke();
+  c.beginPath(); c.moveTo(D.robot[0] / 4 * S, 0); c.lineTo(D.robot[0] / 2 * S + 5, 0); c.stroke(); // the nose
   c.restore();
 }
 
@@ -276,7 +272,7 @@ function state() {
   const r = D.runs[focus], i = frameAt(r, t);
   return {
     t, frame_t: i < 0 ? null : r.t[i], playing, speed: Number($('speed').value), focus: r.name,
-    mode: modeAt(r, i < 0 ? t : r.t[i]), e_d_um: i < 0 ? null : r.ed[i], e_theta_rad: i < 0 ? null : r.et[i],
+    mode: i < 0 ? '—' : D.modes[r.m[i]], e_d_um: i < 0 ? null : r.ed[i], e_theta_rad: i < 0 ? null : r.et[i],
     robot_px: drawnPx[focus], robots_px: drawnPx, duration: T,
   };
 }
