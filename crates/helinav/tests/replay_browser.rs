@@ -50,12 +50,7 @@ fn read_log(path: &Path) -> Vec<Row> {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
-    let (ct, cm, cd, ce) = (
-        col("t_s"),
-        col("mode"),
-        col("e_d_um"),
-        col("e_theta_rad"),
-    );
+    let (ct, cm, cd, ce) = (col("t_s"), col("mode"), col("e_d_um"), col("e_theta_rad"));
     let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
     lines
         .map(|l| {
@@ -71,7 +66,7 @@ fn read_log(path: &Path) -> Vec<Row> {
 }
 
 /// The row the page shows for a frame time (kept frames are log rows, time rounded to 1 ms).
-fn row_at<'a>(log: &'a [Row], frame_t: f64) -> &'a Row {
+fn row_at(log: &[Row], frame_t: f64) -> &Row {
     log.iter()
         .find(|r| (r.t_s - frame_t).abs() < 6e-4)
         .unwrap_or_else(|| panic!("no log row at the page's frame time {frame_t} s"))
@@ -101,9 +96,20 @@ fn check_frame(log: &[Row], probe: &Value, asked_s: f64, what: &str) {
     let row = row_at(log, ft);
     // The frame is the last kept one at or before t: no later log row within the page's
     // decimation step (15 fps of simulated time, every 2nd frame at 30 fps) was skipped.
-    assert!(ft <= t + 1e-6 && t - ft < 0.1, "{what}: frame {ft} s for t = {t} s");
-    assert_eq!(probe["mode"].as_str(), Some(row.mode.as_str()), "{what}: mode at {ft} s");
-    assert_eq!(st["mode"].as_str(), Some(row.mode.as_str()), "{what}: state().mode");
+    assert!(
+        ft <= t + 1e-6 && t - ft < 0.1,
+        "{what}: frame {ft} s for t = {t} s"
+    );
+    assert_eq!(
+        probe["mode"].as_str(),
+        Some(row.mode.as_str()),
+        "{what}: mode at {ft} s"
+    );
+    assert_eq!(
+        st["mode"].as_str(),
+        Some(row.mode.as_str()),
+        "{what}: state().mode"
+    );
     let e_d = shown(&probe["e_d"]);
     assert!(
         same(e_d, row.e_d_um, 0.0051),
@@ -165,7 +171,9 @@ fn replay_page_plays_seeks_and_shows_the_logged_frame_in_headless_chromium() {
         .arg(&chromium)
         .arg(out.join("replay.html"))
         .arg(dir.join("profile"))
-        .arg(list(&sliders.iter().map(|v| v.to_string()).collect::<Vec<_>>()))
+        .arg(list(
+            &sliders.iter().map(|v| v.to_string()).collect::<Vec<_>>(),
+        ))
         .arg(list(&api.iter().map(|v| v.to_string()).collect::<Vec<_>>()))
         .output()
         .expect("node runs");
@@ -183,7 +191,10 @@ fn replay_page_plays_seeks_and_shows_the_logged_frame_in_headless_chromium() {
     assert!(t1 >= 6.0 && t1 > t0, "t {t0} → {t1}");
     let px = |p: &Value, k: usize| p["robot_px"][k].as_f64().unwrap();
     let moved = (px(p1, 0) - px(p0, 0)).hypot(px(p1, 1) - px(p0, 1));
-    assert!(moved > 2.0, "the drawn robot moved {moved} px between t = {t0} and {t1} s");
+    assert!(
+        moved > 2.0,
+        "the drawn robot moved {moved} px between t = {t0} and {t1} s"
+    );
     // The pixel under the drawn robot is the robot's colour, not the background.
     let rgba: Vec<u64> = r["pixel"]["rgba"]
         .as_array()
@@ -199,7 +210,10 @@ fn replay_page_plays_seeks_and_shows_the_logged_frame_in_headless_chromium() {
         .map(|s| s.trim().parse().unwrap())
         .collect();
     let dist = (0..3).map(|k| rgba[k].abs_diff(want[k])).max().unwrap();
-    assert!(dist <= 40, "pixel {rgba:?} under the robot, its colour {colour}");
+    assert!(
+        dist <= 40,
+        "pixel {rgba:?} under the robot, its colour {colour}"
+    );
     // Seeks.
     for (probe, v) in r["slider"].as_array().unwrap().iter().zip(sliders) {
         let asked = t_end * v as f64 / 1000.0;

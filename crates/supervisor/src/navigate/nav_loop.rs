@@ -23,7 +23,8 @@ use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKin
 use super::settings::NavigationSpec;
 use crate::follow::{Rig, TruthProbe};
 use crate::frame_steps::{
-    FieldGenerator, TruthErrors, TruthProjector, Watchdog, capture_px, control_position, log_row, perceive,
+    FieldGenerator, TruthErrors, TruthProjector, Watchdog, capture_px, control_position, log_row,
+    perceive,
 };
 use crate::geometry::PathGeometry;
 use crate::log::LogRow;

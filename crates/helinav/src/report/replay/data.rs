@@ -6,6 +6,7 @@
 use helinav_core::{Shape, Vec2};
 use helinav_planning::OccupancyGrid;
 use helinav_supervisor::RunResult;
+use helinav_supervisor::log::LogRow;
 use helinav_supervisor::navigate::record::TrackEventKind;
 use helinav_supervisor::navigate::{NavMode, NavRecord};
 use serde_json::{Value, json};
@@ -54,7 +55,9 @@ pub fn shape_json(s: &Shape) -> Value {
         Shape::Rect { min, max } => json!({"p": [
             pt(*min), pt([max[0], min[1]]), pt(*max), pt([min[0], max[1]])
         ]}),
-        Shape::Polygon { vertices } => json!({"p": vertices.iter().map(|v| pt(*v)).collect::<Vec<_>>()}),
+        Shape::Polygon { vertices } => {
+            json!({"p": vertices.iter().map(|v| pt(*v)).collect::<Vec<_>>()})
+        }
     }
 }
 
@@ -97,22 +100,33 @@ pub fn thin_path(pts: &[Vec2], spacing_um: f64) -> Vec<Vec2> {
 }
 
 fn path_json(pts: &[Vec2]) -> Value {
-    Value::Array(thin_path(pts, PATH_SPACING_UM).into_iter().map(pt).collect())
+    Value::Array(
+        thin_path(pts, PATH_SPACING_UM)
+            .into_iter()
+            .map(pt)
+            .collect(),
+    )
 }
 
 fn runs_json(g: &OccupancyGrid) -> Value {
     Value::Array(
         grid_runs(g)
             .iter()
-            .map(|b| json!([round(b[0], 1), round(b[1], 1), round(b[2], 1), round(b[3], 1)]))
+            .map(|b| {
+                json!([
+                    round(b[0], 1),
+                    round(b[1], 1),
+                    round(b[2], 1),
+                    round(b[3], 1)
+                ])
+            })
             .collect(),
     )
 }
 
 /// The mode of each log row compressed to segments `[t_start_s, t_end_s, mode index]` (every
 /// frame counted, before decimation).
-pub fn mode_segments(r: &RunResult) -> Vec<(f64, f64, usize)> {
-    let log = &r.outcome.log;
+pub fn mode_segments(log: &[LogRow]) -> Vec<(f64, f64, usize)> {
     let mut out: Vec<(f64, f64, usize)> = Vec::new();
     for (k, row) in log.iter().enumerate() {
         let end = log.get(k + 1).map_or(row.t_s, |n| n.t_s);
@@ -127,17 +141,16 @@ pub fn mode_segments(r: &RunResult) -> Vec<(f64, f64, usize)> {
 
 /// Where and when the robot's true footprint first touched an obstacle: (t_s, centroid µm),
 /// and the number of frames in contact.
-pub fn first_contact(r: &RunResult) -> (Option<(f64, Vec2)>, usize) {
-    let log = &r.outcome.log;
+pub fn first_contact(log: &[LogRow]) -> (Option<(f64, Vec2)>, usize) {
     let first = log.iter().find(|x| x.collision).map(|x| (x.t_s, x.true_um));
     (first, log.iter().filter(|x| x.collision).count())
 }
 
 /// The intervals `[t_first_s, t_last_s]` of consecutive frames in contact.
-pub fn contact_intervals(r: &RunResult) -> Vec<[f64; 2]> {
+pub fn contact_intervals(log: &[LogRow]) -> Vec<[f64; 2]> {
     let mut out: Vec<[f64; 2]> = Vec::new();
     let mut open = false;
-    for row in &r.outcome.log {
+    for row in log {
         match (row.collision, open, out.last_mut()) {
             (true, true, Some(iv)) => iv[1] = row.t_s,
             (true, _, _) => out.push([row.t_s, row.t_s]),
@@ -149,8 +162,7 @@ pub fn contact_intervals(r: &RunResult) -> Vec<[f64; 2]> {
 }
 
 /// The decimation step: every k-th frame keeps about [`REPLAY_FPS`] of simulated time.
-pub fn decimation(r: &RunResult) -> usize {
-    let log = &r.outcome.log;
+pub fn decimation(log: &[LogRow]) -> usize {
     if log.len() < 2 {
         return 1;
     }
@@ -167,8 +179,8 @@ pub fn decimation(r: &RunResult) -> usize {
 /// coil currents (A, to 0.01 A), the camera's capture window `[x_min, y_min, x_max, y_max]` (µm, null:
 /// no image), plus the mode segments and the first contact.
 fn run_json(r: &RunResult, colour: &str, pixel_um: f64, height_px: u32) -> Value {
-    let k = decimation(r);
     let log = &r.outcome.log;
+    let k = decimation(log);
     let mut idx: Vec<usize> = (0..log.len()).step_by(k).collect();
     if let Some(&l) = idx.last()
         && l + 1 != log.len()
@@ -186,7 +198,7 @@ fn run_json(r: &RunResult, colour: &str, pixel_um: f64, height_px: u32) -> Value
         }
         None => Value::Null,
     };
-    let (contact, contact_frames) = first_contact(r);
+    let (contact, contact_frames) = first_contact(log);
     json!({
         "name": r.outcome.metrics.controller,
         "colour": colour,
@@ -204,10 +216,10 @@ fn run_json(r: &RunResult, colour: &str, pixel_um: f64, height_px: u32) -> Value
         "f": col(&|i| round(log[i].cmd_frequency_hz, 2)),
         "i": col(&|i| Value::Array(log[i].currents_a.iter().map(|&a| round(a, 2)).collect())),
         "cap": col(&cap),
-        "seg": mode_segments(r).iter().map(|s| json!([round(s.0, 3), round(s.1, 3), s.2])).collect::<Vec<_>>(),
+        "seg": mode_segments(log).iter().map(|s| json!([round(s.0, 3), round(s.1, 3), s.2])).collect::<Vec<_>>(),
         "contact": contact.map(|(t, p)| json!({"t": round(t, 3), "p": pt(p)})),
         "contact_frames": contact_frames,
-        "contacts": contact_intervals(r).iter().map(|iv| json!([round(iv[0], 3), round(iv[1], 3)])).collect::<Vec<_>>(),
+        "contacts": contact_intervals(log).iter().map(|iv| json!([round(iv[0], 3), round(iv[1], 3)])).collect::<Vec<_>>(),
     })
 }
 
@@ -322,4 +334,109 @@ pub fn replay_data(runs: &[&RunResult], name: &str) -> Value {
         "modes": MODES.iter().map(|m| m.as_str()).collect::<Vec<_>>(),
         "runs": runs.iter().map(|r| run_json(r, controller_colour(&r.outcome.metrics.controller), sc.camera.pixel_um, sc.camera.height_px)).collect::<Vec<_>>(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(t_s: f64, mode: NavMode, collision: bool) -> LogRow {
+        LogRow {
+            t_s,
+            true_um: [t_s, 2.0 * t_s],
+            true_heading_rad: 0.0,
+            true_course_rad: f64::NAN,
+            est_um: None,
+            est_heading_rad: None,
+            ref_um: [0.0, 0.0],
+            e_d_um: 0.0,
+            e_theta_rad: f64::NAN,
+            mode,
+            cmd_heading_rad: 0.0,
+            cmd_speed_um_s: 0.0,
+            cmd_frequency_hz: 0.0,
+            field_scale: 1.0,
+            currents_a: vec![0.0; 8],
+            compute_ms: 0.0,
+            capture_px: None,
+            collision,
+        }
+    }
+
+    #[test]
+    fn grid_runs_cover_exactly_the_blocked_cells() {
+        // A seeded pseudo-random 23 × 17 grid: every cell centre lies in exactly one run when
+        // blocked and in none when free; no run is longer than the row's blocked stretch.
+        let (w, h, cell) = (23usize, 17usize, 12.5);
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let rows: Vec<String> = (0..h)
+            .map(|_| {
+                (0..w)
+                    .map(|_| {
+                        state ^= state << 13;
+                        state ^= state >> 7;
+                        state ^= state << 17;
+                        if state % 3 == 0 { '#' } else { '.' }
+                    })
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&str> = rows.iter().map(|s| s.as_str()).collect();
+        let g = OccupancyGrid::from_rows(&refs, cell).unwrap();
+        let runs = grid_runs(&g);
+        let mut blocked = 0;
+        for (r, text) in rows.iter().enumerate() {
+            for (c, ch) in text.chars().enumerate() {
+                // Row 0 is the top row: its cells span y ∈ [(h − 1)·cell, h·cell].
+                let x = (c as f64 + 0.5) * cell;
+                let y = (h as f64 - 1.0 - r as f64 + 0.5) * cell;
+                let n = runs
+                    .iter()
+                    .filter(|b| b[0] < x && x < b[2] && b[1] < y && y < b[3])
+                    .count();
+                let want = usize::from(ch == '#');
+                blocked += want;
+                assert_eq!(n, want, "cell ({c}, {r}) '{ch}' in {n} runs");
+            }
+        }
+        // Merged: fewer rectangles than cells, each one cell tall.
+        assert!(runs.len() < blocked);
+        assert!(runs.iter().all(|b| (b[3] - b[1] - cell).abs() < 1e-9));
+    }
+
+    #[test]
+    fn thin_path_keeps_ends_and_spacing() {
+        // 0, 1, …, 100 µm along a line: kept 0, 6, …, 96 and the end, 100.
+        let pts: Vec<Vec2> = (0..=100).map(|k| [k as f64, 0.0]).collect();
+        let thin = thin_path(&pts, 6.0);
+        let mut want: Vec<Vec2> = (0..=16).map(|k| [6.0 * k as f64, 0.0]).collect();
+        want.push([100.0, 0.0]);
+        assert_eq!(thin, want);
+        assert_eq!(thin_path(&pts[..1], 6.0), vec![[0.0, 0.0]]);
+        assert!(thin_path(&[], 6.0).is_empty());
+    }
+
+    #[test]
+    fn contacts_modes_and_decimation_from_the_log() {
+        // 30 fps: frames 0..=9; contact in frames 3–4 and 7; modes track ×5, emergency ×3,
+        // track ×2.
+        let modes = [0, 0, 0, 0, 0, 1, 1, 1, 0, 0].map(|k| [NavMode::Track, NavMode::Emergency][k]);
+        let contact = [3, 4, 7];
+        let log: Vec<LogRow> = (0..10)
+            .map(|k| row(k as f64 / 30.0, modes[k], contact.contains(&k)))
+            .collect();
+        let t = |k: usize| k as f64 / 30.0;
+        assert_eq!(contact_intervals(&log), vec![[t(3), t(4)], [t(7), t(7)]]);
+        let (first, n) = first_contact(&log);
+        assert_eq!(first, Some((t(3), [t(3), 2.0 * t(3)])));
+        assert_eq!(n, 3);
+        let (tr, em) = (mode_index(NavMode::Track), mode_index(NavMode::Emergency));
+        assert_eq!(
+            mode_segments(&log),
+            vec![(t(0), t(5), tr), (t(5), t(8), em), (t(8), t(9), tr)]
+        );
+        assert_eq!(decimation(&log), 2, "30 fps kept at 15");
+        assert_eq!(decimation(&log[..1]), 1);
+        assert_eq!(MODES[mode_index(NavMode::Failed)], NavMode::Failed);
+    }
 }

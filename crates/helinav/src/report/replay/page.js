@@ -208,7 +208,8 @@ function buildPlots() {
     plots[id] = { cv, off, ax, key, lo, hi };
   }
   { // Mode timeline, one lane per robot.
-    const cv = $('plot_modes'), off = document.createElement('canvas'); off.width = cv.width; off.height = cv.height;
+    const cv = $('plot_modes'); cv.height = 50 + 16 * D.runs.length;
+    const off = document.createElement('canvas'); off.width = cv.width; off.height = cv.height;
     const c = off.getContext('2d'), ax = timeAxes(c, off, 0, 1, 'mode', null, true);
     const seen = new Set(), lane = ax.h / D.runs.length;
     D.runs.forEach((r, k) => {
@@ -323,7 +324,8 @@ $('model').onchange = () => { drawBase(); drawAll(); };
 (function legend() {
   const items = [];
   const sw = (css, text) => items.push('<span><i class="sw" style="' + css + '"></i>' + text + '</span>');
-  D.runs.forEach(r => sw('background:' + r.colour + ';border-radius:5px', r.name + ' (true pose; dashed: estimate)'));
+  D.runs.forEach(r => sw('background:' + r.colour + ';border-radius:5px', r.name + (D.runs.length > 1 ? '' : ' (true pose)')));
+  sw('border:1.5px dashed #000;border-radius:5px;height:6px', 'estimated pose');
   sw('background:rgba(60,60,60,.85)', 'obstacles (true)');
   if (D.events.length) sw('background:rgba(200,0,120,.55)', 'appearing / moving obstacles (true)');
   if (D.nav) {
