@@ -376,7 +376,7 @@ mod tests {
                         state ^= state << 13;
                         state ^= state >> 7;
                         state ^= state << 17;
-                        if state % 3 == 0 { '#' } else { '.' }
+                        if state.is_multiple_of(3) { '#' } else { '.' }
                     })
                     .collect()
             })
