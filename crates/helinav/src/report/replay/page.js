@@ -341,5 +341,8 @@ $('model').onchange = () => { drawBase(); drawAll(); };
 })();
 window.helinav = { seek, play, pause, state, data: D };
 buildPlots();
+// replay.html#t=50 opens paused at t = 50 s.
+const hashT = /(?:^#|&)t=([0-9.]+)/.exec(location.hash);
+if (hashT) { t = Math.min(T, Number(hashT[1])); playing = false; }
 drawAll();
 requestAnimationFrame(tick);
