@@ -2,7 +2,8 @@
 //! `replay.html`; headless Chromium (driven by playwright-core, `tests/browser/replay_probe.mjs`)
 //! opens it from file:// and this test checks what the page showed against the run's `log.csv`:
 //! no console errors and no network request, the animation advances (the drawn robot moves
-//! between two probes and the pixel under it has the robot's colour), the slider and
+//! between two probes and the pixel under it has the robot's colour), the camera's capture
+//! windows contain the true robot, the slider and
 //! `helinav.seek` show the frame of the time asked for with that frame's mode, E_d and E_θ, and
 //! at the end the page stays on the last frame (no loop back to 0).
 //!
@@ -214,6 +215,13 @@ fn replay_page_plays_seeks_and_shows_the_logged_frame_in_headless_chromium() {
         dist <= 40,
         "pixel {rgba:?} under the robot, its colour {colour}"
     );
+    // The camera's capture windows (a vision run): every kept frame has one; the windows
+    // smaller than the whole frame are around the robot (pixel → µm with y up, design.md §2).
+    let cap = &r["cap"];
+    let n = |k: &str| cap[k].as_u64().unwrap();
+    assert_eq!(n("windows"), n("frames"), "{cap}");
+    assert!(n("partial") > n("frames") / 2, "{cap}");
+    assert!(n("containing") * 100 >= n("partial") * 95, "{cap}");
     // Seeks.
     for (probe, v) in r["slider"].as_array().unwrap().iter().zip(sliders) {
         let asked = t_end * v as f64 / 1000.0;

@@ -36,6 +36,21 @@ try {
     const d = c.getImageData(Math.round(s.robot_px[0]), Math.round(s.robot_px[1]), 1, 1).data;
     return { state: s, rgba: Array.from(d), colour: window.helinav.data.runs[0].colour };
   });
+  // The capture windows against the true centroid, frame by frame (from the embedded data).
+  out.cap = await page.evaluate(() => {
+    const r = window.helinav.data.runs[0];
+    let frames = 0, windows = 0, partial = 0, containing = 0;
+    r.cap.forEach((b, k) => {
+      frames++;
+      if (!b) return;
+      windows++;
+      const full = b[0] <= 0 && b[1] <= 0 && b[2] >= window.helinav.data.w - 1 && b[3] >= window.helinav.data.h - 1;
+      if (full) return;
+      partial++;
+      if (b[0] <= r.x[k] && r.x[k] <= b[2] && b[1] <= r.y[k] && r.y[k] <= b[3]) containing++;
+    });
+    return { frames, windows, partial, containing };
+  });
   const dom = () => page.evaluate(() => ({
     t: document.getElementById('t').textContent, mode: document.getElementById('mode').textContent,
     e_d: document.getElementById('e_d').textContent, e_theta: document.getElementById('e_theta').textContent,
