@@ -24,7 +24,8 @@ use super::settings::NavigationSpec;
 use crate::capture_log::CaptureLog;
 use crate::follow::{Rig, TruthProbe};
 use crate::frame_steps::{
-    FieldGenerator, TruthErrors, TruthProjector, Watchdog, control_position, log_row, perceive,
+    FieldGenerator, TruthErrors, TruthProjector, Watchdog, capture_px, control_position, log_row,
+    perceive,
 };
 use crate::geometry::PathGeometry;
 use crate::log::LogRow;
@@ -211,6 +212,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
     for frame_no in 0..max_frames {
         let frame = rig.next_frame()?;
         captures.push(&frame);
+        let capture = capture_px(&frame);
         let t0 = Instant::now();
         let t = frame.t_s;
         let now = rig.time_s();
@@ -566,6 +568,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         if s.keep_log {
             log.push(log_row(
                 &truth,
+                capture,
                 pose.as_ref(),
                 &err,
                 mode,
