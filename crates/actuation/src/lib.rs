@@ -23,6 +23,8 @@
 //!   pre-compensated, scaled once to the limit): what the loop commands and the twin plays.
 //! - [`field_force::allocate_field_and_force`]: field and gradient force at once (e.g. a
 //!   rotating field with zero gradient pull).
+//! - [`calibration`]: the true coils of a rig (seeded gain and position error) beside the
+//!   nominal model the controller keeps.
 //! - [`bank::CoilBank`]: lag, slew, saturation ([`saturation`], erf from `libm`) and hysteresis
 //!   ([`hysteresis`]).
 //!
@@ -94,6 +96,7 @@
 
 pub mod allocation;
 pub mod bank;
+pub mod calibration;
 pub mod dipole;
 pub mod error;
 pub mod field_force;
@@ -110,6 +113,7 @@ pub const COIL_COUNT: usize = 8;
 
 pub use allocation::{Allocation, AllocationMatrix, allocate, allocation_matrix};
 pub use bank::CoilBank;
+pub use calibration::{CalibrationError, perturbed_coils, true_coil_system};
 pub use error::ActuationError;
 pub use field_force::{FieldForceAllocation, allocate_field_and_force};
 pub use field_program::{FieldCommand, FieldProgram, rotating_field_program};

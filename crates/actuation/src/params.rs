@@ -45,7 +45,22 @@ pub struct ActuationParams {
     pub tilt_deg: f64,
     /// Distance δ from a pole face back to the coil's equivalent point dipole, mm (20) \[assume\].
     pub dipole_setback_mm: f64,
+    /// 1σ of the seeded per-coil gain error of the twin's *true* coils (relative, 0.03 = 3 %;
+    /// docs/physics.md "Calibration is imperfect") \[assume\]. The controller's model stays
+    /// nominal; see [`crate::calibration`]. At most [`MAX_TRUE_GAIN_ERROR`].
+    pub true_gain_error: f64,
+    /// 1σ of the seeded per-coil position error of the twin's true coils, per axis, mm
+    /// (default 0.5) \[assume\]. At most [`MAX_TRUE_POSITION_ERROR_MM`].
+    pub true_position_error_mm: f64,
 }
+
+/// Largest accepted `true_gain_error` (1σ): with draws truncated at 3σ the true gain stays
+/// ≥ 0.1 of nominal.
+pub const MAX_TRUE_GAIN_ERROR: f64 = 0.3;
+
+/// Largest accepted `true_position_error_mm` (1σ), mm: a 3σ displacement stays far from the
+/// workspace (the dipoles are ≥ 93 mm from the centre).
+pub const MAX_TRUE_POSITION_ERROR_MM: f64 = 10.0;
 
 impl Default for ActuationParams {
     fn default() -> Self {
@@ -62,6 +77,8 @@ impl Default for ActuationParams {
             tilted_face_radius_mm: 52.5,
             tilt_deg: 45.0,
             dipole_setback_mm: 20.0,
+            true_gain_error: 0.03,
+            true_position_error_mm: 0.5,
         }
     }
 }
@@ -92,6 +109,17 @@ fn non_negative(key: &'static str, v: f64) -> Result<(), ActuationError> {
     Ok(())
 }
 
+fn bounded(key: &'static str, v: f64, max: f64) -> Result<(), ActuationError> {
+    non_negative(key, v)?;
+    if v > max {
+        return Err(ActuationError::InvalidParam {
+            key,
+            reason: format!("{v} must be at most {max}"),
+        });
+    }
+    Ok(())
+}
+
 impl ActuationParams {
     /// Checks every value; the error names the offending key.
     pub fn validate(&self) -> Result<(), ActuationError> {
@@ -116,6 +144,12 @@ impl ActuationParams {
                 reason: format!("{} must be in (0, 90)", self.tilt_deg),
             });
         }
+        bounded("true_gain_error", self.true_gain_error, MAX_TRUE_GAIN_ERROR)?;
+        bounded(
+            "true_position_error_mm",
+            self.true_position_error_mm,
+            MAX_TRUE_POSITION_ERROR_MM,
+        )?;
         let mut seen = [false; COIL_COUNT];
         for &c in &self.failed_coils {
             if !(1..=COIL_COUNT).contains(&c) {

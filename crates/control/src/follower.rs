@@ -95,8 +95,11 @@ pub struct FollowerSettings {
     pub speed_um_s: f64,
     /// Look-ahead distance L, µm (eq. 17).
     pub lookahead_um: f64,
-    /// ESO bandwidth and discretisation, if the follower compensates (eq. 21).
+    /// ESO bandwidth and discretisation, if the follower runs the observer (eq. 15).
     pub eso: Option<(f64, Discretisation)>,
+    /// Subtract the observer's D̂ from the desired velocity (eq. 21); `false` keeps the
+    /// observer for the heading source and lost frames only (the ablation `plos-pid-esoh`).
+    pub eso_compensate: bool,
     /// Heading for the ESO's g.
     pub eso_input: EsoInput,
     /// Control from the ESO's latency-compensated position instead of the raw measurement.
@@ -361,7 +364,12 @@ impl<G: GuidanceLaw> Follower<G> {
         } else {
             let dev = self.law.deviation_rad(&geom, dt);
             let psi = helinav_core::wrap_angle(proj.gamma_rad + dev);
-            let v = compensate(self.s.speed_um_s, psi, d_hat);
+            let d_comp = if self.s.eso_compensate {
+                d_hat
+            } else {
+                [0.0, 0.0]
+            };
+            let v = compensate(self.s.speed_um_s, psi, d_comp);
             let (mut c, sat) = self.s.speed_map.command(v, psi);
             // Slew limit from the last commanded heading; at the first step from the measured
             // body axis, or without one from the path direction.

@@ -29,6 +29,11 @@ pub enum ControllerKind {
     Pid,
     /// The PLOS-PID blend with low-pass (eq. 20), no observer: the ESO ablation.
     PlosPid,
+    /// The ESO ablation's middle row: `plos-pid-eso` with the observer (eq. 15) running for
+    /// its heading source (E_θ from g + D̂) and its prediction through lost frames, but no
+    /// compensation (eq. 21 with D̂ = 0). The difference to `plos-pid-eso` is the
+    /// compensation alone.
+    PlosPidEsoh,
     /// The paper's controller: PLOS-PID with the ESO (eq. 15) and compensation (eq. 21).
     #[default]
     PlosPidEso,
@@ -38,10 +43,11 @@ pub enum ControllerKind {
 
 impl ControllerKind {
     /// Every controller, in the order `compare` runs them.
-    pub const ALL: [ControllerKind; 5] = [
+    pub const ALL: [ControllerKind; 6] = [
         ControllerKind::Plos,
         ControllerKind::Pid,
         ControllerKind::PlosPid,
+        ControllerKind::PlosPidEsoh,
         ControllerKind::PlosPidEso,
         ControllerKind::Ilos,
     ];
@@ -52,6 +58,7 @@ impl ControllerKind {
             ControllerKind::Plos => "plos",
             ControllerKind::Pid => "pid",
             ControllerKind::PlosPid => "plos-pid",
+            ControllerKind::PlosPidEsoh => "plos-pid-esoh",
             ControllerKind::PlosPidEso => "plos-pid-eso",
             ControllerKind::Ilos => "ilos",
         }
@@ -59,6 +66,11 @@ impl ControllerKind {
 
     /// True for the controllers that run the ESO.
     pub fn has_eso(&self) -> bool {
+        matches!(self, ControllerKind::PlosPidEso | ControllerKind::PlosPidEsoh)
+    }
+
+    /// True for the controllers that compensate the ESO's disturbance estimate (eq. 21).
+    pub fn compensates(&self) -> bool {
         matches!(self, ControllerKind::PlosPidEso)
     }
 }
@@ -300,6 +312,7 @@ pub fn make_controller(
         eso: kind
             .has_eso()
             .then_some((p.eso_bandwidth_rad_s, p.eso_discretisation)),
+        eso_compensate: kind.compensates(),
         eso_input: p.eso_input,
         eso_predict_position: p.eso_predict_position,
         latency_frames: p.latency_frames as usize,
@@ -329,7 +342,8 @@ pub fn make_controller(
     Ok(match kind {
         ControllerKind::Plos => Box::new(Follower::new(settings, plos)),
         ControllerKind::Pid => Box::new(Follower::new(settings, pid)),
-        ControllerKind::PlosPid | ControllerKind::PlosPidEso => Box::new(Follower::new(
+        ControllerKind::PlosPid | ControllerKind::PlosPidEsoh | ControllerKind::PlosPidEso => {
+            Box::new(Follower::new(
             settings,
             PlosPid {
                 plos,
@@ -338,7 +352,8 @@ pub fn make_controller(
                 lowpass: LowPass::new(p.lowpass_tau_s),
                 max_deviation_rad: p.max_deviation_rad,
             },
-        )),
+        ))
+        }
         ControllerKind::Ilos => Box::new(Follower::new(
             settings,
             Ilos::new(p.ilos_sigma, p.max_deviation_rad, p.ilos_integral_limit_um),

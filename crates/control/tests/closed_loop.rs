@@ -133,6 +133,37 @@ fn eso_removes_the_steady_offset_that_plos_pid_leaves() {
 }
 
 #[test]
+fn the_esoh_ablation_estimates_the_disturbance_but_keeps_the_plos_pid_offset() {
+    // `plos-pid-esoh` runs the observer (its E_θ comes from g + D̂) without compensating:
+    // in steady state the estimated course lies along the path (E_θ = 0, as the position-based
+    // course of `plos-pid`), so it must keep exactly the closed-form offset of `plos-pid`,
+    // while its D̂ converges to D. Only the compensation removes the offset.
+    let robot = RobotParams::default();
+    let d = [0.0, 2.0];
+    let base = ControllerParams {
+        ki_rad_per_um_s: 0.0,
+        kind: ControllerKind::PlosPidEsoh,
+        ..Default::default()
+    };
+    let v = base.nominal_speed_um_s(&robot, 10.0).unwrap();
+    let l = base.lookahead_um(&robot, 10.0).unwrap();
+    let expect = predicted_offset(&base, v, l, d[1]);
+    let mut c = make_controller(&base, &robot, 10.0).unwrap();
+    assert_eq!(c.name(), "plos-pid-esoh");
+    let r = simulate(c.as_mut(), &line(), [0.0, 0.0], d, 60 * 30, &|_| false);
+    let steady = *r.e_d.last().unwrap();
+    assert!(
+        (steady - expect).abs() < 0.01 * expect,
+        "plos-pid-esoh steady offset {steady} µm, predicted {expect} µm"
+    );
+    let dh = c.info().disturbance_um_s;
+    assert!(
+        (dh[0] - d[0]).abs() < 1e-3 && (dh[1] - d[1]).abs() < 1e-3,
+        "{dh:?}"
+    );
+}
+
+#[test]
 fn integral_action_also_removes_it_but_plos_alone_does_not() {
     let robot = RobotParams::default();
     let d = [0.0, -2.0];

@@ -56,12 +56,17 @@ pub struct TruthSample {
     pub position_um: Vec2,
     /// True body heading, rad.
     pub heading_rad: f64,
-    /// True course velocity averaged over one field rotation period, µm/s.
+    /// True course velocity averaged over N whole field rotations (`metrics.course_rotations`),
+    /// µm/s.
     pub course_um_s: Vec2,
     /// The wobble-free body centre at the start and the end of that window, µm (`None` when
-    /// the course is not a window average, e.g. before one period has passed): E_θ compares
+    /// the course is not a window average, e.g. before the window has passed): E_θ compares
     /// the course with the path's mean direction over the same window.
     pub course_window_um: Option<[Vec2; 2]>,
+    /// The true course over one field rotation, µm/s.
+    pub course_1rot_um_s: Vec2,
+    /// The ends of the one-rotation window, µm.
+    pub course_1rot_window_um: Option<[Vec2; 2]>,
     /// The true footprint overlaps a true obstacle.
     pub collision: bool,
     /// True clearance, µm (∞ without obstacles).
@@ -196,6 +201,7 @@ pub fn run_follow<R: Rig + ?Sized>(
             t_s: truth.t_s,
             e_d_um: err.e_d_um,
             e_theta_rad: err.e_theta_rad,
+            e_theta_1rot_rad: err.e_theta_1rot_rad,
             tracking: mode == LoopMode::Track,
             collision: truth.collision,
             clearance_um: truth.clearance_um,

@@ -119,8 +119,11 @@ pub fn control_position(c: &dyn PathFollower, last: Option<Vec2>, fallback: Vec2
 pub struct TruthErrors {
     /// Signed cross-track error E_d of the true centroid, µm.
     pub e_d_um: f64,
-    /// Course error E_θ over the course window, rad (`None` when the robot does not move).
+    /// Course error E_θ over the N-rotation course window, rad (`None` when the robot does
+    /// not move).
     pub e_theta_rad: Option<f64>,
+    /// Course error E_θ over the one-rotation window, rad.
+    pub e_theta_1rot_rad: Option<f64>,
     /// The true centroid's projection on the path, µm.
     pub ref_um: Vec2,
     /// True course speed, µm/s.
@@ -132,6 +135,7 @@ pub struct TruthErrors {
 pub struct TruthProjector {
     segment: usize,
     window: [usize; 2],
+    window_1rot: [usize; 2],
 }
 
 /// How far ahead of its hint a projection searches, µm.
@@ -143,28 +147,55 @@ impl TruthProjector {
         *self = TruthProjector::default();
     }
 
-    /// E_d, E_θ and the reference point of `truth` on `path`. E_θ compares the true course
-    /// with the path's mean direction over the same window (the chord between the window's
-    /// ends projected on the path), so that curvature adds no lag to it.
+    /// E_d, E_θ (both windows) and the reference point of `truth` on `path`. E_θ compares the
+    /// true course with the path's mean direction over the same window (the chord between
+    /// the window's ends projected on the path), so that curvature adds no lag to it.
     pub fn measure(&mut self, path: &PathGeometry, truth: &TruthSample) -> TruthErrors {
         let proj = path.project(truth.position_um, self.segment, PROJECTION_WINDOW_UM);
         self.segment = proj.segment;
-        let gamma = match truth.course_window_um {
-            Some([w0, w1]) => {
-                let a = path.project(w0, self.window[0], PROJECTION_WINDOW_UM);
-                let b = path.project(w1, self.window[1], PROJECTION_WINDOW_UM);
-                self.window = [a.segment, b.segment];
-                chord_direction_rad(&a, &b).unwrap_or(proj.gamma_rad)
-            }
-            None => proj.gamma_rad,
-        };
+        let e_theta_rad = window_error(
+            path,
+            &proj,
+            &mut self.window,
+            truth.course_window_um,
+            truth.course_um_s,
+        );
+        let e_theta_1rot_rad = window_error(
+            path,
+            &proj,
+            &mut self.window_1rot,
+            truth.course_1rot_window_um,
+            truth.course_1rot_um_s,
+        );
         TruthErrors {
             e_d_um: proj.e_d_um,
-            e_theta_rad: course_error_rad(gamma, truth.course_um_s),
+            e_theta_rad,
+            e_theta_1rot_rad,
             ref_um: proj.point,
             course_speed_um_s: truth.course_um_s[0].hypot(truth.course_um_s[1]),
         }
     }
+}
+
+/// E_θ of one course window: the course against the chord of the window ends' projections
+/// (the path direction at the current projection when the window is not defined).
+fn window_error(
+    path: &PathGeometry,
+    proj: &crate::geometry::Projection,
+    hints: &mut [usize; 2],
+    window: Option<[Vec2; 2]>,
+    course_um_s: Vec2,
+) -> Option<f64> {
+    let gamma = match window {
+        Some([w0, w1]) => {
+            let a = path.project(w0, hints[0], PROJECTION_WINDOW_UM);
+            let b = path.project(w1, hints[1], PROJECTION_WINDOW_UM);
+            *hints = [a.segment, b.segment];
+            chord_direction_rad(&a, &b).unwrap_or(proj.gamma_rad)
+        }
+        None => proj.gamma_rad,
+    };
+    course_error_rad(gamma, course_um_s)
 }
 
 /// The log row of one frame.

@@ -192,8 +192,9 @@ mod tests {
 
     #[test]
     fn window_chord_removes_the_curvature_lag() {
-        // A robot exactly on a circle of radius 100 µm at 20 µm/s, course averaged over
-        // T = 0.125 s: the course is the chord of the arc travelled, and E_θ must be 0.
+        // A robot exactly on a circle of radius 100 µm at 20 µm/s, course averaged over one
+        // rotation (T = 0.125 s at 8 Hz) and over eight (T = 1 s): the course is the chord of
+        // the arc travelled, and E_θ must be 0.
         let r = 100.0;
         let pts: Vec<Vec2> = (0..=3600)
             .map(|i| {
@@ -202,20 +203,24 @@ mod tests {
             })
             .collect();
         let path = PathGeometry::new(pts).unwrap();
-        let (v, t_win) = (20.0, 0.125);
+        let v = 20.0;
         let w = v / r;
-        for &t in &[1.0, 3.0, 7.0] {
+        for (t_win, t) in [0.125, 1.0]
+            .into_iter()
+            .flat_map(|tw| [1.0, 3.0, 7.0].map(|t| (tw, t)))
+        {
             let at = |t: f64| [r * (w * t).cos(), r * (w * t).sin()];
             let (p0, p1) = (at(t - t_win), at(t));
             let course = [(p1[0] - p0[0]) / t_win, (p1[1] - p0[1]) / t_win];
             let now = path.project(p1, 0, 1e9);
             let from = path.project(p0, 0, 1e9);
-            // Against γ at the current point: the lag κ·v·T/2 (= 0.0125 rad here).
+            // Against γ at the current point: the lag κ·v·T/2 (0.0125 rad for one rotation,
+            // 0.1 rad for eight).
             let lagged = course_error_rad(now.gamma_rad, course).unwrap();
-            assert!((lagged + w * t_win / 2.0).abs() < 1e-3, "{lagged}");
+            assert!((lagged + w * t_win / 2.0).abs() < 1e-3, "{t_win}: {lagged}");
             let gamma_w = chord_direction_rad(&from, &now).unwrap();
             let e = course_error_rad(gamma_w, course).unwrap();
-            assert!(e.abs() < 2e-5, "{e}"); // the polyline's own discretisation
+            assert!(e.abs() < 2e-5, "{t_win}: {e}"); // the polyline's own discretisation
         }
         // On a straight path the chord is the path direction.
         let line = PathGeometry::new(vec![[0.0, 0.0], [100.0, 100.0]]).unwrap();

@@ -9,11 +9,15 @@ pub use scenario::{Scenario, ScenarioError};
 pub mod follow;
 pub mod frame_steps;
 pub mod geometry;
+pub mod heading_floor;
 pub mod log;
 pub mod metrics;
+pub mod metrics_spec;
 pub mod navigate;
 pub mod randomize;
 pub mod run;
+pub mod sweep;
+pub mod tracking;
 pub mod twin_rig;
 
 pub use run::{RunError, RunOptions, RunResult, run_scenario};

@@ -8,6 +8,11 @@
 //! - `mean_error_um`: mean |E_d| over all control frames;
 //! - `steady_error_um`, `steady_heading_error_rad`: mean |E_d| and |E_θ| over the last quarter
 //!   of the tracking frames (frames with a valid pose, controller active);
+//! - `steady_heading_error_rad` uses the N-rotation course window (`metrics.course_rotations`,
+//!   default 8); `steady_heading_error_1rot_rad` is the same over a one-rotation window
+//!   (floors of both: [`crate::heading_floor`]);
+//! - `tracking_error_um`: mean |E_d| from the settling time to the end ([`crate::tracking`]),
+//!   absent when the run never settles;
 //! - `mean_heading_error_rad`: mean |E_θ| over all frames where the course is defined;
 //! - `overshoot_um`: the largest excursion to the side opposite the initial offset,
 //!   max(0, max_t −sign(E_d(0))·E_d(t)) (Fig. 8 claim);
@@ -26,8 +31,11 @@ pub struct FrameSample {
     pub t_s: f64,
     /// True signed cross-track error E_d, µm.
     pub e_d_um: f64,
-    /// True course-angle error E_θ, rad (`None` when the robot does not move).
+    /// True course-angle error E_θ over the N-rotation window, rad (`None` when the robot
+    /// does not move).
     pub e_theta_rad: Option<f64>,
+    /// True E_θ over a one-rotation window, rad.
+    pub e_theta_1rot_rad: Option<f64>,
     /// The controller was tracking (a valid pose, watchdog not tripped).
     pub tracking: bool,
     /// The true footprint overlaps a true obstacle.
@@ -76,8 +84,14 @@ pub struct Metrics {
     pub mean_error_um: f64,
     /// Mean |E_d| over the last quarter of the tracking frames, µm.
     pub steady_error_um: f64,
-    /// Mean |E_θ| over the last quarter of the tracking frames, rad.
+    /// Mean |E_θ| over the last quarter of the tracking frames (N-rotation course window),
+    /// rad.
     pub steady_heading_error_rad: f64,
+    /// The same over a one-rotation course window, rad.
+    pub steady_heading_error_1rot_rad: f64,
+    /// Mean |E_d| from the settling time to the end, µm (absent: never settled).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracking_error_um: Option<f64>,
     /// Mean |E_θ| over all frames with a defined course, rad.
     pub mean_heading_error_rad: f64,
     /// Largest |E_d|, µm.
@@ -273,6 +287,9 @@ impl MetricsAccumulator {
         let steady_error_um = mean(&mut tail.iter().map(|x| x.e_d_um.abs()));
         let steady_heading_error_rad =
             mean(&mut tail.iter().filter_map(|x| x.e_theta_rad.map(f64::abs)));
+        let steady_heading_error_1rot_rad =
+            mean(&mut tail.iter().filter_map(|x| x.e_theta_1rot_rad.map(f64::abs)));
+        let tracking_error_um = crate::tracking::tracking_error_um(s, info.settle_band_um);
         let mean_heading_error_rad =
             mean(&mut s.iter().filter_map(|x| x.e_theta_rad.map(f64::abs)));
         let sign0 = s.first().map(|x| x.e_d_um.signum()).unwrap_or(1.0);
@@ -301,6 +318,8 @@ impl MetricsAccumulator {
             mean_error_um,
             steady_error_um,
             steady_heading_error_rad,
+            steady_heading_error_1rot_rad,
+            tracking_error_um,
             mean_heading_error_rad,
             max_error_um,
             overshoot_um,
@@ -338,6 +357,7 @@ mod tests {
             t_s: t,
             e_d_um: e_d,
             e_theta_rad: Some(e_th),
+            e_theta_1rot_rad: Some(2.0 * e_th),
             tracking: true,
             collision: false,
             clearance_um: f64::INFINITY,
@@ -373,6 +393,9 @@ mod tests {
         // Last quarter of 8 tracking frames = frames 6, 7: |E_d| 1, 0; |E_θ| 0.02, 0.02.
         assert!((m.steady_error_um - 0.5).abs() < 1e-12);
         assert!((m.steady_heading_error_rad - 0.02).abs() < 1e-12);
+        assert!((m.steady_heading_error_1rot_rad - 0.04).abs() < 1e-12);
+        // Settled from t = 3: mean of 4, 2, 1, 1, 0.
+        assert_eq!(m.tracking_error_um, Some(8.0 / 5.0));
         // Initial offset positive; the largest negative excursion is −6.
         assert_eq!(m.overshoot_um, 6.0);
         // |E_d| ≥ 5 last at t = 2 (−6): settled from t = 3.
@@ -399,6 +422,7 @@ mod tests {
         }
         let m = acc.finish(&info(), &EventCounts::default(), false, Some("x".into()));
         assert_eq!(m.settling_time_s, None);
+        assert_eq!(m.tracking_error_um, None);
         assert_eq!(m.collisions, 1);
         assert_eq!(m.saturation_frames, 2);
         assert_eq!(m.min_clearance_um, Some(7.0));

@@ -153,7 +153,7 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
         },
         keep_log: opts.keep_log,
     };
-    let mut probe = TwinTruth::new();
+    let mut probe = TwinTruth::with_rotations(sc.metrics.course_rotations);
     let outcome = run_follow(
         &mut twin,
         &mut probe,

@@ -17,19 +17,38 @@ impl Rig for Twin {
 }
 
 /// The twin's ground truth, reduced to what the metrics need. The course is the velocity of
-/// the true centroid averaged over one rotation period of the real field (docs/physics.md "Metrics
-/// use ground truth"): the wobble is periodic in the rotation phase and cancels over a period,
-/// so the average equals the displacement of the wobble-free body centre over that period,
-/// which is interpolated linearly between camera-period samples.
-#[derive(Debug, Clone, Default)]
+/// the true centroid averaged over N whole rotations of the real field (docs/physics.md
+/// "Metrics use ground truth"; N = `metrics.course_rotations`, and one rotation beside it): the
+/// wobble is periodic in the rotation phase and cancels over whole rotations, so the average
+/// equals the displacement of the wobble-free body centre over the window N/f (f the real
+/// rotation rate now), the window's start interpolated linearly between camera-period samples.
+#[derive(Debug, Clone)]
 pub struct TwinTruth {
     history: VecDeque<(f64, Vec2)>,
+    rotations: u32,
 }
 
+impl Default for TwinTruth {
+    fn default() -> Self {
+        TwinTruth::with_rotations(crate::metrics_spec::MetricsSpec::default().course_rotations)
+    }
+}
+
+/// Below this real rotation rate the course is the last period's velocity, Hz.
+const MIN_WINDOW_HZ: f64 = 0.5;
+
 impl TwinTruth {
-    /// An empty probe.
+    /// A probe with the default window (8 rotations).
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A probe whose main course window is `rotations` whole field rotations (≥ 1).
+    pub fn with_rotations(rotations: u32) -> Self {
+        TwinTruth {
+            history: VecDeque::new(),
+            rotations: rotations.max(1),
+        }
     }
 
     fn centre_at(&self, t: f64) -> Option<Vec2> {
@@ -37,14 +56,29 @@ impl TwinTruth {
         if h.is_empty() || t < h[0].0 {
             return None;
         }
-        for w in h.iter().collect::<Vec<_>>().windows(2) {
-            let ((t0, p0), (t1, p1)) = (*w[0], *w[1]);
-            if t >= t0 && t <= t1 {
-                let a = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
-                return Some([p0[0] + a * (p1[0] - p0[0]), p0[1] + a * (p1[1] - p0[1])]);
-            }
+        // First sample at or after t.
+        let i = h.partition_point(|x| x.0 < t);
+        if i >= h.len() {
+            return h.back().map(|x| x.1);
         }
-        h.back().map(|x| x.1)
+        if i == 0 {
+            return Some(h[0].1);
+        }
+        let ((t0, p0), (t1, p1)) = (h[i - 1], h[i]);
+        let a = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+        Some([p0[0] + a * (p1[0] - p0[0]), p0[1] + a * (p1[1] - p0[1])])
+    }
+
+    /// The course over `window_s` ending now at `end`, and the window's ends.
+    fn course(&self, now: f64, end: Vec2, window_s: f64) -> Option<(Vec2, [Vec2; 2])> {
+        if window_s <= 0.0 {
+            return None;
+        }
+        let p0 = self.centre_at(now - window_s)?;
+        Some((
+            [(end[0] - p0[0]) / window_s, (end[1] - p0[1]) / window_s],
+            [p0, end],
+        ))
     }
 }
 
@@ -52,27 +86,24 @@ impl TruthProbe<Twin> for TwinTruth {
     fn sample(&mut self, rig: &Twin) -> TruthSample {
         let tr = rig.truth();
         self.history.push_back((tr.t_s, tr.body_center_um));
-        while self.history.len() > 64 {
+        // Keep what the longest window at the slowest rotation needs.
+        let keep_s = self.rotations as f64 / MIN_WINDOW_HZ + 0.2;
+        while self.history.len() > 2 && self.history[1].0 < tr.t_s - keep_s {
             self.history.pop_front();
         }
         let f = tr.field_rotation_hz.abs();
-        let period = if f > 0.5 { 1.0 / f } else { 0.0 };
-        let start = (period > 0.0)
-            .then(|| self.centre_at(tr.t_s - period))
-            .flatten();
-        let course = match start {
-            Some(p0) => [
-                (tr.body_center_um[0] - p0[0]) / period,
-                (tr.body_center_um[1] - p0[1]) / period,
-            ],
-            None => tr.velocity_um_s,
-        };
+        let period = if f > MIN_WINDOW_HZ { 1.0 / f } else { 0.0 };
+        let end = tr.body_center_um;
+        let main = self.course(tr.t_s, end, self.rotations as f64 * period);
+        let one = self.course(tr.t_s, end, period);
         TruthSample {
             t_s: tr.t_s,
             position_um: tr.position_um,
             heading_rad: tr.heading_rad,
-            course_um_s: course,
-            course_window_um: start.map(|p0| [p0, tr.body_center_um]),
+            course_um_s: main.map_or(tr.velocity_um_s, |c| c.0),
+            course_window_um: main.map(|c| c.1),
+            course_1rot_um_s: one.map_or(tr.velocity_um_s, |c| c.0),
+            course_1rot_window_um: one.map(|c| c.1),
             collision: tr.collision,
             clearance_um: tr.clearance_um,
         }

@@ -234,3 +234,30 @@ fn saturation_is_counted_and_currents_stay_within_limits() {
 fn serde_json_like(m: &helinav_supervisor::metrics::Metrics) -> String {
     format!("{m:?}")
 }
+
+#[test]
+fn one_rotation_window_is_the_main_window_when_n_is_one() {
+    // `metrics.course_rotations = 1` makes the main course window the one-rotation window:
+    // both heading metrics must then agree exactly; at the default N = 8 they differ (the
+    // Brownian scatter of the longer window is lower).
+    let opts = RunOptions {
+        duration_s: Some(12.0),
+        ..Default::default()
+    };
+    let mut sc = short_line();
+    sc.metrics.course_rotations = 1;
+    let one = run_scenario(&sc, &opts).unwrap().outcome.metrics;
+    assert_eq!(
+        one.steady_heading_error_rad,
+        one.steady_heading_error_1rot_rad
+    );
+    let eight = run_scenario(&short_line(), &opts).unwrap().outcome.metrics;
+    assert_eq!(
+        eight.steady_heading_error_1rot_rad,
+        one.steady_heading_error_1rot_rad
+    );
+    assert_ne!(eight.steady_heading_error_rad, one.steady_heading_error_rad);
+    // Same E_d either way: the window changes the measurement, never the run.
+    assert_eq!(eight.mean_error_um, one.mean_error_um);
+    assert!(eight.tracking_error_um.is_some());
+}

@@ -6,6 +6,9 @@
 //! - Besides `Plant::command` (currents held for a whole camera period), the twin accepts a
 //!   field program ([`Twin::command_program`], [`helinav_actuation::rotating_field_program`]):
 //!   a rotating field at 8–10 Hz needs its currents updated far faster than 30 fps.
+//! - The twin's coils are the *true* ones ([`calibration`]: a seeded per-coil gain and
+//!   position error, docs/physics.md "Calibration is imperfect"); a controller keeps the
+//!   nominal model.
 //! - [`render::render`] draws a camera frame of any scene on its own (for vision tests).
 //! - The robot model itself (step-out law, F(f, α), its inverse) is in
 //!   [`helinav_core::robot`], shared with the controller.
@@ -53,6 +56,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod calibration;
 pub mod disturbance;
 pub mod footprint;
 pub mod params;
@@ -60,6 +64,7 @@ pub mod render;
 pub mod twin;
 pub mod world;
 
+pub use calibration::draw_calibration_error;
 pub use footprint::Footprint;
 pub use params::{CameraParams, DisturbanceParams, KT_J, ScaledDisturbances, SensorKind};
 pub use render::{Region, RobotPose, Scene, render, render_binned};

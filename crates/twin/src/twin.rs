@@ -50,7 +50,8 @@
 //! # Randomness
 //! Two independent PCG-64 streams derived from `seed`: physics (disturbances) and camera
 //! (pixel / pose noise, frame drops), so switching the sensor does not change the robot's
-//! trajectory. Same configuration and seed → bit-identical run.
+//! trajectory; a third, used once at construction, draws the true coils' calibration error
+//! ([`crate::calibration`]). Same configuration and seed → bit-identical run.
 
 use crate::disturbance::{
     OuProcess, normal, ou_coefficients, random_walk_sigma_um, wall_drift_um_s, wobble_offset_um,
@@ -60,7 +61,8 @@ use crate::params::{CameraParams, DisturbanceParams, ScaledDisturbances, SensorK
 use crate::render::{Region, RobotPose, Scene, render, render_binned};
 use crate::world::{Contact, World};
 use helinav_actuation::{
-    ActuationError, ActuationMatrix, ActuationParams, COIL_COUNT, CoilBank, CoilSystem,
+    ActuationError, ActuationMatrix, ActuationParams, COIL_COUNT, CalibrationError, CoilBank,
+    CoilSystem,
     FieldProgram, world_um_to_m,
 };
 use helinav_core::params::ParamError;
@@ -222,6 +224,7 @@ enum Command {
 pub struct Twin {
     cfg: TwinConfig,
     system: CoilSystem,
+    calibration: CalibrationError,
     bank: CoilBank,
     command: Command,
     rng_physics: Pcg64,
@@ -290,7 +293,9 @@ impl Twin {
             )
             .into());
         }
-        let system = CoilSystem::new(&c.actuation)?;
+        // The true coils: the nominal model with the seeded calibration error.
+        let calibration = crate::calibration::draw_calibration_error(&c.actuation, c.seed);
+        let system = helinav_actuation::true_coil_system(&c.actuation, &calibration)?;
         let bank = CoilBank::new(&c.actuation)?;
         let period = c.camera.period_s();
         let steps_per_frame = (period / MAX_PHYSICS_STEP_S).ceil().max(1.0) as usize;
@@ -311,6 +316,7 @@ impl Twin {
         let heading = wrap_angle(c.start_heading_rad);
         let mut twin = Twin {
             system,
+            calibration,
             bank,
             command: Command::Constant([0.0; COIL_COUNT]),
             rng_physics,
@@ -378,9 +384,17 @@ impl Twin {
         &self.cfg
     }
 
-    /// The coil system (field model) the twin uses.
+    /// The coil system the twin's physics uses: the *true* coils (nominal model plus the
+    /// seeded calibration error). **Truth**: a controller allocates with the nominal
+    /// `CoilSystem::new(&config.actuation)`, never with this.
     pub fn coil_system(&self) -> &CoilSystem {
         &self.system
+    }
+
+    /// The calibration error drawn for this twin's seed (the true coils minus the nominal
+    /// ones). **Truth**, for tests and reports only.
+    pub fn calibration_error(&self) -> &CalibrationError {
+        &self.calibration
     }
 
     /// The physics step, s (camera period / steps per frame, ≤ 1 ms).

@@ -4,6 +4,9 @@
 //!
 //! Writes `DIR/compare.json`, `DIR/compare.md` (the table), `DIR/trajectory.*`,
 //! `DIR/errors.*`, and each controller's `metrics.json` and `log.csv` in `DIR/KIND/`.
+//!
+//! With `--seeds A..=B` (and optionally `--sweep KEY=V1,V2,...`) it runs every controller over
+//! the seeds in parallel and reports mean ± sd instead ([`super::compare_seeds`]).
 
 use super::common::{load, run_err};
 use super::flags::{OutputFlags, RunFlags, SeedFlag};
@@ -22,6 +25,14 @@ pub struct Args {
     /// `--seed`.
     #[command(flatten)]
     pub seed: SeedFlag,
+    /// Every controller over these seeds (`1..=10`, `1-10` or `1,4,7`), reported as mean ± sd.
+    #[arg(long, conflicts_with = "seed")]
+    pub seeds: Option<String>,
+    /// One scenario key at several values (`disturbance.scale=0,0.5,1,2,4`, or
+    /// `calibration=0,3,10,20`: per cent of gain error, position error in proportion); every
+    /// controller over `--seeds` (default 1..=10) at each.
+    #[arg(long)]
+    pub sweep: Option<String>,
     /// Sensor and disturbance overrides.
     #[command(flatten)]
     pub flags: RunFlags,
@@ -34,15 +45,18 @@ pub struct Args {
 /// The comparison table (Markdown).
 pub fn table(results: &[&Metrics]) -> String {
     let mut s = String::from(
-        "| controller | mean \\|E_d\\| µm | steady \\|E_d\\| µm | steady \\|E_θ\\| rad | max \\|E_d\\| µm | overshoot µm | settling s | collisions | reached | p99 ms |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| controller | mean \\|E_d\\| µm | tracking \\|E_d\\| µm | steady \\|E_d\\| µm | steady \\|E_θ\\| rad | steady \\|E_θ\\| rad, 1 rot | max \\|E_d\\| µm | overshoot µm | settling s | collisions | reached | p99 ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for m in results {
         s.push_str(&format!(
-            "| {} | {:.2} | {:.2} | {:.4} | {:.1} | {:.2} | {} | {} | {} | {:.3} |\n",
+            "| {} | {:.2} | {} | {:.2} | {:.4} | {:.4} | {:.1} | {:.2} | {} | {} | {} | {:.3} |\n",
             m.controller,
             m.mean_error_um,
+            m.tracking_error_um
+                .map_or("–".into(), |t| format!("{t:.2}")),
             m.steady_error_um,
             m.steady_heading_error_rad,
+            m.steady_heading_error_1rot_rad,
             m.max_error_um,
             m.overshoot_um,
             m.settling_time_s
@@ -58,6 +72,9 @@ pub fn table(results: &[&Metrics]) -> String {
 /// Runs `helinav compare`.
 pub fn run(args: Args) -> Result<(), CliError> {
     let sc = load(&args.scenario)?;
+    if args.seeds.is_some() || args.sweep.is_some() {
+        return run_seeds(&args, &sc);
+    }
     let base = args.flags.options(None, args.seed.seed, true)?;
     let out = args.output.dir_or(&format!("{}-compare", sc.name));
     let mut runs: Vec<RunResult> = Vec::new();
@@ -96,6 +113,26 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Err(CliError::failed(format!(
             "{}: task failed with {}",
             sc.name,
+            failed.join("; ")
+        )))
+    }
+}
+
+/// `--seeds` / `--sweep`: every controller over the seeds, mean ± sd.
+fn run_seeds(args: &Args, sc: &helinav_supervisor::Scenario) -> Result<(), CliError> {
+    use super::compare_seeds::{parse_seeds, parse_sweep};
+    let seeds = parse_seeds(args.seeds.as_deref().unwrap_or("1..=10"))?;
+    let sweep = args.sweep.as_deref().map(parse_sweep).transpose()?;
+    let base = args.flags.options(None, None, false)?;
+    let out = args.output.dir_or(&format!("{}-compare", sc.name));
+    let failed = super::compare_seeds::run(sc, &base, &seeds, sweep.as_ref(), &out, args.output.json)?;
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(CliError::failed(format!(
+            "{}: task failed in {} runs: {}",
+            sc.name,
+            failed.len(),
             failed.join("; ")
         )))
     }

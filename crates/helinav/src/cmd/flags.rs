@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Debug, Clone)]
 pub struct ControllerFlag {
     /// Controller instead of the scenario's `controller.kind` (plos, pid, plos-pid,
-    /// plos-pid-eso, ilos).
+    /// plos-pid-esoh, plos-pid-eso, ilos).
     #[arg(long)]
     pub controller: Option<String>,
 }

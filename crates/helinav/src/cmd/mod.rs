@@ -2,6 +2,7 @@
 
 pub mod common;
 pub mod compare;
+pub mod compare_seeds;
 pub mod demo;
 pub mod flags;
 pub mod gridbench;

@@ -534,6 +534,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
             None => TruthErrors {
                 e_d_um: 0.0,
                 e_theta_rad: None,
+                e_theta_1rot_rad: None,
                 ref_um: truth.position_um,
                 course_speed_um_s: truth.course_um_s[0].hypot(truth.course_um_s[1]),
             },
@@ -544,6 +545,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
                 t_s: truth.t_s,
                 e_d_um: err.e_d_um,
                 e_theta_rad: err.e_theta_rad,
+                e_theta_1rot_rad: err.e_theta_1rot_rad,
                 tracking: control_frame && pose.is_some(),
                 collision: truth.collision,
                 clearance_um: truth.clearance_um,

@@ -84,7 +84,7 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
     let mut tracker = Tracker::new(sc.vision.clone()).map_err(|e| bad(&e))?;
     let mut controller =
         make_controller(&sc.controller, &sc.robot, sc.actuation.field_mt).map_err(|e| bad(&e))?;
-    let mut probe = TwinTruth::new();
+    let mut probe = TwinTruth::with_rotations(sc.metrics.course_rotations);
     let mut out = run_navigation(
         &mut twin,
         &mut probe,
