@@ -63,10 +63,7 @@ impl CalibrationError {
 }
 
 /// The true coils: `nominal` with `err` applied (see the module docs).
-pub fn perturbed_coils(
-    nominal: &[Coil; COIL_COUNT],
-    err: &CalibrationError,
-) -> [Coil; COIL_COUNT] {
+pub fn perturbed_coils(nominal: &[Coil; COIL_COUNT], err: &CalibrationError) -> [Coil; COIL_COUNT] {
     std::array::from_fn(|k| {
         let c = nominal[k];
         Coil {

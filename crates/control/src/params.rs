@@ -66,7 +66,10 @@ impl ControllerKind {
 
     /// True for the controllers that run the ESO.
     pub fn has_eso(&self) -> bool {
-        matches!(self, ControllerKind::PlosPidEso | ControllerKind::PlosPidEsoh)
+        matches!(
+            self,
+            ControllerKind::PlosPidEso | ControllerKind::PlosPidEsoh
+        )
     }
 
     /// True for the controllers that compensate the ESO's disturbance estimate (eq. 21).
@@ -344,15 +347,15 @@ pub fn make_controller(
         ControllerKind::Pid => Box::new(Follower::new(settings, pid)),
         ControllerKind::PlosPid | ControllerKind::PlosPidEsoh | ControllerKind::PlosPidEso => {
             Box::new(Follower::new(
-            settings,
-            PlosPid {
-                plos,
-                pid,
-                mu: p.mu,
-                lowpass: LowPass::new(p.lowpass_tau_s),
-                max_deviation_rad: p.max_deviation_rad,
-            },
-        ))
+                settings,
+                PlosPid {
+                    plos,
+                    pid,
+                    mu: p.mu,
+                    lowpass: LowPass::new(p.lowpass_tau_s),
+                    max_deviation_rad: p.max_deviation_rad,
+                },
+            ))
         }
         ControllerKind::Ilos => Box::new(Follower::new(
             settings,

@@ -381,7 +381,14 @@ fn compare_runs_every_controller_and_exits_1_when_one_fails() {
         .collect();
     assert_eq!(
         names,
-        ["plos", "pid", "plos-pid", "plos-pid-esoh", "plos-pid-eso", "ilos"]
+        [
+            "plos",
+            "pid",
+            "plos-pid",
+            "plos-pid-esoh",
+            "plos-pid-eso",
+            "ilos"
+        ]
     );
     for m in results {
         assert_eq!(m["reached_goal"], Value::Bool(true), "{m}");

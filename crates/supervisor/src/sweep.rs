@@ -17,7 +17,10 @@ pub const CALIBRATION_REFERENCE: (f64, f64) = (0.03, 0.5);
 /// `sc` with `key` set to `value` (see the module docs), validated.
 pub fn with_key(sc: &Scenario, key: &str, value: f64) -> Result<Scenario, ParamError> {
     if !value.is_finite() {
-        return Err(ParamError::new(key, format!("{value} is not a finite number")));
+        return Err(ParamError::new(
+            key,
+            format!("{value} is not a finite number"),
+        ));
     }
     if key == "calibration" {
         if value < 0.0 {
@@ -26,8 +29,7 @@ pub fn with_key(sc: &Scenario, key: &str, value: f64) -> Result<Scenario, ParamE
         let mut s = sc.clone();
         let g = value / 100.0;
         s.actuation.true_gain_error = g;
-        s.actuation.true_position_error_mm =
-            CALIBRATION_REFERENCE.1 * g / CALIBRATION_REFERENCE.0;
+        s.actuation.true_position_error_mm = CALIBRATION_REFERENCE.1 * g / CALIBRATION_REFERENCE.0;
         s.validate()?;
         return Ok(s);
     }
@@ -45,7 +47,10 @@ pub fn with_key(sc: &Scenario, key: &str, value: f64) -> Result<Scenario, ParamE
             toml::Value::Integer(value as i64)
         }
         toml::Value::Integer(_) => {
-            return Err(ParamError::new(key, format!("must be a whole number, got {value}")));
+            return Err(ParamError::new(
+                key,
+                format!("must be a whole number, got {value}"),
+            ));
         }
         _ => return Err(ParamError::new(key, "is not a numeric key")),
     };
@@ -63,7 +68,12 @@ mod tests {
 
     #[test]
     fn sets_keys_and_names_bad_ones() {
-        let sc = Scenario::default();
+        let mut sc = Scenario::default();
+        sc.task.reference = Some(crate::scenario::ReferenceSpec::Polyline(vec![
+            [150.0, 150.0],
+            [600.0, 150.0],
+        ]));
+        sc.validate().unwrap();
         let s = with_key(&sc, "disturbance.scale", 2.0).unwrap();
         assert_eq!(s.disturbance.scale, 2.0);
         assert_eq!(
@@ -88,7 +98,10 @@ mod tests {
             ("actuation.true_gain_error", 0.9),
         ] {
             let e = with_key(&sc, k, v).unwrap_err();
-            assert!(e.key.contains(k.split('.').next_back().unwrap()), "{k}: {e}");
+            assert!(
+                e.key.contains(k.split('.').next_back().unwrap()),
+                "{k}: {e}"
+            );
         }
     }
 }

@@ -27,7 +27,10 @@ fn run(sc: &Scenario, kind: ControllerKind, seed: u64) -> Metrics {
 #[test]
 fn curve_claims_hold_on_three_seeds() {
     let sc = curve();
-    assert_eq!(sc.actuation.true_gain_error, 0.03, "the defaults, not a retuned rig");
+    assert_eq!(
+        sc.actuation.true_gain_error, 0.03,
+        "the defaults, not a retuned rig"
+    );
     let results: Vec<(u64, Metrics, Metrics)> = std::thread::scope(|s| {
         let handles: Vec<_> = (1..=3u64)
             .map(|seed| {

@@ -62,8 +62,7 @@ use crate::render::{Region, RobotPose, Scene, render, render_binned};
 use crate::world::{Contact, World};
 use helinav_actuation::{
     ActuationError, ActuationMatrix, ActuationParams, COIL_COUNT, CalibrationError, CoilBank,
-    CoilSystem,
-    FieldProgram, world_um_to_m,
+    CoilSystem, FieldProgram, world_um_to_m,
 };
 use helinav_core::params::ParamError;
 use helinav_core::robot::{

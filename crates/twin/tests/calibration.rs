@@ -54,7 +54,11 @@ fn zero_error_is_the_nominal_rig_and_the_default_is_not() {
     })
     .unwrap();
     assert_ne!(c.coil_system(), &nominal);
-    let (ta, tb, tc) = (track(&mut a, &nominal), track(&mut b, &nominal), track(&mut c, &nominal));
+    let (ta, tb, tc) = (
+        track(&mut a, &nominal),
+        track(&mut b, &nominal),
+        track(&mut c, &nominal),
+    );
     assert_eq!(ta, tb);
     assert_ne!(ta, tc);
 }
@@ -72,7 +76,10 @@ fn gain_error_shows_at_the_centre_as_the_drawn_gain() {
             // Nominal: 1.5 mT/A along the coil's axis; true: (1 + g_k) times that.
             assert!((m_nom.column(k).norm() - 1.5).abs() < 1e-12);
             let want = m_nom.column(k) * (1.0 + err.gain[k]);
-            assert!((m_true.column(k) - want).norm() < 1e-12, "seed {seed} coil {k}");
+            assert!(
+                (m_true.column(k) - want).norm() < 1e-12,
+                "seed {seed} coil {k}"
+            );
             assert!(err.gain[k].abs() <= 0.6 + 1e-12); // truncated at 3σ
             assert_eq!(err.offset_m[k], Vector3::zeros());
             max_abs = max_abs.max(err.gain[k].abs());
@@ -86,7 +93,10 @@ fn the_draw_is_a_function_of_the_seed() {
     let p = ActuationParams::default();
     let a = draw_calibration_error(&p, 7);
     assert_eq!(a, draw_calibration_error(&p, 7));
-    assert_eq!(&a, Twin::new(config(7, 0.03, 0.5)).unwrap().calibration_error());
+    assert_eq!(
+        &a,
+        Twin::new(config(7, 0.03, 0.5)).unwrap().calibration_error()
+    );
     assert_ne!(a, draw_calibration_error(&p, 8));
     // The same unit draws at every σ: doubling σ doubles the error.
     let p2 = ActuationParams {
@@ -107,7 +117,10 @@ fn the_draw_is_a_function_of_the_seed() {
     let n = gains.len() as f64;
     let m = gains.iter().sum::<f64>() / n;
     let sd = (gains.iter().map(|g| (g - m) * (g - m)).sum::<f64>() / (n - 1.0)).sqrt();
-    assert!((sd - 0.03).abs() < 0.004 && m.abs() < 0.004, "sd {sd}, mean {m}");
+    assert!(
+        (sd - 0.03).abs() < 0.004 && m.abs() < 0.004,
+        "sd {sd}, mean {m}"
+    );
 }
 
 #[test]

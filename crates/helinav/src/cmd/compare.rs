@@ -125,7 +125,8 @@ fn run_seeds(args: &Args, sc: &helinav_supervisor::Scenario) -> Result<(), CliEr
     let sweep = args.sweep.as_deref().map(parse_sweep).transpose()?;
     let base = args.flags.options(None, None, false)?;
     let out = args.output.dir_or(&format!("{}-compare", sc.name));
-    let failed = super::compare_seeds::run(sc, &base, &seeds, sweep.as_ref(), &out, args.output.json)?;
+    let failed =
+        super::compare_seeds::run(sc, &base, &seeds, sweep.as_ref(), &out, args.output.json)?;
     if failed.is_empty() {
         Ok(())
     } else {

@@ -20,7 +20,11 @@ use std::path::Path;
 /// Parses `--seeds`: `A..=B`, `A..B` (B excluded), `A-B`, or a comma list.
 pub fn parse_seeds(s: &str) -> Result<Vec<u64>, CliError> {
     let bad = |why: &str| CliError::bad(format!("--seeds: {why} (got `{s}`; e.g. 1..=10)"));
-    let num = |t: &str| t.trim().parse::<u64>().map_err(|_| bad("not a seed number"));
+    let num = |t: &str| {
+        t.trim()
+            .parse::<u64>()
+            .map_err(|_| bad("not a seed number"))
+    };
     let seeds: Vec<u64> = if let Some((a, b)) = s.split_once("..=") {
         (num(a)?..=num(b)?).collect()
     } else if let Some((a, b)) = s.split_once("..") {
@@ -50,8 +54,14 @@ pub struct Sweep {
 
 /// Parses `--sweep`.
 pub fn parse_sweep(s: &str) -> Result<Sweep, CliError> {
-    let bad = |why: &str| CliError::bad(format!("--sweep: {why} (got `{s}`; e.g. disturbance.scale=0,0.5,1,2,4)"));
-    let (key, vals) = s.split_once('=').ok_or_else(|| bad("needs KEY=V1,V2,..."))?;
+    let bad = |why: &str| {
+        CliError::bad(format!(
+            "--sweep: {why} (got `{s}`; e.g. disturbance.scale=0,0.5,1,2,4)"
+        ))
+    };
+    let (key, vals) = s
+        .split_once('=')
+        .ok_or_else(|| bad("needs KEY=V1,V2,..."))?;
     let values = vals
         .split(',')
         .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
@@ -169,7 +179,10 @@ fn row(kind: ControllerKind, runs: &[&Metrics]) -> Row {
         reached: runs.iter().filter(|m| m.reached_goal).count(),
         collision_runs: runs.iter().filter(|m| m.collisions > 0).count(),
         collisions: runs.iter().map(|m| m.collisions).sum(),
-        settled: runs.iter().filter(|m| m.tracking_error_um.is_some()).count(),
+        settled: runs
+            .iter()
+            .filter(|m| m.tracking_error_um.is_some())
+            .count(),
         mean_error_um: col(&|m| Some(m.mean_error_um)),
         tracking_error_um: col(&|m| m.tracking_error_um),
         steady_error_um: col(&|m| Some(m.steady_error_um)),
@@ -268,7 +281,12 @@ fn cells(r: &Row) -> Vec<String> {
         r.controller.clone(),
         pm(&r.mean_error_um, 2),
         if r.settled < r.runs {
-            format!("{} ({}/{} settled)", pm(&r.tracking_error_um, 2), r.settled, r.runs)
+            format!(
+                "{} ({}/{} settled)",
+                pm(&r.tracking_error_um, 2),
+                r.settled,
+                r.runs
+            )
         } else {
             pm(&r.tracking_error_um, 2)
         },
@@ -361,7 +379,14 @@ pub fn markdown(scenario: &str, sweep: Option<&Sweep>, seeds: &[u64], groups: &[
             "---|".repeat(HEADERS.len())
         ));
         for r in &g.rows {
-            out.push_str(&format!("| {} |\n", cells(r).iter().map(|c| esc(c)).collect::<Vec<_>>().join(" | ")));
+            out.push_str(&format!(
+                "| {} |\n",
+                cells(r)
+                    .iter()
+                    .map(|c| esc(c))
+                    .collect::<Vec<_>>()
+                    .join(" | ")
+            ));
         }
         out.push('\n');
         for l in ratio_lines(g) {
@@ -450,7 +475,10 @@ pub fn run(
     });
     let text = serde_json::to_string_pretty(&doc).map_err(CliError::failed)?;
     std::fs::write(out.join("compare.json"), text.clone() + "\n")?;
-    std::fs::write(out.join("compare.md"), markdown(&sc.name, sweep, seeds, &groups))?;
+    std::fs::write(
+        out.join("compare.md"),
+        markdown(&sc.name, sweep, seeds, &groups),
+    )?;
     if json {
         println!("{text}");
     } else {
@@ -474,7 +502,10 @@ mod tests {
 
     #[test]
     fn seeds_and_sweeps_parse() {
-        assert_eq!(parse_seeds("1..=10").unwrap(), (1..=10).collect::<Vec<u64>>());
+        assert_eq!(
+            parse_seeds("1..=10").unwrap(),
+            (1..=10).collect::<Vec<u64>>()
+        );
         assert_eq!(parse_seeds("3..5").unwrap(), vec![3, 4]);
         assert_eq!(parse_seeds("2-4").unwrap(), vec![2, 3, 4]);
         assert_eq!(parse_seeds("7,1").unwrap(), vec![7, 1]);
