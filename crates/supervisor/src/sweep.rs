@@ -68,11 +68,16 @@ mod tests {
 
     #[test]
     fn sets_keys_and_names_bad_ones() {
-        let mut sc = Scenario::default();
-        sc.task.reference = Some(crate::scenario::ReferenceSpec::Polyline(vec![
-            [150.0, 150.0],
-            [600.0, 150.0],
-        ]));
+        let sc = Scenario {
+            task: crate::scenario::TaskSpec {
+                reference: Some(crate::scenario::ReferenceSpec::Polyline(vec![
+                    [150.0, 150.0],
+                    [600.0, 150.0],
+                ])),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
         sc.validate().unwrap();
         let s = with_key(&sc, "disturbance.scale", 2.0).unwrap();
         assert_eq!(s.disturbance.scale, 2.0);
