@@ -38,6 +38,9 @@ enum Command {
     Demo(cmd::demo::Args),
     /// List the shipped scenarios.
     Scenarios(cmd::scenarios::Args),
+    /// ROS 2 nodes: `ros navigate` (the supervisor), `ros rig` (the twin); feature `ros`.
+    #[cfg(feature = "ros")]
+    Ros(helinav_ros::cli::RosArgs),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +65,8 @@ fn main() -> ExitCode {
         Command::Montecarlo(a) => cmd::montecarlo::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Scenarios(a) => cmd::scenarios::run(a),
+        #[cfg(feature = "ros")]
+        Command::Ros(a) => helinav_ros::cli::run(a).map_err(cmd::common::run_err),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

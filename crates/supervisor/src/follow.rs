@@ -45,6 +45,9 @@ use std::time::Instant;
 pub trait Rig: Plant {
     /// Plays `program` until the next command.
     fn command_program(&mut self, program: &FieldProgram) -> Result<(), PlantError>;
+    /// The navigation loop's state after each frame's command (a rig that publishes it, e.g.
+    /// a ROS 2 node); the default ignores it. Nothing flows back into the loop.
+    fn report(&mut self, _report: &crate::navigate::NavReport<'_>) {}
 }
 
 /// Ground truth for the metrics only (docs/design.md §1: nothing else above the plant reads it).

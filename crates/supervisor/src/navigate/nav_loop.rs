@@ -19,6 +19,7 @@
 
 use super::global_plan::GlobalPlan;
 use super::mode::{BlockAhead, LocalStatus, ModeInputs, ModeMachine, NavMode, ReplanStatus};
+use super::report::NavReport;
 use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKind};
 use super::settings::NavigationSpec;
 use crate::follow::{Rig, TruthProbe};
@@ -196,6 +197,8 @@ pub fn run_navigation<R: Rig + ?Sized>(
     // Bumped whenever the global or the local path is replaced (the metrics re-project).
     let mut path_version = 0u64;
     let mut min_ttc = f64::INFINITY;
+    // Bumped whenever the map changes (for the rig's report).
+    let mut map_version = 0u64;
     let mut last_cmd = Command::stop(0.0);
     rig.command_program(&FieldProgram::off(rig.time_s()))?;
     let _ = probe.sample(rig);
@@ -219,6 +222,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         for ev in &events.dropped {
             if in_map.remove(ev) {
                 world.remove_obstacle(*ev).map_err(bad_map)?;
+                map_version += 1;
             }
             record.track_events.push(TrackEvent {
                 t_s: now,
@@ -234,6 +238,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
             if trk.moving {
                 if in_map.remove(&trk.id) {
                     world.remove_obstacle(trk.id).map_err(bad_map)?;
+                    map_version += 1;
                 }
                 moving.push(MovingPrediction {
                     id: trk.id,
@@ -244,6 +249,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
             } else if !in_map.contains(&trk.id) {
                 world.add_obstacle(trk.id, &trk.shape).map_err(bad_map)?;
                 in_map.insert(trk.id);
+                map_version += 1;
             } else if events.updated.contains(&trk.id)
                 && world
                     .shape(trk.id)
@@ -252,6 +258,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
                 world
                     .replace_obstacle(trk.id, &trk.shape)
                     .map_err(bad_map)?;
+                map_version += 1;
             }
         }
         for id in &events.confirmed {
@@ -506,6 +513,22 @@ pub fn run_navigation<R: Rig + ?Sized>(
         let program = field.program;
         rig.command_program(&program)?;
         rig.request_capture(tracker.capture_request(now + s.frame_period_s))?;
+        rig.report(&NavReport {
+            t_s: now,
+            frame_t_s: t,
+            pose: pose.as_ref(),
+            mode,
+            reason: machine.reason(),
+            path_um: match machine.underlying() {
+                NavMode::Emergency => local.as_ref().map(|l| l.geometry.points()),
+                _ => global.as_ref().map(|g| g.1.points()),
+            },
+            path_version,
+            map: world.blocked(),
+            map_version,
+            program: &program,
+            saturated: field.saturated,
+        });
         let t_end = t0.elapsed();
         let compute_ms = t_end.as_secs_f64() * 1e3;
         stages.push([

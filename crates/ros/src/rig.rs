@@ -1,0 +1,185 @@
+//! The rig-side node: the digital twin behind the rig protocol (what a hardware driver would
+//! be; docs/ros.md "The rig protocol", "A real rig"). Each step n it takes the capture
+//! request and the field program for n, plays the program for one camera period (the twin's
+//! physics and camera latency model), and publishes the frame (`sensor_msgs/Image` +
+//! `sensor_msgs/CameraInfo`), the truth (for the metrics only), the measured coil currents,
+//! the state (exact clocks) and `/clock`. Step 0 (sync) is answered without advancing.
+
+use crate::convert::{
+    self, CURRENTS_LAYOUT, RigState, capture_of, frame_msgs, program_of, state_msg, truth_msg,
+};
+use crate::msg::{CameraInfo, Clock, Float64MultiArray, Header, Image, Time};
+use crate::node::{RosError, drain, protocol_qos, publisher, send, state_qos, subscription, topics};
+use helinav_core::{CaptureRequest, FrameContent, Plant};
+use helinav_supervisor::follow::TruthProbe;
+use helinav_supervisor::twin_rig::TwinTruth;
+use helinav_twin::Twin;
+use ros2_client::Node;
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+/// What a rig node did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RigSummary {
+    /// Steps advanced (camera periods).
+    pub steps: u64,
+    /// Sync requests answered.
+    pub syncs: u64,
+    /// Messages that could not be decoded or applied (each names its topic).
+    pub errors: Vec<String>,
+}
+
+/// Serves the rig protocol with `twin` on `node` until `keep_going` returns false (checked
+/// between messages) or, with `idle_exit_s`, until no step arrived for that long after the
+/// first step (wall clock).
+pub fn serve_twin(
+    mut node: Node,
+    mut twin: Twin,
+    idle_exit_s: Option<f64>,
+    keep_going: &dyn Fn() -> bool,
+) -> Result<RigSummary, RosError> {
+    let pq = protocol_qos();
+    let n = &mut node;
+    let program_sub = subscription::<Float64MultiArray>(n, topics::RIG_PROGRAM, &pq)?;
+    let capture_sub = subscription::<Float64MultiArray>(n, topics::RIG_CAPTURE, &pq)?;
+    let image_pub = publisher::<Image>(n, topics::RIG_IMAGE, &pq)?;
+    let info_pub = publisher::<CameraInfo>(n, topics::RIG_CAMERA_INFO, &pq)?;
+    let state_pub = publisher::<Float64MultiArray>(n, topics::RIG_STATE, &pq)?;
+    let currents_pub = publisher::<Float64MultiArray>(n, topics::RIG_CURRENTS, &pq)?;
+    let truth_pub = publisher::<Float64MultiArray>(n, topics::RIG_TRUTH, &pq)?;
+    let clock_pub = publisher::<Clock>(n, topics::CLOCK, &state_qos())?;
+    let mut probe = TwinTruth::new();
+    let mut programs = BTreeMap::new();
+    let mut captures = BTreeMap::new();
+    let mut next = 1u64;
+    let mut sum = RigSummary::default();
+    let mut last_step: Option<Instant> = None;
+    while keep_going() {
+        let mut errs = Vec::new();
+        for m in drain(&program_sub, &mut errs) {
+            match program_of(&m) {
+                Ok((s, p)) => {
+                    programs.insert(s, p);
+                }
+                Err(e) => errs.push(e),
+            }
+        }
+        for m in drain(&capture_sub, &mut errs) {
+            match capture_of(&m) {
+                Ok((s, r)) => {
+                    captures.insert(s, r);
+                }
+                Err(e) => errs.push(e),
+            }
+        }
+        sum.errors.extend(errs);
+        let mut progressed = false;
+        if programs.contains_key(&0) && captures.contains_key(&0) {
+            // Sync: answer without advancing; the next step is 1 again (a new navigator).
+            programs.clear();
+            captures.clear();
+            next = 1;
+            let t = twin.time_s();
+            let truth = probe.sample(&twin);
+            let header = Header {
+                stamp: Time::from_secs(t),
+                frame_id: convert::CAMERA_FRAME.into(),
+            };
+            send(
+                &image_pub,
+                Image {
+                    header: header.clone(),
+                    encoding: "mono8".into(),
+                    ..Image::default()
+                },
+                topics::RIG_IMAGE,
+            )?;
+            send(
+                &info_pub,
+                CameraInfo {
+                    header,
+                    ..CameraInfo::default()
+                },
+                topics::RIG_CAMERA_INFO,
+            )?;
+            send(&truth_pub, truth_msg(0, &truth), topics::RIG_TRUTH)?;
+            send(&currents_pub, currents_msg(0, &twin), topics::RIG_CURRENTS)?;
+            let st = RigState {
+                seq: 0,
+                plant_time_s: t,
+                frame_index: -1,
+                frame_t_s: t,
+                fill: 255,
+                lost: true,
+            };
+            send(&state_pub, state_msg(&st), topics::RIG_STATE)?;
+            sum.syncs += 1;
+            progressed = true;
+        }
+        while let (Some(p), Some(r)) = (programs.remove(&next), captures.remove(&next)) {
+            let seq = next;
+            next += 1;
+            if let Err(e) = twin.request_capture(r) {
+                sum.errors.push(format!("step {seq}: capture_request: {e}"));
+                let _ = twin.request_capture(CaptureRequest::Full);
+            }
+            if let Err(e) = twin.command_program(&p) {
+                sum.errors.push(format!("step {seq}: coil_program: {e}"));
+            }
+            let frame = match twin.next_frame() {
+                Ok(f) => f,
+                Err(e) => {
+                    sum.errors.push(format!("step {seq}: {e}"));
+                    break;
+                }
+            };
+            let truth = probe.sample(&twin);
+            let (fill, lost) = match &frame.content {
+                FrameContent::Image(im) => (im.fill, false),
+                _ => (255, true),
+            };
+            if let Some((img, info)) = frame_msgs(&frame) {
+                send(&image_pub, img, topics::RIG_IMAGE)?;
+                send(&info_pub, info, topics::RIG_CAMERA_INFO)?;
+            }
+            send(&truth_pub, truth_msg(seq, &truth), topics::RIG_TRUTH)?;
+            send(&currents_pub, currents_msg(seq, &twin), topics::RIG_CURRENTS)?;
+            let st = RigState {
+                seq,
+                plant_time_s: twin.time_s(),
+                frame_index: frame.index as i64,
+                frame_t_s: frame.t_s,
+                fill,
+                lost,
+            };
+            send(&state_pub, state_msg(&st), topics::RIG_STATE)?;
+            let _ = send(
+                &clock_pub,
+                Clock {
+                    clock: Time::from_secs(twin.time_s()),
+                },
+                topics::CLOCK,
+            );
+            sum.steps += 1;
+            last_step = Some(Instant::now());
+            progressed = true;
+        }
+        if let (Some(limit), Some(t)) = (idle_exit_s, last_step)
+            && t.elapsed().as_secs_f64() > limit
+        {
+            break;
+        }
+        if !progressed {
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    }
+    Ok(sum)
+}
+
+/// `/helinav/rig/measured_currents` for step `seq`: the twin's coil currents (after lag and
+/// slew, what a current monitor reads) at the end of the step's period, A.
+fn currents_msg(seq: u64, twin: &Twin) -> Float64MultiArray {
+    let mut d = vec![seq as f64];
+    d.extend_from_slice(&twin.truth().currents_a);
+    Float64MultiArray::vector(CURRENTS_LAYOUT, d)
+}
