@@ -140,7 +140,11 @@ fn run_navigate(a: NavigateArgs) -> Result<(), RunError> {
         "helinav ros navigate: {} on DDS domain {}{} …",
         a.scenario.display(),
         net.domain_id,
-        if net.localhost_only { " (localhost only)" } else { "" }
+        if net.localhost_only {
+            " (localhost only)"
+        } else {
+            ""
+        }
     );
     let opts = NavigateOptions {
         keep_log: false,
@@ -182,7 +186,8 @@ fn run_navigate(a: NavigateArgs) -> Result<(), RunError> {
     {
         println!(
             "{}",
-            serde_json::to_string_pretty(&o.metrics).map_err(|e| RunError::Failed(e.to_string()))?
+            serde_json::to_string_pretty(&o.metrics)
+                .map_err(|e| RunError::Failed(e.to_string()))?
         );
     }
     match last.and_then(|o| o.metrics.failure.clone()) {
@@ -208,7 +213,11 @@ fn run_rig(a: RigArgs) -> Result<(), RunError> {
         "helinav ros rig: {} on DDS domain {}{}: waiting for steps on {} …",
         a.scenario.display(),
         net.domain_id,
-        if net.localhost_only { " (localhost only)" } else { "" },
+        if net.localhost_only {
+            " (localhost only)"
+        } else {
+            ""
+        },
         crate::node::topics::RIG_PROGRAM
     );
     let s = serve_twin(node, twin, a.idle_exit, &|| true).map_err(ros_err)?;

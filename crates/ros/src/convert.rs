@@ -374,7 +374,10 @@ pub fn frame_msgs(f: &Frame) -> Option<(Image, CameraInfo)> {
 /// Errors name the inconsistent field.
 pub fn frame_of(image: &Image, info: &CameraInfo, st: &RigState) -> Result<Frame, String> {
     if image.encoding != "mono8" {
-        return Err(format!("image.encoding: {:?}, expected mono8", image.encoding));
+        return Err(format!(
+            "image.encoding: {:?}, expected mono8",
+            image.encoding
+        ));
     }
     let (w, h) = (image.width, image.height);
     if image.step != w || image.data.len() != w as usize * h as usize {
@@ -435,7 +438,13 @@ mod tests {
         // ROS row 0 (y ∈ [0, 10]) is helinav's bottom row "..#".
         assert_eq!(m.data, vec![0, 0, 100, 100, 0, 0]);
         assert!((m.info.resolution - 1e-5).abs() < 1e-12);
-        assert_eq!(m.header.stamp, Time { sec: 1, nanosec: 500_000_000 });
+        assert_eq!(
+            m.header.stamp,
+            Time {
+                sec: 1,
+                nanosec: 500_000_000
+            }
+        );
     }
 
     #[test]

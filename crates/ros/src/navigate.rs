@@ -72,9 +72,9 @@ pub fn navigate(
     let mut plant = RosPlant::connect(node, cfg).map_err(|e| RunError::Failed(e.to_string()))?;
     let mut result = NavigateResult::default();
     let mut goal = match opts.wait_goal_s {
-        Some(t) => plant.wait_goal(t).ok_or_else(|| {
-            RunError::Failed(format!("no goal on /helinav/goal within {t} s"))
-        })?,
+        Some(t) => plant
+            .wait_goal(t)
+            .ok_or_else(|| RunError::Failed(format!("no goal on /helinav/goal within {t} s")))?,
         None => settings.goal_um,
     };
     loop {

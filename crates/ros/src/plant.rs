@@ -273,6 +273,12 @@ impl RosPlant {
 
     fn sync(&mut self) -> Result<(), PlantError> {
         let t0 = Instant::now();
+        // The session id: tells the rig a new navigator from a late repeat of this sync.
+        let session = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos() as u64 % 1_000_000_007)
+            ^ std::process::id() as u64;
+        let hello = FieldProgram::off(session as f64);
         let mut last_send: Option<Instant> = None;
         loop {
             if last_send.is_none_or(|t| t.elapsed() > Duration::from_millis(250)) {
@@ -284,7 +290,7 @@ impl RosPlant {
                 .map_err(stopped)?;
                 send(
                     &self.program_pub,
-                    program_msg(0, &FieldProgram::off(0.0)),
+                    program_msg(0, &hello),
                     topics::RIG_PROGRAM,
                 )
                 .map_err(stopped)?;
@@ -434,6 +440,9 @@ impl Plant for RosPlant {
             topics::RIG_PROGRAM,
         )
         .map_err(stopped)?;
+        if std::env::var_os("HELINAV_ROS_DEBUG").is_some() {
+            eprintln!("navigate: sent step {seq} ({:?})", self.capture);
+        }
         let t0 = Instant::now();
         loop {
             self.pump();
@@ -504,11 +513,7 @@ impl Rig for RosPlant {
         }
         if o.map_version != Some(r.map_version) {
             o.map_version = Some(r.map_version);
-            let _ = send(
-                &o.map,
-                convert::occupancy_grid(r.t_s, r.map),
-                topics::MAP,
-            );
+            let _ = send(&o.map, convert::occupancy_grid(r.t_s, r.map), topics::MAP);
         }
         let level = match r.mode.as_str() {
             "failed" | "safe-stop" => 2,

@@ -9,7 +9,9 @@ use crate::convert::{
     self, CURRENTS_LAYOUT, RigState, capture_of, frame_msgs, program_of, state_msg, truth_msg,
 };
 use crate::msg::{CameraInfo, Clock, Float64MultiArray, Header, Image, Time};
-use crate::node::{RosError, drain, protocol_qos, publisher, send, state_qos, subscription, topics};
+use crate::node::{
+    RosError, drain, protocol_qos, publisher, send, state_qos, subscription, topics,
+};
 use helinav_core::{CaptureRequest, FrameContent, Plant};
 use helinav_supervisor::follow::TruthProbe;
 use helinav_supervisor::twin_rig::TwinTruth;
@@ -54,6 +56,8 @@ pub fn serve_twin(
     let mut next = 1u64;
     let mut sum = RigSummary::default();
     let mut last_step: Option<Instant> = None;
+    let mut last_session: Option<f64> = None;
+    let debug = std::env::var_os("HELINAV_ROS_DEBUG").is_some();
     while keep_going() {
         let mut errs = Vec::new();
         for m in drain(&program_sub, &mut errs) {
@@ -75,10 +79,21 @@ pub fn serve_twin(
         sum.errors.extend(errs);
         let mut progressed = false;
         if programs.contains_key(&0) && captures.contains_key(&0) {
-            // Sync: answer without advancing; the next step is 1 again (a new navigator).
-            programs.clear();
-            captures.clear();
-            next = 1;
+            // Sync: answer without advancing. A new session (a new navigator: the program's
+            // t0_s carries its id) drops what an earlier one left pending and counts from
+            // step 1 again; a repeated sync of the same session (DDS may deliver the retries
+            // late) is answered again and changes nothing.
+            let session = programs.remove(&0).map(|p| p.t0_s);
+            captures.remove(&0);
+            if session != last_session {
+                last_session = session;
+                programs.clear();
+                captures.clear();
+                next = 1;
+            }
+            if debug {
+                eprintln!("rig: sync (session {session:?}), next step {next}");
+            }
             let t = twin.time_s();
             let truth = probe.sample(&twin);
             let header = Header {
@@ -116,9 +131,15 @@ pub fn serve_twin(
             sum.syncs += 1;
             progressed = true;
         }
-        while let (Some(p), Some(r)) = (programs.remove(&next), captures.remove(&next)) {
+        while programs.contains_key(&next) && captures.contains_key(&next) {
+            let (Some(p), Some(r)) = (programs.remove(&next), captures.remove(&next)) else {
+                break;
+            };
             let seq = next;
             next += 1;
+            if debug {
+                eprintln!("rig: step {seq} {r:?}");
+            }
             if let Err(e) = twin.request_capture(r) {
                 sum.errors.push(format!("step {seq}: capture_request: {e}"));
                 let _ = twin.request_capture(CaptureRequest::Full);
@@ -143,7 +164,11 @@ pub fn serve_twin(
                 send(&info_pub, info, topics::RIG_CAMERA_INFO)?;
             }
             send(&truth_pub, truth_msg(seq, &truth), topics::RIG_TRUTH)?;
-            send(&currents_pub, currents_msg(seq, &twin), topics::RIG_CURRENTS)?;
+            send(
+                &currents_pub,
+                currents_msg(seq, &twin),
+                topics::RIG_CURRENTS,
+            )?;
             let st = RigState {
                 seq,
                 plant_time_s: twin.time_s(),

@@ -103,12 +103,7 @@ fn capture_pose(domain: u16, stop: Arc<AtomicBool>) -> std::thread::JoinHandle<V
         let type_name = PoseStamped::type_name().dds_msg_type();
         assert_eq!(type_name, "geometry_msgs::msg::dds_::PoseStamped_");
         let topic = dp
-            .create_topic(
-                "rt/helinav/pose".into(),
-                type_name,
-                &qos,
-                TopicKind::NoKey,
-            )
+            .create_topic("rt/helinav/pose".into(), type_name, &qos, TopicKind::NoKey)
             .expect("topic");
         let sub = dp.create_subscriber(&qos).expect("subscriber");
         let mut reader = sub
@@ -219,7 +214,11 @@ fn rig_and_navigate_complete_popup_over_loopback_and_rosbags_decodes_the_pose() 
     eprintln!(
         "ros loopback test: mean error over ROS {mean:.6} µm, in process {:.6} µm (rel. diff \
          {rel:.2e}); frames {} vs {}; time {} vs {} s; {} pose samples captured",
-        lm.mean_error_um, m["frames"], lm.frames, m["time_s"], lm.time_s,
+        lm.mean_error_um,
+        m["frames"],
+        lm.frames,
+        m["time_s"],
+        lm.time_s,
         raw.len()
     );
     assert!(rel <= 0.10, "mean error {mean} vs {}", lm.mean_error_um);
@@ -261,10 +260,9 @@ fn rig_and_navigate_complete_popup_over_loopback_and_rosbags_decodes_the_pose() 
     let mut last_p = [0.0; 2];
     for (r, d) in raw.iter().zip(&lines) {
         // Our own decoder of the same bytes agrees with rosbags bit for bit.
-        let ours: PoseStamped = rustdds::CDRDeserializerAdapter::<PoseStamped>::from_bytes(
-            &r.body, r.encoding,
-        )
-        .unwrap();
+        let ours: PoseStamped =
+            rustdds::CDRDeserializerAdapter::<PoseStamped>::from_bytes(&r.body, r.encoding)
+                .unwrap();
         let bits: Vec<f64> = d["bits"]
             .as_array()
             .unwrap()
@@ -273,12 +271,17 @@ fn rig_and_navigate_complete_popup_over_loopback_and_rosbags_decodes_the_pose() 
             .collect();
         let (p, q) = (ours.pose.position, ours.pose.orientation);
         assert_eq!(
-            [p.x, p.y, p.z, q.x, q.y, q.z, q.w].map(f64::to_bits).to_vec(),
+            [p.x, p.y, p.z, q.x, q.y, q.z, q.w]
+                .map(f64::to_bits)
+                .to_vec(),
             bits.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
         );
         assert_eq!(d["frame_id"], "world");
         assert_eq!(d["sec"].as_i64().unwrap(), ours.header.stamp.sec as i64);
-        assert_eq!(d["nanosec"].as_u64().unwrap(), ours.header.stamp.nanosec as u64);
+        assert_eq!(
+            d["nanosec"].as_u64().unwrap(),
+            ours.header.stamp.nanosec as u64
+        );
         // Independent sense: metres inside the workspace, a unit yaw quaternion, sim time
         // increasing.
         let t = d["sec"].as_f64().unwrap() + d["nanosec"].as_f64().unwrap() * 1e-9;
