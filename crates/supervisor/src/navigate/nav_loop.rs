@@ -19,8 +19,8 @@
 
 use super::global_plan::GlobalPlan;
 use super::mode::{BlockAhead, LocalStatus, ModeInputs, ModeMachine, NavMode, ReplanStatus};
-use super::report::NavReport;
 use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKind};
+use super::report::NavReport;
 use super::settings::NavigationSpec;
 use crate::follow::{Rig, TruthProbe};
 use crate::frame_steps::{
