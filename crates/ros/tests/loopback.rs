@@ -145,23 +145,29 @@ fn netns_available() -> bool {
         .is_ok_and(|s| s.success())
 }
 
+/// Runs the test `name` again inside a network namespace with only `lo` up, when this process
+/// can make one and is not already that run: returns true when it did (and it passed).
+fn ran_in_netns(name: &str) -> bool {
+    if std::env::var_os(INNER).is_some() || !netns_available() {
+        return false;
+    }
+    let exe = std::env::current_exe().unwrap();
+    let cmd = format!(
+        "ip link set lo up && exec '{}' --exact {name} --nocapture --test-threads=1",
+        exe.display()
+    );
+    let st = Command::new("unshare")
+        .args(["-n", "sh", "-c", &cmd])
+        .env(INNER, "netns")
+        .status()
+        .expect("unshare");
+    assert!(st.success(), "{name} inside the network namespace failed");
+    true
+}
+
 #[test]
 fn rig_and_navigate_complete_popup_over_loopback_and_rosbags_decodes_the_pose() {
-    if std::env::var_os(INNER).is_none() && netns_available() {
-        // Run this same test again inside a network namespace with only `lo` up.
-        let exe = std::env::current_exe().unwrap();
-        let cmd = format!(
-            "ip link set lo up && exec '{}' --exact \
-             rig_and_navigate_complete_popup_over_loopback_and_rosbags_decodes_the_pose \
-             --nocapture --test-threads=1",
-            exe.display()
-        );
-        let st = Command::new("unshare")
-            .args(["-n", "sh", "-c", &cmd])
-            .env(INNER, "netns")
-            .status()
-            .expect("unshare");
-        assert!(st.success(), "the test inside the network namespace failed");
+    if ran_in_netns("rig_and_navigate_complete_popup_over_loopback_and_rosbags_decodes_the_pose") {
         return;
     }
     let isolation = std::env::var(INNER).unwrap_or_else(|_| "localhost-only".into());
@@ -298,4 +304,87 @@ fn rig_and_navigate_complete_popup_over_loopback_and_rosbags_decodes_the_pose() 
         d_goal <= sc.supervisor.arrive_tolerance_um,
         "last pose {d_goal} µm from the goal"
     );
+}
+
+#[test]
+fn a_goal_on_the_goal_topic_starts_the_run_and_a_stop_ends_the_node() {
+    use helinav_ros::msg::{DiagnosticArray, Empty};
+    use helinav_ros::node::{make_node, publisher, send, state_qos, subscription, topics};
+    if ran_in_netns("a_goal_on_the_goal_topic_starts_the_run_and_a_stop_ends_the_node") {
+        return;
+    }
+    let scenario = root().join("scenarios/popup.toml");
+    let sc = Scenario::load(&scenario).unwrap();
+    let goal = sc.task.goal.unwrap();
+    let domain = (1 + (std::process::id() + 100) % 200) as u16;
+    let dom = domain.to_string();
+    let bin = env!("CARGO_BIN_EXE_helinav-ros");
+    let mut rig = Command::new(bin)
+        .args(["rig", scenario.to_str().unwrap(), "--localhost-only"])
+        .args(["--domain", &dom, "--idle-exit", "60"])
+        .spawn()
+        .expect("rig");
+    let mut nav = Command::new(bin)
+        .args(["navigate", scenario.to_str().unwrap(), "--localhost-only"])
+        .args([
+            "--domain",
+            &dom,
+            "--json",
+            "--wait-goal",
+            "300",
+            "--serve-goals",
+        ])
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("navigate");
+    let net = helinav_ros::NetOptions {
+        domain_id: domain,
+        localhost_only: true,
+    };
+    let mut node = make_node("test", net).unwrap();
+    let q = state_qos();
+    let goal_pub = publisher::<PoseStamped>(&mut node, topics::GOAL, &q).unwrap();
+    let stop_pub = publisher::<Empty>(&mut node, topics::STOP, &q).unwrap();
+    let diag = subscription::<DiagnosticArray>(&mut node, topics::DIAGNOSTICS, &q).unwrap();
+    // The goal (the scenario's, in metres), until the navigator reports its first frame.
+    let mut errs = Vec::new();
+    let mut started = false;
+    let mut arrived = None;
+    // A hang guard, not a timing claim: 20 minutes of wall clock.
+    for _ in 0..(20 * 60 * 20) {
+        if !started {
+            let g = helinav_ros::convert::pose_stamped(0.0, goal, 0.0);
+            send(&goal_pub, g, topics::GOAL).unwrap();
+        }
+        for d in helinav_ros::node::drain(&diag, &mut errs) {
+            started = true;
+            let st = &d.status[0];
+            if st.values.iter().any(|kv| kv.key == "reached_goal") {
+                arrived = Some(st.clone());
+            }
+        }
+        if arrived.is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let arrived = arrived.expect("the end-of-run status on /helinav/diagnostics");
+    assert_eq!(arrived.message, "arrived", "{arrived:?}");
+    assert_eq!(arrived.level, 0);
+    // Stop until the navigator exits.
+    let status = loop {
+        send(&stop_pub, Empty::default(), topics::STOP).unwrap();
+        if let Some(st) = nav.try_wait().unwrap() {
+            break st;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    };
+    let _ = rig.kill();
+    let _ = rig.wait();
+    assert!(status.success(), "navigate: {status:?}");
+    let mut out = String::new();
+    std::io::Read::read_to_string(nav.stdout.as_mut().unwrap(), &mut out).unwrap();
+    let m: serde_json::Value = serde_json::from_str(&out).expect("metrics JSON");
+    assert_eq!(m["reached_goal"], true, "{m}");
+    assert_eq!(m["collisions"], 0, "{m}");
 }
