@@ -127,17 +127,33 @@ pub fn inflate_true(grid: &OccupancyGrid, radius_um: f64) -> OccupancyGrid {
     let (w, h) = (grid.width as i64, grid.height as i64);
     let rc = radius_um / grid.cell_um;
     let lim = rc * rc * (1.0 + 1e-12);
-    let reach = (rc + 0.5).ceil() as i64;
-    let mut stencil = Vec::new();
-    for dr in -reach..=reach {
-        for dc in -reach..=reach {
-            let gx = (dc.abs() as f64 - 0.5).max(0.0);
-            let gy = (dr.abs() as f64 - 0.5).max(0.0);
-            if gx * gx + gy * gy <= lim {
-                stencil.push((dc, dr));
+    // Offsets beyond the map's size cannot land on it: the stencil is clipped to them, and kept
+    // as one half-width per row (memory O(rows), whatever the radius).
+    let reach = ((rc + 0.5).ceil().min((w.max(h)) as f64)) as i64;
+    let inside = |dc: i64, dr: i64| {
+        let gx = (dc.abs() as f64 - 0.5).max(0.0);
+        let gy = (dr.abs() as f64 - 0.5).max(0.0);
+        gx * gx + gy * gy <= lim
+    };
+    // half[dr + reach] = the largest |dc| ≤ w within the radius on row offset dr (−1: none).
+    let half: Vec<i64> = (-reach..=reach)
+        .map(|dr| {
+            if !inside(0, dr) {
+                return -1;
             }
-        }
-    }
+            let gy = (dr.abs() as f64 - 0.5).max(0.0);
+            let mut k = (((lim - gy * gy).max(0.0)).sqrt() + 0.5)
+                .floor()
+                .min(w as f64) as i64;
+            while k < w && inside(k + 1, dr) {
+                k += 1;
+            }
+            while k > 0 && !inside(k, dr) {
+                k -= 1;
+            }
+            k
+        })
+        .collect();
     let blocked = |c: i64, r: i64| grid.is_blocked(c as u32, r as u32);
     for (bc, br) in grid.blocked_cells() {
         let (bc, br) = (bc as i64, br as i64);
@@ -148,9 +164,12 @@ pub fn inflate_true(grid: &OccupancyGrid, radius_um: f64) -> OccupancyGrid {
         if !boundary {
             continue;
         }
-        for &(dc, dr) in &stencil {
-            let (c, r) = (bc + dc, br + dr);
-            if c >= 0 && r >= 0 && c < w && r < h {
+        for (i, &k) in half.iter().enumerate() {
+            let r = br + i as i64 - reach;
+            if k < 0 || r < 0 || r >= h {
+                continue;
+            }
+            for c in (bc - k).max(0)..=(bc + k).min(w - 1) {
                 out.set_blocked(c as u32, r as u32, true);
             }
         }

@@ -66,12 +66,29 @@ pub fn decode_image_map(
 }
 
 fn decode_png(bytes: &[u8], file: &str) -> Result<Gray, GridError> {
-    let img = image::load_from_memory_with_format(bytes, image::ImageFormat::Png).map_err(|e| {
-        GridError::Image {
-            file: file.to_string(),
-            msg: format!("cannot decode PNG: {e}"),
-        }
-    })?;
+    let err = |msg: String| GridError::Image {
+        file: file.to_string(),
+        msg,
+    };
+    let reader =
+        || image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Png);
+    // The header's dimensions first (no pixel data is decoded): a decompression bomb declares
+    // anything there.
+    let (w, h) = reader()
+        .into_dimensions()
+        .map_err(|e| err(format!("cannot decode PNG: {e}")))?;
+    check_map_size(w, h).map_err(err)?;
+    // Then the decode, with the allocation bounded by what those dimensions need (at most 8
+    // bytes per pixel: 16-bit RGBA) plus the decoder's working memory.
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(w);
+    limits.max_image_height = Some(h);
+    limits.max_alloc = Some(8 * w as u64 * h as u64 + (64 << 20));
+    let mut r = reader();
+    r.limits(limits);
+    let img = r
+        .decode()
+        .map_err(|e| err(format!("cannot decode PNG: {e}")))?;
     let g = img.to_luma8();
     Ok(Gray {
         width: g.width(),
@@ -80,8 +97,26 @@ fn decode_png(bytes: &[u8], file: &str) -> Result<Gray, GridError> {
     })
 }
 
-/// Netpbm PGM: magic, whitespace-separated width, height, maxval (with `#` comments), then one
-/// whitespace byte and the samples (P5: binary, 1 or 2 bytes big-endian; P2: ASCII numbers).
+/// Largest map a file may declare, cells (`.map` header, PNG/PGM header): 2²⁶ = 67 108 864,
+/// e.g. 8192 × 8192 (docs/design.md §6). Checked before anything of that size is allocated.
+pub const MAX_MAP_CELLS: u64 = 1 << 26;
+
+/// Errors (the message) when a declared `width × height` exceeds [`MAX_MAP_CELLS`] or is empty.
+pub fn check_map_size(width: u32, height: u32) -> Result<(), String> {
+    if width == 0 || height == 0 {
+        return Err(format!(
+            "map of {width} × {height} cells is empty (width and height must be ≥ 1)"
+        ));
+    }
+    let n = width as u64 * height as u64;
+    if n > MAX_MAP_CELLS {
+        return Err(format!(
+            "map of {width} × {height} = {n} cells exceeds the limit of {MAX_MAP_CELLS} cells"
+        ));
+    }
+    Ok(())
+}
+
 fn decode_pgm(bytes: &[u8], file: &str) -> Result<Gray, GridError> {
     let err = |msg: String| GridError::Image {
         file: file.to_string(),
@@ -122,13 +157,17 @@ fn decode_pgm(bytes: &[u8], file: &str) -> Result<Gray, GridError> {
     if maxval > 65535 {
         return Err(err(format!("maxval {maxval} exceeds 65535")));
     }
-    let n = width as u64 * height as u64;
-    if n > crate::grid::MAX_CELLS {
+    check_map_size(width, height).map_err(err)?;
+    let n = width as usize * height as usize;
+    // Each sample takes at least one byte (binary) or two (ASCII: a digit and a separator):
+    // a header declaring more than the file holds is refused before allocating.
+    let min_bytes = if binary { n } else { 2 * n - 1 };
+    if bytes.len().saturating_sub(pos) < min_bytes {
         return Err(err(format!(
-            "image of {width} × {height} pixels is too large"
+            "{width} × {height} pixels declared, but only {} bytes of pixel data follow",
+            bytes.len().saturating_sub(pos)
         )));
     }
-    let n = n as usize;
     let scale =
         |v: u32| -> u8 { ((v.min(maxval) as u64 * 255 + maxval as u64 / 2) / maxval as u64) as u8 };
     let mut pixels = Vec::with_capacity(n);

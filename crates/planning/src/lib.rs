@@ -62,7 +62,7 @@ pub use iapf::{
     IapfError, IapfParams, LocalOutcome, LocalPlan, LocalPlanner, LocalPlannerKind, MovingObstacle,
     Nearest,
 };
-pub use image_map::{decode_image_map, read_image_map};
+pub use image_map::{MAX_MAP_CELLS, check_map_size, decode_image_map, read_image_map};
 pub use jps::{jps, jps_block};
 pub use movingai::{
     Scenario, parse_movingai_map, parse_movingai_scen, read_movingai_map, read_movingai_scen,

@@ -129,6 +129,19 @@ pub fn parse_movingai_map_named(
             "map width and height must be at least 1",
         ));
     }
+    // The header may declare anything: the size limit and the text's length are checked
+    // before the grid is allocated (each row is `width` characters and a line break).
+    crate::image_map::check_map_size(width, height).map_err(|m| GridError::parse(file, 2, m))?;
+    if (text.len() as u64) < width as u64 * height as u64 {
+        return Err(GridError::parse(
+            file,
+            2,
+            format!(
+                "the header declares {height} rows of {width} cells, but the file has only {} bytes",
+                text.len()
+            ),
+        ));
+    }
     let mut grid = OccupancyGrid::new(width, height, cell_um).map_err(|e| match e {
         GridError::BadArgument(m) => GridError::parse(file, 0, m),
         e => e,
@@ -200,7 +213,14 @@ pub fn parse_movingai_scen_named(text: &str, file: &str) -> Result<Vec<Scenario>
     let first = lines.next().unwrap_or("");
     let mut v = first.split_whitespace();
     match (v.next(), v.next(), v.next()) {
-        (Some("version"), Some(_), None) => {}
+        (Some("version"), Some("1" | "1.0"), None) => {}
+        (Some("version"), Some(v), None) => {
+            return Err(GridError::parse(
+                file,
+                1,
+                format!("unsupported scenario file version `{v}` (expected `version 1`)"),
+            ));
+        }
         _ => {
             return Err(GridError::parse(
                 file,

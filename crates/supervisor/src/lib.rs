@@ -2,7 +2,9 @@
 //! a [`helinav_core::Plant`] (docs/design.md §1, §3.9, §4, §5).
 #![warn(missing_docs)]
 
+pub mod array_lengths;
 pub mod scenario;
+pub mod suggest;
 pub mod toml_lines;
 
 pub use scenario::{Scenario, ScenarioError};

@@ -54,6 +54,17 @@ impl std::fmt::Display for ScenarioError {
     }
 }
 
+/// Most points a reference path may have, written or sampled (a sine is sampled every ≤ 2 µm
+/// of chord and ≥ 64 times per period; docs/design.md §6).
+pub const MAX_REFERENCE_POINTS: usize = 1_000_000;
+
+/// Most camera frames one run may have (`duration_s × camera.fps`): the per-frame log is kept
+/// in memory (docs/design.md §6).
+pub const MAX_FRAMES: usize = 1_000_000;
+
+/// Most pixels of one camera frame (`camera.width_px × camera.height_px`), 2²⁴ = 4096 × 4096.
+pub const MAX_FRAME_PX: u64 = 1 << 24;
+
 /// What a run does (docs/design.md §4 `mode`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
@@ -478,8 +489,29 @@ impl Scenario {
                 Some(span) => (Some(idx.line_of_offset(span.start)), idx.key_at(span.start)),
                 None => (None, None),
             };
-            err_at(key, line, e.message().trim().to_string())
+            let mut message = e.message().trim().to_string();
+            if let Some(near) = crate::suggest::suggestion_for_unknown_field(&message) {
+                let section = key
+                    .as_deref()
+                    .and_then(|k| k.rsplit_once('.').map(|(s, _)| s))
+                    .map(|s| format!("{s}."))
+                    .unwrap_or_default();
+                message = format!("{message} (did you mean `{section}{near}`?)");
+            }
+            err_at(key, line, message)
         })?;
+        // Arrays are decoded into fixed sizes (a point is [x, y]): an element more or fewer
+        // than the key holds is refused, not dropped.
+        if let Ok(decoded) = toml::Value::try_from(&sc)
+            && let Some((key, off, n, k)) =
+                crate::array_lengths::first_length_mismatch(text, &decoded)
+        {
+            return Err(err_at(
+                Some(key),
+                Some(idx.line_of_offset(off)),
+                format!("has {n} elements, expected {k}"),
+            ));
+        }
         if let Some((key, line)) = KeyIndex::non_finite_floats(text).into_iter().next() {
             return Err(err_at(
                 Some(key),
@@ -502,9 +534,32 @@ impl Scenario {
                 }
                 None
             });
-            err_at(Some(p.key), line, p.message)
+            let key = sc.source_key(&idx, &p.key);
+            let line = idx.line_of_key(&key).or(line);
+            err_at(Some(key), line, p.message)
         })?;
         Ok(sc)
+    }
+
+    /// The key an error on `key` is really about: a value derived from another section's key
+    /// (`controller.latency_frames` from `camera.latency_frames`, the vision calibration from
+    /// the camera's and the robot's) is reported under the key the file wrote, or that the
+    /// default came from, when the derived key itself is not written.
+    fn source_key(&self, idx: &KeyIndex, key: &str) -> String {
+        const DERIVED: [(&str, &str); 6] = [
+            ("controller.latency_frames", "camera.latency_frames"),
+            ("controller.nominal_hz", "planner.nominal_hz"),
+            ("vision.pixel_um", "camera.pixel_um"),
+            ("vision.sensor_height_px", "camera.height_px"),
+            ("vision.robot_length_um", "robot.length_um"),
+            ("vision.robot_width_um", "robot.width_um"),
+        ];
+        for (derived, source) in DERIVED {
+            if key == derived && idx.line_of_key(derived).is_none() {
+                return source.to_string();
+            }
+        }
+        key.to_string()
     }
 
     /// Keys that two sections share take one value: `planner.nominal_hz` (docs/physics.md) is the
@@ -578,6 +633,16 @@ impl Scenario {
         if self.name.trim().is_empty() {
             return Err(ParamError::new("name", "must not be empty"));
         }
+        if self.name.trim() == "." || self.name.trim() == ".." || self.name.starts_with('.') {
+            return Err(ParamError::new(
+                "name",
+                format!(
+                    "`{}` is not a folder name (it names the output folder runs/NAME/; it must \
+                     not start with `.`)",
+                    self.name
+                ),
+            ));
+        }
         if self
             .name
             .chars()
@@ -594,6 +659,29 @@ impl Scenario {
         self.actuation.validate().map_err(actuation_key)?;
         self.disturbance.validate()?;
         self.camera.validate()?;
+        // Bounded memory: the per-frame log holds one row per camera frame, and each rendered
+        // frame is width × height bytes.
+        let frames = self.duration_s * self.camera.fps;
+        if frames > MAX_FRAMES as f64 {
+            return Err(ParamError::new(
+                "duration_s",
+                format!(
+                    "{} s at camera.fps = {} is {frames:.0} frames, more than the limit of \
+                     {MAX_FRAMES} (the run keeps one log row per frame)",
+                    self.duration_s, self.camera.fps
+                ),
+            ));
+        }
+        let px = self.camera.width_px as u64 * self.camera.height_px as u64;
+        if px > MAX_FRAME_PX {
+            return Err(ParamError::new(
+                "camera.width_px",
+                format!(
+                    "a {} × {} px frame is {px} px, more than the limit of {MAX_FRAME_PX}",
+                    self.camera.width_px, self.camera.height_px
+                ),
+            ));
+        }
         self.controller.validate()?;
         self.vision.validate().map_err(vision_key)?;
         check_range("planner.nominal_hz", self.planner.nominal_hz, 1e-3, 1e3)?;
@@ -674,6 +762,15 @@ impl Scenario {
                 })?;
                 match r {
                     ReferenceSpec::Polyline(pts) => {
+                        if pts.len() > MAX_REFERENCE_POINTS {
+                            return Err(ParamError::new(
+                                "task.reference.polyline",
+                                format!(
+                                    "has {} points, more than the limit of {MAX_REFERENCE_POINTS}",
+                                    pts.len()
+                                ),
+                            ));
+                        }
                         if pts.len() < 2 {
                             return Err(ParamError::new(
                                 "task.reference.polyline",
@@ -710,6 +807,23 @@ impl Scenario {
                             f64::INFINITY,
                         )?;
                         check_positive("task.reference.sine.periods", s.periods)?;
+                        // The sine is sampled every ≤ 2 µm of chord and ≥ 64 times a period:
+                        // both counts are bounded before anything is allocated.
+                        check_range(
+                            "task.reference.sine.periods",
+                            s.periods,
+                            0.0,
+                            MAX_REFERENCE_POINTS as f64 / 64.0,
+                        )?;
+                        if chord / 2.0 > MAX_REFERENCE_POINTS as f64 {
+                            return Err(ParamError::new(
+                                "task.reference.sine.to",
+                                format!(
+                                    "a chord of {chord:.0} µm needs more than \
+                                     {MAX_REFERENCE_POINTS} samples"
+                                ),
+                            ));
+                        }
                         for (i, p) in self.reference_polyline().iter().enumerate() {
                             if !(0.0..=w).contains(&p[0]) || !(0.0..=h).contains(&p[1]) {
                                 return Err(ParamError::new(

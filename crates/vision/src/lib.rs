@@ -43,6 +43,7 @@
 
 pub mod binned;
 pub mod blob;
+pub mod box_index;
 pub mod classify;
 pub mod components;
 pub mod error;

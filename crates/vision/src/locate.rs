@@ -259,10 +259,16 @@ pub fn detect(
         .collect();
     let reach = 2 * p.ring_px;
     let blur_var = p.blur_sigma_px * p.blur_sigma_px;
+    // Each blob's neighbours from a spatial hash of the grown boxes (near-linear in the blob
+    // count; the same set, in the same order, as comparing every pair).
+    let grown: Vec<PixelRect> = boxes.iter().map(|b| b.expand(1)).collect();
+    let index = crate::box_index::BoxIndex::new(&grown);
     let measure_one = |i: usize| -> Measured {
         let zone = boxes[i].expand(reach + 1);
-        let others: Vec<&[crate::components::Run]> = (0..parts.len())
-            .filter(|&j| j != i && !zone.intersect(&boxes[j].expand(1)).is_empty())
+        let others: Vec<&[crate::components::Run]> = index
+            .overlapping(&zone)
+            .into_iter()
+            .filter(|&j| j != i)
             .map(|j| parts[j].0.as_slice())
             .collect();
         let (runs, separated, border) = (&parts[i].0, parts[i].1, parts[i].2);

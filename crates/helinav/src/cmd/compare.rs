@@ -8,7 +8,7 @@
 use super::common::{load, run_err};
 use super::flags::{OutputFlags, RunFlags, SeedFlag};
 use crate::error::CliError;
-use crate::report::{plot_runs, write_run};
+use crate::report::{OutputDir, plot_runs, write_run};
 use helinav_control::ControllerKind;
 use helinav_supervisor::metrics::Metrics;
 use helinav_supervisor::{RunOptions, RunResult, run_scenario};
@@ -16,6 +16,7 @@ use std::path::PathBuf;
 
 /// Arguments of `helinav compare`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// The scenario file (TOML, docs/design.md §4).
     pub scenario: PathBuf,
@@ -59,7 +60,9 @@ pub fn table(results: &[&Metrics]) -> String {
 pub fn run(args: Args) -> Result<(), CliError> {
     let sc = load(&args.scenario)?;
     let base = args.flags.options(None, args.seed.seed, true)?;
-    let out = args.output.dir_or(&format!("{}-compare", sc.name));
+    let final_out = args.output.dir_or(&format!("{}-compare", sc.name));
+    let stage = OutputDir::prepare(&final_out)?;
+    let out = stage.path().to_path_buf();
     let mut runs: Vec<RunResult> = Vec::new();
     for kind in ControllerKind::ALL {
         eprintln!("helinav compare: {} with {kind} …", sc.name);
@@ -79,6 +82,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     std::fs::write(out.join("compare.json"), text.clone() + "\n")?;
     let tab = table(&metrics);
     std::fs::write(out.join("compare.md"), &tab)?;
+    stage.commit()?;
+    let out = final_out;
     if args.output.json {
         println!("{text}");
     } else {

@@ -8,7 +8,7 @@
 use super::common::{finish, run_err};
 use super::scenarios::shipped;
 use crate::error::CliError;
-use crate::report::{plot_runs, print_summary, write_run};
+use crate::report::{OutputDir, plot_runs, print_summary, write_run};
 use helinav_supervisor::{RunOptions, run_scenario};
 use std::path::PathBuf;
 
@@ -33,9 +33,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         keep_log: true,
         ..Default::default()
     };
+    let stage = OutputDir::prepare(&args.out)?;
     let r = run_scenario(&sc, &opts).map_err(run_err)?;
-    write_run(&args.out, &r)?;
-    plot_runs(&args.out, &[&r], &r.scenario.name)?;
+    write_run(stage.path(), &r)?;
+    plot_runs(stage.path(), &[&r], &r.scenario.name)?;
+    stage.commit()?;
     print_summary(&r);
     println!(
         "wrote {0}/metrics.json, {0}/log.csv, {0}/navigation.png|svg, {0}/timeline.png|svg, \

@@ -17,6 +17,7 @@ use std::time::Instant;
 
 /// Arguments of `helinav gridbench`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Moving AI `.map` file.
     pub map: PathBuf,
@@ -164,7 +165,27 @@ fn check_scenarios(
     grid: &helinav_planning::OccupancyGrid,
     scen: &[Scenario],
 ) -> Result<(), CliError> {
+    if scen.is_empty() {
+        return Err(CliError::bad(format!(
+            "{}: holds no scenario (only the version line)",
+            args.scen.display()
+        )));
+    }
+    let map_name = args.map.file_name().and_then(|n| n.to_str()).unwrap_or("");
     for s in scen {
+        // The file names its map (a path in the benchmark's own tree): its last component
+        // must be the map given.
+        let named = s.map.rsplit(['/', '\\']).next().unwrap_or("");
+        if named != map_name {
+            return Err(CliError::bad(format!(
+                "{}:{}: scenario {} is for the map `{}`, not {}",
+                args.scen.display(),
+                s.index + 2,
+                s.index,
+                s.map,
+                args.map.display()
+            )));
+        }
         let at = format!(
             "{}:{}: scenario {}",
             args.scen.display(),

@@ -11,6 +11,7 @@ use crate::error::CliError;
 
 /// Arguments of `helinav locate`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// The camera frame: a PNG (any bit depth; colour is converted to gray) or PGM image.
     pub frame: PathBuf,

@@ -21,6 +21,7 @@ use std::path::PathBuf;
 
 /// Arguments of `helinav montecarlo`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// The scenario file (TOML, docs/design.md §4).
     pub scenario: PathBuf,
@@ -130,10 +131,16 @@ pub fn summarise(scenario: &str, runs: &[(u64, Metrics)]) -> Summary {
     }
 }
 
+/// Most runs one `montecarlo` call does (each keeps its metrics in memory).
+pub const MAX_RUNS: u64 = 100_000;
+
 /// Runs `helinav montecarlo`.
 pub fn run(args: Args) -> Result<(), CliError> {
-    if args.runs == 0 {
-        return Err(CliError::bad("--runs: must be at least 1"));
+    if args.runs == 0 || args.runs > MAX_RUNS {
+        return Err(CliError::bad(format!(
+            "--runs: must be in 1..={MAX_RUNS}, got {}",
+            args.runs
+        )));
     }
     let sc = load(&args.scenario)?;
     let controller = args.controller.kind()?;

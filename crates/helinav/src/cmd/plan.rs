@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 
 /// Arguments of `helinav plan`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Map file: Moving AI `.map`, or a grayscale `.png` / `.pgm` (dark = obstacle).
     #[arg(long)]
@@ -131,15 +132,30 @@ pub struct PlanOutput {
 /// Runs `helinav plan`.
 pub fn run(args: Args) -> Result<(), CliError> {
     let req = parse_args(&args)?;
+    let stage = args
+        .out
+        .as_deref()
+        .map(crate::report::OutputDir::prepare)
+        .transpose()?;
     let grid = load_grid(&req)?;
     let inflated = inflate_grid(&grid, &req);
     let (start, goal) = locate_endpoints(&grid, &inflated, &req)?;
     let path = search(&inflated, start, goal, &req)?;
     let mut out = output(&inflated, &path, &req);
     let planned = trajectory(&grid, &out, &req, &args)?;
+    let n_samples = planned.duration() / args.sample_dt;
+    if n_samples > MAX_SAMPLES as f64 {
+        return Err(CliError::bad(format!(
+            "--sample-dt {} s gives {n_samples:.0} samples of the {:.1} s trajectory, more than \
+             the limit of {MAX_SAMPLES}",
+            args.sample_dt,
+            planned.duration()
+        )));
+    }
     fill_trajectory(&mut out, &planned, args.sample_dt);
-    if let Some(dir) = &args.out {
-        draw(dir, &grid, &inflated, &out, &req)?;
+    if let Some(stage) = stage {
+        draw(stage.path(), &grid, &inflated, &out, &req)?;
+        stage.commit()?;
     }
     if args.json {
         println!(
@@ -222,10 +238,21 @@ pub fn parse_args(args: &Args) -> Result<PlanRequest, CliError> {
             args.cell_um
         )));
     }
-    if !(args.inflate_um.is_finite() && args.inflate_um >= 0.0) {
+    let half_width = robot_half_width_um();
+    if !(args.inflate_um.is_finite() && args.inflate_um >= half_width) {
         return Err(CliError::bad(format!(
-            "--inflate-um must be a finite number ≥ 0, got {}",
+            "--inflate-um must be a finite number ≥ {half_width} µm (half the {} µm robot \
+             width: with less, the robot's body would touch the obstacles wherever the \
+             trajectory keeps only the inflation radius from them), got {}",
+            2.0 * half_width,
             args.inflate_um
+        )));
+    }
+    if args.cell_um * MAX_INFLATION_CELLS < args.inflate_um {
+        return Err(CliError::bad(format!(
+            "--inflate-um {} is more than {MAX_INFLATION_CELLS} cells of --cell-um {} \
+             (the inflation stencil would not fit in memory)",
+            args.inflate_um, args.cell_um
         )));
     }
     let planner: PlannerKind = args
@@ -241,6 +268,19 @@ pub fn parse_args(args: &Args) -> Result<PlanRequest, CliError> {
         inflate_um: args.inflate_um,
         threshold: args.threshold,
     })
+}
+
+/// Most trajectory samples `plan --json` writes (`--sample-dt` is checked against it).
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Largest inflation radius `plan` accepts, in cells: the stencil is (2·r + 1)² cells.
+pub const MAX_INFLATION_CELLS: f64 = 1024.0;
+
+/// Half the default robot's width, µm (docs/physics.md: 31 µm wide): the least clearance from
+/// the true obstacles at which the body cannot touch them, so the least `--inflate-um` and the
+/// least clearance the trajectory's verification accepts.
+pub fn robot_half_width_um() -> f64 {
+    helinav_core::robot::RobotParams::default().width_um / 2.0
 }
 
 fn grid_error(e: GridError) -> CliError {
@@ -387,7 +427,11 @@ pub fn trajectory(
         inflation_radius_um: req.inflate_um,
         ..Default::default()
     };
-    settings.clearance_tolerance_um = settings.clearance_tolerance_um.min(req.inflate_um);
+    // Verification demands inflation − tolerance, never less than the robot's half-width.
+    settings.clearance_tolerance_um = settings
+        .clearance_tolerance_um
+        .min(req.inflate_um - robot_half_width_um())
+        .max(0.0);
     settings.corridor = match args.corridor.as_str() {
         "maximal" => CorridorMode::Maximal,
         "paper" => CorridorMode::Paper,

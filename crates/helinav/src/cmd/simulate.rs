@@ -7,13 +7,14 @@
 use super::common::{finish, load, run_err};
 use super::flags::{ControllerFlag, OutputFlags, RunFlags, SeedFlag};
 use crate::error::CliError;
-use crate::report::{plot_runs, print_summary, write_run};
+use crate::report::{OutputDir, plot_runs, print_summary, write_run};
 use helinav_supervisor::run_scenario;
 use helinav_twin::SensorKind;
 use std::path::PathBuf;
 
 /// Arguments of `helinav simulate`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// The scenario file (TOML, docs/design.md §4).
     pub scenario: PathBuf,
@@ -47,9 +48,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
             SensorKind::Ideal => "ideal",
         }
     );
+    let stage = OutputDir::prepare(&out)?;
     let r = run_scenario(&sc, &opts).map_err(run_err)?;
-    write_run(&out, &r)?;
-    plot_runs(&out, &[&r], &r.scenario.name)?;
+    write_run(stage.path(), &r)?;
+    plot_runs(stage.path(), &[&r], &r.scenario.name)?;
+    stage.commit()?;
     let m = &r.outcome.metrics;
     if args.output.json {
         println!(

@@ -7,5 +7,5 @@ pub mod plots;
 pub mod replay;
 
 pub use nav::plot_navigation;
-pub use outputs::{print_summary, write_run};
+pub use outputs::{OutputDir, print_summary, write_run};
 pub use plots::plot_runs;

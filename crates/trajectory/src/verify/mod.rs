@@ -9,7 +9,8 @@
 //! - the position lies in the segment's box (tolerance 1 pm, float rounding);
 //! - |v| ≤ v_max and |a| ≤ a_max (relative tolerance 1e-6);
 //! - the clearance to the true obstacle geometry (blocked cells as squares, shapes) is at least
-//!   the required clearance (inflation radius − stated tolerance), computed exactly in
+//!   the required clearance (inflation radius − stated tolerance, and never less than
+//!   [`MIN_CLEARANCE_UM`]: no sample may touch an obstacle), computed exactly in
 //!   continuous coordinates. Each segment's box is first certified once: its exact distance to
 //!   the true geometry ([`ObstacleIndex::box_clearance_um`], recomputed here from the obstacles,
 //!   not taken from the corridor builder) is at least the required clearance. Every sample
@@ -97,6 +98,10 @@ pub const BOX_TOL_UM: f64 = 1e-6;
 pub const BETWEEN_SAMPLES_UM: f64 = 1e-2;
 /// Relative tolerance on the speed and acceleration limits before a violation.
 pub const LIMIT_REL_TOL: f64 = 1e-6;
+/// The smallest clearance any sample must keep from the true obstacle geometry, µm, whatever
+/// the required clearance asked for: a required clearance of 0 (no inflation) still rejects a
+/// sample on or inside an obstacle.
+pub const MIN_CLEARANCE_UM: f64 = 1e-6;
 /// Samples evaluated together ([`SegmentEval::eval_lanes`]).
 const LANES: usize = 8;
 
@@ -182,6 +187,8 @@ fn verify_body(
     required_clearance_um: f64,
     step_um: f64,
 ) -> VerifyReport {
+    // Whatever the inflation radius (0 included), a sample touching the true geometry fails.
+    let required_clearance_um = required_clearance_um.max(MIN_CLEARANCE_UM);
     let cap = required_clearance_um + idx.cell_um();
     let mut rep = VerifyReport {
         min_clearance_um: cap,

@@ -1,0 +1,475 @@
+//! Bad input, table-driven (docs/design.md §6): every reader and command of the `helinav`
+//! binary, given one malformed, absurd or hostile input, exits with code 2, says on stderr
+//! which file / line / key / option is wrong and what is wrong, never panics, and leaves
+//! nothing behind (the working folder of the case holds exactly the files the case made).
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A case's input: a file (name, bytes) written into its working folder first.
+type File = (&'static str, Vec<u8>);
+
+/// One bad input.
+struct Case {
+    /// What is bad (also names the case's working folder).
+    name: &'static str,
+    /// Files the case writes before running (relative to its working folder).
+    files: Vec<File>,
+    /// Folders the case makes before running (relative to its working folder).
+    dirs: Vec<&'static str>,
+    /// The command line after `helinav` (`@MAP` is maps/dish.map, absolute).
+    args: Vec<String>,
+    /// Every one of these must appear in stderr.
+    expect: Vec<&'static str>,
+}
+
+fn case(name: &'static str, files: Vec<File>, args: &[&str], expect: &[&'static str]) -> Case {
+    Case {
+        name,
+        files,
+        dirs: Vec::new(),
+        args: args.iter().map(|s| s.to_string()).collect(),
+        expect: expect.to_vec(),
+    }
+}
+
+/// A valid follow scenario with `extra` appended (TOML tables later in the text win only
+/// where they do not repeat a key, so cases append whole new tables or keys).
+fn scenario(top: &str, extra: &str) -> Vec<u8> {
+    format!(
+        "name = \"t\"\nduration_s = 5.0\n{top}\n[task]\nstart = [200.0, 630.0]\n\
+         reference = {{ polyline = [[200.0, 660.0], [1600.0, 660.0]] }}\n{extra}\n"
+    )
+    .into_bytes()
+}
+
+fn sim(file: &'static str, text: Vec<u8>, expect: &[&'static str], name: &'static str) -> Case {
+    case(
+        name,
+        vec![(file, text)],
+        &["simulate", file, "--out", "out"],
+        expect,
+    )
+}
+
+fn crc32(data: &[u8]) -> u32 {
+    let mut c = 0xFFFF_FFFFu32;
+    for &b in data {
+        c ^= b as u32;
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
+}
+
+/// A small gray PNG.
+fn png(w: u32, h: u32) -> Vec<u8> {
+    let img = image::GrayImage::from_fn(w, h, |x, y| image::Luma([((x * 7 + y * 3) % 256) as u8]));
+    let mut buf = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut buf), image::ImageFormat::Png)
+        .unwrap();
+    buf
+}
+
+/// A PNG whose header declares `w × h` (CRC fixed) over a tiny image's data: a decompression
+/// bomb's header.
+fn png_declaring(w: u32, h: u32) -> Vec<u8> {
+    let mut b = png(4, 4);
+    // Signature (8), IHDR length (4), "IHDR" (4), then width and height.
+    b[16..20].copy_from_slice(&w.to_be_bytes());
+    b[20..24].copy_from_slice(&h.to_be_bytes());
+    let crc = crc32(&b[12..29]);
+    b[29..33].copy_from_slice(&crc.to_be_bytes());
+    b
+}
+
+const MAP_OK: &str = "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n";
+
+fn plan_map(
+    name: &'static str,
+    file: &'static str,
+    bytes: Vec<u8>,
+    expect: &[&'static str],
+) -> Case {
+    case(
+        name,
+        vec![(file, bytes)],
+        &[
+            "plan",
+            "--map",
+            file,
+            "--cell-um",
+            "100",
+            "--start",
+            "50,50",
+            "--goal",
+            "350,250",
+        ],
+        expect,
+    )
+}
+
+fn scen_line(map: &str, w: u32, h: u32) -> String {
+    format!("0\t{map}\t{w}\t{h}\t0\t0\t3\t2\t3.82842712\n")
+}
+
+fn gridbench(name: &'static str, scen: String, expect: &[&'static str]) -> Case {
+    case(
+        name,
+        vec![("a.map", MAP_OK.into()), ("a.map.scen", scen.into_bytes())],
+        &["gridbench", "a.map", "a.map.scen"],
+        expect,
+    )
+}
+
+fn plan_args(name: &'static str, extra: &[&str], expect: &[&'static str]) -> Case {
+    let mut args = vec![
+        "plan",
+        "--map",
+        "@MAP",
+        "--cell-um",
+        "10",
+        "--start",
+        "150,150",
+        "--goal",
+        "1600,1150",
+    ];
+    args.extend_from_slice(extra);
+    case(name, Vec::new(), &args, expect)
+}
+
+fn cases() -> Vec<Case> {
+    let mut v = vec![
+        // ---- scenario TOML ----
+        sim("s.toml", b"name = \"t\"\n[robot\nlength_um = 1\n".to_vec(), &["s.toml:2"], "toml syntax"),
+        sim(
+            "s.toml",
+            scenario("", "[camera]\nlatency_frame = 2\n"),
+            &["s.toml:8", "latency_frame", "did you mean `camera.latency_frames`"],
+            "unknown key with suggestion",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[robot]\nlength_um = \"long\"\n"),
+            &["s.toml:8", "robot.length_um"],
+            "wrong type",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[robot]\nwidth_um = nan\n"),
+            &["s.toml:8", "robot.width_um", "finite"],
+            "nan",
+        ),
+        sim(
+            "s.toml",
+            String::from_utf8(scenario("", "")).unwrap().replace("duration_s = 5.0", "duration_s = inf").into_bytes(),
+            &["s.toml:2", "duration_s", "finite"],
+            "infinite duration",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[robot]\nlength_um = -31.0\n"),
+            &["s.toml:8", "robot.length_um"],
+            "negative size",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[world]\nwidth_um = 0.0\n"),
+            &["s.toml:8", "world.width_um"],
+            "zero size",
+        ),
+        sim(
+            "s.toml",
+            b"name = \"t\"\n[task]\nstart = [200.0, 630.0, 7.0]\nreference = { polyline = [[200.0, 660.0], [1600.0, 660.0]] }\n".to_vec(),
+            &["s.toml:3", "task.start", "3 elements, expected 2"],
+            "extra array element",
+        ),
+        sim(
+            "s.toml",
+            b"name = \"t\"\n[task]\nstart = [200.0, 630.0]\nreference = { polyline = [[200.0, 660.0], [1600.0, 660.0, 1.0]] }\n".to_vec(),
+            &["s.toml:4", "task.reference.polyline[1]", "3 elements"],
+            "extra element in a nested array",
+        ),
+        sim(
+            "s.toml",
+            String::from_utf8(scenario("", "")).unwrap().replace("name = \"t\"", "name = \"..\"").into_bytes(),
+            &["s.toml:1", "name", "not a folder name"],
+            "name dot dot",
+        ),
+        sim(
+            "s.toml",
+            String::from_utf8(scenario("", "")).unwrap().replace("name = \"t\"", "name = \"a/b\"").into_bytes(),
+            &["s.toml:1", "name", "path separators"],
+            "name with slash",
+        ),
+        sim(
+            "s.toml",
+            String::from_utf8(scenario("", "")).unwrap().replace("start = [200.0, 630.0]", "start = [-5.0, 630.0]").into_bytes(),
+            &["s.toml:5", "task.start[0]"],
+            "start off the workspace",
+        ),
+        sim(
+            "s.toml",
+            b"name = \"t\"\nmode = \"navigate\"\n[world]\nobstacles = [ { circle = { center = [800.0, 600.0], radius = 100.0 } } ]\n[task]\nstart = [100.0, 100.0]\ngoal = [800.0, 600.0]\n".to_vec(),
+            &["s.toml:7", "task.goal", "inside"],
+            "goal inside an obstacle",
+        ),
+        sim(
+            "s.toml",
+            b"name = \"t\"\n[task]\nstart = [200.0, 630.0]\nreference = { polyline = [[200.0, 660.0]] }\n".to_vec(),
+            &["s.toml:4", "task.reference.polyline", "at least 2 points"],
+            "one-point reference",
+        ),
+        sim(
+            "s.toml",
+            b"name = \"t\"\n[task]\nstart = [200.0, 630.0]\nreference = { polyline = [[200.0, 660.0], [200.0, 660.0]] }\n".to_vec(),
+            &["s.toml:4", "task.reference.polyline[1]", "repeats"],
+            "repeated reference point",
+        ),
+        sim(
+            "s.toml",
+            b"name = \"t\"\n[task]\nstart = [200.0, 630.0]\nreference = { sine = { from = [150.0, 660.0], to = [1550.0, 660.0], amplitude_um = 10.0, periods = 1e12 } }\n".to_vec(),
+            &["s.toml:4", "task.reference.sine.periods"],
+            "sine with absurd periods",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[camera]\nlatency_frames = 1000\n"),
+            &["s.toml:8", "camera.latency_frames"],
+            "latency frames out of range",
+        ),
+        sim(
+            "s.toml",
+            String::from_utf8(scenario("", "")).unwrap().replace("duration_s = 5.0", "duration_s = 86000.0").into_bytes().into_iter().chain(b"[camera]\nfps = 5000.0\n".iter().copied()).collect(),
+            &["s.toml:2", "duration_s", "frames"],
+            "log too long",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[world]\nmap = { file = \"missing.map\", cell_um = 10.0 }\n"),
+            &["missing.map"],
+            "scenario map missing",
+        ),
+        case("scenario missing", Vec::new(), &["simulate", "nothere.toml", "--out", "out"], &["nothere.toml", "cannot read"]),
+        sim("s.toml", vec![0xff, 0xfe, 0x00, b'a'], &["s.toml"], "scenario not utf-8"),
+        sim("s.toml", Vec::new(), &["s.toml", "task.reference"], "empty scenario"),
+        // ---- Moving AI .map ----
+        plan_map("map bad first line", "m.map", b"type hex\nheight 1\nwidth 1\nmap\n.\n".to_vec(), &["m.map:1", "type octile"]),
+        plan_map(
+            "map header bomb",
+            "m.map",
+            b"type octile\nheight 4000000\nwidth 4000000\nmap\n....\n".to_vec(),
+            &["m.map:2", "exceeds the limit"],
+        ),
+        plan_map(
+            "map header larger than the file",
+            "m.map",
+            b"type octile\nheight 2000\nwidth 2000\nmap\n....\n".to_vec(),
+            &["m.map:2", "only"],
+        ),
+        plan_map("map short", "m.map", b"type octile\nheight 3\nwidth 4\nmap\n....\n....\n".to_vec(), &["m.map:7", "row 2"]),
+        plan_map("map bad terrain", "m.map", b"type octile\nheight 1\nwidth 4\nmap\n..x.\n".to_vec(), &["m.map:5", "column 3"]),
+        plan_map("map zero width", "m.map", b"type octile\nheight 1\nwidth 0\nmap\n\n".to_vec(), &["m.map:3", "at least 1"]),
+        plan_map("map not utf-8", "m.map", vec![0xff, 0xfe, b'\n'], &["m.map", "UTF-8"]),
+        plan_map("map empty", "m.map", Vec::new(), &["m.map:1"]),
+        plan_map("map extra rows", "m.map", format!("{MAP_OK}@@@@\n").into_bytes(), &["m.map:8", "unexpected text"]),
+        // ---- Moving AI .scen ----
+        gridbench("scen version", format!("version 2\n{}", scen_line("a.map", 4, 3)), &["a.map.scen:1", "version"]),
+        gridbench("scen empty", "version 1\n".into(), &["a.map.scen", "no scenario"]),
+        gridbench("scen for another map", format!("version 1\n{}", scen_line("maps/b.map", 4, 3)), &["a.map.scen:2", "b.map"]),
+        gridbench("scen wrong size", format!("version 1\n{}", scen_line("a.map", 5, 3)), &["a.map.scen:2", "5 × 3"]),
+        gridbench("scen 8 fields", "version 1\n0\ta.map\t4\t3\t0\t0\t3\t2\n".into(), &["a.map.scen:2", "9 tab-separated fields"]),
+        gridbench("scen start outside", "version 1\n0\ta.map\t4\t3\t9\t0\t3\t2\t3.8\n".into(), &["a.map.scen:2", "outside"]),
+        gridbench("scen nan length", "version 1\n0\ta.map\t4\t3\t0\t0\t3\t2\tnan\n".into(), &["a.map.scen:2", "optimal_length"]),
+        // ---- PNG / PGM maps ----
+        plan_map("png bomb header", "m.png", png_declaring(1 << 20, 1 << 20), &["m.png", "exceeds the limit"]),
+        plan_map("png truncated", "m.png", png(40, 30)[..60].to_vec(), &["m.png", "PNG"]),
+        plan_map("pgm truncated", "m.pgm", b"P5 40 30 255\n\x00\x00\x00".to_vec(), &["m.pgm", "PGM"]),
+        plan_map("pgm header bomb", "m.pgm", b"P2 60000 60000 255\n0 0 0\n".to_vec(), &["m.pgm", "exceeds the limit"]),
+        plan_map("pgm declares more than it holds", "m.pgm", b"P2 4000 4000 255\n0 0 0\n".to_vec(), &["m.pgm", "only"]),
+        plan_map("png that is text", "m.png", b"hello".to_vec(), &["m.png", "not a PNG"]),
+        plan_map("unknown map format", "m.txt", b"hello".to_vec(), &["m.txt", "unknown map format"]),
+        // ---- frame images for locate ----
+        case("locate truncated png", vec![("f.png", png(64, 48)[..70].to_vec())], &["locate", "f.png"], &["f.png"]),
+        case("locate empty file", vec![("f.png", Vec::new())], &["locate", "f.png"], &["f.png"]),
+        case("locate png bomb", vec![("f.png", png_declaring(1 << 24, 1 << 24))], &["locate", "f.png"], &["f.png"]),
+        case("locate pgm bomb", vec![("f.pgm", b"P5 100000 100000 255\n\x00".to_vec())], &["locate", "f.pgm"], &["f.pgm"]),
+        case("locate negative pixel size", vec![("f.png", png(64, 48))], &["locate", "f.png", "--pixel-um", "-1"], &["--pixel-um"]),
+        case("locate threshold 300", vec![("f.png", png(64, 48))], &["locate", "f.png", "--threshold", "300"], &["--threshold", "300"]),
+        case("locate missing frame", Vec::new(), &["locate", "nothere.png"], &["nothere.png"]),
+        // ---- command-line values ----
+        plan_args("inflate 0", &["--inflate-um", "0"], &["--inflate-um", "half"]),
+        plan_args("inflate negative", &["--inflate-um", "-5"], &["--inflate-um", "-5"]),
+        plan_args("inflate huge", &["--inflate-um", "1e9"], &["--inflate-um"]),
+        case(
+            "cell negative",
+            Vec::new(),
+            &["plan", "--map", "@MAP", "--cell-um", "-1", "--start", "150,150", "--goal", "1600,1150"],
+            &["--cell-um", "-1"],
+        ),
+        case(
+            "cell tiny",
+            Vec::new(),
+            &["plan", "--map", "@MAP", "--cell-um", "1e-300", "--start", "150,150", "--goal", "1600,1150"],
+            &["--inflate-um", "cells of --cell-um"],
+        ),
+        case(
+            "start three numbers",
+            Vec::new(),
+            &["plan", "--map", "@MAP", "--cell-um", "10", "--start", "1,2,3", "--goal", "1600,1150"],
+            &["--start", "X,Y"],
+        ),
+        case(
+            "start off map",
+            Vec::new(),
+            &["plan", "--map", "@MAP", "--cell-um", "10", "--start", "-150,150", "--goal", "1600,1150"],
+            &["--start", "outside the map"],
+        ),
+        plan_args("sample dt zero", &["--sample-dt", "0"], &["--sample-dt"]),
+        plan_args("sample dt tiny", &["--sample-dt", "1e-9"], &["--sample-dt", "limit"]),
+        plan_args("unknown planner", &["--planner", "dijkstra"], &["--planner", "dijkstra"]),
+        case("runs zero", vec![("s.toml", scenario("", ""))], &["montecarlo", "s.toml", "--runs", "0"], &["--runs"]),
+        case(
+            "runs huge",
+            vec![("s.toml", scenario("", ""))],
+            &["montecarlo", "s.toml", "--runs", "18446744073709551615"],
+            &["--runs"],
+        ),
+        case(
+            "disturbance negative",
+            vec![("s.toml", scenario("", ""))],
+            &["simulate", "s.toml", "--disturbance-scale", "-1", "--out", "out"],
+            &["--disturbance-scale", "-1"],
+        ),
+        case(
+            "unknown controller",
+            vec![("s.toml", scenario("", ""))],
+            &["simulate", "s.toml", "--controller", "bangbang", "--out", "out"],
+            &["--controller", "bangbang"],
+        ),
+        // ---- output paths ----
+        case(
+            "out is a file",
+            vec![("s.toml", scenario("", "")), ("out", b"a file".to_vec())],
+            &["simulate", "s.toml", "--out", "out"],
+            &["out", "not a folder"],
+        ),
+        case(
+            "out under a file",
+            vec![("blocker", b"a file".to_vec())],
+            &["plan", "--map", "@MAP", "--cell-um", "10", "--start", "150,150", "--goal", "1600,1150", "--out", "blocker/plot"],
+            &["blocker"],
+        ),
+        case(
+            "out is the working folder",
+            vec![("s.toml", scenario("", ""))],
+            &["simulate", "s.toml", "--out", "."],
+            &["output folder"],
+        ),
+    ];
+    let mut foreign = case(
+        "out is a foreign folder",
+        vec![
+            ("s.toml", scenario("", "")),
+            ("mine/notes.txt", b"keep me".to_vec()),
+        ],
+        &["simulate", "s.toml", "--out", "mine"],
+        &["mine", "not written by helinav"],
+    );
+    foreign.dirs.push("mine");
+    v.push(foreign);
+    v
+}
+
+/// Every file and folder under `dir`, relative.
+fn listing(dir: &Path) -> BTreeSet<PathBuf> {
+    let mut out = BTreeSet::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            out.insert(p.strip_prefix(dir).unwrap().to_path_buf());
+            if p.is_dir() {
+                stack.push(p);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_bad_input_exits_2_names_the_problem_and_leaves_nothing() {
+    let cases = cases();
+    let names: BTreeSet<&str> = cases.iter().map(|c| c.name).collect();
+    assert_eq!(names.len(), cases.len(), "case names are distinct");
+    assert!(cases.len() >= 40, "{} cases", cases.len());
+    let root = std::env::temp_dir().join(format!("helinav-bad-input-{}", std::process::id()));
+    let map = repo().join("maps/dish.map").canonicalize().unwrap();
+    let mut failures = Vec::new();
+    for (k, c) in cases.iter().enumerate() {
+        let dir = root.join(format!("case{k:02}"));
+        std::fs::create_dir_all(&dir).unwrap();
+        for d in &c.dirs {
+            std::fs::create_dir_all(dir.join(d)).unwrap();
+        }
+        for (name, bytes) in &c.files {
+            std::fs::write(dir.join(name), bytes).unwrap();
+        }
+        let before = listing(&dir);
+        let args: Vec<String> = c
+            .args
+            .iter()
+            .map(|a| a.replace("@MAP", map.to_str().unwrap()))
+            .collect();
+        let o = Command::new(env!("CARGO_BIN_EXE_helinav"))
+            .args(&args)
+            .current_dir(&dir)
+            .output()
+            .expect("the helinav binary runs");
+        let err = String::from_utf8_lossy(&o.stderr);
+        let mut why = Vec::new();
+        if o.status.code() != Some(2) {
+            why.push(format!("exit {:?}, expected 2", o.status.code()));
+        }
+        if err.contains("panicked") {
+            why.push("panicked".to_string());
+        }
+        for e in &c.expect {
+            if !err.contains(e) {
+                why.push(format!("stderr lacks `{e}`"));
+            }
+        }
+        let after = listing(&dir);
+        if after != before {
+            let new: Vec<_> = after.difference(&before).collect();
+            why.push(format!("left behind {new:?}"));
+        }
+        if !why.is_empty() {
+            failures.push(format!(
+                "[{}] {}: {}\n    stderr: {}",
+                c.name,
+                args.join(" "),
+                why.join("; "),
+                err.trim()
+            ));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&root);
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
