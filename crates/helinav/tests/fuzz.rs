@@ -36,10 +36,10 @@ fn movingai_map() {
         .with_iterations(0)
         .with_max_len(MAX_LEN)
         .for_each(|bytes: &[u8]| {
-            if let Ok(text) = std::str::from_utf8(bytes) {
-                if let Ok(g) = parse_movingai_map(text, 1.0) {
-                    assert!(g.width >= 1 && g.height >= 1);
-                }
+            if let Ok(text) = std::str::from_utf8(bytes)
+                && let Ok(g) = parse_movingai_map(text, 1.0)
+            {
+                assert!(g.width >= 1 && g.height >= 1);
             }
         });
 }
