@@ -184,7 +184,7 @@ fn plan_without_a_path_exits_1() {
         "--cell-um",
         "100",
         "--inflate-um",
-        "10",
+        "20",
         "--start",
         "150,1000",
         "--goal",
