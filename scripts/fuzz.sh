@@ -35,11 +35,11 @@ if ! cargo bolero --version >/dev/null 2>&1; then
 fi
 # Each target has its own build folder so that two can run at once.
 export CARGO_TARGET_DIR="${FUZZ_TARGET_DIR:-target/fuzz}"
-cargo bolero test "fuzz::$TARGET" \
+cargo bolero test "$TARGET" \
     --package helinav \
-    --test fuzz \
     --sanitizer NONE \
-    --release \
-    --time "${SECONDS_BUDGET}s" \
+    --profile release \
+    --target-dir "$CARGO_TARGET_DIR" \
+    -T "${SECONDS_BUDGET}s" \
     --max-input-length 65536 \
     --engine libfuzzer
