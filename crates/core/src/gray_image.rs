@@ -95,6 +95,28 @@ pub fn decode_gray8(bytes: &[u8], limits: GrayLimits) -> Result<GrayImage, Strin
     Ok(img.into_luma8())
 }
 
+/// Refuses a PGM whose header declares more pixels than the file can hold (each sample takes
+/// at least one byte in P5, two in 16-bit P5, and a digit and a separator in P2), before its
+/// pixel buffer is allocated.
+fn pgm_holds_its_pixels(bytes: &[u8], n: u64) -> Result<(), String> {
+    let mut cursor = Cursor::new(bytes);
+    let decoder = image::codecs::pnm::PnmDecoder::new(&mut cursor)
+        .map_err(|e| format!("invalid PGM: {e}"))?;
+    let header = decoder.header();
+    let ascii = header.subtype().sample_encoding() == image::codecs::pnm::SampleEncoding::Ascii;
+    let bytes_per_sample: u64 = if header.maximal_sample() > 255 { 2 } else { 1 };
+    drop(decoder);
+    let data = bytes.len() as u64 - cursor.position().min(bytes.len() as u64);
+    let need = if ascii { 2 * n - 1 } else { bytes_per_sample * n };
+    if data < need {
+        return Err(format!(
+            "invalid PGM: {n} pixels declared, but only {data} bytes of pixel data follow \
+             (need at least {need})"
+        ));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -154,7 +176,12 @@ mod tests {
             max_pixels: 50,
         };
         let e = decode_gray8(b"P2 10 10 255\n", small).unwrap_err();
-        assert!(e.contains("at most 50 pixels"), "{e}");
+        assert!(e.contains("exceeds the limit of 50 pixels"), "{e}");
+        // A header declaring more than the file holds.
+        let e = decode_gray8(b"P2 4000 4000 255\n0 0 0\n", l).unwrap_err();
+        assert!(e.contains("only"), "{e}");
+        let e = decode_gray8(b"P5 40 30 255\n\x00\x00\x00", l).unwrap_err();
+        assert!(e.contains("only 3 bytes"), "{e}");
     }
 
     #[test]

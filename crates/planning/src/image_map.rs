@@ -9,12 +9,32 @@ use crate::grid::OccupancyGrid;
 use helinav_core::gray_image::GrayLimits;
 use std::path::Path;
 
-/// The largest image map accepted: 16384 px a side and [`crate::grid::MAX_CELLS`] pixels,
-/// checked against the header before any pixel is decoded.
+/// Largest map a file may declare, cells (`.map` header, PNG/PGM header): 2²⁶ = 67 108 864,
+/// e.g. 8192 × 8192 (docs/design.md §6). Checked before anything of that size is allocated.
+pub const MAX_MAP_CELLS: u64 = 1 << 26;
+
+/// The largest image map accepted: [`MAX_MAP_CELLS`] pixels (any side up to 2²⁰ px), checked
+/// against the header before any pixel is decoded.
 pub const MAP_LIMITS: GrayLimits = GrayLimits {
-    max_side_px: 16384,
-    max_pixels: crate::grid::MAX_CELLS,
+    max_side_px: 1 << 20,
+    max_pixels: MAX_MAP_CELLS,
 };
+
+/// Errors (the message) when a declared `width × height` exceeds [`MAX_MAP_CELLS`] or is empty.
+pub fn check_map_size(width: u32, height: u32) -> Result<(), String> {
+    if width == 0 || height == 0 {
+        return Err(format!(
+            "map of {width} × {height} cells is empty (width and height must be ≥ 1)"
+        ));
+    }
+    let n = width as u64 * height as u64;
+    if n > MAX_MAP_CELLS {
+        return Err(format!(
+            "map of {width} × {height} = {n} cells exceeds the limit of {MAX_MAP_CELLS} cells"
+        ));
+    }
+    Ok(())
+}
 
 /// Reads a PNG or PGM image (chosen by content, not by file name) into a grid: pixels with
 /// value `< threshold` are blocked. `cell_um` is the side of one pixel, µm.
