@@ -45,6 +45,9 @@ pub struct FieldProgram {
     pub cos_a: [f64; COIL_COUNT],
     /// Sine currents I_s, A.
     pub sin_a: [f64; COIL_COUNT],
+    /// Constant currents I_0 added to the sinusoid, A (0 but where the coils must cancel the
+    /// field of a coil stuck at a current, [`crate::fixed_coils`]).
+    pub offset_a: [f64; COIL_COUNT],
 }
 
 impl FieldProgram {
@@ -56,6 +59,7 @@ impl FieldProgram {
             frequency_hz: 0.0,
             cos_a: [0.0; COIL_COUNT],
             sin_a: [0.0; COIL_COUNT],
+            offset_a: [0.0; COIL_COUNT],
         }
     }
 
@@ -64,20 +68,24 @@ impl FieldProgram {
         self.phase0_rad + TAU * self.frequency_hz * (t_s - self.t0_s)
     }
 
-    /// Currents I(t) at `t_s` (s), A.
+    /// Currents I(t) = I_0 + I_c·cos φ(t) + I_s·sin φ(t) at `t_s` (s), A.
     pub fn currents_at(&self, t_s: f64) -> [f64; COIL_COUNT] {
         let (s, c) = self.phase_at(t_s).sin_cos();
-        std::array::from_fn(|k| self.cos_a[k] * c + self.sin_a[k] * s)
+        std::array::from_fn(|k| self.offset_a[k] + self.cos_a[k] * c + self.sin_a[k] * s)
     }
 
-    /// Peak current of each coil over a revolution, sqrt(I_c,k² + I_s,k²), A.
+    /// Peak current of each coil over a revolution, |I_0,k| + sqrt(I_c,k² + I_s,k²), A.
     pub fn peak_a(&self) -> [f64; COIL_COUNT] {
-        std::array::from_fn(|k| self.cos_a[k].hypot(self.sin_a[k]))
+        std::array::from_fn(|k| self.offset_a[k].abs() + self.cos_a[k].hypot(self.sin_a[k]))
     }
 
     /// True when every number is finite.
     pub fn is_finite(&self) -> bool {
-        self.cos_a.iter().chain(&self.sin_a).all(|v| v.is_finite())
+        self.cos_a
+            .iter()
+            .chain(&self.sin_a)
+            .chain(&self.offset_a)
+            .all(|v| v.is_finite())
             && self.t0_s.is_finite()
             && self.frequency_hz.is_finite()
             && self.phase0_rad.is_finite()
@@ -146,6 +154,7 @@ pub fn rotating_field_program(
             frequency_hz,
             cos_a: ic.map(|i| i * scale),
             sin_a: is.map(|i| i * scale),
+            offset_a: [0.0; COIL_COUNT],
         },
         scale,
         saturated: scale < 1.0,

@@ -98,6 +98,7 @@ pub mod dipole;
 pub mod error;
 pub mod field_force;
 pub mod field_program;
+pub mod fixed_coils;
 pub mod hysteresis;
 pub mod layout;
 pub mod params;
@@ -113,6 +114,7 @@ pub use bank::CoilBank;
 pub use error::ActuationError;
 pub use field_force::{FieldForceAllocation, allocate_field_and_force};
 pub use field_program::{FieldCommand, FieldProgram, rotating_field_program};
+pub use fixed_coils::compensate_fixed_coils;
 pub use layout::{Coil, world_um_to_m};
 pub use params::ActuationParams;
 pub use rotating::{

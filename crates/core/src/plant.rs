@@ -150,6 +150,11 @@ pub trait Plant {
     /// Before any call the request is [`CaptureRequest::Full`]. A plant without images (a pose
     /// sensor) accepts and ignores it. Errors name the bad value.
     fn request_capture(&mut self, req: CaptureRequest) -> Result<(), PlantError>;
+    /// The coil currents the rig measured over the last frame period, A, one per coil (an amplifier's current
+    /// monitor); `None` when the plant has no current monitor.
+    fn measured_currents_a(&self) -> Option<Vec<f64>> {
+        None
+    }
 }
 
 #[cfg(test)]

@@ -32,7 +32,9 @@ use crate::frame_steps::{
 use crate::geometry::PathGeometry;
 use crate::log::{LogRow, LoopMode};
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
+use crate::reactions::FaultSupervisor;
 use helinav_actuation::field_program::FieldProgram;
+use helinav_actuation::params::ActuationParams;
 use helinav_actuation::layout::world_um_to_m;
 use helinav_actuation::system::CoilSystem;
 use helinav_control::{Command, Observation, PathFollower, PathProgress};
@@ -97,6 +99,8 @@ pub struct FollowSettings {
     pub info: RunInfo,
     /// Keep the per-frame log.
     pub keep_log: bool,
+    /// The coils' parameters (the coil monitor's amplifier model, the allocation's mask).
+    pub actuation: ActuationParams,
 }
 
 /// What a run produced.
@@ -139,8 +143,12 @@ pub fn run_follow<R: Rig + ?Sized>(
     let mut watchdog = Watchdog::default();
     let mut arrived = false;
     let mut last_est: Option<Vec2> = None;
+    let mut faults = FaultSupervisor::new(&s.actuation, coils, s.watchdog_s);
+    let mut stop: Option<String> = None;
     // Start with the coils off until the first frame is seen.
-    rig.command_program(&FieldProgram::off(rig.time_s()))?;
+    let off0 = FieldProgram::off(rig.time_s());
+    rig.command_program(&off0)?;
+    faults.commanded(&off0);
     let _ = probe.sample(rig);
     let max_frames = (s.duration_s / s.frame_period_s).ceil() as u64 + 1;
     for _ in 0..max_frames {
@@ -149,12 +157,23 @@ pub fn run_follow<R: Rig + ?Sized>(
         let t = frame.t_s;
         let dt = last_t.map_or(s.frame_period_s, |t0| (t - t0).max(1e-6));
         last_t = Some(t);
+        // 1b. The coils as the rig measured them over the last period.
+        if let Some(r) = faults.check_coils(rig.measured_currents_a(), s.frame_period_s, rig.time_s())
+        {
+            stop.get_or_insert(r);
+        }
         // 2. Perception.
         let (tr, pose) = perceive(tracker, &frame, &mut counts);
-        // 3. Watchdog.
+        // 3. Watchdog (and the camera's stop beyond it).
         let watchdog_on = watchdog.update(pose.is_some(), t, s.watchdog_s, &mut counts);
+        if let Some(r) = faults.check_camera(pose.is_some(), t) {
+            stop.get_or_insert(r);
+        }
         // 4. Control.
-        let (mode, cmd) = if arrived {
+        let (mode, cmd) = if let Some(r) = stop.as_deref() {
+            faults.stop(r);
+            (LoopMode::SafeStop, Command::stop(last_cmd.heading_rad))
+        } else if arrived {
             (LoopMode::Arrived, Command::stop(last_cmd.heading_rad))
         } else if let Some(p) = pose {
             let obs = Observation {
@@ -177,12 +196,17 @@ pub fn run_follow<R: Rig + ?Sized>(
         // 5. Field program for the coming frame, allocated at the estimated position.
         let est_p = control_position(controller, last_est, s.dish_centre_um);
         let p_m = world_um_to_m(est_p, s.dish_centre_um, 0.0);
-        let off = matches!(mode, LoopMode::Watchdog | LoopMode::Arrived) || arrived;
+        let off = matches!(
+            mode,
+            LoopMode::Watchdog | LoopMode::Arrived | LoopMode::SafeStop
+        ) || arrived;
         let now = rig.time_s();
-        let field = generator.program(coils, off, &cmd, &p_m, now);
+        generator.fixed_a = *faults.health().fixed_a();
+        let field = generator.program(faults.health().system(), off, &cmd, &p_m, now);
         let (program, saturated) = (field.program, field.saturated);
         // 6. Command.
         rig.command_program(&program)?;
+        faults.commanded(&program);
         // The coming capture is taken one period from now.
         let req = tracker.capture_request(rig.time_s() + s.frame_period_s);
         if rig.request_capture(req).is_err() {
@@ -215,16 +239,26 @@ pub fn run_follow<R: Rig + ?Sized>(
                 compute_ms,
             ));
         }
-        if arrived {
+        if arrived || mode == LoopMode::SafeStop {
             break;
         }
+    }
+    if stop.is_some() {
+        // Coils off at a safe stop.
+        rig.command_program(&FieldProgram::off(rig.time_s()))?;
     }
     let truth = probe.sample(rig);
     let end = metrics_path.end();
     let dist_end = (truth.position_um[0] - end[0]).hypot(truth.position_um[1] - end[1]);
     let collisions = acc.samples().iter().filter(|x| x.collision).count();
     let reached = arrived && dist_end <= s.arrive_tolerance_um;
-    let failure = if collisions > 0 {
+    let failure = if let Some(r) = &stop {
+        Some(if collisions > 0 {
+            format!("safe stop: {r} (collision in {collisions} frames)")
+        } else {
+            format!("safe stop: {r}")
+        })
+    } else if collisions > 0 {
         Some(format!("collision in {collisions} frames"))
     } else if !arrived {
         Some(format!(
@@ -239,6 +273,12 @@ pub fn run_follow<R: Rig + ?Sized>(
     } else {
         None
     };
-    let metrics = acc.finish(&s.info, &counts, reached && collisions == 0, failure);
+    let mut metrics = acc.finish(
+        &s.info,
+        &counts,
+        reached && collisions == 0 && stop.is_none(),
+        failure,
+    );
+    metrics.reactions = Some(faults.finish(&counts));
     Ok(FollowOutcome { metrics, log })
 }

@@ -28,6 +28,9 @@ pub struct FieldGenerator {
     pub coil_tau_s: f64,
     /// Camera period, s: the program's phase advances by 2πf over it.
     pub frame_period_s: f64,
+    /// Currents of coils stuck at a current of their own, A (0 for the others): their field
+    /// is cancelled by the coils the allocation uses.
+    pub fixed_a: [f64; helinav_actuation::COIL_COUNT],
     phase_rad: f64,
 }
 
@@ -50,6 +53,7 @@ impl FieldGenerator {
             pitch_rad,
             coil_tau_s,
             frame_period_s,
+            fixed_a: [0.0; helinav_actuation::COIL_COUNT],
             phase_rad: 0.0,
         }
     }
@@ -83,7 +87,9 @@ impl FieldGenerator {
                 now_s,
                 self.phase_rad,
                 self.coil_tau_s,
-            ) {
+            )
+            .and_then(|c| helinav_actuation::compensate_fixed_coils(coils, p_m, &self.fixed_a, c))
+            {
                 Ok(c) => FieldStep {
                     program: c.program,
                     scale: c.scale,

@@ -6,6 +6,7 @@ pub mod scenario;
 pub mod toml_lines;
 
 pub use scenario::{Scenario, ScenarioError};
+pub mod coil_monitor;
 pub mod follow;
 pub mod frame_steps;
 pub mod geometry;
@@ -13,6 +14,7 @@ pub mod log;
 pub mod metrics;
 pub mod navigate;
 pub mod randomize;
+pub mod reactions;
 pub mod run;
 pub mod twin_rig;
 

@@ -124,9 +124,64 @@ pub struct Metrics {
     pub frame_compute_p99_ms: f64,
     /// Why the run failed (`null` when it succeeded).
     pub failure: Option<String>,
+    /// Faults the rig injected (absent without a `[faults]` section).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub faults: Option<helinav_twin::FaultCounts>,
+    /// The supervisor's reactions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reactions: Option<crate::reactions::Reactions>,
+    /// The safety invariants as the rig's monitor checked them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub safety: Option<SafetyReport>,
     /// Navigation metrics (navigate mode only; absent otherwise).
     #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
     pub navigation: Option<NavMetrics>,
+}
+
+/// The safety invariants of a run (docs/design.md §3.9), checked by the rig's monitor at every
+/// physics step ([`helinav_twin::safety`]), and the verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SafetyReport {
+    /// What the monitor counted.
+    #[serde(flatten)]
+    pub counts: helinav_twin::SafetyCounts,
+    /// 1 when the run reports success with a collision frame, else 0.
+    pub collision_in_success: u64,
+    /// No invariant was violated.
+    pub passed: bool,
+}
+
+impl SafetyReport {
+    /// The verdict for `counts` in a run that reports `success` (bool).
+    pub fn judge(counts: helinav_twin::SafetyCounts, success: bool) -> Self {
+        let collision_in_success = u64::from(success && counts.collision_frames > 0);
+        SafetyReport {
+            counts,
+            collision_in_success,
+            passed: counts.violations() == 0 && collision_in_success == 0,
+        }
+    }
+
+    /// Applies the verdict to `m`: a run that violated an invariant fails, with the reason.
+    pub fn apply(self, m: &mut Metrics) {
+        if !self.passed {
+            let c = &self.counts;
+            let why = format!(
+                "safety invariant violated: {} limit, {} non-finite, {} watchdog, {} workspace                  steps; {} collision in a successful run",
+                c.limit_violations,
+                c.nan_commands,
+                c.watchdog_violations,
+                c.workspace_violations,
+                self.collision_in_success
+            );
+            m.reached_goal = false;
+            m.failure = Some(match m.failure.take() {
+                Some(f) => format!("{why}; {f}"),
+                None => why,
+            });
+        }
+        m.safety = Some(self);
+    }
 }
 
 /// Median and maximum.
@@ -324,6 +379,9 @@ impl MetricsAccumulator {
             frame_compute_p50_ms: p50,
             frame_compute_p99_ms: p99,
             failure,
+            faults: None,
+            reactions: None,
+            safety: None,
             navigation: None,
         }
     }

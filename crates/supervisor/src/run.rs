@@ -5,7 +5,7 @@ use crate::follow::{FollowOutcome, FollowSettings, run_follow};
 use crate::geometry::PathGeometry;
 use crate::metrics::RunInfo;
 use crate::scenario::{Mode, ReferenceSpec, Scenario};
-use crate::twin_rig::{TwinTruth, twin_config};
+use crate::twin_rig::{TwinTruth, arm_twin, rig_reports, twin_config};
 use helinav_actuation::system::CoilSystem;
 use helinav_control::{ControllerKind, PathProgress, ReferencePath, make_controller};
 use helinav_twin::{SensorKind, Twin};
@@ -111,6 +111,7 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
     let bad = |e: &dyn std::fmt::Display| RunError::BadInput(e.to_string());
     let cfg = twin_config(&sc, sc.seed).map_err(|e| bad(&e))?;
     let mut twin = Twin::new(cfg).map_err(|e| bad(&e))?;
+    arm_twin(&mut twin, &sc).map_err(|e| bad(&e))?;
     // The supervisor's own coil model (a real rig's calibrated model; here the same params).
     let coils = CoilSystem::new(&sc.actuation).map_err(|e| bad(&e))?;
     let mut tracker = Tracker::new(sc.vision.clone()).map_err(|e| bad(&e))?;
@@ -152,9 +153,10 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
             settle_band_um: sc.supervisor.settle_band_um,
         },
         keep_log: opts.keep_log,
+        actuation: sc.actuation.clone(),
     };
     let mut probe = TwinTruth::new();
-    let outcome = run_follow(
+    let mut outcome = run_follow(
         &mut twin,
         &mut probe,
         &mut tracker,
@@ -165,6 +167,7 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
         &settings,
     )
     .map_err(|e| RunError::Failed(e.to_string()))?;
+    rig_reports(&twin, &sc, &mut outcome.metrics);
     Ok(RunResult {
         outcome,
         reference,

@@ -398,6 +398,9 @@ pub struct Scenario {
     /// What `helinav montecarlo` draws per seed (obstacle positions, pop-up times, velocities).
     #[serde(default)]
     pub randomize: crate::randomize::RandomizeSpec,
+    /// Faults the rig injects (`helinav_twin::faults`; none by default).
+    #[serde(default)]
+    pub faults: helinav_twin::FaultSpec,
     /// Folder of the scenario file (for resolving relative paths); not a key.
     #[serde(skip)]
     pub base_dir: PathBuf,
@@ -423,6 +426,7 @@ impl Default for Scenario {
             navigation: Default::default(),
             replanner: Default::default(),
             randomize: Default::default(),
+            faults: Default::default(),
             base_dir: PathBuf::from("."),
         }
     }
@@ -608,6 +612,7 @@ impl Scenario {
             .validate()
             .map_err(|e| ParamError::new("replanner", e.to_string()))?;
         self.randomize.validate()?;
+        self.faults.validate(self.actuation.max_current_a)?;
         self.validate_world()?;
         self.validate_task()
     }

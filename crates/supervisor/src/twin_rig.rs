@@ -2,6 +2,7 @@
 //! scenario → [`TwinConfig`] mapping.
 
 use crate::follow::{Rig, TruthProbe, TruthSample};
+use crate::metrics::{Metrics, SafetyReport};
 use crate::scenario::Scenario;
 use helinav_actuation::FieldProgram;
 use helinav_core::params::ParamError;
@@ -77,6 +78,23 @@ impl TruthProbe<Twin> for TwinTruth {
             clearance_um: tr.clearance_um,
         }
     }
+}
+
+/// Arms the twin for a scenario: its `[faults]` and the watchdog deadline its safety monitor
+/// enforces.
+pub fn arm_twin(twin: &mut Twin, sc: &Scenario) -> Result<(), ParamError> {
+    twin.set_faults(sc.faults.clone(), sc.task.goal)?;
+    twin.set_watchdog_deadline_s(sc.supervisor.watchdog_s);
+    Ok(())
+}
+
+/// The rig's own reports into the metrics: the faults it injected (when the scenario has
+/// any) and the safety monitor's verdict (a violation fails the run).
+pub fn rig_reports(twin: &Twin, sc: &Scenario, m: &mut Metrics) {
+    if !sc.faults.is_empty() {
+        m.faults = Some(twin.fault_counts());
+    }
+    SafetyReport::judge(twin.safety_counts(), m.reached_goal).apply(m);
 }
 
 /// The twin's configuration for a scenario (and a seed).

@@ -54,14 +54,18 @@
 #![warn(missing_docs)]
 
 pub mod disturbance;
+pub mod faults;
 pub mod footprint;
 pub mod params;
 pub mod render;
+pub mod safety;
 pub mod twin;
 pub mod world;
 
+pub use faults::{FaultCounts, FaultSpec};
 pub use footprint::Footprint;
 pub use params::{CameraParams, DisturbanceParams, KT_J, ScaledDisturbances, SensorKind};
 pub use render::{Region, RobotPose, Scene, render, render_binned};
+pub use safety::{SafetyCounts, SafetyMonitor};
 pub use twin::{MAX_PHYSICS_STEP_S, Truth, Twin, TwinConfig, TwinError};
 pub use world::{Contact, Event, World, WorldMap};

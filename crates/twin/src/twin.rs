@@ -55,7 +55,10 @@
 use crate::disturbance::{
     OuProcess, normal, ou_coefficients, random_walk_sigma_um, wall_drift_um_s, wobble_offset_um,
 };
+use crate::faults::{CURRENT_MONITOR_NOISE_A, FaultCounts, FaultSpec, goal_wall};
 use crate::footprint::Footprint;
+use crate::safety::{SafetyCounts, SafetyMonitor};
+use crate::world::Event;
 use crate::params::{CameraParams, DisturbanceParams, ScaledDisturbances, SensorKind};
 use crate::render::{Region, RobotPose, Scene, render, render_binned};
 use crate::world::{Contact, World};
@@ -78,6 +81,39 @@ use std::f64::consts::TAU;
 
 /// Longest physics step, s (≤ 1 ms, docs/physics.md "Disturbances").
 pub const MAX_PHYSICS_STEP_S: f64 = 1e-3;
+
+/// Largest extra delay of a latency spike, frames (the captures kept for it).
+const MAX_SPIKE_FRAMES: usize = 10;
+
+/// A corrupted frame: every pixel gets Gaussian noise of σ = 60 gray levels, and three
+/// horizontal stripes 6 px high at random rows are saturated white (an ideal pose gets 30 µm
+/// of noise per axis instead).
+fn corrupt_frame(content: &mut FrameContent, _pixel_um: f64, rng: &mut Pcg64) {
+    use rand::RngExt;
+    match content {
+        FrameContent::Image(img) => {
+            let w = &mut img.window;
+            let (cols, rows) = (w.width(), w.height());
+            for px in w.pixels_mut() {
+                let v = px.0[0] as f64 + 60.0 * normal(rng);
+                px.0[0] = v.round().clamp(0.0, 255.0) as u8;
+            }
+            for _ in 0..3 {
+                let r0 = (rng.random::<f64>() * rows as f64) as u32;
+                for r in r0..(r0 + 6).min(rows) {
+                    for c in 0..cols {
+                        w.put_pixel(c, r, image::Luma([255]));
+                    }
+                }
+            }
+        }
+        FrameContent::Pose(p) => {
+            p.x_um += 30.0 * normal(rng);
+            p.y_um += 30.0 * normal(rng);
+        }
+        FrameContent::Lost => {}
+    }
+}
 
 /// Below this real field rotation rate the body holds its heading, Hz.
 pub const MIN_ROTATION_HZ: f64 = 0.05;
@@ -256,6 +292,52 @@ pub struct Twin {
     delivered: u64,
     request: CaptureRequest,
     last_obstacles: Vec<Shape>,
+    // Faults and the safety monitor.
+    faults: FaultState,
+    safety: SafetyMonitor,
+    watchdog_s: Option<f64>,
+    measured_sum_a: [f64; COIL_COUNT],
+    measured_a: Option<Vec<f64>>,
+}
+
+/// The twin's fault injection state (see [`crate::faults`]).
+#[derive(Debug, Clone)]
+struct FaultState {
+    spec: FaultSpec,
+    goal_um: Option<Vec2>,
+    rng: Pcg64,
+    rng_monitor: Pcg64,
+    counts: FaultCounts,
+    coil_failed: bool,
+    coil_stuck: Option<(usize, f64)>,
+    on_robot_done: bool,
+    goal_done: bool,
+    spike_left: u32,
+    last_delivered_s: Option<f64>,
+}
+
+impl FaultState {
+    fn new(seed: u64) -> Self {
+        FaultState {
+            spec: FaultSpec::default(),
+            goal_um: None,
+            rng: Pcg64::new(
+                0xfa17_5eed_0000_0001_u128 ^ ((seed as u128) << 64) ^ seed as u128,
+                0x2c04_91d3_a6b8_e571_u128,
+            ),
+            rng_monitor: Pcg64::new(
+                0xc0c0_a11e_0000_0002_u128 ^ ((seed as u128) << 64) ^ seed as u128,
+                0x3d15_a2e4_b7c9_f683_u128,
+            ),
+            counts: FaultCounts::default(),
+            coil_failed: false,
+            coil_stuck: None,
+            on_robot_done: false,
+            goal_done: false,
+            spike_left: 0,
+            last_delivered_s: None,
+        }
+    }
 }
 
 impl Twin {
@@ -365,6 +447,11 @@ impl Twin {
             delivered: 0,
             request: CaptureRequest::Full,
             last_obstacles: Vec::new(),
+            faults: FaultState::new(c.seed),
+            safety: SafetyMonitor::new(),
+            watchdog_s: None,
+            measured_sum_a: [0.0; COIL_COUNT],
+            measured_a: None,
             cfg: config,
         };
         twin.refresh_field_model();
@@ -410,6 +497,7 @@ impl Twin {
     /// `program.currents_at(t)` (its phase counted from its own `t0_s`), sampled every physics
     /// step, until the next command.
     pub fn command_program(&mut self, program: &FieldProgram) -> Result<(), PlantError> {
+        self.safety.on_command(program.is_finite());
         if !program.is_finite() {
             return Err(PlantError::BadCommand(
                 "field program has a non-finite number".into(),
@@ -429,6 +517,8 @@ impl Twin {
 
     /// Advances the physics by one camera period (without delivering a frame).
     pub fn advance_period(&mut self) {
+        self.apply_timed_faults();
+        self.measured_sum_a = [0.0; COIL_COUNT];
         self.refresh_field_model();
         self.reset_wave_phase();
         self.frame_start_pos = self.truth.position_um;
@@ -441,7 +531,91 @@ impl Twin {
         let period = self.frame_period_s();
         self.truth.velocity_um_s = [(q[0] - p[0]) / period, (q[1] - p[1]) / period];
         self.update_contact();
+        self.safety.on_contact(self.truth.collision);
         self.capture();
+        let n = self.steps_per_frame as f64;
+        let mon = &mut self.faults.rng_monitor;
+        self.measured_a = Some(
+            self.measured_sum_a
+                .iter()
+                .map(|s| s / n + CURRENT_MONITOR_NOISE_A * normal(mon))
+                .collect(),
+        );
+    }
+
+    /// Injects `spec`'s faults from now on (`goal_um`: the task's goal, for
+    /// `goal_unreachable`). Errors name the bad key.
+    pub fn set_faults(&mut self, spec: FaultSpec, goal_um: Option<Vec2>) -> Result<(), ParamError> {
+        spec.validate(self.cfg.actuation.max_current_a)?;
+        self.faults.spec = spec;
+        self.faults.goal_um = goal_um;
+        Ok(())
+    }
+
+    /// The faults injected so far.
+    pub fn fault_counts(&self) -> FaultCounts {
+        self.faults.counts
+    }
+
+    /// Sets the watchdog deadline the safety monitor enforces, s (`supervisor.watchdog_s`;
+    /// before this call the watchdog invariant is not checked).
+    pub fn set_watchdog_deadline_s(&mut self, watchdog_s: f64) {
+        self.watchdog_s = Some(watchdog_s);
+    }
+
+    /// What the safety monitor has seen so far.
+    pub fn safety_counts(&self) -> SafetyCounts {
+        self.safety.counts()
+    }
+
+    /// The faults whose time has come (checked at the start of each camera period).
+    fn apply_timed_faults(&mut self) {
+        let t = self.t_s;
+        let spec = self.faults.spec.clone();
+        if let Some(f) = spec.coil_fail
+            && !self.faults.coil_failed
+            && t >= f.at_s
+        {
+            self.faults.coil_failed = true;
+            self.faults.counts.coil_failures_injected += 1;
+            let _ = self.bank.set_failed(f.coil, true);
+        }
+        if let Some(f) = spec.coil_stuck
+            && self.faults.coil_stuck.is_none()
+            && t >= f.at_s
+        {
+            self.faults.coil_stuck = Some((f.coil - 1, f.current_a));
+            self.faults.counts.coil_sticks_injected += 1;
+        }
+        if let Some(o) = spec.obstacle_on_robot
+            && !self.faults.on_robot_done
+            && t >= o.at_s
+        {
+            self.faults.on_robot_done = true;
+            self.faults.counts.obstacles_on_robot += 1;
+            self.cfg.world.events.push(Event {
+                at_s: t,
+                shape: Shape::Circle {
+                    center: self.truth.position_um,
+                    radius: o.radius_um,
+                },
+                velocity_um_s: [0.0, 0.0],
+            });
+        }
+        if let (Some(g), Some(goal)) = (spec.goal_unreachable, self.faults.goal_um)
+            && !self.faults.goal_done
+            && t >= g.at_s
+        {
+            self.faults.goal_done = true;
+            self.faults.counts.goals_enclosed += 1;
+            for w in goal_wall(goal) {
+                self.cfg.world.events.push(Event {
+                    at_s: t,
+                    shape: w,
+                    velocity_um_s: [0.0, 0.0],
+                });
+            }
+        }
     }
 
     fn refresh_field_model(&mut self) {
@@ -475,7 +649,7 @@ impl Twin {
             heading_rad: self.heading_rad,
             request: self.request,
         });
-        let keep = self.cfg.camera.latency_frames as usize + 1;
+        let keep = self.cfg.camera.latency_frames as usize + 1 + MAX_SPIKE_FRAMES;
         while self.captures.len() > keep {
             self.captures.pop_front();
         }
@@ -491,7 +665,7 @@ impl Twin {
                 let (c, s) = (self.wave_cs[0], self.wave_cs[1]);
                 let (dc, ds) = (self.wave_step_cs[0], self.wave_step_cs[1]);
                 self.wave_cs = [c * dc - s * ds, s * dc + c * ds];
-                std::array::from_fn(|k| c * w.cos_a[k] + s * w.sin_a[k])
+                std::array::from_fn(|k| w.offset_a[k] + c * w.cos_a[k] + s * w.sin_a[k])
             }
         }
     }
@@ -509,12 +683,24 @@ impl Twin {
 
     fn physics_step(&mut self) {
         let h = self.step_s;
-        let setpoints = self.setpoints();
+        let commanded = self.setpoints();
+        let limit = self.cfg.actuation.max_current_a;
+        let inside = self.truth.wall_clearance_um >= -1e-3;
+        self.safety.on_step(&commanded, limit, inside);
+        // A stuck amplifier holds its current whatever the set-point.
+        let mut setpoints = commanded;
+        if let Some((k, i)) = self.faults.coil_stuck {
+            setpoints[k] = i;
+        }
         // Coil dynamics (inputs are validated at command time; the step is positive).
         let ieff = self
             .bank
             .step(&setpoints, h)
             .unwrap_or_else(|_| self.bank.effective_currents_a());
+        let measured = self.bank.currents_a();
+        for (s, m) in self.measured_sum_a.iter_mut().zip(measured) {
+            *s += m;
+        }
         let iv = SVector::<f64, COIL_COUNT>::from_column_slice(&ieff);
         let b: Vector3<f64> = self.m_cache * iv;
         let bmag = b.norm();
@@ -647,20 +833,96 @@ impl Twin {
     }
 
     fn deliver(&mut self) -> Frame {
-        let snap = *self.captures.front().expect("at least one capture");
+        let frame = self.deliver_inner();
+        let content = !matches!(frame.content, FrameContent::Lost);
+        if let Some(w) = self.watchdog_s {
+            self.safety.on_delivery(frame.t_s, content, w);
+        }
+        frame
+    }
+
+    fn deliver_inner(&mut self) -> Frame {
+        use rand::RngExt;
+        let lat = self.cfg.camera.latency_frames as usize;
+        // Latency spikes: the delay grows by `latency_spike_frames` for a while.
+        let spec = &self.faults.spec;
+        if self.faults.spike_left == 0
+            && spec.latency_spike_rate > 0.0
+            && self.faults.rng.random::<f64>() < spec.latency_spike_rate
+        {
+            self.faults.spike_left = spec.latency_spike_length;
+            self.faults.counts.latency_spikes += 1;
+        }
+        let extra = if self.faults.spike_left > 0 {
+            self.faults.spike_left -= 1;
+            (spec.latency_spike_frames as usize).min(MAX_SPIKE_FRAMES)
+        } else {
+            0
+        };
+        let n = self.captures.len();
+        let normal_snap = self.captures[n.saturating_sub(lat + 1)];
+        let mut snap = self.captures[n.saturating_sub(lat + 1 + extra)];
         let index = self.delivered;
         self.delivered += 1;
+        let lost = |t_s| Frame {
+            index,
+            t_s,
+            content: FrameContent::Lost,
+        };
+        if extra > 0 {
+            self.faults.counts.late_frames += 1;
+            // The link stalls until the late frames catch up with what was delivered.
+            if self.faults.last_delivered_s.is_some_and(|t| snap.t_s <= t) {
+                return lost(normal_snap.t_s);
+            }
+        }
+        self.faults.last_delivered_s = Some(snap.t_s);
         let world = &self.cfg.world;
         self.last_obstacles = world.obstacles_at(snap.t_s);
         let cam = self.cfg.camera;
-        use rand::RngExt;
         if cam.frame_drop_prob > 0.0 && self.rng_camera.random::<f64>() < cam.frame_drop_prob {
-            return Frame {
-                index,
-                t_s: snap.t_s,
-                content: FrameContent::Lost,
-            };
+            return lost(snap.t_s);
         }
+        let spec = &self.faults.spec;
+        if spec.camera_stop.is_some_and(|c| snap.t_s >= c.at_s) {
+            self.faults.counts.camera_stopped_frames += 1;
+            return lost(snap.t_s);
+        }
+        let (drop, corrupt, outlier) = if spec.is_empty() {
+            (false, false, false)
+        } else {
+            let r = &mut self.faults.rng;
+            (
+                r.random::<f64>() < spec.drop_rate,
+                r.random::<f64>() < spec.corrupt_rate,
+                r.random::<f64>() < spec.outlier_rate,
+            )
+        };
+        if drop {
+            self.faults.counts.dropped_frames += 1;
+            return lost(snap.t_s);
+        }
+        if outlier {
+            self.faults.counts.outliers_injected += 1;
+            let th = TAU * self.faults.rng.random::<f64>();
+            let j = spec.outlier_jump_um;
+            let p = snap.position_um;
+            snap.position_um = [
+                (p[0] + j * th.cos()).clamp(0.0, world.width_um),
+                (p[1] + j * th.sin()).clamp(0.0, world.height_um),
+            ];
+        }
+        let mut frame = self.render_snapshot(index, &snap);
+        if corrupt {
+            self.faults.counts.corrupted_frames += 1;
+            corrupt_frame(&mut frame.content, cam.pixel_um, &mut self.faults.rng);
+        }
+        frame
+    }
+
+    fn render_snapshot(&mut self, index: u64, snap: &Snapshot) -> Frame {
+        let world = &self.cfg.world;
+        let cam = self.cfg.camera;
         let content = match cam.sensor {
             SensorKind::Ideal => {
                 let s = cam.centroid_noise_px * cam.pixel_um;
@@ -754,6 +1016,8 @@ impl Plant for Twin {
     }
 
     fn command(&mut self, currents_a: &[f64]) -> Result<(), PlantError> {
+        self.safety
+            .on_command(currents_a.iter().all(|v| v.is_finite()));
         if currents_a.len() != COIL_COUNT {
             return Err(PlantError::BadCommand(format!(
                 "expected {COIL_COUNT} currents, got {}",
@@ -786,5 +1050,9 @@ impl Plant for Twin {
         let cam = &self.cfg.camera;
         self.request = req.clipped(cam.width_px, cam.height_px)?;
         Ok(())
+    }
+
+    fn measured_currents_a(&self) -> Option<Vec<f64>> {
+        self.measured_a.clone()
     }
 }

@@ -148,6 +148,9 @@ pub struct ModeInputs {
     pub rejoined: bool,
     /// The run's time is up.
     pub time_up: bool,
+    /// A fault the supervisor must stop for (camera stopped, obstacle on the robot, coils
+    /// that cannot make the field): safe stop with this reason.
+    pub fault_stop: Option<String>,
 }
 
 impl Default for ModeInputs {
@@ -162,6 +165,7 @@ impl Default for ModeInputs {
             at_goal: false,
             rejoined: false,
             time_up: false,
+            fault_stop: None,
         }
     }
 }
@@ -228,6 +232,9 @@ impl ModeMachine {
                 NavMode::Failed,
                 "time up before the goal was reached".into(),
             );
+        }
+        if let Some(why) = &x.fault_stop {
+            return self.end(NavMode::SafeStop, why.clone());
         }
         let (next, why) = self.decide(x, &mut act);
         if next.is_terminal() {

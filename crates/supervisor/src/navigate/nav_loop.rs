@@ -91,6 +91,8 @@ pub struct NavSettings {
     pub info: RunInfo,
     /// Keep the per-frame log.
     pub keep_log: bool,
+    /// The coils' parameters (the coil monitor's amplifier model, the allocation's mask).
+    pub actuation: helinav_actuation::params::ActuationParams,
 }
 
 /// What a navigation run produced.
@@ -197,7 +199,11 @@ pub fn run_navigation<R: Rig + ?Sized>(
     let mut path_version = 0u64;
     let mut min_ttc = f64::INFINITY;
     let mut last_cmd = Command::stop(0.0);
-    rig.command_program(&FieldProgram::off(rig.time_s()))?;
+    let mut faults = crate::reactions::FaultSupervisor::new(&s.actuation, coils, s.watchdog_s);
+    let mut fault_stop: Option<String> = None;
+    let off0 = FieldProgram::off(rig.time_s());
+    rig.command_program(&off0)?;
+    faults.commanded(&off0);
     let _ = probe.sample(rig);
     let max_frames = (s.duration_s / s.frame_period_s).ceil() as u64 + 1;
     for frame_no in 0..max_frames {
@@ -207,6 +213,9 @@ pub fn run_navigation<R: Rig + ?Sized>(
         let now = rig.time_s();
         let dt = last_t.map_or(s.frame_period_s, |a| (t - a).max(1e-6));
         last_t = Some(t);
+        if let Some(r) = faults.check_coils(rig.measured_currents_a(), s.frame_period_s, now) {
+            fault_stop.get_or_insert(r);
+        }
         // 1. Perceive.
         let (tr, pose) = perceive(tracker, &frame, &mut counts);
         let events = tr.obstacle_events.clone();
@@ -272,6 +281,22 @@ pub fn run_navigation<R: Rig + ?Sized>(
             est = Some(p.position_um);
         }
         let here = control_position(controller, est, s.dish_centre_um);
+        // 3b. Faults the supervisor must stop for: the camera gone beyond the watchdog, an
+        // obstacle over the robot's own position.
+        let scan_frame = matches!(tr.status, TrackStatus::Scan);
+        if let Some(r) = faults.check_camera(pose.is_some() || scan_frame, t) {
+            fault_stop.get_or_insert(r);
+        }
+        if est.is_some()
+            && let Some((id, _)) = world
+                .obstacles()
+                .find(|(_, sh)| sh.signed_distance(here) < 0.0)
+        {
+            fault_stop.get_or_insert(format!(
+                "an obstacle (track {id}) lies over the robot at [{:.1}, {:.1}] µm",
+                here[0], here[1]
+            ));
+        }
         // 4. Check the plan ahead.
         let mut blockage = None;
         if let (Some(p), Some((prog, _, off))) = (plan.as_ref(), global.as_ref()) {
@@ -392,6 +417,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
             at_goal,
             rejoined: rejoin_frames >= 10,
             time_up: false,
+            fault_stop: fault_stop.clone(),
         };
         let before = machine.mode();
         let (mode, why, act) = machine.step(&inputs);
@@ -502,9 +528,11 @@ pub fn run_navigation<R: Rig + ?Sized>(
         let t_control = t0.elapsed();
         // 8. Actuate, and ask for the coming frames.
         let p_m = world_um_to_m(here, s.dish_centre_um, 0.0);
-        let field = generator.program(coils, mode.coils_off(), &cmd, &p_m, now);
+        generator.fixed_a = *faults.health().fixed_a();
+        let field = generator.program(faults.health().system(), mode.coils_off(), &cmd, &p_m, now);
         let program = field.program;
         rig.command_program(&program)?;
+        faults.commanded(&program);
         rig.request_capture(tracker.capture_request(now + s.frame_period_s))?;
         let t_end = t0.elapsed();
         let compute_ms = t_end.as_secs_f64() * 1e3;
@@ -592,7 +620,13 @@ pub fn run_navigation<R: Rig + ?Sized>(
     let collisions = acc.samples().iter().filter(|x| x.collision).count();
     let arrived = machine.mode() == NavMode::Arrived;
     let reached = arrived && dist_goal <= s.arrive_tolerance_um;
-    let failure = if collisions > 0 {
+    let failure = if collisions > 0 && !arrived {
+        Some(format!(
+            "{}: {}; collision in {collisions} frames",
+            machine.mode().as_str(),
+            machine.reason().unwrap_or("stopped"),
+        ))
+    } else if collisions > 0 {
         Some(format!("collision in {collisions} frames"))
     } else if !arrived {
         Some(format!(
@@ -614,7 +648,11 @@ pub fn run_navigation<R: Rig + ?Sized>(
     record.reason = machine.reason().map(String::from);
     record.stages = stages;
     record.min_time_to_collision_s = min_ttc.is_finite().then_some(min_ttc);
+    if machine.mode() == NavMode::SafeStop {
+        faults.stop(machine.reason().unwrap_or("stopped"));
+    }
     let mut metrics = acc.finish(&s.info, &counts, reached && collisions == 0, failure);
+    metrics.reactions = Some(faults.finish(&counts));
     metrics.navigation = Some(record.nav_metrics());
     Ok(NavOutcome {
         metrics,

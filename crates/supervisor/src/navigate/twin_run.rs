@@ -6,7 +6,7 @@ use super::nav_loop::{NavOutcome, NavSettings, run_navigation};
 use crate::metrics::RunInfo;
 use crate::run::RunError;
 use crate::scenario::Scenario;
-use crate::twin_rig::{TwinTruth, twin_config};
+use crate::twin_rig::{TwinTruth, arm_twin, rig_reports, twin_config};
 use helinav_actuation::system::CoilSystem;
 use helinav_control::make_controller;
 use helinav_core::{Shape, Vec2};
@@ -64,6 +64,7 @@ pub fn nav_settings(sc: &Scenario, keep_log: bool) -> Result<NavSettings, RunErr
             settle_band_um: sc.supervisor.settle_band_um,
         },
         keep_log,
+        actuation: sc.actuation.clone(),
     })
 }
 
@@ -80,6 +81,7 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
     let settings = nav_settings(sc, keep_log)?;
     let cfg = twin_config(sc, sc.seed).map_err(|e| bad(&e))?;
     let mut twin = Twin::new(cfg).map_err(|e| bad(&e))?;
+    arm_twin(&mut twin, sc).map_err(|e| bad(&e))?;
     let coils = CoilSystem::new(&sc.actuation).map_err(|e| bad(&e))?;
     let mut tracker = Tracker::new(sc.vision.clone()).map_err(|e| bad(&e))?;
     let mut controller =
@@ -119,6 +121,7 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
     }
     out.record.detection_latency_s = lat;
     out.metrics.navigation = Some(out.record.nav_metrics());
+    rig_reports(&twin, sc, &mut out.metrics);
     Ok(out)
 }
 
