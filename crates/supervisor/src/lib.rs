@@ -7,12 +7,14 @@ pub mod toml_lines;
 
 pub use scenario::{Scenario, ScenarioError};
 pub mod coil_monitor;
+pub mod fault_summary;
 pub mod follow;
 pub mod frame_steps;
 pub mod geometry;
 pub mod log;
 pub mod metrics;
 pub mod navigate;
+pub mod random_faults;
 pub mod randomize;
 pub mod reactions;
 pub mod run;

@@ -29,6 +29,9 @@ pub struct RunOptions {
     /// Apply the scenario's `[randomize]` draws for the run's seed (what `helinav
     /// montecarlo` runs; `simulate --randomize --seed N` reproduces its run N).
     pub randomize: bool,
+    /// Replace the scenario's `[faults]` by random faults drawn for the run's seed
+    /// ([`crate::random_faults`]).
+    pub random_faults: bool,
     /// Keep the per-frame log.
     pub keep_log: bool,
 }
@@ -81,6 +84,9 @@ pub fn apply_options(sc: &Scenario, opts: &RunOptions) -> Result<Scenario, RunEr
     if opts.randomize {
         s = crate::randomize::randomized(&s, s.seed)
             .map_err(|e| RunError::BadInput(e.to_string()))?;
+    }
+    if opts.random_faults {
+        s.faults = crate::random_faults::random_faults(&s, s.seed);
     }
     s.validate()
         .map_err(|e| RunError::BadInput(e.to_string()))?;

@@ -84,6 +84,11 @@ pub struct RunFlags {
     /// `simulate --randomize --seed N` reruns its run N).
     #[arg(long)]
     pub randomize: bool,
+    /// `random`: replace the scenario's `[faults]` by random faults drawn for the seed
+    /// (`montecarlo --faults random`; `simulate --faults random --seed N` reruns its run N);
+    /// `scenario` (default): the scenario's own.
+    #[arg(long, value_name = "random|scenario")]
+    pub faults: Option<String>,
 }
 
 impl RunFlags {
@@ -116,6 +121,15 @@ impl RunFlags {
                 })
                 .transpose()?,
             randomize: self.randomize,
+            random_faults: match self.faults.as_deref() {
+                None | Some("scenario") => false,
+                Some("random") => true,
+                Some(other) => {
+                    return Err(CliError::bad(format!(
+                        "--faults: unknown value `{other}`; expected random or scenario"
+                    )));
+                }
+            },
             keep_log,
         })
     }

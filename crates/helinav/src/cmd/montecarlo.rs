@@ -81,6 +81,8 @@ pub struct Summary {
     pub replans: u64,
     /// The largest per-run frame_compute_p99_ms.
     pub frame_compute_p99_ms: f64,
+    /// Faults injected, reactions, safety invariants, how the failures ended.
+    pub faults_and_safety: helinav_supervisor::fault_summary::FaultBatchSummary,
 }
 
 /// Nearest-rank percentile of an ascending slice (`q` ∈ [0, 1]); 0 when empty.
@@ -127,6 +129,7 @@ pub fn summarise(scenario: &str, runs: &[(u64, Metrics)]) -> Summary {
             .iter()
             .map(|(_, m)| m.frame_compute_p99_ms)
             .fold(0.0, f64::max),
+        faults_and_safety: helinav_supervisor::fault_summary::summarise_faults(runs),
     }
 }
 
@@ -181,6 +184,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
         );
         println!("emergencies     {}   replans {}", s.emergencies, s.replans);
         println!("frame p99 (max) {:.3} ms", s.frame_compute_p99_ms);
+        let f = &s.faults_and_safety;
+        println!(
+            "faults          {} runs with faults; {} coil faults detected, {} safe stops",
+            f.runs_with_faults, f.coil_faults_detected, f.safe_stops
+        );
+        println!(
+            "safety          {} limit, {} NaN, {} watchdog, {} workspace violations; \
+             {} collisions in successful runs",
+            f.limit_violations,
+            f.nan_commands,
+            f.watchdog_violations,
+            f.workspace_violations,
+            f.collisions_in_successful_runs
+        );
+        println!(
+            "failures        {} safe stops with a reason, {} other",
+            f.failures_safe_stop, f.failures_other
+        );
         for f in &s.failures {
             println!("failed: seed {}: {}", f.seed, f.reason);
         }
