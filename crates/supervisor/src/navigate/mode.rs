@@ -508,6 +508,19 @@ mod tests {
     }
 
     #[test]
+    fn a_fault_stop_ends_any_live_mode_in_a_safe_stop_with_its_reason() {
+        for live in [ready(), pending(), arrived()] {
+            let stop = with(|x| x.fault_stop = Some("camera: gone".into()));
+            let (modes, acts, m) = run(&[ModeInputs::default(), live.clone(), stop, ready()]);
+            assert_eq!(modes[2], NavMode::SafeStop, "{modes:?}");
+            assert_eq!(modes[3], NavMode::SafeStop, "stays stopped");
+            assert_eq!(acts[2], Actions::default(), "no action at the stop");
+            assert_eq!(m.reason(), Some("camera: gone"));
+            assert!(NavMode::SafeStop.coils_off());
+        }
+    }
+
+    #[test]
     fn stuck_local_planner_stops_safely_and_stays_stopped() {
         let mut seq = to_track();
         seq.push(with(|x| x.blockage = near()));
