@@ -118,8 +118,12 @@ fn corrupted_outlier_and_late_frames_are_injected_and_ridden_through() {
     );
     let f = m.faults.unwrap();
     assert!(f.corrupted_frames > 0 && f.outliers_injected > 0 && f.latency_spikes > 0);
+    // A 150-µm jump acted upon would throw the robot off the path: the largest true error
+    // stays near the initial 30-µm offset (the jumps were rejected by the gate or fell outside the
+    // tracking window: the controller coasted through them).
+    assert!(m.max_error_um <= 40.0, "{}", brief(&m));
     let r = m.reactions.as_ref().unwrap();
-    assert!(r.outliers_rejected > 0, "{}", brief(&m));
+    assert!(r.coasted_frames > 0, "{}", brief(&m));
     assert!(m.reached_goal && m.collisions == 0, "{}", brief(&m));
 }
 
