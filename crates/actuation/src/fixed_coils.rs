@@ -82,7 +82,12 @@ mod tests {
             let want = sys.field(&pos, &cmd.program.currents_at(t)) * (out.scale / cmd.scale);
             assert!((b - want).norm() < 1e-9 * 10.0, "t {t}: {b} vs {want}");
         }
-        assert!(out.program.peak_a().iter().all(|&a| a <= sys.max_current_a() + 1e-12));
+        assert!(
+            out.program
+                .peak_a()
+                .iter()
+                .all(|&a| a <= sys.max_current_a() + 1e-12)
+        );
         assert!(out.scale > 0.0);
     }
 

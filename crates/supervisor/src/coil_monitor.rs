@@ -101,7 +101,12 @@ impl CoilMonitor {
 
     /// The expected mean current of each coil over the frame `[t0_s, t0_s + period_s)` under
     /// `program`, advancing the model.
-    pub fn expected_mean_a(&mut self, program: &FieldProgram, t0_s: f64, period_s: f64) -> [f64; COIL_COUNT] {
+    pub fn expected_mean_a(
+        &mut self,
+        program: &FieldProgram,
+        t0_s: f64,
+        period_s: f64,
+    ) -> [f64; COIL_COUNT] {
         let n = (period_s / MODEL_STEP_S).ceil().max(1.0) as usize;
         let h = period_s / n as f64;
         let gain = if self.tau_s > 0.0 {
@@ -139,7 +144,7 @@ impl CoilMonitor {
                 continue;
             }
             let m = measured_a[k];
-            let off = !((m - expected[k]).abs() <= RESIDUAL_A);
+            let off = m.is_nan() || (m - expected[k]).abs() > RESIDUAL_A;
             push_window(&mut self.off[k], off);
             push_window(&mut self.measured[k], m);
             let hits = self.off[k].iter().filter(|&&x| x).count();

@@ -111,7 +111,9 @@ mod tests {
     #[test]
     fn reason_kinds_drop_the_numbers() {
         assert_eq!(
-            reason_kind("safe-stop: camera: no valid pose for 2.53 s (watchdog 0.50 s + 2 s) (12.0 µm from the goal)"),
+            reason_kind(
+                "safe-stop: camera: no valid pose for 2.53 s (watchdog 0.50 s + 2 s) (12.0 µm from the goal)"
+            ),
             "safe stop: camera: no valid pose for"
         );
         assert_eq!(

@@ -34,8 +34,8 @@ use crate::log::{LogRow, LoopMode};
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
 use crate::reactions::FaultSupervisor;
 use helinav_actuation::field_program::FieldProgram;
-use helinav_actuation::params::ActuationParams;
 use helinav_actuation::layout::world_um_to_m;
+use helinav_actuation::params::ActuationParams;
 use helinav_actuation::system::CoilSystem;
 use helinav_control::{Command, Observation, PathFollower, PathProgress};
 use helinav_core::{CaptureRequest, Plant, PlantError, Vec2};
@@ -158,7 +158,8 @@ pub fn run_follow<R: Rig + ?Sized>(
         let dt = last_t.map_or(s.frame_period_s, |t0| (t - t0).max(1e-6));
         last_t = Some(t);
         // 1b. The coils as the rig measured them over the last period.
-        if let Some(r) = faults.check_coils(rig.measured_currents_a(), s.frame_period_s, rig.time_s())
+        if let Some(r) =
+            faults.check_coils(rig.measured_currents_a(), s.frame_period_s, rig.time_s())
         {
             stop.get_or_insert(r);
         }

@@ -103,12 +103,13 @@ mod tests {
         }
         // ½ of 300 for each frame fault, 1/6 of 300 for each event (binomial, ±5 σ).
         for (k, &n) in seen.iter().enumerate() {
-            let (p, lo) = if k < 4 { (0.5, 150.0) } else { (1.0 / 6.0, 50.0) };
-            let sd = (300.0 * p * (1.0 - p) as f64).sqrt();
-            assert!(
-                (n as f64 - lo).abs() < 5.0 * sd,
-                "fault {k}: {n} of 300"
-            );
+            let (p, lo): (f64, f64) = if k < 4 {
+                (0.5, 150.0)
+            } else {
+                (1.0 / 6.0, 50.0)
+            };
+            let sd = (300.0 * p * (1.0 - p)).sqrt();
+            assert!((n as f64 - lo).abs() < 5.0 * sd, "fault {k}: {n} of 300");
         }
     }
 }

@@ -58,7 +58,9 @@ fn a_stuck_coil_is_found_within_the_window_and_the_curve_still_reached() {
     let (t, what) = &r.coil_faults[0];
     assert!(what.starts_with("coil 3 stuck at"), "{what}");
     // Read from the measured means: within 3 monitor σ (+ the lag's settling) of 1 A.
-    let i: f64 = what["coil 3 stuck at ".len()..what.len() - 2].parse().unwrap();
+    let i: f64 = what["coil 3 stuck at ".len()..what.len() - 2]
+        .parse()
+        .unwrap();
     assert!((i - 1.0).abs() < 0.02, "{i}");
     // Detected within the persistence window (+ the lag's settling frames).
     let frames = (t - 20.0) * 30.0;
@@ -97,7 +99,11 @@ fn thirty_percent_dropped_frames_still_reach_the_end_of_the_curve() {
     );
     let f = m.faults.unwrap();
     // ~0.3 of ~3000 frames.
-    assert!(f.dropped_frames as f64 > 0.25 * m.frames as f64, "{}", brief(&m));
+    assert!(
+        f.dropped_frames as f64 > 0.25 * m.frames as f64,
+        "{}",
+        brief(&m)
+    );
     let r = m.reactions.as_ref().unwrap();
     assert!(r.coasted_frames >= f.dropped_frames);
     assert!(m.reached_goal && m.collisions == 0, "{}", brief(&m));
@@ -146,7 +152,11 @@ fn a_camera_that_stops_ends_in_a_safe_stop_within_the_deadline() {
     // The last pose was captured before `at`; the stop comes at the first frame captured
     // more than watchdog + grace later, delivered one frame (the latency) after its capture.
     let deadline = at + 0.5 + CAMERA_STOP_GRACE_S + 3.0 / 30.0;
-    assert!(m.time_s <= deadline, "stopped at {} s > {deadline}", m.time_s);
+    assert!(
+        m.time_s <= deadline,
+        "stopped at {} s > {deadline}",
+        m.time_s
+    );
     assert!(m.time_s >= at + 0.5 + CAMERA_STOP_GRACE_S);
     // The watchdog invariant (checked by the rig) held: safety passed in run_with.
 }
@@ -169,7 +179,11 @@ fn an_obstacle_on_the_robot_ends_in_a_safe_stop_with_the_reason() {
     assert!(f.starts_with("safe-stop: "), "{f}");
     assert_eq!(m.reactions.as_ref().unwrap().safe_stops, 1, "{}", brief(&m));
     // Stopped soon after: the camera grace time bounds it if the robot is lost in the disc.
-    assert!(m.time_s < 30.0 + 0.5 + CAMERA_STOP_GRACE_S + 1.0, "{}", m.time_s);
+    assert!(
+        m.time_s < 30.0 + 0.5 + CAMERA_STOP_GRACE_S + 1.0,
+        "{}",
+        m.time_s
+    );
 }
 
 #[test]

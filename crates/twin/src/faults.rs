@@ -138,7 +138,10 @@ impl Default for FaultSpec {
 
 fn check_time(key: &str, t: f64) -> Result<(), ParamError> {
     if !(t.is_finite() && (0.0..=86_400.0).contains(&t)) {
-        return Err(ParamError::new(key, format!("must be in [0, 86400] s, got {t}")));
+        return Err(ParamError::new(
+            key,
+            format!("must be in [0, 86400] s, got {t}"),
+        ));
     }
     Ok(())
 }
@@ -172,8 +175,16 @@ impl FaultSpec {
     pub fn validate(&self, max_current_a: f64) -> Result<(), ParamError> {
         for (k, v, hi) in [
             ("faults.drop_rate", self.drop_rate, MAX_FRAME_FAULT_RATE),
-            ("faults.corrupt_rate", self.corrupt_rate, MAX_FRAME_FAULT_RATE),
-            ("faults.outlier_rate", self.outlier_rate, MAX_FRAME_FAULT_RATE),
+            (
+                "faults.corrupt_rate",
+                self.corrupt_rate,
+                MAX_FRAME_FAULT_RATE,
+            ),
+            (
+                "faults.outlier_rate",
+                self.outlier_rate,
+                MAX_FRAME_FAULT_RATE,
+            ),
             ("faults.latency_spike_rate", self.latency_spike_rate, 0.1),
         ] {
             if !(v.is_finite() && (0.0..=hi).contains(&v)) {

@@ -101,7 +101,7 @@ impl SafetyMonitor {
         c.steps_checked += 1;
         if setpoints_a
             .iter()
-            .any(|i| !(i.abs() <= limit_a + LIMIT_SLACK_A))
+            .any(|i| i.is_nan() || i.abs() > limit_a + LIMIT_SLACK_A)
         {
             c.limit_violations += 1;
         }
@@ -134,7 +134,11 @@ mod tests {
         m.on_step(&[2.5 + 1e-6, 0.0], 2.5, true);
         assert_eq!(m.counts().limit_violations, 1);
         m.on_step(&[f64::NAN], 2.5, true);
-        assert_eq!(m.counts().limit_violations, 2, "NaN is not within the limit");
+        assert_eq!(
+            m.counts().limit_violations,
+            2,
+            "NaN is not within the limit"
+        );
         m.on_command(false);
         assert_eq!(m.counts().nan_commands, 1);
         m.on_step(&[0.0], 2.5, false);

@@ -57,10 +57,10 @@ use crate::disturbance::{
 };
 use crate::faults::{CURRENT_MONITOR_NOISE_A, FaultCounts, FaultSpec, goal_wall};
 use crate::footprint::Footprint;
-use crate::safety::{SafetyCounts, SafetyMonitor};
-use crate::world::Event;
 use crate::params::{CameraParams, DisturbanceParams, ScaledDisturbances, SensorKind};
 use crate::render::{Region, RobotPose, Scene, render, render_binned};
+use crate::safety::{SafetyCounts, SafetyMonitor};
+use crate::world::Event;
 use crate::world::{Contact, World};
 use helinav_actuation::{
     ActuationError, ActuationMatrix, ActuationParams, COIL_COUNT, CoilBank, CoilSystem,

@@ -155,10 +155,7 @@ fn corrupted_frames_carry_white_stripes() {
 fn a_failed_coil_measures_zero_and_a_stuck_one_its_current() {
     let mut t = twin(
         FaultSpec {
-            coil_fail: Some(CoilFailSpec {
-                coil: 2,
-                at_s: 1.0,
-            }),
+            coil_fail: Some(CoilFailSpec { coil: 2, at_s: 1.0 }),
             coil_stuck: Some(CoilStuckSpec {
                 coil: 5,
                 at_s: 1.0,
@@ -168,7 +165,11 @@ fn a_failed_coil_measures_zero_and_a_stuck_one_its_current() {
         },
         SensorKind::Ideal,
     );
-    assert_eq!(t.measured_currents_a(), None, "nothing measured before a frame");
+    assert_eq!(
+        t.measured_currents_a(),
+        None,
+        "nothing measured before a frame"
+    );
     let tol = 5.0 * CURRENT_MONITOR_NOISE_A;
     let mut before = [0.0f64; COIL_COUNT];
     for k in 0..90 {
