@@ -50,7 +50,13 @@
 //! # Randomness
 //! Two independent PCG-64 streams derived from `seed`: physics (disturbances) and camera
 //! (pixel / pose noise, frame drops), so switching the sensor does not change the robot's
-//! trajectory. Same configuration and seed → bit-identical run.
+//! trajectory. Two more streams carry the `[faults]` draws ([`crate::faults`], set with
+//! [`Twin::set_faults`]) and the current monitor's noise (`Plant::measured_currents_a`): a run
+//! without faults draws exactly as before. Same configuration and seed → bit-identical run.
+//!
+//! # Safety monitor
+//! Every physics step [`crate::safety::SafetyMonitor`] checks the commanded set-points (limit,
+//! finiteness, the watchdog deadline of [`Twin::set_watchdog_deadline_s`]) and the workspace.
 
 use crate::disturbance::{
     OuProcess, normal, ou_coefficients, random_walk_sigma_um, wall_drift_um_s, wobble_offset_um,
