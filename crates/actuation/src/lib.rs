@@ -101,6 +101,7 @@ pub mod dipole;
 pub mod error;
 pub mod field_force;
 pub mod field_program;
+pub mod fixed_coils;
 pub mod hysteresis;
 pub mod layout;
 pub mod params;
@@ -117,6 +118,7 @@ pub use calibration::{CalibrationError, perturbed_coils, true_coil_system};
 pub use error::ActuationError;
 pub use field_force::{FieldForceAllocation, allocate_field_and_force};
 pub use field_program::{FieldCommand, FieldProgram, rotating_field_program};
+pub use fixed_coils::compensate_fixed_coils;
 pub use layout::{Coil, world_um_to_m};
 pub use params::ActuationParams;
 pub use rotating::{

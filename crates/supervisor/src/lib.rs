@@ -9,6 +9,8 @@ pub mod toml_lines;
 
 pub use scenario::{Scenario, ScenarioError};
 pub mod capture_log;
+pub mod coil_monitor;
+pub mod fault_summary;
 pub mod follow;
 pub mod frame_steps;
 pub mod geometry;
@@ -18,7 +20,9 @@ pub mod metrics;
 pub mod metrics_spec;
 pub mod navigate;
 pub mod overrides;
+pub mod random_faults;
 pub mod randomize;
+pub mod reactions;
 pub mod run;
 pub mod sweep;
 pub mod tracking;

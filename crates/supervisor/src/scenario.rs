@@ -412,6 +412,9 @@ pub struct Scenario {
     /// How the metrics are measured (the course window of E_θ).
     #[serde(default)]
     pub metrics: crate::metrics_spec::MetricsSpec,
+    /// Faults the rig injects (`helinav_twin::faults`; none by default).
+    #[serde(default)]
+    pub faults: helinav_twin::FaultSpec,
     /// Folder of the scenario file (for resolving relative paths); not a key.
     #[serde(skip)]
     pub base_dir: PathBuf,
@@ -438,6 +441,7 @@ impl Default for Scenario {
             replanner: Default::default(),
             randomize: Default::default(),
             metrics: Default::default(),
+            faults: Default::default(),
             base_dir: PathBuf::from("."),
         }
     }
@@ -701,6 +705,7 @@ impl Scenario {
             .map_err(|e| ParamError::new("replanner", e.to_string()))?;
         self.randomize.validate()?;
         self.metrics.validate()?;
+        self.faults.validate(self.actuation.max_current_a)?;
         self.validate_world()?;
         self.validate_task()
     }

@@ -148,6 +148,9 @@ pub struct ModeInputs {
     pub rejoined: bool,
     /// The run's time is up.
     pub time_up: bool,
+    /// A fault the supervisor must stop for (camera stopped, obstacle on the robot, coils
+    /// that cannot make the field): safe stop with this reason.
+    pub fault_stop: Option<String>,
 }
 
 impl Default for ModeInputs {
@@ -162,6 +165,7 @@ impl Default for ModeInputs {
             at_goal: false,
             rejoined: false,
             time_up: false,
+            fault_stop: None,
         }
     }
 }
@@ -228,6 +232,9 @@ impl ModeMachine {
                 NavMode::Failed,
                 "time up before the goal was reached".into(),
             );
+        }
+        if let Some(why) = &x.fault_stop {
+            return self.end(NavMode::SafeStop, why.clone());
         }
         let (next, why) = self.decide(x, &mut act);
         if next.is_terminal() {
@@ -498,6 +505,19 @@ mod tests {
         let (modes, _, m) = run(&seq);
         assert_eq!(modes.last(), Some(&NavMode::SafeStop));
         assert_eq!(m.reason(), Some("replan failed: goal enclosed"));
+    }
+
+    #[test]
+    fn a_fault_stop_ends_any_live_mode_in_a_safe_stop_with_its_reason() {
+        for live in [ready(), pending(), arrived()] {
+            let stop = with(|x| x.fault_stop = Some("camera: gone".into()));
+            let (modes, acts, m) = run(&[ModeInputs::default(), live.clone(), stop, ready()]);
+            assert_eq!(modes[2], NavMode::SafeStop, "{modes:?}");
+            assert_eq!(modes[3], NavMode::SafeStop, "stays stopped");
+            assert_eq!(acts[2], Actions::default(), "no action at the stop");
+            assert_eq!(m.reason(), Some("camera: gone"));
+            assert!(NavMode::SafeStop.coils_off());
+        }
     }
 
     #[test]
