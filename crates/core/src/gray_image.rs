@@ -68,17 +68,21 @@ pub fn decode_gray8(bytes: &[u8], limits: GrayLimits) -> Result<GrayImage, Strin
             "invalid {name}: size {w} × {h} (each side must be ≥ 1)"
         ));
     }
+    let n = w as u64 * h as u64;
     if w > limits.max_side_px || h > limits.max_side_px {
         return Err(format!(
-            "{name} of {w} × {h} px is too large (each side at most {} px)",
+            "{name} of {w} × {h} px is too large: a side exceeds the limit of {} px",
             limits.max_side_px
         ));
     }
-    if w as u64 * h as u64 > limits.max_pixels {
+    if n > limits.max_pixels {
         return Err(format!(
-            "{name} of {w} × {h} px is too large (at most {} pixels)",
+            "{name} of {w} × {h} = {n} px is too large: exceeds the limit of {} pixels",
             limits.max_pixels
         ));
+    }
+    if format == GrayFormat::Pgm {
+        pgm_holds_its_pixels(bytes, n)?;
     }
     let mut decoder = decoder;
     let mut l = Limits::default();

@@ -120,25 +120,27 @@ pub fn occupancy_grid(t_s: f64, g: &helinav_planning::OccupancyGrid) -> Occupanc
 }
 
 /// Layout of `/helinav/rig/coil_program`: `[seq, t0_s, phase0_rad, frequency_hz, cos_a ×8,
-/// sin_a ×8]` (eq. 23's program, docs/ros.md).
-pub const PROGRAM_LAYOUT: &str = "seq,t0_s,phase0_rad,frequency_hz,cos_a[8],sin_a[8]";
+/// sin_a ×8, offset_a ×8]` (eq. 23's program plus the constant currents that cancel a stuck
+/// coil's field, docs/ros.md).
+pub const PROGRAM_LAYOUT: &str = "seq,t0_s,phase0_rad,frequency_hz,cos_a[8],sin_a[8],offset_a[8]";
 
 /// A field program as the rig protocol's message, step `seq`.
 pub fn program_msg(seq: u64, p: &FieldProgram) -> Float64MultiArray {
     let mut d = vec![seq as f64, p.t0_s, p.phase0_rad, p.frequency_hz];
     d.extend_from_slice(&p.cos_a);
     d.extend_from_slice(&p.sin_a);
+    d.extend_from_slice(&p.offset_a);
     Float64MultiArray::vector(PROGRAM_LAYOUT, d)
 }
 
 /// The step and the program of a `/helinav/rig/coil_program` message; errors name the field.
 pub fn program_of(m: &Float64MultiArray) -> Result<(u64, FieldProgram), String> {
     let d = &m.data;
-    if d.len() != 4 + 2 * COIL_COUNT {
+    if d.len() != 4 + 3 * COIL_COUNT {
         return Err(format!(
             "coil_program: {} values, expected {} ({PROGRAM_LAYOUT})",
             d.len(),
-            4 + 2 * COIL_COUNT
+            4 + 3 * COIL_COUNT
         ));
     }
     let p = FieldProgram {
@@ -147,6 +149,7 @@ pub fn program_of(m: &Float64MultiArray) -> Result<(u64, FieldProgram), String> 
         frequency_hz: d[3],
         cos_a: std::array::from_fn(|k| d[4 + k]),
         sin_a: std::array::from_fn(|k| d[4 + COIL_COUNT + k]),
+        offset_a: std::array::from_fn(|k| d[4 + 2 * COIL_COUNT + k]),
     };
     if !p.is_finite() {
         return Err("coil_program: a non-finite value".into());
@@ -271,15 +274,23 @@ pub const CURRENTS_LAYOUT: &str = "seq,current_a[n]";
 pub const COMMANDED_LAYOUT: &str = "current_a[8] at t0";
 
 /// Layout of `/helinav/rig/truth`: `[seq, t_s, x_um, y_um, heading_rad, course_x_um_s,
-/// course_y_um_s, has_window, w0_x_um, w0_y_um, w1_x_um, w1_y_um, collision, clearance_um]`.
+/// course_y_um_s, has_window, w0_x_um, w0_y_um, w1_x_um, w1_y_um, collision, clearance_um,
+/// course1_x_um_s, course1_y_um_s, has_window1, v0_x_um, v0_y_um, v1_x_um, v1_y_um]` (the
+/// course over the metrics' N rotations, then over one rotation).
 pub const TRUTH_LAYOUT: &str = "seq,t_s,x_um,y_um,heading_rad,course_x_um_s,course_y_um_s,\
-has_window,w0_x_um,w0_y_um,w1_x_um,w1_y_um,collision,clearance_um";
+has_window,w0_x_um,w0_y_um,w1_x_um,w1_y_um,collision,clearance_um,course1_x_um_s,\
+course1_y_um_s,has_window1,v0_x_um,v0_y_um,v1_x_um,v1_y_um";
+
+/// Number of values of a `/helinav/rig/truth` message.
+const TRUTH_LEN: usize = 21;
 
 /// A truth sample (for the metrics only) as a message, step `seq`. An infinite clearance is
 /// sent as −1 (CDR carries it, but a negative number is clearer to a reader).
 pub fn truth_msg(seq: u64, t: &TruthSample) -> Float64MultiArray {
     let w = t.course_window_um;
     let (w0, w1) = w.map_or(([0.0; 2], [0.0; 2]), |w| (w[0], w[1]));
+    let v = t.course_1rot_window_um;
+    let (v0, v1) = v.map_or(([0.0; 2], [0.0; 2]), |w| (w[0], w[1]));
     Float64MultiArray::vector(
         TRUTH_LAYOUT,
         vec![
@@ -301,6 +312,13 @@ pub fn truth_msg(seq: u64, t: &TruthSample) -> Float64MultiArray {
             } else {
                 -1.0
             },
+            t.course_1rot_um_s[0],
+            t.course_1rot_um_s[1],
+            if v.is_some() { 1.0 } else { 0.0 },
+            v0[0],
+            v0[1],
+            v1[0],
+            v1[1],
         ],
     )
 }
@@ -308,8 +326,8 @@ pub fn truth_msg(seq: u64, t: &TruthSample) -> Float64MultiArray {
 /// The step and the truth sample of a `/helinav/rig/truth` message.
 pub fn truth_of(m: &Float64MultiArray) -> Result<(u64, TruthSample), String> {
     let d = &m.data;
-    if d.len() != 14 {
-        return Err(format!("truth: {} values, expected 14", d.len()));
+    if d.len() != TRUTH_LEN {
+        return Err(format!("truth: {} values, expected {TRUTH_LEN}", d.len()));
     }
     let clearance = if d[13] == -1.0 { f64::INFINITY } else { d[13] };
     Ok((
@@ -322,6 +340,8 @@ pub fn truth_of(m: &Float64MultiArray) -> Result<(u64, TruthSample), String> {
             course_window_um: (d[7] != 0.0).then_some([[d[8], d[9]], [d[10], d[11]]]),
             collision: d[12] != 0.0,
             clearance_um: clearance,
+            course_1rot_um_s: [d[14], d[15]],
+            course_1rot_window_um: (d[16] != 0.0).then_some([[d[17], d[18]], [d[19], d[20]]]),
         },
     ))
 }

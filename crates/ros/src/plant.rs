@@ -551,6 +551,8 @@ impl TruthProbe<RosPlant> for RosTruth {
             heading_rad: 0.0,
             course_um_s: [0.0, 0.0],
             course_window_um: None,
+            course_1rot_um_s: [0.0, 0.0],
+            course_1rot_window_um: None,
             collision: false,
             clearance_um: f64::INFINITY,
         })
