@@ -199,6 +199,8 @@ pub fn run_follow<R: Rig + ?Sized>(
             tracking: mode == LoopMode::Track,
             collision: truth.collision,
             clearance_um: truth.clearance_um,
+            position_um: truth.position_um,
+            heading_rad: truth.heading_rad,
             saturated,
             course_speed_um_s: err.course_speed_um_s,
             compute_ms,

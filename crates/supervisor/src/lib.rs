@@ -6,6 +6,7 @@ pub mod scenario;
 pub mod toml_lines;
 
 pub use scenario::{Scenario, ScenarioError};
+pub mod contact;
 pub mod follow;
 pub mod frame_steps;
 pub mod geometry;

@@ -34,6 +34,10 @@ pub struct FrameSample {
     pub collision: bool,
     /// True clearance from the footprint to the nearest obstacle, µm (∞ when none).
     pub clearance_um: f64,
+    /// True centroid, µm (where a contact happened).
+    pub position_um: [f64; 2],
+    /// True body heading, rad.
+    pub heading_rad: f64,
     /// The allocation had to scale the field down.
     pub saturated: bool,
     /// True course speed, µm/s.
@@ -88,6 +92,9 @@ pub struct Metrics {
     pub settling_time_s: Option<f64>,
     /// Frames with footprint overlap.
     pub collisions: u64,
+    /// Where and when the first footprint overlap began (absent when there was none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_contact: Option<FirstContact>,
     /// Smallest true clearance, µm (`null` when there are no obstacles).
     pub min_clearance_um: Option<f64>,
     /// The end of the path (or the goal) was reached.
@@ -127,6 +134,25 @@ pub struct Metrics {
     /// Navigation metrics (navigate mode only; absent otherwise).
     #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
     pub navigation: Option<NavMetrics>,
+}
+
+/// The onset of the first collision: the first frame whose true footprint overlaps a true
+/// obstacle (docs/design.md §5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FirstContact {
+    /// Time of the first frame in contact, s.
+    pub t_s: f64,
+    /// True centroid x at that frame, µm.
+    pub x_um: f64,
+    /// True centroid y at that frame, µm.
+    pub y_um: f64,
+    /// True body heading at that frame, rad.
+    pub heading_rad: f64,
+    /// What was hit: `world.obstacles[i]`, `world.events[i]` or `map cell (column, row)`,
+    /// with its shape; absent when the run harness could not tell (see
+    /// [`crate::contact::name_first_contact`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacle: Option<String>,
 }
 
 /// Median and maximum.
@@ -306,6 +332,13 @@ impl MetricsAccumulator {
             overshoot_um,
             settling_time_s,
             collisions: s.iter().filter(|x| x.collision).count() as u64,
+            first_contact: s.iter().find(|x| x.collision).map(|x| FirstContact {
+                t_s: x.t_s,
+                x_um: x.position_um[0],
+                y_um: x.position_um[1],
+                heading_rad: x.heading_rad,
+                obstacle: None,
+            }),
             min_clearance_um,
             reached_goal,
             time_s: s.last().map(|x| x.t_s).unwrap_or(0.0),
@@ -341,6 +374,8 @@ mod tests {
             tracking: true,
             collision: false,
             clearance_um: f64::INFINITY,
+            position_um: [t, -t],
+            heading_rad: 0.5,
             saturated: false,
             course_speed_um_s: 2.0,
             compute_ms: t,
@@ -381,6 +416,7 @@ mod tests {
         assert!((m.path_length_um - 14.0).abs() < 1e-12);
         assert_eq!(m.time_s, 7.0);
         assert_eq!(m.min_clearance_um, None);
+        assert_eq!(m.first_contact, None);
         // compute_ms = t: nearest-rank p50 of 0..7 is the 4th value (3), p99 the 8th (7).
         assert_eq!(m.frame_compute_p50_ms, 3.0);
         assert_eq!(m.frame_compute_p99_ms, 7.0);
@@ -400,6 +436,9 @@ mod tests {
         let m = acc.finish(&info(), &EventCounts::default(), false, Some("x".into()));
         assert_eq!(m.settling_time_s, None);
         assert_eq!(m.collisions, 1);
+        // The first (only) contact is frame 2: its time and pose.
+        let c = m.first_contact.as_ref().expect("a contact");
+        assert_eq!((c.t_s, c.x_um, c.y_um, c.heading_rad), (2.0, 2.0, -2.0, 0.5));
         assert_eq!(m.saturation_frames, 2);
         assert_eq!(m.min_clearance_um, Some(7.0));
         assert_eq!(m.tracking_frames, 3);

@@ -154,7 +154,7 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
         keep_log: opts.keep_log,
     };
     let mut probe = TwinTruth::new();
-    let outcome = run_follow(
+    let mut outcome = run_follow(
         &mut twin,
         &mut probe,
         &mut tracker,
@@ -165,6 +165,12 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
         &settings,
     )
     .map_err(|e| RunError::Failed(e.to_string()))?;
+    crate::contact::name_first_contact(
+        &mut outcome.metrics,
+        &twin.config().world,
+        sc.robot.length_um,
+        sc.robot.width_um,
+    );
     Ok(RunResult {
         outcome,
         reference,

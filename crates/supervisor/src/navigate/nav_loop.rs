@@ -547,6 +547,8 @@ pub fn run_navigation<R: Rig + ?Sized>(
                 tracking: control_frame && pose.is_some(),
                 collision: truth.collision,
                 clearance_um: truth.clearance_um,
+                position_um: truth.position_um,
+                heading_rad: truth.heading_rad,
                 saturated: field.saturated,
                 course_speed_um_s: err.course_speed_um_s,
                 compute_ms,

@@ -119,6 +119,12 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
     }
     out.record.detection_latency_s = lat;
     out.metrics.navigation = Some(out.record.nav_metrics());
+    crate::contact::name_first_contact(
+        &mut out.metrics,
+        &twin.config().world,
+        sc.robot.length_um,
+        sc.robot.width_um,
+    );
     Ok(out)
 }
 
