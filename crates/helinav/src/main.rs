@@ -23,21 +23,38 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Plan a path on a map: grid, inflation, JPS (or A*), corridors, min-jerk trajectory.
+    #[command(
+        after_help = "Example:\n  helinav plan --map maps/dish.map --cell-um 5 --start 150,150 --goal 1600,1200 --out runs/plan"
+    )]
     Plan(cmd::plan::Args),
     /// Benchmark the grid planners on a Moving AI map and scenario file.
+    #[command(after_help = "Example:\n  helinav gridbench arena.map arena.map.scen --planner all")]
     Gridbench(cmd::gridbench::Args),
     /// Robot pose and obstacles in one camera image.
+    #[command(after_help = "Example:\n  helinav locate frame.png --pixel-um 0.86 --json")]
     Locate(cmd::locate::Args),
     /// Run one scenario through the digital twin.
+    #[command(
+        after_help = "Example:\n  helinav simulate scenarios/curve.toml --controller plos-pid-eso --seed 3 --out runs/curve"
+    )]
     Simulate(cmd::simulate::Args),
     /// Run every controller on one scenario and compare them.
+    #[command(after_help = "Example:\n  helinav compare scenarios/curve.toml --out runs/compare")]
     Compare(cmd::compare::Args),
     /// Run one scenario with seeds 1..N in parallel and summarise.
+    #[command(after_help = "Example:\n  helinav montecarlo scenarios/popup.toml --runs 50 --json")]
     Montecarlo(cmd::montecarlo::Args),
     /// The main job on a built-in scenario.
+    #[command(after_help = "Example:\n  helinav demo --out runs/demo")]
     Demo(cmd::demo::Args),
     /// List the shipped scenarios.
+    #[command(
+        after_help = "Examples:\n  helinav scenarios\n  helinav scenarios --defaults > my.toml\n  helinav scenarios --show curve"
+    )]
     Scenarios(cmd::scenarios::Args),
+    /// The paper's figure set (PNG, SVG, PDF) from the twin, in one command.
+    #[command(after_help = "Example:\n  helinav figures --out docs/img --runs 50")]
+    Figures(cmd::figures::Args),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +79,7 @@ fn main() -> ExitCode {
         Command::Montecarlo(a) => cmd::montecarlo::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Scenarios(a) => cmd::scenarios::run(a),
+        Command::Figures(a) => cmd::figures::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

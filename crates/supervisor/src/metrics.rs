@@ -438,7 +438,10 @@ mod tests {
         assert_eq!(m.collisions, 1);
         // The first (only) contact is frame 2: its time and pose.
         let c = m.first_contact.as_ref().expect("a contact");
-        assert_eq!((c.t_s, c.x_um, c.y_um, c.heading_rad), (2.0, 2.0, -2.0, 0.5));
+        assert_eq!(
+            (c.t_s, c.x_um, c.y_um, c.heading_rad),
+            (2.0, 2.0, -2.0, 0.5)
+        );
         assert_eq!(m.saturation_frames, 2);
         assert_eq!(m.min_clearance_um, Some(7.0));
         assert_eq!(m.tracking_frames, 3);

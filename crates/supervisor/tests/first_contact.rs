@@ -51,7 +51,12 @@ fn first_contact_matches_the_geometry_of_the_logged_poses() {
         let fp = Footprint::new(row.true_um, row.true_heading_rad, l, w);
         sc.world.obstacles.iter().any(|s| fp.overlaps(s))
     };
-    let k = r.outcome.log.iter().position(hits).expect("a logged contact");
+    let k = r
+        .outcome
+        .log
+        .iter()
+        .position(hits)
+        .expect("a logged contact");
     let row = &r.outcome.log[k];
     assert_eq!(c.t_s, row.t_s);
     assert_eq!([c.x_um, c.y_um], row.true_um);
@@ -72,7 +77,10 @@ fn first_contact_matches_the_geometry_of_the_logged_poses() {
 
 #[test]
 fn a_clean_run_has_no_first_contact() {
-    let text = THROUGH.replace("[450.0, 660.0], radius = 40.0", "[450.0, 900.0], radius = 40.0");
+    let text = THROUGH.replace(
+        "[450.0, 660.0], radius = 40.0",
+        "[450.0, 900.0], radius = 40.0",
+    );
     let sc = Scenario::parse(&text, "clear.toml", Path::new(".")).unwrap();
     let r = run_scenario(&sc, &RunOptions::default()).unwrap();
     assert_eq!(r.outcome.metrics.collisions, 0);

@@ -3,10 +3,12 @@
 pub mod common;
 pub mod compare;
 pub mod demo;
+pub mod figures;
 pub mod flags;
 pub mod gridbench;
 pub mod locate;
 pub mod montecarlo;
 pub mod plan;
+pub mod scenario_keys;
 pub mod scenarios;
 pub mod simulate;

@@ -1,6 +1,7 @@
 //! `helinav scenarios` (docs/design.md §5): lists the shipped scenarios, one line each; with
 //! `--defaults`, prints every scenario key with its default value as one TOML document (the one
-//! place where all defaults are documented, generated from the code that applies them).
+//! place where all defaults are documented, generated from the code that applies them), each
+//! key with a `# unit — meaning` comment from [`super::scenario_keys`].
 
 use crate::error::CliError;
 use helinav_supervisor::Scenario;
@@ -32,7 +33,8 @@ pub const SHIPPED: &[(&str, &str)] = &[
 /// Arguments of `helinav scenarios`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Print every scenario key with its default value (a complete TOML document).
+    /// Print every scenario key with its default value, unit and meaning (a complete, commented
+    /// TOML document that loads as a scenario).
     #[arg(long)]
     pub defaults: bool,
     /// Print the text of one shipped scenario (e.g. `curve` or `curve.toml`).
@@ -69,7 +71,11 @@ fn description(text: &str) -> String {
 /// Runs `helinav scenarios`.
 pub fn run(args: Args) -> Result<(), CliError> {
     if args.defaults {
-        print!("{}", Scenario::defaults_toml().map_err(CliError::failed)?);
+        let text = Scenario::defaults_toml().map_err(CliError::failed)?;
+        print!(
+            "{}",
+            super::scenario_keys::commented(&text).map_err(CliError::failed)?
+        );
         return Ok(());
     }
     if let Some(name) = args.show {
@@ -84,11 +90,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
     for (file, text) in SHIPPED {
         let sc = Scenario::parse(text, file, Path::new("scenarios")).map_err(CliError::failed)?;
         println!(
-            "scenarios/{file:<12} {:<8} {:<6} {:>5.0} s  {}",
+            "{:<11} — {} [{}, {:.0} s]",
+            file.trim_end_matches(".toml"),
+            description(text).trim_end_matches('.'),
             format!("{:?}", sc.mode).to_lowercase(),
-            sc.controller.kind.to_string(),
             sc.duration_s,
-            description(text)
         );
     }
     Ok(())

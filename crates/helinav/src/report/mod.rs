@@ -1,10 +1,15 @@
 //! What a scenario run leaves behind: the run folder ([`outputs`]), the plots ([`plots`]) and
 //! the HTML replay ([`replay`]), shared by `simulate`, `compare` and `demo`.
 
+pub mod figures;
+pub mod legend;
 pub mod nav;
 pub mod outputs;
+pub mod pdf;
 pub mod plots;
 pub mod replay;
+pub mod style;
+pub mod ticks;
 
 pub use nav::plot_navigation;
 pub use outputs::{print_summary, write_run};

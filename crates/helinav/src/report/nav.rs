@@ -3,7 +3,10 @@
 //! the robot's true track and the obstacles (true, and as the vision tracked them); and a
 //! timeline of the errors and the supervisor's modes.
 
-use super::plots::save_both;
+use super::legend::{Entry, Swatch, draw_legend_strip, entry, strip_height_px};
+use super::plots::{COLLISION, save_both};
+use super::style::{FIG_W, FONT_PX, LINE_PX, PAPER_LINE_PX, TICK_PX, X_AREA_PX, Y_AREA_PX, axes};
+use super::ticks::plain;
 use crate::error::CliError;
 use helinav_core::Shape;
 use helinav_planning::OccupancyGrid;
@@ -60,6 +63,48 @@ fn cells<'a>(g: &'a OccupancyGrid) -> impl Iterator<Item = [f64; 4]> + 'a {
     g.blocked_cells().map(|(c, r)| g.cell_bounds_world(c, r))
 }
 
+/// The legend of the navigation map (drawn outside the axes).
+fn map_entries(r: &RunResult) -> Vec<Entry> {
+    let nav = r.nav.as_ref();
+    let mut e = vec![
+        entry("inflation", Swatch::Fill(RGBColor(255, 214, 170))),
+        entry("map (camera)", Swatch::Fill(RGBColor(150, 150, 150))),
+        entry("corridors", Swatch::Fill(RGBColor(170, 200, 240))),
+        entry(
+            "global trajectory",
+            Swatch::Line(RGBColor(20, 80, 200), LINE_PX),
+        ),
+    ];
+    if nav.is_some_and(|n| n.plans.len() > 1) {
+        e.push(entry(
+            "replanned",
+            Swatch::Line(RGBColor(150, 60, 200), LINE_PX),
+        ));
+    }
+    if nav.is_some_and(|n| !n.local_paths.is_empty()) {
+        e.push(entry(
+            "IAPF local path",
+            Swatch::Line(RGBColor(0, 160, 70), LINE_PX),
+        ));
+    }
+    if !r.scenario.world.events.is_empty() {
+        e.push(entry(
+            "pop-up / moving",
+            Swatch::Line(RGBColor(200, 0, 120), LINE_PX),
+        ));
+    }
+    e.push(entry(
+        "robot (true)",
+        Swatch::Line(RGBColor(220, 20, 40), PAPER_LINE_PX),
+    ));
+    e.push(entry("start", Swatch::Dot(RGBColor(0, 150, 0))));
+    e.push(entry("goal", Swatch::Cross(BLACK)));
+    if r.outcome.metrics.first_contact.is_some() {
+        e.push(entry("first contact", Swatch::Cross(COLLISION)));
+    }
+    e
+}
+
 fn draw_map<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     r: &RunResult,
@@ -70,37 +115,18 @@ fn draw_map<DB: DrawingBackend>(
     let nav = r.nav.as_ref().ok_or("not a navigation run")?;
     let [w, h] = sc.workspace_um();
     let m = &r.outcome.metrics;
-    let title = format!(
-        "{}: {} — {}, mean |E_d| {:.2} µm, {} emergencies, {} replans",
-        sc.name,
-        m.controller,
-        if m.reached_goal {
-            "goal reached".to_string()
-        } else {
-            m.failure.clone().unwrap_or_default()
-        },
-        m.mean_error_um,
-        m.emergencies,
-        m.replans
-    );
-    let _ = size;
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 17))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(55)
+    let entries = map_entries(r);
+    let strip_h = strip_height_px(&entries, size.0);
+    let (top, strip) = root.split_vertically(size.1 - strip_h);
+    let mut chart = ChartBuilder::on(&top)
+        .margin_top(10)
+        .margin_right(20)
+        .margin_left(24)
+        .x_label_area_size(X_AREA_PX)
+        .y_label_area_size(Y_AREA_PX)
         .build_cartesian_2d(0.0..w, 0.0..h)
         .map_err(perr)?;
-    chart
-        .configure_mesh()
-        .light_line_style(WHITE.mix(0.0))
-        .x_desc("x (µm)")
-        .y_desc("y (µm)")
-        .label_style(("sans-serif", 14))
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .draw()
-        .map_err(perr)?;
+    axes(&mut chart, "x (µm)", "y (µm)")?;
     // The world model at the end: inflation, then the cells the camera showed.
     if let Some((blocked, inflated)) = &nav.map {
         chart
@@ -150,7 +176,7 @@ fn draw_map<DB: DrawingBackend>(
             chart
                 .draw_series(std::iter::once(PathElement::new(
                     outline(&s),
-                    col.stroke_width(2),
+                    col.stroke_width(LINE_PX),
                 )))
                 .map_err(perr)?;
             let v = ev.velocity_um_s;
@@ -161,7 +187,7 @@ fn draw_map<DB: DrawingBackend>(
                 chart
                     .draw_series(std::iter::once(PathElement::new(
                         vec![(c[0], c[1]), (c[0] + v[0] * t, c[1] + v[1] * t)],
-                        col.stroke_width(1),
+                        col.stroke_width(LINE_PX / 2),
                     )))
                     .map_err(perr)?;
             }
@@ -192,7 +218,7 @@ fn draw_map<DB: DrawingBackend>(
                     .iter()
                     .map(|q| (q[0], q[1]))
                     .collect::<Vec<_>>(),
-                col.stroke_width(2),
+                col.stroke_width(LINE_PX),
             )))
             .map_err(perr)?;
         if k <= 1 {
@@ -209,7 +235,7 @@ fn draw_map<DB: DrawingBackend>(
         let s = chart
             .draw_series(std::iter::once(PathElement::new(
                 pts.iter().map(|q| (q[0], q[1])).collect::<Vec<_>>(),
-                col.stroke_width(2),
+                col.stroke_width(LINE_PX),
             )))
             .map_err(perr)?;
         if k == 0 {
@@ -233,11 +259,13 @@ fn draw_map<DB: DrawingBackend>(
     let red = RGBColor(220, 20, 40);
     chart
         .draw_series(std::iter::once(PathElement::new(
-            nav.true_track
-                .iter()
-                .map(|(_, q)| (q[0], q[1]))
-                .collect::<Vec<_>>(),
-            red.stroke_width(2),
+            super::plots::distinct(
+                nav.true_track
+                    .iter()
+                    .map(|(_, q)| (q[0], q[1]))
+                    .collect::<Vec<_>>(),
+            ),
+            red.stroke_width(PAPER_LINE_PX),
         )))
         .map_err(perr)?
         .label("robot (true track)")
@@ -246,7 +274,7 @@ fn draw_map<DB: DrawingBackend>(
     chart
         .draw_series(std::iter::once(Circle::new(
             (st[0], st[1]),
-            6,
+            12,
             RGBColor(0, 150, 0).filled(),
         )))
         .map_err(perr)?
@@ -256,22 +284,23 @@ fn draw_map<DB: DrawingBackend>(
         chart
             .draw_series(std::iter::once(Cross::new(
                 (g[0], g[1]),
-                8,
-                BLACK.stroke_width(3),
+                14,
+                BLACK.stroke_width(6),
             )))
             .map_err(perr)?
             .label("goal")
             .legend(|(x, y)| Cross::new((x + 6, y), 5, BLACK.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .label_font(("sans-serif", 12))
-        .draw()
-        .map_err(perr)?;
-    Ok(())
+    if let Some(c) = &m.first_contact {
+        chart
+            .draw_series(std::iter::once(Cross::new(
+                (c.x_um, c.y_um),
+                14,
+                COLLISION.stroke_width(6),
+            )))
+            .map_err(perr)?;
+    }
+    draw_legend_strip(&strip, &entries)
 }
 
 fn draw_timeline<DB: DrawingBackend>(
@@ -289,25 +318,21 @@ fn draw_timeline<DB: DrawingBackend>(
         .collect();
     let hi = e.iter().map(|p| p.1.abs()).fold(1.0, f64::max) * 1.1;
     let mut chart = ChartBuilder::on(&top)
-        .caption(
-            format!(
-                "{}: cross-track error E_d (true) to the path being followed",
-                r.scenario.name
-            ),
-            ("sans-serif", 16),
-        )
         .margin(10)
-        .x_label_area_size(30)
-        .y_label_area_size(60)
+        .margin_right(24)
+        .margin_left(24)
+        .x_label_area_size(X_AREA_PX / 2)
+        .y_label_area_size(Y_AREA_PX)
         .build_cartesian_2d(0.0..t_end, -hi..hi)
         .map_err(perr)?;
     chart
         .configure_mesh()
         .light_line_style(WHITE.mix(0.0))
         .y_desc("E_d (µm)")
-        .label_style(("sans-serif", 13))
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.1}"))
+        .label_style(("sans-serif", TICK_PX))
+        .axis_desc_style(("sans-serif", FONT_PX))
+        .x_label_formatter(&|v| plain(*v))
+        .y_label_formatter(&|v| plain(*v))
         .draw()
         .map_err(perr)?;
     chart
@@ -315,8 +340,10 @@ fn draw_timeline<DB: DrawingBackend>(
         .map_err(perr)?;
     let mut lane = ChartBuilder::on(&bottom)
         .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(60)
+        .margin_right(24)
+        .margin_left(24)
+        .x_label_area_size(X_AREA_PX)
+        .y_label_area_size(Y_AREA_PX)
         .build_cartesian_2d(0.0..t_end, 0.0..1.0)
         .map_err(perr)?;
     lane.configure_mesh()
@@ -324,8 +351,9 @@ fn draw_timeline<DB: DrawingBackend>(
         .disable_y_axis()
         .light_line_style(WHITE.mix(0.0))
         .x_desc("t (s)")
-        .label_style(("sans-serif", 13))
-        .x_label_formatter(&|v| format!("{v:.0}"))
+        .label_style(("sans-serif", TICK_PX))
+        .axis_desc_style(("sans-serif", FONT_PX))
+        .x_label_formatter(&|v| plain(*v))
         .draw()
         .map_err(perr)?;
     let mut seen = Vec::new();
@@ -341,27 +369,40 @@ fn draw_timeline<DB: DrawingBackend>(
         }
     }
     for (k, m) in seen.iter().enumerate() {
-        let x = t_end * (0.01 + 0.12 * k as f64);
+        let x = t_end * (0.01 + 0.2 * (k % 5) as f64);
         lane.draw_series(std::iter::once(Text::new(
             m.as_str().to_string(),
-            (x, 0.97),
-            ("sans-serif", 13).into_font().color(&mode_colour(*m)),
+            (x, if k < 5 { 1.0 } else { 0.12 }),
+            ("sans-serif", TICK_PX).into_font().color(&mode_colour(*m)),
         )))
         .map_err(perr)?;
     }
     Ok(())
 }
 
-/// Writes `navigation.png|svg` and `timeline.png|svg` into `dir`.
+/// Writes `navigation.{png,svg,pdf}` and `timeline.{png,svg,pdf}` into `dir`.
 pub fn plot_navigation(dir: &Path, r: &RunResult) -> Result<(), CliError> {
+    plot_map(dir, "navigation", r)?;
+    plot_timeline(dir, "timeline", r)
+}
+
+/// Writes the navigation map of `r` (Figs. 12, 13) as `STEM.{png,svg,pdf}` into `dir`.
+pub fn plot_map(dir: &Path, stem: &str, r: &RunResult) -> Result<(), CliError> {
     crate::plot::init_fonts();
     let [w, h] = r.scenario.workspace_um();
-    let size = (1200u32, (1200.0 * h / w) as u32 + 60);
-    save_both(dir, "navigation", size, &|a| draw_map(a, r, size), &|a| {
+    let plot_w = (FIG_W - Y_AREA_PX - 20) as f64;
+    let strip = strip_height_px(&map_entries(r), FIG_W);
+    let size = (FIG_W, (plot_w * h / w) as u32 + X_AREA_PX + 10 + strip);
+    save_both(dir, stem, size, &|a| draw_map(a, r, size), &|a| {
         draw_map(a, r, size)
-    })?;
-    let tsize = (1200u32, 520u32);
-    save_both(dir, "timeline", tsize, &|a| draw_timeline(a, r), &|a| {
+    })
+}
+
+/// Writes the errors-and-modes timeline of `r` as `STEM.{png,svg,pdf}` into `dir`.
+pub fn plot_timeline(dir: &Path, stem: &str, r: &RunResult) -> Result<(), CliError> {
+    crate::plot::init_fonts();
+    let tsize = (FIG_W, 760u32);
+    save_both(dir, stem, tsize, &|a| draw_timeline(a, r), &|a| {
         draw_timeline(a, r)
     })
 }

@@ -47,6 +47,18 @@ pub fn print_summary(r: &RunResult) {
         m.frame_compute_p50_ms,
         m.frame_compute_p99_ms
     );
+    if let Some(c) = &m.first_contact {
+        println!(
+            "  collision at t = {:.1} s at ({:.0}, {:.0}) µm{}, {} frames in contact",
+            c.t_s,
+            c.x_um,
+            c.y_um,
+            c.obstacle
+                .as_deref()
+                .map_or(String::new(), |o| format!(" with {o}")),
+            m.collisions
+        );
+    }
     if let Some(n) = &m.navigation {
         println!(
             "  navigation: {} emergencies, {} replans, {} local paths, min time to collision {}, detection latency {}, replan {}",
