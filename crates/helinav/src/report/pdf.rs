@@ -30,10 +30,7 @@ pub fn svg_to_pdf(svg: &str) -> Result<Vec<u8>, String> {
     svg2pdf::to_pdf(
         &tree,
         svg2pdf::ConversionOptions::default(),
-        svg2pdf::PageOptions {
-            dpi: DPI,
-            ..Default::default()
-        },
+        svg2pdf::PageOptions { dpi: DPI },
     )
     .map_err(|e| format!("pdf: {e}"))
 }
