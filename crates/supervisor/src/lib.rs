@@ -11,6 +11,7 @@ pub use scenario::{Scenario, ScenarioError};
 pub mod capture_log;
 pub mod coil_monitor;
 pub mod fault_summary;
+pub mod contact;
 pub mod follow;
 pub mod frame_steps;
 pub mod geometry;

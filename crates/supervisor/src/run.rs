@@ -175,6 +175,12 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
     )
     .map_err(|e| RunError::Failed(e.to_string()))?;
     rig_reports(&twin, &sc, &mut outcome.metrics);
+    crate::contact::name_first_contact(
+        &mut outcome.metrics,
+        &twin.config().world,
+        sc.robot.length_um,
+        sc.robot.width_um,
+    );
     Ok(RunResult {
         outcome,
         reference,

@@ -2,10 +2,15 @@
 //! the HTML replay ([`replay`]), the MCAP run log ([`mcap_log`]), shared by `simulate`, `compare` and `demo`.
 
 pub mod mcap_log;
+pub mod figures;
+pub mod legend;
 pub mod nav;
 pub mod outputs;
+pub mod pdf;
 pub mod plots;
 pub mod replay;
+pub mod style;
+pub mod ticks;
 
 pub use nav::plot_navigation;
 pub use outputs::{OutputDir, print_summary, write_run};
