@@ -111,7 +111,11 @@ fn pgm_holds_its_pixels(bytes: &[u8], n: u64) -> Result<(), String> {
     let bytes_per_sample: u64 = if header.maximal_sample() > 255 { 2 } else { 1 };
     drop(decoder);
     let data = bytes.len() as u64 - cursor.position().min(bytes.len() as u64);
-    let need = if ascii { 2 * n - 1 } else { bytes_per_sample * n };
+    let need = if ascii {
+        2 * n - 1
+    } else {
+        bytes_per_sample * n
+    };
     if data < need {
         return Err(format!(
             "invalid PGM: {n} pixels declared, but only {data} bytes of pixel data follow \
