@@ -475,6 +475,7 @@ mod tests {
             frequency_hz: 8.000000000000002,
             cos_a: std::array::from_fn(|k| (k as f64 + 0.1).sqrt()),
             sin_a: std::array::from_fn(|k| -(k as f64).exp()),
+            offset_a: std::array::from_fn(|k| if k == 3 { 1.25 } else { 1e-9 * k as f64 }),
         };
         assert_eq!(program_of(&program_msg(42, &p)).unwrap(), (42, p));
         for r in [
@@ -493,6 +494,8 @@ mod tests {
             heading_rad: 3.0,
             course_um_s: [4.0, -5.0],
             course_window_um: Some([[6.0, 7.0], [8.0, 9.0]]),
+            course_1rot_um_s: [-0.5, 1.0 / 3.0],
+            course_1rot_window_um: Some([[10.0, 11.0], [12.0, 13.5]]),
             collision: true,
             clearance_um: f64::INFINITY,
         };
