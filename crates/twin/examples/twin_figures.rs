@@ -1,5 +1,5 @@
 //! Figures of the twin at the docs/physics.md defaults, for docs/twin.md:
-//! `cargo run --release -p helinav-twin --example figures`.
+//! `cargo run --release -p helinav-twin --example twin_figures`.
 //!
 //! 1. The propulsion curve F(f) at 10 mT and the top speed.
 //! 2. The real field and speed at the nominal 8 Hz through the default coils, with and without

@@ -1,5 +1,5 @@
 //! Prints the actuation system's key figures at the docs/physics.md defaults:
-//! `cargo run --release -p helinav-actuation --example figures`.
+//! `cargo run --release -p helinav-actuation --example coil_figures`.
 
 use helinav_actuation::{ActuationParams, CoilSystem, rotating_field};
 use nalgebra::Vector3;
