@@ -113,6 +113,56 @@ pub const KEYS: &[(&str, &str, &str)] = &[
         "Coils that are out of order, numbered 1–8 as in Table I (see crate::layout)",
     ),
     (
+        "actuation.true_gain_error",
+        "",
+        "The twin's true coils: 1σ of each coil's seeded gain error (0.03 = 3 %); the controller keeps the nominal model",
+    ),
+    (
+        "actuation.true_position_error_mm",
+        "mm",
+        "The twin's true coils: 1σ of each coil's seeded position error",
+    ),
+    (
+        "metrics.course_rotations",
+        "",
+        "E_θ window: whole field rotations of the course (8 = 1 s at 8 Hz)",
+    ),
+    (
+        "faults.drop_rate",
+        "",
+        "Fault: each frame is lost with this probability (≤ 0.3)",
+    ),
+    (
+        "faults.corrupt_rate",
+        "",
+        "Fault: each frame's image gets pixel noise and white stripes with this probability",
+    ),
+    (
+        "faults.outlier_rate",
+        "",
+        "Fault: each frame shows the robot displaced by faults.outlier_jump_um with this probability",
+    ),
+    (
+        "faults.outlier_jump_um",
+        "µm",
+        "Fault: the outliers' displacement",
+    ),
+    (
+        "faults.latency_spike_rate",
+        "",
+        "Fault: each frame a latency spike begins with this probability",
+    ),
+    (
+        "faults.latency_spike_frames",
+        "frames",
+        "Fault: the extra delay during a latency spike",
+    ),
+    (
+        "faults.latency_spike_length",
+        "frames",
+        "Fault: how long a latency spike lasts",
+    ),
+    (
         "actuation.in_plane_face_mm",
         "mm",
         "Distance from the workspace centre to the pole faces of the in-plane coils 1–4",
