@@ -201,10 +201,14 @@ pub fn serve_twin(
     Ok(sum)
 }
 
-/// `/helinav/rig/measured_currents` for step `seq`: the twin's coil currents (after lag and
-/// slew, what a current monitor reads) at the end of the step's period, A.
+/// `/helinav/rig/measured_currents` for step `seq`: what the twin's current monitor reported
+/// for the step's period (`Plant::measured_currents_a`: each coil's mean current over the
+/// frame period, with the monitor's noise), A; before the first period, the coils' currents.
 fn currents_msg(seq: u64, twin: &Twin) -> Float64MultiArray {
     let mut d = vec![seq as f64];
-    d.extend_from_slice(&twin.truth().currents_a);
+    match twin.measured_currents_a() {
+        Some(m) => d.extend_from_slice(&m),
+        None => d.extend_from_slice(&twin.truth().currents_a),
+    }
     Float64MultiArray::vector(CURRENTS_LAYOUT, d)
 }
