@@ -5,42 +5,13 @@
 
 use helinav_planning::benchmark_data::movingai_dir_or_skip;
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn helinav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_helinav"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("the helinav binary runs")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exited with a code, not a signal")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> Value {
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
-        panic!(
-            "stdout is one JSON document ({e}): {}",
-            String::from_utf8_lossy(&o.stdout)
-        )
-    })
-}
+mod common;
+use common::{code, helinav, json, repo, stderr};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("helinav-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("cli", name)
 }
 
 #[test]

@@ -5,24 +5,12 @@
 //! where contact began, on the terminal and in the JSON.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn helinav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_helinav"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("the helinav binary runs")
-}
+mod common;
+use common::{helinav, repo};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("helinav-figs-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("figs", name)
 }
 
 /// The numbers of a PDF's `/MediaBox [a b c d]` entries, pt.
