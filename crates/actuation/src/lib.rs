@@ -23,6 +23,8 @@
 //!   pre-compensated, scaled once to the limit): what the loop commands and the twin plays.
 //! - [`field_force::allocate_field_and_force`]: field and gradient force at once (e.g. a
 //!   rotating field with zero gradient pull).
+//! - [`capability::max_rotating_field_mt`]: the largest rotating field the coils make within
+//!   the current limit at a given frequency (what a scenario's `field_mt` is checked against).
 //! - [`calibration`]: the true coils of a rig (seeded gain and position error) beside the
 //!   nominal model the controller keeps.
 //! - [`bank::CoilBank`]: lag, slew, saturation ([`saturation`], erf from `libm`) and hysteresis
@@ -97,6 +99,7 @@
 pub mod allocation;
 pub mod bank;
 pub mod calibration;
+pub mod capability;
 pub mod dipole;
 pub mod error;
 pub mod field_force;
@@ -115,6 +118,7 @@ pub const COIL_COUNT: usize = 8;
 pub use allocation::{Allocation, AllocationMatrix, allocate, allocation_matrix};
 pub use bank::CoilBank;
 pub use calibration::{CalibrationError, perturbed_coils, true_coil_system};
+pub use capability::max_rotating_field_mt;
 pub use error::ActuationError;
 pub use field_force::{FieldForceAllocation, allocate_field_and_force};
 pub use field_program::{FieldCommand, FieldProgram, rotating_field_program};

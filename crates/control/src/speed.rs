@@ -82,6 +82,11 @@ impl SpeedMap {
         self.max_hz
     }
 
+    /// The robot's step-out frequency at [`SpeedMap::field_mt`], Hz.
+    pub fn step_out_hz(&self) -> f64 {
+        self.step_out_hz
+    }
+
     /// The highest in-plane speed at or below [`SpeedMap::max_frequency_hz`], µm/s.
     pub fn top_speed_um_s(&self) -> f64 {
         self.top_speed_um_s

@@ -184,6 +184,36 @@ fn cases() -> Vec<Case> {
         ),
         sim(
             "s.toml",
+            scenario("", "[actuation]\nfield_mt = 40.0\n"),
+            &["s.toml:8", "actuation.field_mt", "more than actuation.max_current_a = 5 A"],
+            "field beyond the coils",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[robot]\nstep_out_hz = 1e30\n"),
+            &["s.toml:8", "robot.step_out_hz", "more than the limit of 100 Hz"],
+            "huge step-out frequency",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[camera]\nbackground_level = 0.0\n"),
+            &["camera.robot_level", "cannot see it"],
+            "robot not darker than the background",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[robot]\nwidth_um = 1e-30\n"),
+            &["robot.width_um", "speck"],
+            "robot smaller than a pixel",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[vision]\nrobot_length_um = 1e30\n"),
+            &["s.toml:8", "vision.robot_length_um", "every frame would be rejected"],
+            "vision expects another robot",
+        ),
+        sim(
+            "s.toml",
             scenario("", "[world]\nwidth_um = 0.0\n"),
             &["s.toml:8", "world.width_um"],
             "zero size",

@@ -65,6 +65,11 @@ pub const MAX_FRAMES: usize = 1_000_000;
 /// Most pixels of one camera frame (`camera.width_px × camera.height_px`), 2²⁴ = 4096 × 4096.
 pub const MAX_FRAME_PX: u64 = 1 << 24;
 
+/// Fastest field rotation a scenario may command, Hz: the twin integrates the coil currents per
+/// ≤ 1 ms step with the set-point held (docs/physics.md), so a faster field would get fewer than
+/// ten steps per turn. Real helical robots step out well below it (the default: 10 Hz at 10 mT).
+pub const MAX_ROTATION_HZ: f64 = 100.0;
+
 /// What a run does (docs/design.md §4 `mode`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
@@ -691,7 +696,9 @@ impl Scenario {
             ));
         }
         self.controller.validate()?;
+        self.validate_field_capability()?;
         self.vision.validate().map_err(vision_key)?;
+        self.validate_visibility()?;
         check_range("planner.nominal_hz", self.planner.nominal_hz, 1e-3, 1e3)?;
         check_positive("supervisor.watchdog_s", self.supervisor.watchdog_s)?;
         check_positive(
@@ -708,6 +715,144 @@ impl Scenario {
         self.faults.validate(self.actuation.max_current_a)?;
         self.validate_world()?;
         self.validate_task()
+    }
+
+    /// The field the controller will command can be made: its fastest rotation (the
+    /// controller's frequency cap) is at most [`MAX_ROTATION_HZ`], and a field of
+    /// `actuation.field_mt` rotating that fast needs no coil beyond `actuation.max_current_a`
+    /// at the workspace centre ([`helinav_actuation::max_rotating_field_mt`], the coils' lag
+    /// pre-compensated as the loop does). Otherwise every frame would be scaled down to the
+    /// limit and the robot would step out of a field weaker than the one it is steered for.
+    fn validate_field_capability(&self) -> Result<(), ParamError> {
+        let field = self.actuation.field_mt;
+        let map = self.controller.speed_map(&self.robot, field)?;
+        let f = map.max_frequency_hz();
+        let capped_by_option = self
+            .controller
+            .max_frequency_hz
+            .is_some_and(|m| m <= f * (1.0 + 1e-12));
+        let frequency_key = if capped_by_option {
+            "controller.max_frequency_hz"
+        } else {
+            "robot.step_out_hz"
+        };
+        let cap_words = if capped_by_option {
+            "controller.max_frequency_hz".to_string()
+        } else {
+            format!(
+                "controller.step_out_fraction × the step-out frequency {:.4} Hz of robot.step_out_hz, \
+                 step_out_field_mt, step_out_exponent at actuation.field_mt",
+                map.step_out_hz()
+            )
+        };
+        let sys = helinav_actuation::CoilSystem::new(&self.actuation).map_err(actuation_key)?;
+        let tau = self.actuation.coil_tau_ms * 1e-3;
+        let pitch = self.robot.pitch_rad();
+        let at = |hz: f64| {
+            helinav_actuation::max_rotating_field_mt(
+                &sys,
+                &nalgebra::Vector3::zeros(),
+                pitch,
+                hz,
+                tau,
+            )
+            .map_err(actuation_key)
+        };
+        // A field too strong even turning slowly is the field's fault; a fast enough one is the
+        // frequency's; between the two the field is too strong for that frequency.
+        let b_static = at(0.0)?;
+        if field <= b_static * (1.0 + 1e-9) && !(f <= MAX_ROTATION_HZ) {
+            return Err(ParamError::new(
+                frequency_key,
+                format!(
+                    "the controller would rotate the field at up to {f:.4e} Hz ({cap_words}), \
+                     more than the limit of {MAX_ROTATION_HZ} Hz"
+                ),
+            ));
+        }
+        let b_max = at(f)?;
+        if field <= b_max * (1.0 + 1e-9) {
+            return Ok(());
+        }
+        let imax = self.actuation.max_current_a;
+        Err(ParamError::new(
+            "actuation.field_mt",
+            format!(
+                "a {field} mT field rotating at up to {f:.3} Hz ({cap_words}) needs {:.2} A in \
+                 some coil at the workspace centre, more than actuation.max_current_a = {imax} A: \
+                 these coils make at most {b_max:.2} mT at {f:.3} Hz and {b_static:.2} mT \
+                 turning slowly (lower field_mt, or cap the rotation with \
+                 controller.max_frequency_hz)",
+                field / b_max * imax
+            ),
+        ))
+    }
+
+    /// With the vision sensor, the robot the twin renders is one the vision can find: darker
+    /// than the background by `vision.min_contrast`, at least `vision.min_blob_area_px` pixels,
+    /// and of the area the vision expects within `vision.robot_area_tol` (the vision's
+    /// robot size and pixel size against the twin's `robot.*` and `camera.pixel_um`).
+    /// Otherwise every frame would be rejected and the run would only end in a safe stop.
+    fn validate_visibility(&self) -> Result<(), ParamError> {
+        if self.camera.sensor != helinav_twin::SensorKind::Vision {
+            return Ok(());
+        }
+        let (bg, dark) = (self.camera.background_level, self.camera.robot_level);
+        if bg - dark < self.vision.min_contrast {
+            return Err(ParamError::new(
+                "camera.robot_level",
+                format!(
+                    "the robot ({dark}) is not darker than the background \
+                     (camera.background_level = {bg}) by vision.min_contrast = {}: the vision \
+                     cannot see it",
+                    self.vision.min_contrast
+                ),
+            ));
+        }
+        // The area the vision expects of the body's outline: the ellipse π/4·L·W.
+        let ellipse = |l: f64, w: f64| std::f64::consts::FRAC_PI_4 * l * w;
+        let px = self.camera.pixel_um;
+        let rendered_px = ellipse(self.robot.length_um, self.robot.width_um) / (px * px);
+        if rendered_px < self.vision.min_blob_area_px as f64 {
+            return Err(ParamError::new(
+                "robot.width_um",
+                format!(
+                    "a {} × {} µm robot covers {rendered_px:.3} px at camera.pixel_um = {px}, \
+                     fewer than vision.min_blob_area_px = {}: the vision ignores it as a speck",
+                    self.robot.length_um, self.robot.width_um, self.vision.min_blob_area_px
+                ),
+            ));
+        }
+        let v = &self.vision;
+        let expected_px = v.robot_area_px();
+        if (rendered_px / expected_px).ln().abs() > v.robot_area_tol.ln_1p() {
+            let key = if v.pixel_um != px {
+                "vision.pixel_um"
+            } else if v.robot_length_um != self.robot.length_um {
+                "vision.robot_length_um"
+            } else if v.robot_width_um != self.robot.width_um {
+                "vision.robot_width_um"
+            } else {
+                "vision.robot_area_tol"
+            };
+            return Err(ParamError::new(
+                key,
+                format!(
+                    "the vision expects the robot to cover {expected_px:.4e} px \
+                     (vision.robot_length_um = {}, robot_width_um = {}, pixel_um = {}) but the \
+                     camera shows it over {rendered_px:.4e} px (robot.length_um = {}, \
+                     width_um = {}, camera.pixel_um = {px}), outside vision.robot_area_tol = {}: \
+                     every frame would be rejected",
+                    v.robot_length_um,
+                    v.robot_width_um,
+                    v.pixel_um,
+                    self.robot.length_um,
+                    self.robot.width_um,
+                    v.robot_area_tol
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn validate_world(&self) -> Result<(), ParamError> {

@@ -1,10 +1,13 @@
 //! The closed loop on the twin: a short straight-line run with the ideal sensor (kept short for
 //! CI), determinism, and the watchdog.
 
+use helinav_actuation::{ActuationParams, CoilSystem, max_rotating_field_mt};
 use helinav_control::ControllerKind;
 use helinav_supervisor::scenario::Scenario;
 use helinav_supervisor::{RunOptions, run_scenario};
 use helinav_twin::SensorKind;
+use helinav_twin::faults::CoilFailSpec;
+use nalgebra::Vector3;
 use std::path::Path;
 
 /// A 300 µm line, start 30 µm right of it (E_d = −30 µm), ideal sensor, default disturbances.
@@ -201,11 +204,69 @@ fn course_metric_cancels_the_wobble() {
 }
 
 #[test]
-fn saturation_is_counted_and_currents_stay_within_limits() {
-    // 40 mT needs ≈ 9 A per coil, beyond the 5 A limit: every driven frame is scaled down.
+fn a_field_beyond_the_coils_is_refused_naming_the_key() {
+    // 40 mT needs ≈ 9 A per coil, beyond the 5 A limit: the scenario is refused, not run.
     let mut sc = short_line();
     sc.actuation.field_mt = 40.0;
-    sc.duration_s = 3.0;
+    let e = sc.validate().unwrap_err();
+    assert_eq!(e.key, "actuation.field_mt", "{e}");
+    assert!(
+        e.to_string().contains("actuation.max_current_a = 5 A"),
+        "{e}"
+    );
+}
+
+#[test]
+fn saturation_is_counted_and_currents_stay_within_limits() {
+    // A field the eight coils make, but not the seven left when one opens mid-run: after the
+    // monitor re-allocates, every driven frame is scaled down to the limit.
+    let mut sc = short_line();
+    sc.duration_s = 4.0;
+    let sys8 = CoilSystem::new(&sc.actuation).unwrap();
+    let cap = |sys: &CoilSystem, sc: &Scenario| {
+        let f = sc
+            .controller
+            .speed_map(&sc.robot, sc.actuation.field_mt)
+            .unwrap()
+            .max_frequency_hz();
+        max_rotating_field_mt(
+            sys,
+            &Vector3::zeros(),
+            0.0,
+            f,
+            sc.actuation.coil_tau_ms * 1e-3,
+        )
+        .unwrap()
+    };
+    // The weakest seven-coil set, and a field 3 % below what the eight coils make at the
+    // frequency cap that field itself implies (the cap grows with the field).
+    let (coil, _) = (1..=8)
+        .map(|c| {
+            let p = ActuationParams {
+                failed_coils: vec![c],
+                ..sc.actuation.clone()
+            };
+            (c, cap(&CoilSystem::new(&p).unwrap(), &sc))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    let mut field = sc.actuation.field_mt;
+    while {
+        let mut t = sc.clone();
+        t.actuation.field_mt = field * 1.01;
+        t.validate().is_ok()
+    } {
+        field *= 1.01;
+    }
+    sc.actuation.field_mt = field * 0.97;
+    sc.validate().unwrap();
+    let seven = ActuationParams {
+        failed_coils: vec![coil],
+        ..sc.actuation.clone()
+    };
+    assert!(cap(&CoilSystem::new(&seven).unwrap(), &sc) < sc.actuation.field_mt);
+    assert!(cap(&sys8, &sc) >= sc.actuation.field_mt);
+    sc.faults.coil_fail = Some(CoilFailSpec { coil, at_s: 1.0 });
     let r = run_scenario(
         &sc,
         &RunOptions {
@@ -215,14 +276,17 @@ fn saturation_is_counted_and_currents_stay_within_limits() {
     )
     .unwrap();
     let m = &r.outcome.metrics;
-    let driven = r
-        .outcome
-        .log
-        .iter()
-        .filter(|row| row.cmd_frequency_hz > 0.0)
-        .count() as u64;
-    assert!(driven > 50);
-    assert_eq!(m.saturation_frames, driven);
+    let scaled = r.outcome.log.iter().filter(|row| row.field_scale < 1.0);
+    assert_eq!(m.saturation_frames, scaled.clone().count() as u64);
+    assert!(
+        m.saturation_frames > 20,
+        "{} saturated frames",
+        m.saturation_frames
+    );
+    assert!(
+        scaled.clone().all(|row| row.t_s > 1.0),
+        "saturated before the coil opened"
+    );
     for row in &r.outcome.log {
         assert!(row.field_scale <= 1.0);
         for &i in &row.currents_a {
