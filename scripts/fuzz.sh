@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Coverage-guided fuzzing of one helinav fuzz target (crates/helinav/tests/fuzz.rs) for a
+# Coverage-guided fuzzing of one helinav fuzz target (crates/fuzz/tests/fuzz.rs) for a
 # bounded time, on the stable toolchain (libFuzzer without sanitizers).
 #
 #   scripts/fuzz.sh TARGET SECONDS      e.g. scripts/fuzz.sh scenario_toml 600
 #   scripts/fuzz.sh list                the targets
 #
-# The corpus it grows is tests/__fuzz__/fuzz__TARGET/corpus (committed, replayed by
-# `cargo test -p helinav --test fuzz`); crashes land in tests/__fuzz__/fuzz__TARGET/crashes.
+# After the timed run the corpus is reduced (cargo bolero reduce) before it is committed.
+#
+# The corpus it grows is crates/fuzz/tests/__fuzz__/TARGET/corpus (committed, replayed
+# by `cargo test -p helinav-fuzz`); crashes land in crates/fuzz/tests/__fuzz__/TARGET/crashes.
 # Installs cargo-bolero (0.13) when it is missing. Run it niced on a shared machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,13 +35,21 @@ if ! cargo bolero --version >/dev/null 2>&1; then
     echo "scripts/fuzz.sh: installing cargo-bolero 0.13 …" >&2
     cargo install cargo-bolero --version '^0.13' --locked --quiet
 fi
-# Each target has its own build folder so that two can run at once.
+# One instrumented build (target/fuzz) serves every target; set FUZZ_TARGET_DIR to move it.
 export CARGO_TARGET_DIR="${FUZZ_TARGET_DIR:-target/fuzz}"
 cargo bolero test "$TARGET" \
-    --package helinav \
+    --package helinav-fuzz \
     --sanitizer NONE \
-    --profile release \
+    --profile fuzz \
     --target-dir "$CARGO_TARGET_DIR" \
     -T "${SECONDS_BUDGET}s" \
     --max-input-length 65536 \
+    --engine libfuzzer \
+    --engine-args="-print_final_stats=1"
+# Keep the committed corpus small: libFuzzer's merge keeps one input per new feature.
+cargo bolero reduce "$TARGET" \
+    --package helinav-fuzz \
+    --sanitizer NONE \
+    --profile fuzz \
+    --target-dir "$CARGO_TARGET_DIR" \
     --engine libfuzzer

@@ -202,24 +202,9 @@ mod tests {
         // IHDR data starts at byte 16: width, height (big-endian u32).
         buf[16..20].copy_from_slice(&60000u32.to_be_bytes());
         buf[20..24].copy_from_slice(&60000u32.to_be_bytes());
-        let crc = crc32(&buf[12..29]);
+        let crc = crc32fast::hash(&buf[12..29]);
         buf[29..33].copy_from_slice(&crc.to_be_bytes());
         let e = decode_gray8(&buf, GrayLimits::default()).unwrap_err();
         assert!(e.contains("too large"), "{e}");
-    }
-
-    fn crc32(data: &[u8]) -> u32 {
-        let mut c = 0xFFFF_FFFFu32;
-        for &b in data {
-            c ^= b as u32;
-            for _ in 0..8 {
-                c = if c & 1 != 0 {
-                    0xEDB8_8320 ^ (c >> 1)
-                } else {
-                    c >> 1
-                };
-            }
-        }
-        !c
     }
 }

@@ -47,6 +47,17 @@ pub enum RunError {
     Failed(String),
 }
 
+impl RunError {
+    /// The process exit code a command-line tool gives for it (docs/design.md §6): 2 for bad
+    /// input, 1 for a run that broke down.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            RunError::BadInput(_) => 2,
+            RunError::Failed(_) => 1,
+        }
+    }
+}
+
 /// A finished run: the metrics, the log and what the plots need.
 #[derive(Debug, Clone)]
 pub struct RunResult {

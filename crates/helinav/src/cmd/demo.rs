@@ -39,10 +39,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
     plot_runs(stage.path(), &[&r], &r.scenario.name)?;
     stage.commit()?;
     print_summary(&r);
-    println!(
-        "wrote {0}/metrics.json, {0}/log.csv, {0}/navigation.png|svg, {0}/timeline.png|svg, \
-         {0}/trajectory.png|svg, {0}/errors.png|svg, {0}/replay.html, {0}/run.mcap",
-        args.out.display()
-    );
+    // What is there, not a list kept by hand: every file the run wrote.
+    let mut names: Vec<String> = std::fs::read_dir(&args.out)
+        .map_err(|e| CliError::failed(format!("{}: {e}", args.out.display())))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    println!("wrote {}/: {}", args.out.display(), names.join(", "));
     finish(&r)
 }

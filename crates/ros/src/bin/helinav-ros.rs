@@ -2,7 +2,6 @@
 //! binary's `ros` feature), built with this crate so that its tests run them as processes.
 
 use clap::Parser;
-use helinav_supervisor::RunError;
 use std::process::ExitCode;
 
 /// ROS 2 nodes of helinav (docs/ros.md).
@@ -31,10 +30,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("helinav-ros: {e}");
-            ExitCode::from(match e {
-                RunError::BadInput(_) => 2,
-                RunError::Failed(_) => 1,
-            })
+            ExitCode::from(e.exit_code())
         }
     }
 }
