@@ -98,6 +98,26 @@ fn popup_obstacle_is_seen_and_avoided_by_an_emergency() {
 }
 
 #[test]
+fn a_second_emergency_next_to_the_obstacle_keeps_the_body_clear() {
+    // The demo with its pop-up at 46 s instead of 44 s: seen inside the emergency horizon, it
+    // is avoided by a first emergency, and right after the rejoin a second emergency starts
+    // next to it. Its local path used to clear only half the body length (no room for the
+    // tracking error), and the robot's nose brushed the obstacle for 55 frames at 81 s.
+    let mut sc = scenario("demo.toml");
+    assert_eq!(
+        sc.world.events[0].at_s, 44.0,
+        "the demo's pop-up moved: update this test"
+    );
+    sc.world.events[0].at_s = 46.0;
+    let r = run(&sc);
+    eprintln!("{}", summary(&r));
+    let m = &r.outcome.metrics;
+    assert!(m.reached_goal, "{}", summary(&r));
+    assert_eq!(m.collisions, 0, "{}", summary(&r));
+    assert!(m.emergencies >= 2, "{}", summary(&r));
+}
+
+#[test]
 fn moving_obstacle_is_avoided() {
     let r = run(&scenario("moving.toml"));
     eprintln!("{}", summary(&r));

@@ -879,8 +879,17 @@ fn local_rollout(
         .ok()
         .flatten()
         .map_or(f64::INFINITY, |x| x.0);
-    let half = s.robot_half_length_um.min((d_here - 2.0).max(0.0));
+    // The offset is the clearance the global plan keeps (the inflation radius less its
+    // tolerance, ≥ half the body length): a local path that only cleared the body would leave
+    // no room for the robot's tracking error. Where the robot already stands closer, the
+    // offset starts at what it has and grows back by 1 µm per µm of path from the start.
+    let body = s
+        .robot_half_length_um
+        .max(s.trajectory.required_clearance_um());
+    let half_here = body.min((d_here - 2.0).max(0.0));
     let query = |p: Vec2| -> Option<Nearest> {
+        let from_start = (p[0] - here[0]).hypot(p[1] - here[1]);
+        let half = body.min(half_here + from_start);
         world
             .nearest_obstacle(p)
             .ok()
