@@ -353,6 +353,12 @@ fn cases() -> Vec<Case> {
         plan_args("sample dt zero", &["--sample-dt", "0"], &["--sample-dt"]),
         plan_args("sample dt tiny", &["--sample-dt", "1e-9"], &["--sample-dt", "limit"]),
         plan_args("unknown planner", &["--planner", "dijkstra"], &["--planner", "dijkstra"]),
+        case(
+            "compare sweep of a misspelt key",
+            vec![("s.toml", scenario("", ""))],
+            &["compare", "s.toml", "--seeds", "1", "--sweep", "disturbanc.scale=0,1"],
+            &["--sweep", "disturbanc", "did you mean `disturbance`"],
+        ),
         case("runs zero", vec![("s.toml", scenario("", ""))], &["montecarlo", "s.toml", "--runs", "0"], &["--runs"]),
         case(
             "runs huge",
@@ -428,6 +434,7 @@ fn every_bad_input_exits_2_names_the_problem_and_leaves_nothing() {
     let names: BTreeSet<&str> = cases.iter().map(|c| c.name).collect();
     assert_eq!(names.len(), cases.len(), "case names are distinct");
     assert!(cases.len() >= 40, "{} cases", cases.len());
+    eprintln!("{} bad inputs", cases.len());
     let root = std::env::temp_dir().join(format!("helinav-bad-input-{}", std::process::id()));
     let map = repo().join("maps/dish.map").canonicalize().unwrap();
     let mut failures = Vec::new();

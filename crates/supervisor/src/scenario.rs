@@ -761,7 +761,7 @@ impl Scenario {
         // A field too strong even turning slowly is the field's fault; a fast enough one is the
         // frequency's; between the two the field is too strong for that frequency.
         let b_static = at(0.0)?;
-        if field <= b_static * (1.0 + 1e-9) && !(f <= MAX_ROTATION_HZ) {
+        if field <= b_static * (1.0 + 1e-9) && (f.is_nan() || f > MAX_ROTATION_HZ) {
             return Err(ParamError::new(
                 frequency_key,
                 format!(

@@ -125,13 +125,23 @@ pub fn run(args: Args) -> Result<(), CliError> {
 
 /// `--seeds` / `--sweep`: every controller over the seeds, mean ± sd.
 fn run_seeds(args: &Args, sc: &helinav_supervisor::Scenario) -> Result<(), CliError> {
-    use super::compare_seeds::{parse_seeds, parse_sweep};
+    use super::compare_seeds::{parse_seeds, parse_sweep, sweep_scenarios};
     let seeds = parse_seeds(args.seeds.as_deref().unwrap_or("1..=10"))?;
     let sweep = args.sweep.as_deref().map(parse_sweep).transpose()?;
+    let scenarios = match &sweep {
+        Some(_) => sweep_scenarios(&args.scenario, sweep.as_ref())?,
+        None => vec![sc.clone()],
+    };
     let base = args.flags.options(None, None, false)?;
     let out = args.output.dir_or(&format!("{}-compare", sc.name));
-    let failed =
-        super::compare_seeds::run(sc, &base, &seeds, sweep.as_ref(), &out, args.output.json)?;
+    let failed = super::compare_seeds::run(
+        &scenarios,
+        &base,
+        &seeds,
+        sweep.as_ref(),
+        &out,
+        args.output.json,
+    )?;
     if failed.is_empty() {
         Ok(())
     } else {

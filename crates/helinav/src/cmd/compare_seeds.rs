@@ -10,6 +10,7 @@
 use crate::error::CliError;
 use helinav_control::ControllerKind;
 use helinav_supervisor::metrics::Metrics;
+use helinav_supervisor::overrides;
 use helinav_supervisor::run::apply_options;
 use helinav_supervisor::{RunOptions, Scenario, run_scenario};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -43,37 +44,69 @@ pub fn parse_seeds(s: &str) -> Result<Vec<u64>, CliError> {
     Ok(seeds)
 }
 
-/// A parsed `--sweep KEY=V1,V2,...`.
+/// A parsed `--sweep KEY=V1,V2,...`: the grammar of `montecarlo --set`
+/// ([`helinav_supervisor::overrides::parse_set`]), numbers only.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sweep {
     /// The scenario key (or `calibration`, see `helinav_supervisor::sweep`).
     pub key: String,
     /// The values.
     pub values: Vec<f64>,
+    /// The values as TOML (an integer stays an integer for integer keys).
+    #[serde(skip)]
+    pub toml: Vec<toml::Value>,
 }
 
 /// Parses `--sweep`.
 pub fn parse_sweep(s: &str) -> Result<Sweep, CliError> {
-    let bad = |why: &str| {
+    let bad = |why: String| {
         CliError::bad(format!(
             "--sweep: {why} (got `{s}`; e.g. disturbance.scale=0,0.5,1,2,4)"
         ))
     };
-    let (key, vals) = s
-        .split_once('=')
-        .ok_or_else(|| bad("needs KEY=V1,V2,..."))?;
-    let values = vals
-        .split(',')
-        .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
+    let set = overrides::parse_set(s).map_err(|e| bad(e.message))?;
+    let values = set
+        .values
+        .iter()
+        .map(|v| match v {
+            toml::Value::Float(x) if x.is_finite() => Some(*x),
+            toml::Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        })
         .collect::<Option<Vec<f64>>>()
-        .ok_or_else(|| bad("every value must be a finite number"))?;
-    if key.trim().is_empty() || values.is_empty() || values.len() > 100 {
-        return Err(bad("needs a key and 1–100 values"));
+        .ok_or_else(|| bad("every value must be a finite number".into()))?;
+    if values.len() > 100 {
+        return Err(bad("at most 100 values".into()));
     }
     Ok(Sweep {
-        key: key.trim().to_string(),
+        key: set.key,
         values,
+        toml: set.values,
     })
+}
+
+/// The scenario file at `path` at each sweep value (or as it is without a sweep), each
+/// decoded and validated with the value applied as an override (exit 2 naming the key).
+pub fn sweep_scenarios(path: &Path, sweep: Option<&Sweep>) -> Result<Vec<Scenario>, CliError> {
+    let Some(sw) = sweep else {
+        return Ok(vec![super::common::load(path)?]);
+    };
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::bad(format!("{}: cannot read: {e}", path.display())))?;
+    let base_dir = path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| ".".into());
+    let file = path.display().to_string();
+    sw.toml
+        .iter()
+        .map(|v| {
+            let point = helinav_supervisor::sweep::point(&sw.key, v)
+                .map_err(|e| CliError::bad(format!("--sweep: {e}")))?;
+            overrides::scenario_with(&text, &file, &base_dir, &point)
+                .map_err(|e| CliError::bad(format!("--sweep: {e}")))
+        })
+        .collect()
 }
 
 /// Mean, sample standard deviation, range and count of one metric over seeds.
@@ -399,7 +432,7 @@ pub fn markdown(scenario: &str, sweep: Option<&Sweep>, seeds: &[u64], groups: &[
 /// Runs every controller × seed (× sweep value) and writes / prints the summary. Returns
 /// the failures (controller, value, seed, reason).
 pub fn run(
-    sc: &Scenario,
+    scenarios: &[Scenario],
     base: &RunOptions,
     seeds: &[u64],
     sweep: Option<&Sweep>,
@@ -411,15 +444,14 @@ pub fn run(
         Some(s) => s.values.iter().map(|v| Some(*v)).collect(),
         None => vec![None],
     };
-    let mut scenarios = Vec::new();
-    for v in &values {
-        let s = match (sweep, v) {
-            (Some(sw), Some(x)) => helinav_supervisor::sweep::with_key(sc, &sw.key, *x)
-                .map_err(|e| CliError::bad(format!("--sweep: {e}")))?,
-            _ => sc.clone(),
-        };
-        apply_options(&s, base).map_err(super::common::run_err)?;
-        scenarios.push(s);
+    assert_eq!(
+        values.len(),
+        scenarios.len(),
+        "one scenario per sweep value"
+    );
+    let name = scenarios[0].name.clone();
+    for s in scenarios {
+        apply_options(s, base).map_err(super::common::run_err)?;
     }
     std::fs::create_dir_all(out)?;
     let jobs: Vec<(usize, ControllerKind, u64)> = (0..values.len())
@@ -435,7 +467,7 @@ pub fn run(
             .map_err(CliError::failed)?
             .progress_chars("=> "),
     );
-    bar.set_prefix(format!("helinav compare: {}", sc.name));
+    bar.set_prefix(format!("helinav compare: {name}"));
     let results: Vec<Result<(usize, ControllerKind, u64, Metrics), CliError>> = jobs
         .par_iter()
         .map(|&(i, k, seed)| {
@@ -467,7 +499,7 @@ pub fn run(
         .collect();
     let runs: Vec<&Metrics> = results.iter().map(|r| &r.3).collect();
     let doc = serde_json::json!({
-        "scenario": sc.name,
+        "scenario": name,
         "seeds": seeds,
         "sweep": sweep,
         "groups": groups,
@@ -477,7 +509,7 @@ pub fn run(
     std::fs::write(out.join("compare.json"), text.clone() + "\n")?;
     std::fs::write(
         out.join("compare.md"),
-        markdown(&sc.name, sweep, seeds, &groups),
+        markdown(&name, sweep, seeds, &groups),
     )?;
     if json {
         println!("{text}");
@@ -515,7 +547,11 @@ mod tests {
         let s = parse_sweep("disturbance.scale=0,0.5,1").unwrap();
         assert_eq!(s.key, "disturbance.scale");
         assert_eq!(s.values, vec![0.0, 0.5, 1.0]);
-        for bad in ["disturbance.scale", "=1", "k=1,nan", "k=", "k=1,x"] {
+        assert_eq!(
+            parse_sweep("metrics.course_rotations=1,8").unwrap().toml,
+            vec![toml::Value::Integer(1), toml::Value::Integer(8)]
+        );
+        for bad in ["disturbance.scale", "=1", "k=1,nan", "k=", "k=1,x", "k=1,1"] {
             assert!(parse_sweep(bad).is_err(), "{bad}");
         }
     }

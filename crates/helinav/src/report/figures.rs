@@ -4,7 +4,7 @@
 //! the speed–frequency curve of the open-loop twin against the docs/physics.md step-out law.
 
 use super::legend::{Entry, Swatch, draw_legend_strip, entry, strip_height_px};
-use super::plots::{colour, dashed, distinct, plot_err, save_both};
+use super::plots::{colour, controller_entries, dashed, distinct, plot_err, save_both};
 use super::style::{
     FIG_W, FONT_PX, LINE_PX, PAPER_LINE_PX, TICK_PX, X_AREA_PX, Y_AREA_PX, axes, controller_width,
     paper_last,
@@ -44,16 +44,7 @@ fn draw_comparison<DB: DrawingBackend>(
         .iter()
         .map(|r| r.outcome.metrics.controller.as_str())
         .collect();
-    let entries: Vec<Entry> = paper_last(&kinds)
-        .iter()
-        .rev()
-        .map(|&i| {
-            entry(
-                kinds[i],
-                Swatch::Line(colour(kinds[i]), controller_width(kinds[i])),
-            )
-        })
-        .collect();
+    let entries: Vec<Entry> = controller_entries(&kinds);
     let h = root.dim_in_pixel().1;
     let strip = strip_height_px(&entries, FIG_W);
     let (top, rest) = root.split_vertically((h - strip) * 55 / 100);
@@ -363,16 +354,7 @@ fn draw_sweep<DB: DrawingBackend>(
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(plot_err)?;
     let kinds: Vec<&str> = lines.iter().map(|l| l.controller.as_str()).collect();
-    let entries: Vec<Entry> = paper_last(&kinds)
-        .iter()
-        .rev()
-        .map(|&i| {
-            entry(
-                kinds[i],
-                Swatch::Line(colour(kinds[i]), controller_width(kinds[i])),
-            )
-        })
-        .collect();
+    let entries: Vec<Entry> = controller_entries(&kinds);
     let strip = strip_height_px(&entries, FIG_W);
     let h = root.dim_in_pixel().1;
     let (top, legend) = root.split_vertically(h - strip);

@@ -459,12 +459,10 @@ pub fn steady_window(t_end: f64) -> (f64, f64) {
     (0.75 * t_end, t_end)
 }
 
-fn error_entries(runs: &[&RunResult]) -> Vec<Entry> {
-    let kinds: Vec<&str> = runs
-        .iter()
-        .map(|r| r.outcome.metrics.controller.as_str())
-        .collect();
-    let mut e: Vec<Entry> = paper_last(&kinds)
+/// One legend entry per controller, the paper's controller last (drawn on top), each in its
+/// colour and line width.
+pub(crate) fn controller_entries(kinds: &[&str]) -> Vec<Entry> {
+    paper_last(kinds)
         .iter()
         .rev()
         .map(|&i| {
@@ -473,7 +471,15 @@ fn error_entries(runs: &[&RunResult]) -> Vec<Entry> {
                 Swatch::Line(colour(kinds[i]), controller_width(kinds[i])),
             )
         })
+        .collect()
+}
+
+fn error_entries(runs: &[&RunResult]) -> Vec<Entry> {
+    let kinds: Vec<&str> = runs
+        .iter()
+        .map(|r| r.outcome.metrics.controller.as_str())
         .collect();
+    let mut e: Vec<Entry> = controller_entries(&kinds);
     e.push(entry("zoomed region (panel below)", Swatch::Line(BLACK, 3)));
     e
 }
