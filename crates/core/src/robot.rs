@@ -35,6 +35,9 @@ use std::f64::consts::PI;
 /// defaults; docs/physics.md), at which the default robot steps out at 10 Hz.
 pub const DEFAULT_FIELD_MT: f64 = 10.0;
 
+/// Largest accepted `robot.max_yaw_rate_rad_s`, rad/s.
+pub const MAX_YAW_RATE_RAD_S: f64 = 1000.0;
+
 /// The robot's geometry and propulsion parameters (scenario section `[robot]`, docs/physics.md).
 ///
 /// Every key is optional in a scenario file; missing keys take the docs/physics.md defaults.
@@ -98,6 +101,18 @@ impl RobotParams {
             ));
         }
         check_positive("robot.advance_per_rev_um", self.advance_per_rev_um)?;
+        // Without slip a helix advances at most one pitch per turn, and its pitch is at most
+        // its length (a body of at least one turn).
+        if self.advance_per_rev_um > self.length_um {
+            return Err(ParamError::new(
+                "robot.advance_per_rev_um",
+                format!(
+                    "must not exceed robot.length_um ({}): a helix advances at most one pitch \
+                     per turn, got {}",
+                    self.length_um, self.advance_per_rev_um
+                ),
+            ));
+        }
         check_positive("robot.step_out_hz", self.step_out_hz)?;
         check_positive("robot.step_out_field_mt", self.step_out_field_mt)?;
         check_range("robot.step_out_exponent", self.step_out_exponent, 0.0, 10.0)?;
@@ -105,6 +120,14 @@ impl RobotParams {
         check_range("robot.wobble_max_deg", self.wobble_max_deg, 0.0, 89.0)?;
         check_range("robot.pitch_deg", self.pitch_deg, -89.0, 89.0)?;
         check_range("robot.heading_tau_s", self.heading_tau_s, 0.0, 1e6)?;
+        // Bounded so that the planner's limits (a = v·ω_max) stay ones its verifier can sample
+        // (docs/design.md §6); a helical microrobot turns at a few rad/s.
+        check_range(
+            "robot.max_yaw_rate_rad_s",
+            self.max_yaw_rate_rad_s,
+            0.0,
+            MAX_YAW_RATE_RAD_S,
+        )?;
         check_positive("robot.max_yaw_rate_rad_s", self.max_yaw_rate_rad_s)?;
         Ok(())
     }

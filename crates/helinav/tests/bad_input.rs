@@ -181,6 +181,24 @@ fn cases() -> Vec<Case> {
         ),
         sim(
             "s.toml",
+            scenario("", "[robot]\nmax_yaw_rate_rad_s = 1e30\n"),
+            &["s.toml:8", "robot.max_yaw_rate_rad_s", "1000"],
+            "absurd yaw rate",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[robot]\nadvance_per_rev_um = 100.0\n"),
+            &["s.toml:8", "robot.advance_per_rev_um", "one pitch per turn"],
+            "helix advancing more than its length per turn",
+        ),
+        sim(
+            "s.toml",
+            b"name = \"t\"\nmode = \"navigate\"\n[task]\nstart = [100.0, 100.0]\ngoal = [800.0, 600.0]\n[replanner]\ninfluence_um = 1e30\n".to_vec(),
+            &["s.toml:7", "replanner.influence_um", "4096 cells"],
+            "repulsion reach beyond the world model",
+        ),
+        sim(
+            "s.toml",
             scenario("", "[camera]\nbackground_level = 0.0\n"),
             &["camera.robot_level", "cannot see it"],
             "robot not darker than the background",

@@ -710,6 +710,25 @@ impl Scenario {
         self.replanner
             .validate()
             .map_err(|e| ParamError::new("replanner", e.to_string()))?;
+        // The world model keeps its distance field exact out to what the local planner asks
+        // (navigate/nav_loop.rs): the inflation, the repulsion's reach and half the body.
+        let reach_um = self.navigation.inflation_radius_um
+            + self.replanner.influence_um
+            + 0.5 * self.robot.length_um;
+        let cells = reach_um / self.navigation.map_cell_um;
+        let most = helinav_planning::world_model::MAX_DISTANCE_CAP_CELLS;
+        if self.mode == Mode::Navigate && (cells.is_nan() || cells > most) {
+            return Err(ParamError::new(
+                "replanner.influence_um",
+                format!(
+                    "the world model would keep distances out to {reach_um:.4e} µm \
+                     (navigation.inflation_radius_um + replanner.influence_um + half the body \
+                     length), {cells:.4e} cells of navigation.map_cell_um = {} µm, more than \
+                     {most} cells",
+                    self.navigation.map_cell_um
+                ),
+            ));
+        }
         self.randomize.validate()?;
         self.metrics.validate()?;
         self.faults.validate(self.actuation.max_current_a)?;

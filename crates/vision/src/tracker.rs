@@ -860,9 +860,15 @@ fn window_of_box(cal: &Calibration, b: [f64; 4]) -> CaptureRequest {
     let v0 = va.min(vb).floor().max(0.0);
     let u1 = ua.max(ub).ceil().max(u0);
     let v1 = va.max(vb).ceil().max(v0);
+    if !(u1.is_finite() && v1.is_finite()) {
+        return CaptureRequest::Full;
+    }
+    // Sizes in f64 first: a box wider than u32 px (an absurd gate or margin) saturates to the
+    // largest window, which the plant clips to the sensor, instead of wrapping to 0.
+    let size = |lo: f64, hi: f64| (hi - lo + 1.0).min(u32::MAX as f64) as u32;
     CaptureRequest::Window {
         origin_px: (u0 as u32, v0 as u32),
-        size_px: ((u1 - u0) as u32 + 1, (v1 - v0) as u32 + 1),
+        size_px: (size(u0, u1), size(v0, v1)),
     }
 }
 
@@ -888,6 +894,38 @@ fn axis_of(heading_rad: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_absurd_box_asks_for_the_largest_window_not_an_empty_one() {
+        // A gate of 10³⁰ µm (vision.max_speed_um_s = 1e30) used to wrap the size to 0 × 0 and
+        // stop the run with a plant error.
+        let cal = Calibration::new(0.86, 1536);
+        let r = window_of_box(&cal, [-1e30, -1e30, 1e30, 1e30]);
+        assert_eq!(
+            r,
+            CaptureRequest::Window {
+                origin_px: (0, 0),
+                size_px: (u32::MAX, u32::MAX)
+            }
+        );
+        assert_eq!(
+            r.clipped(2048, 1536).unwrap(),
+            CaptureRequest::Window {
+                origin_px: (0, 0),
+                size_px: (2048, 1536)
+            }
+        );
+        assert_eq!(
+            window_of_box(&cal, [0.0, 0.0, f64::INFINITY, 10.0]),
+            CaptureRequest::Full
+        );
+        // An ordinary box: 100 µm = 116.3 px, one more for the closed pixel range.
+        let w = window_of_box(&cal, [100.0, 100.0, 200.0, 200.0]);
+        let CaptureRequest::Window { size_px, .. } = w else {
+            panic!("{w:?}")
+        };
+        assert!((117..=119).contains(&size_px.0), "{size_px:?}");
+    }
 
     #[test]
     fn velocity_fit_is_exact_on_a_line() {

@@ -25,7 +25,15 @@ try {
   await page.goto(pathToFileURL(html).href);
   await page.waitForFunction(() => window.helinav && window.helinav.state, null, { timeout: 60000 });
   const st = () => page.evaluate(() => window.helinav.state());
-  out.probes.push(await st());
+  // The first probe at the start of the run, whatever the page has already played (a loaded
+  // machine may take a while to get here): pause, seek to 0, probe, play on.
+  out.probes.push(await page.evaluate(() => {
+    window.helinav.pause();
+    window.helinav.seek(0);
+    const s = window.helinav.state();
+    window.helinav.play();
+    return s;
+  }));
   // Let it play (10× by default) until 6 s of the run have gone by; then a second probe.
   await page.waitForFunction(() => window.helinav.state().t >= 6, null, { timeout: 120000 });
   out.probes.push(await st());

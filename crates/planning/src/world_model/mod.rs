@@ -19,4 +19,4 @@ pub use blockage::{
     first_blocked_on_polyline, min_time_to_collision,
 };
 pub use error::WorldError;
-pub use model::{WorldConfig, WorldModel};
+pub use model::{MAX_DISTANCE_CAP_CELLS, WorldConfig, WorldModel};

@@ -77,6 +77,9 @@ fn positive(name: &str, v: f64) -> Result<(), WorldError> {
     }
 }
 
+/// Largest `distance_cap_um` in cells: the distance field is kept exact up to this reach.
+pub const MAX_DISTANCE_CAP_CELLS: f64 = 4096.0;
+
 impl WorldModel {
     /// An empty world (no obstacle, no prior) of the configured size.
     ///
@@ -100,9 +103,9 @@ impl WorldModel {
             )));
         }
         let capc = config.distance_cap_um / config.cell_um;
-        if capc > 4096.0 {
+        if capc > MAX_DISTANCE_CAP_CELLS {
             return Err(WorldError::BadArgument(format!(
-                "distance_cap_um {} is {capc} cells of {} µm (max 4096 cells)",
+                "distance_cap_um {} is {capc} cells of {} µm (max {MAX_DISTANCE_CAP_CELLS} cells)",
                 config.distance_cap_um, config.cell_um
             )));
         }

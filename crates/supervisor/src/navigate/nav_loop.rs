@@ -551,7 +551,14 @@ pub fn run_navigation<R: Rig + ?Sized>(
         let program = field.program;
         rig.command_program(&program)?;
         faults.commanded(&program);
-        rig.request_capture(tracker.capture_request(now + s.frame_period_s))?;
+        // A window the plant refuses (outside the sensor) falls back to a full frame, as in
+        // the follow loop.
+        if rig
+            .request_capture(tracker.capture_request(now + s.frame_period_s))
+            .is_err()
+        {
+            rig.request_capture(helinav_core::CaptureRequest::Full)?;
+        }
         rig.report(&NavReport {
             t_s: now,
             frame_t_s: t,
