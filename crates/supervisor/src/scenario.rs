@@ -710,11 +710,12 @@ impl Scenario {
         self.replanner
             .validate()
             .map_err(|e| ParamError::new("replanner", e.to_string()))?;
-        // The world model keeps its distance field exact out to what the local planner asks
-        // (navigate/nav_loop.rs): the inflation, the repulsion's reach and half the body.
-        let reach_um = self.navigation.inflation_radius_um
-            + self.replanner.influence_um
-            + 0.5 * self.robot.length_um;
+        // The world model keeps its distance field exact out to what the local planner asks.
+        let reach_um = crate::navigate::settings::world_distance_cap_um(
+            self.navigation.inflation_radius_um,
+            self.replanner.influence_um,
+            0.5 * self.robot.length_um,
+        );
         let cells = reach_um / self.navigation.map_cell_um;
         let most = helinav_planning::world_model::MAX_DISTANCE_CAP_CELLS;
         if self.mode == Mode::Navigate && (cells.is_nan() || cells > most) {

@@ -172,9 +172,11 @@ pub fn run_navigation<R: Rig + ?Sized>(
         height_um: s.workspace_um[1],
         cell_um: nav.map_cell_um,
         inflation_radius_um: nav.inflation_radius_um,
-        distance_cap_um: nav.inflation_radius_um
-            + s.replanner.influence_um
-            + s.robot_half_length_um,
+        distance_cap_um: super::settings::world_distance_cap_um(
+            nav.inflation_radius_um,
+            s.replanner.influence_um,
+            s.robot_half_length_um,
+        ),
     })
     .map_err(|e| NavError::BadInput(format!("navigation: {e}")))?;
     // An obstacle-free model of the same size: the moving-obstacle part of the blockage check.

@@ -3,6 +3,17 @@
 use helinav_core::params::ParamError;
 use serde::{Deserialize, Serialize};
 
+/// How far the world model keeps its distance field exact, µm: the inflation radius, the local
+/// planner's repulsion reach (`replanner.influence_um`) and half the body length, so that every
+/// distance the IAPF queries is exact.
+pub fn world_distance_cap_um(
+    inflation_radius_um: f64,
+    influence_um: f64,
+    half_length_um: f64,
+) -> f64 {
+    inflation_radius_um + influence_um + half_length_um
+}
+
 /// `[navigation]` in a scenario file. Every time is in s, every length in µm.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
