@@ -7,7 +7,7 @@ use crate::node::{NetOptions, make_node};
 use crate::plant::RosPlantConfig;
 use crate::rig::serve_twin;
 use helinav_supervisor::run::apply_options;
-use helinav_supervisor::twin_rig::twin_config;
+use helinav_supervisor::twin_rig::{arm_twin, twin_config};
 use helinav_supervisor::{RunError, RunOptions, Scenario};
 use helinav_twin::Twin;
 use std::path::PathBuf;
@@ -206,7 +206,9 @@ fn run_rig(a: RigArgs) -> Result<(), RunError> {
     }
     let sc = load(&a.scenario, a.seed)?;
     let cfg = twin_config(&sc, sc.seed).map_err(|e| RunError::BadInput(e.to_string()))?;
-    let twin = Twin::new(cfg).map_err(|e| RunError::BadInput(e.to_string()))?;
+    let mut twin = Twin::new(cfg).map_err(|e| RunError::BadInput(e.to_string()))?;
+    // The scenario's [faults] and the watchdog deadline, as in-process runs arm the twin.
+    arm_twin(&mut twin, &sc).map_err(|e| RunError::BadInput(e.to_string()))?;
     let net = a.net.options()?;
     let node = make_node("rig", net).map_err(ros_err)?;
     eprintln!(
@@ -229,6 +231,18 @@ fn run_rig(a: RigArgs) -> Result<(), RunError> {
         s.steps,
         s.syncs,
         s.errors.len()
+    );
+    let f = serde_json::to_string(&s.faults).unwrap_or_default();
+    let k = &s.safety;
+    eprintln!(
+        "helinav ros rig: faults injected {f}; safety: {} steps checked, {} limit, {} NaN, \
+         {} watchdog, {} workspace violations, {} collision frames",
+        k.steps_checked,
+        k.limit_violations,
+        k.nan_commands,
+        k.watchdog_violations,
+        k.workspace_violations,
+        k.collision_frames
     );
     Ok(())
 }

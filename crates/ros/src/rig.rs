@@ -29,6 +29,10 @@ pub struct RigSummary {
     pub syncs: u64,
     /// Messages that could not be decoded or applied (each names its topic).
     pub errors: Vec<String>,
+    /// The faults the twin injected (the scenario's `[faults]`).
+    pub faults: helinav_twin::FaultCounts,
+    /// The twin's safety monitor: limit, NaN, watchdog and workspace checks of every step.
+    pub safety: helinav_twin::SafetyCounts,
 }
 
 /// Serves the rig protocol with `twin` on `node` until `keep_going` returns false (checked
@@ -198,6 +202,8 @@ pub fn serve_twin(
             std::thread::sleep(Duration::from_micros(200));
         }
     }
+    sum.faults = twin.fault_counts();
+    sum.safety = twin.safety_counts();
     Ok(sum)
 }
 
