@@ -42,9 +42,26 @@ pub fn json(o: &Output) -> Value {
     })
 }
 
-/// A fresh folder under the system's temporary folder, unique to this test process and `name`.
+/// A fresh (emptied) folder under the system's temporary folder, unique to this test process
+/// and `name`.
 pub fn tmp(prefix: &str, name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("helinav-{prefix}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
+}
+
+/// A results document without its wall-clock fields (`frame_compute_p99_ms`), for comparing
+/// runs field for field.
+pub fn without_timing(v: &Value) -> Value {
+    match v {
+        Value::Object(m) => Value::Object(
+            m.iter()
+                .filter(|(k, _)| k.as_str() != "frame_compute_p99_ms")
+                .map(|(k, v)| (k.clone(), without_timing(v)))
+                .collect(),
+        ),
+        Value::Array(a) => Value::Array(a.iter().map(without_timing).collect()),
+        other => other.clone(),
+    }
 }
