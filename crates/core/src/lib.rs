@@ -12,6 +12,7 @@ pub mod gray_image;
 pub mod grid8;
 pub mod params;
 pub mod plant;
+pub mod rig_spec;
 pub mod robot;
 pub mod shape;
 

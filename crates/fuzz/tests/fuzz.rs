@@ -9,7 +9,7 @@
 
 use helinav_core::ImageFrame;
 use helinav_planning::{decode_image_map, parse_movingai_map, parse_movingai_scen};
-use helinav_supervisor::Scenario;
+use helinav_scenario::Scenario;
 use helinav_vision::{VisionParams, decode_image, locate};
 use std::path::Path;
 

@@ -116,7 +116,8 @@ fn declared_rust_version_covers_every_locked_dependency() {
 }
 
 /// The README's crate graph: `crate → dep, dep` lines between the `crate-graph` markers, short
-/// names (`core` for `helinav-core`, `helinav` for the CLI).
+/// names (`core` for `helinav-core`, `helinav` for the CLI); `dep?` is an optional dependency
+/// (behind a cargo feature), kept as `helinav-dep?`.
 fn readme_graph() -> BTreeMap<String, BTreeSet<String>> {
     let text = std::fs::read_to_string(root().join("README.md")).expect("README.md");
     let begin = text
@@ -127,10 +128,14 @@ fn readme_graph() -> BTreeMap<String, BTreeSet<String>> {
         .expect("README has a `<!-- crate-graph: end -->` marker")
         + begin;
     let full = |short: &str| {
-        if short == "helinav" {
-            short.to_string()
+        let (name, optional) = match short.strip_suffix('?') {
+            Some(n) => (n, "?"),
+            None => (short, ""),
+        };
+        if name == "helinav" {
+            format!("{name}{optional}")
         } else {
-            format!("helinav-{short}")
+            format!("helinav-{name}{optional}")
         }
     };
     let mut graph = BTreeMap::new();
@@ -150,7 +155,8 @@ fn readme_graph() -> BTreeMap<String, BTreeSet<String>> {
     graph
 }
 
-/// Each workspace crate's normal dependencies on other workspace crates, from `cargo metadata`.
+/// Each workspace crate's normal dependencies on other workspace crates, from `cargo metadata`
+/// (an optional one named with a trailing `?`).
 fn cargo_graph(m: &Value) -> BTreeMap<String, BTreeSet<String>> {
     let members = workspace_ids(m);
     let packages: Vec<&Value> = m["packages"]
@@ -171,9 +177,15 @@ fn cargo_graph(m: &Value) -> BTreeMap<String, BTreeSet<String>> {
                 .expect("dependencies")
                 .iter()
                 .filter(|d| d["kind"].is_null()) // normal, not dev or build
-                .map(|d| d["name"].as_str().unwrap())
-                .filter(|n| names.contains(n))
-                .map(str::to_string)
+                .filter(|d| names.contains(d["name"].as_str().unwrap()))
+                .map(|d| {
+                    let optional = if d["optional"].as_bool() == Some(true) {
+                        "?"
+                    } else {
+                        ""
+                    };
+                    format!("{}{optional}", d["name"].as_str().unwrap())
+                })
                 .collect();
             (p["name"].as_str().unwrap().to_string(), deps)
         })
@@ -206,4 +218,38 @@ fn the_graph_parser_reads_what_it_should() {
     assert_eq!(readme.get("helinav-core"), Some(&BTreeSet::new()));
     assert!(readme["helinav-twin"].contains("helinav-actuation"));
     assert!(readme["helinav"].contains("helinav-supervisor"));
+    assert!(readme["helinav"].contains("helinav-ros?"));
+}
+
+/// Every crate `krate` depends on through normal dependencies, itself excluded (what
+/// `cargo tree -p KRATE -e normal` lists of the workspace).
+fn normal_closure(graph: &BTreeMap<String, BTreeSet<String>>, krate: &str) -> BTreeSet<String> {
+    let mut seen = BTreeSet::new();
+    let mut todo = vec![krate.to_string()];
+    while let Some(k) = todo.pop() {
+        for d in graph.get(&k).into_iter().flatten() {
+            let d = d.trim_end_matches('?').to_string();
+            if seen.insert(d.clone()) {
+                todo.push(d);
+            }
+        }
+    }
+    seen
+}
+
+#[test]
+fn the_loops_and_the_scenario_schema_do_not_link_the_twin() {
+    // docs/design.md §1: the supervisor's loops stand above the Plant boundary and see a rig
+    // only through it; the scenario schema is read by both sides. Neither compiles the twin.
+    let cargo = cargo_graph(&metadata());
+    for krate in ["helinav-supervisor", "helinav-scenario", "helinav-core"] {
+        let deps = normal_closure(&cargo, krate);
+        assert!(
+            !deps.contains("helinav-twin") && !deps.contains("helinav-harness"),
+            "{krate} links {deps:?}"
+        );
+    }
+    // The harness is where the twin meets the loops.
+    let harness = normal_closure(&cargo, "helinav-harness");
+    assert!(harness.contains("helinav-twin") && harness.contains("helinav-supervisor"));
 }

@@ -6,10 +6,10 @@ use crate::navigate::{NavigateOptions, navigate};
 use crate::node::{NetOptions, make_node};
 use crate::plant::RosPlantConfig;
 use crate::rig::serve_twin;
-use helinav_supervisor::run::apply_options;
-use helinav_supervisor::twin_rig::{arm_twin, twin_config};
-use helinav_supervisor::{RunError, RunOptions, Scenario};
-use helinav_twin::Twin;
+use helinav_harness::apply_options;
+use helinav_harness::twin_rig::twin_for;
+use helinav_harness::{RunError, RunOptions};
+use helinav_scenario::Scenario;
 use std::path::PathBuf;
 
 /// `helinav ros`.
@@ -205,10 +205,8 @@ fn run_rig(a: RigArgs) -> Result<(), RunError> {
         )));
     }
     let sc = load(&a.scenario, a.seed)?;
-    let cfg = twin_config(&sc, sc.seed).map_err(|e| RunError::BadInput(e.to_string()))?;
-    let mut twin = Twin::new(cfg).map_err(|e| RunError::BadInput(e.to_string()))?;
-    // The scenario's [faults] and the watchdog deadline, as in-process runs arm the twin.
-    arm_twin(&mut twin, &sc).map_err(|e| RunError::BadInput(e.to_string()))?;
+    // Armed with the scenario's [faults] and the watchdog deadline, as in-process runs are.
+    let twin = twin_for(&sc)?.0;
     let net = a.net.options()?;
     let node = make_node("rig", net).map_err(ros_err)?;
     eprintln!(

@@ -10,7 +10,7 @@ use crate::msg::{
 };
 use helinav_actuation::{COIL_COUNT, FieldProgram};
 use helinav_core::{CaptureRequest, Frame, FrameContent, ImageFrame, Vec2};
-use helinav_supervisor::follow::TruthSample;
+use helinav_supervisor::TruthSample;
 use image::GrayImage;
 
 /// The world frame's `frame_id`.

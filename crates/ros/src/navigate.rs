@@ -7,14 +7,10 @@
 //! `/helinav/stop` switches the coils off and ends the node's work.
 
 use crate::plant::{RosPlant, RosPlantConfig, RosTruth};
-use helinav_actuation::system::CoilSystem;
-use helinav_control::make_controller;
 use helinav_core::{PlantError, Vec2};
-use helinav_supervisor::navigate::twin_run::nav_settings;
-use helinav_supervisor::navigate::{NavError, NavOutcome, run_navigation};
-use helinav_supervisor::{RunError, Scenario};
-use helinav_twin::SensorKind;
-use helinav_vision::Tracker;
+use helinav_scenario::Scenario;
+use helinav_supervisor::navigate::{NavError, NavOutcome, NavSettings, run_navigation};
+use helinav_supervisor::{LoopParts, RunError};
 use ros2_client::Node;
 
 /// How `ros navigate` runs.
@@ -59,14 +55,10 @@ pub fn navigate(
     sc: &Scenario,
     opts: &NavigateOptions,
 ) -> Result<NavigateResult, RunError> {
-    let bad = |e: &dyn std::fmt::Display| RunError::BadInput(e.to_string());
-    if sc.camera.sensor != SensorKind::Vision {
-        return Err(RunError::BadInput(
-            "camera.sensor: navigate mode needs \"vision\"".into(),
-        ));
-    }
-    let mut settings = nav_settings(sc, opts.keep_log)?;
-    let coils = CoilSystem::new(&sc.actuation).map_err(|e| bad(&e))?;
+    let mut settings = NavSettings::from_scenario(sc, opts.keep_log)?;
+    // Checked before the plant connects; built anew for every goal (a fresh tracker and
+    // controller).
+    let mut parts = LoopParts::from_scenario(sc)?;
     let mut cfg = opts.plant.clone();
     cfg.sensor_px = (sc.camera.width_px, sc.camera.height_px);
     let mut plant = RosPlant::connect(node, cfg).map_err(|e| RunError::Failed(e.to_string()))?;
@@ -79,17 +71,15 @@ pub fn navigate(
     };
     loop {
         settings.goal_um = goal;
-        let mut tracker = Tracker::new(sc.vision.clone()).map_err(|e| bad(&e))?;
-        let mut controller = make_controller(&sc.controller, &sc.robot, sc.actuation.field_mt)
-            .map_err(|e| bad(&e))?;
         let r = run_navigation(
             &mut plant,
             &mut RosTruth,
-            &mut tracker,
-            controller.as_mut(),
-            &coils,
+            &mut parts.tracker,
+            parts.controller.as_mut(),
+            &parts.coils,
             &settings,
         );
+        parts = LoopParts::from_scenario(sc)?;
         match r {
             Ok(out) => {
                 let m = &out.metrics;

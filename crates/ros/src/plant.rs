@@ -29,8 +29,8 @@ use crate::node::{
 };
 use helinav_actuation::{COIL_COUNT, FieldProgram};
 use helinav_core::{CaptureRequest, Frame, FrameContent, Plant, PlantError, Vec2};
-use helinav_supervisor::follow::{Rig, TruthProbe, TruthSample};
 use helinav_supervisor::navigate::NavReport;
+use helinav_supervisor::{Rig, TruthProbe, TruthSample};
 use ros2_client::{Node, Publisher, Subscription};
 use std::collections::{BTreeMap, VecDeque};
 use std::time::{Duration, Instant};

@@ -13,8 +13,8 @@ use crate::node::{
     RosError, drain, protocol_qos, publisher, send, state_qos, subscription, topics,
 };
 use helinav_core::{CaptureRequest, FrameContent, Plant};
-use helinav_supervisor::follow::TruthProbe;
-use helinav_supervisor::twin_rig::TwinTruth;
+use helinav_harness::twin_rig::TwinTruth;
+use helinav_supervisor::TruthProbe;
 use helinav_twin::Twin;
 use ros2_client::Node;
 use std::collections::BTreeMap;
@@ -30,9 +30,9 @@ pub struct RigSummary {
     /// Messages that could not be decoded or applied (each names its topic).
     pub errors: Vec<String>,
     /// The faults the twin injected (the scenario's `[faults]`).
-    pub faults: helinav_twin::FaultCounts,
+    pub faults: helinav_core::rig_spec::FaultCounts,
     /// The twin's safety monitor: limit, NaN, watchdog and workspace checks of every step.
-    pub safety: helinav_twin::SafetyCounts,
+    pub safety: helinav_core::rig_spec::SafetyCounts,
 }
 
 /// Serves the rig protocol with `twin` on `node` until `keep_going` returns false (checked

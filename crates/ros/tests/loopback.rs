@@ -8,8 +8,9 @@
 //! 127.0.0.1 (RustDDS `with_only_networks`) on a domain id drawn from the process id. Both
 //! nodes run with `--localhost-only` either way.
 
+use helinav_harness::{RunOptions, run_scenario};
 use helinav_ros::msg::{PoseStamped, RosType};
-use helinav_supervisor::{RunOptions, Scenario, run_scenario};
+use helinav_scenario::Scenario;
 use rustdds::{
     DomainParticipantBuilder, QosPolicyBuilder, RepresentationIdentifier, TopicKind,
     no_key::{Decode, DefaultDecoder, DeserializerAdapter},

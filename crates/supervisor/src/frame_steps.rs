@@ -3,10 +3,10 @@
 //! frames), the true errors against the path being followed (for the metrics only), and the
 //! log row of a frame.
 
-use crate::follow::TruthSample;
 use crate::geometry::{PathGeometry, chord_direction_rad, course_error_rad};
 use crate::log::{LogRow, LoopMode};
 use crate::metrics::EventCounts;
+use crate::rig::TruthSample;
 use helinav_actuation::system::CoilSystem;
 use helinav_actuation::{FieldProgram, rotating_field_program};
 use helinav_control::{Command, PathFollower};

@@ -1,32 +1,24 @@
-//! helinav-supervisor: scenario files and the navigation supervisor that closes the loop through
-//! a [`helinav_core::Plant`] (docs/design.md §1, §3.9, §4, §5).
+//! helinav-supervisor: the supervisor's loops that close the loop through a rig (docs/design.md
+//! §1, §3.9, §5): follow mode ([`follow`]) and navigation ([`navigate`]), the per-frame steps
+//! they share, the reactions to faults, the metrics and the per-frame log. A rig is anything
+//! that implements [`rig::Rig`] (the digital twin in `helinav-harness`, a ROS 2 plant in
+//! `helinav-ros`, a lab's own driver); this crate links no simulator. [`parts`] builds the
+//! loops' settings and components from a scenario (`helinav-scenario`).
 #![warn(missing_docs)]
 
-pub mod array_lengths;
-pub mod scenario;
-pub mod suggest;
-pub mod toml_lines;
-
-pub use scenario::{Scenario, ScenarioError};
 pub mod capture_log;
 pub mod coil_monitor;
-pub mod contact;
-pub mod fault_summary;
 pub mod follow;
 pub mod frame_steps;
 pub mod geometry;
 pub mod heading_floor;
 pub mod log;
 pub mod metrics;
-pub mod metrics_spec;
 pub mod navigate;
-pub mod overrides;
-pub mod random_faults;
-pub mod randomize;
+pub mod parts;
 pub mod reactions;
-pub mod run;
-pub mod sweep;
+pub mod rig;
 pub mod tracking;
-pub mod twin_rig;
 
-pub use run::{RunError, RunOptions, RunResult, run_scenario};
+pub use parts::{LoopParts, RunError};
+pub use rig::{Rig, TruthProbe, TruthSample};

@@ -147,7 +147,7 @@ pub struct Metrics {
     pub failure: Option<String>,
     /// Faults the rig injected (absent without a `[faults]` section).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub faults: Option<helinav_twin::FaultCounts>,
+    pub faults: Option<helinav_core::rig_spec::FaultCounts>,
     /// The supervisor's reactions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reactions: Option<crate::reactions::Reactions>,
@@ -160,12 +160,12 @@ pub struct Metrics {
 }
 
 /// The safety invariants of a run (docs/design.md §3.9), checked by the rig's monitor at every
-/// physics step ([`helinav_twin::safety`]), and the verdict.
+/// physics step (the twin's is `helinav_twin::safety`), and the verdict.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SafetyReport {
     /// What the monitor counted.
     #[serde(flatten)]
-    pub counts: helinav_twin::SafetyCounts,
+    pub counts: helinav_core::rig_spec::SafetyCounts,
     /// 1 when the run reports success with a collision frame, else 0.
     pub collision_in_success: u64,
     /// No invariant was violated.
@@ -174,7 +174,7 @@ pub struct SafetyReport {
 
 impl SafetyReport {
     /// The verdict for `counts` in a run that reports `success` (bool).
-    pub fn judge(counts: helinav_twin::SafetyCounts, success: bool) -> Self {
+    pub fn judge(counts: helinav_core::rig_spec::SafetyCounts, success: bool) -> Self {
         let collision_in_success = u64::from(success && counts.collision_frames > 0);
         SafetyReport {
             counts,
@@ -219,7 +219,7 @@ pub struct FirstContact {
     pub heading_rad: f64,
     /// What was hit: `world.obstacles[i]`, `world.events[i]` or `map cell (column, row)`,
     /// with its shape; absent when the run harness could not tell (see
-    /// [`crate::contact::name_first_contact`]).
+    /// `helinav_harness::contact::name_first_contact`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obstacle: Option<String>,
 }

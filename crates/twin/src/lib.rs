@@ -58,18 +58,18 @@
 
 pub mod calibration;
 pub mod disturbance;
-pub mod faults;
 pub mod footprint;
-pub mod params;
 pub mod render;
 pub mod safety;
 pub mod twin;
 pub mod world;
 
 pub use calibration::draw_calibration_error;
-pub use faults::{FaultCounts, FaultSpec};
 pub use footprint::Footprint;
-pub use params::{CameraParams, DisturbanceParams, KT_J, ScaledDisturbances, SensorKind};
+pub use helinav_core::rig_spec::faults;
+pub use helinav_core::rig_spec::{
+    CameraParams, DisturbanceParams, FaultCounts, FaultSpec, KT_J, ScaledDisturbances, SensorKind,
+};
 pub use render::{Region, RobotPose, Scene, render, render_binned};
 pub use safety::{SafetyCounts, SafetyMonitor};
 pub use twin::{MAX_PHYSICS_STEP_S, Truth, Twin, TwinConfig, TwinError};

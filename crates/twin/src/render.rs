@@ -21,8 +21,8 @@
 //! world ↔ image through [`helinav_core::Calibration`].
 
 use crate::disturbance::normal;
-use crate::params::CameraParams;
 use crate::world::WorldMap;
+use helinav_core::rig_spec::CameraParams;
 use helinav_core::{Calibration, ImageFrame, Shape, Vec2};
 use image::GrayImage;
 use rand::Rng;

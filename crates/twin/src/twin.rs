@@ -23,7 +23,7 @@
 //!    the body axis screws it forward; 1 once aligned), and the in-plane velocity
 //!    F·cos(pitch) along the direction of travel (eq. 1).
 //! 7. Disturbances, each × `disturbance.scale`, applied once by
-//!    [`crate::params::DisturbanceParams::scaled`]:
+//!    [`helinav_core::rig_spec::DisturbanceParams::scaled`]:
 //!    wall-induced lateral drift (ratio × propulsion speed, to the right of travel),
 //!    Ornstein–Uhlenbeck drift flow (exact update), field-gradient drift v = μ·∇(m·B) with
 //!    m = |m|·B̂ (the moment follows the field) and the Einstein mobility μ = D_t·f_wall/kT,
@@ -64,7 +64,6 @@ use crate::disturbance::{
 };
 use crate::faults::{CURRENT_MONITOR_NOISE_A, FaultCounts, FaultSpec, goal_wall};
 use crate::footprint::Footprint;
-use crate::params::{CameraParams, DisturbanceParams, ScaledDisturbances, SensorKind};
 use crate::render::{Region, RobotPose, Scene, render, render_binned};
 use crate::safety::{SafetyCounts, SafetyMonitor};
 use crate::world::Event;
@@ -74,6 +73,7 @@ use helinav_actuation::{
     CoilSystem, FieldProgram, world_um_to_m,
 };
 use helinav_core::params::ParamError;
+use helinav_core::rig_spec::{CameraParams, DisturbanceParams, ScaledDisturbances, SensorKind};
 use helinav_core::robot::{
     RobotParams, axial_speed_for_step_out_um_s, rotation_rate_hz, step_out_hz,
 };
@@ -565,7 +565,7 @@ impl Twin {
     /// Injects `spec`'s faults from now on (`goal_um`: the task's goal, for
     /// `goal_unreachable`). Errors name the bad key.
     pub fn set_faults(&mut self, spec: FaultSpec, goal_um: Option<Vec2>) -> Result<(), ParamError> {
-        spec.validate(self.cfg.actuation.max_current_a)?;
+        spec.validate(self.cfg.actuation.max_current_a, COIL_COUNT)?;
         self.faults.spec = spec;
         self.faults.goal_um = goal_um;
         Ok(())

@@ -314,7 +314,7 @@ impl Default for World {
     /// The default workspace (the default camera's field of view, 1761.28 × 1320.96 µm),
     /// empty.
     fn default() -> Self {
-        let fov = crate::params::CameraParams::default().field_of_view_um();
+        let fov = helinav_core::rig_spec::CameraParams::default().field_of_view_um();
         World::empty(fov[0], fov[1])
     }
 }

@@ -2,7 +2,8 @@
 //! errors to exit codes, and the exit status of a finished run.
 
 use crate::error::CliError;
-use helinav_supervisor::{RunError, RunResult, Scenario};
+use helinav_harness::{RunError, RunResult};
+use helinav_scenario::Scenario;
 use std::path::Path;
 
 /// Loads a scenario file (exit 2 on any problem, naming file, line and key).

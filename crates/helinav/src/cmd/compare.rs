@@ -13,8 +13,8 @@ use super::flags::{OutputFlags, RunFlags, SeedFlag};
 use crate::error::CliError;
 use crate::report::{OutputDir, plot_runs, write_run};
 use helinav_control::ControllerKind;
+use helinav_harness::{RunOptions, RunResult, run_scenario};
 use helinav_supervisor::metrics::Metrics;
-use helinav_supervisor::{RunOptions, RunResult, run_scenario};
 use std::path::PathBuf;
 
 /// Arguments of `helinav compare`.
@@ -124,7 +124,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
 }
 
 /// `--seeds` / `--sweep`: every controller over the seeds, mean ± sd.
-fn run_seeds(args: &Args, sc: &helinav_supervisor::Scenario) -> Result<(), CliError> {
+fn run_seeds(args: &Args, sc: &helinav_scenario::Scenario) -> Result<(), CliError> {
     use super::compare_seeds::{parse_seeds, parse_sweep, sweep_scenarios};
     let seeds = parse_seeds(args.seeds.as_deref().unwrap_or("1..=10"))?;
     let sweep = args.sweep.as_deref().map(parse_sweep).transpose()?;

@@ -9,10 +9,11 @@
 
 use crate::error::CliError;
 use helinav_control::ControllerKind;
+use helinav_harness::apply_options;
+use helinav_harness::{RunOptions, run_scenario};
+use helinav_scenario::Scenario;
+use helinav_scenario::overrides;
 use helinav_supervisor::metrics::Metrics;
-use helinav_supervisor::overrides;
-use helinav_supervisor::run::apply_options;
-use helinav_supervisor::{RunOptions, Scenario, run_scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -45,10 +46,10 @@ pub fn parse_seeds(s: &str) -> Result<Vec<u64>, CliError> {
 }
 
 /// A parsed `--sweep KEY=V1,V2,...`: the grammar of `montecarlo --set`
-/// ([`helinav_supervisor::overrides::parse_set`]), numbers only.
+/// ([`helinav_scenario::overrides::parse_set`]), numbers only.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sweep {
-    /// The scenario key (or `calibration`, see `helinav_supervisor::sweep`).
+    /// The scenario key (or `calibration`, see `helinav_scenario::sweep`).
     pub key: String,
     /// The values.
     pub values: Vec<f64>,
@@ -101,7 +102,7 @@ pub fn sweep_scenarios(path: &Path, sweep: Option<&Sweep>) -> Result<Vec<Scenari
     sw.toml
         .iter()
         .map(|v| {
-            let point = helinav_supervisor::sweep::point(&sw.key, v)
+            let point = helinav_scenario::sweep::point(&sw.key, v)
                 .map_err(|e| CliError::bad(format!("--sweep: {e}")))?;
             overrides::scenario_with(&text, &file, &base_dir, &point)
                 .map_err(|e| CliError::bad(format!("--sweep: {e}")))

@@ -9,7 +9,7 @@ use super::common::{finish, run_err};
 use super::scenarios::shipped;
 use crate::error::CliError;
 use crate::report::{OutputDir, plot_runs, print_summary, write_run};
-use helinav_supervisor::{RunOptions, run_scenario};
+use helinav_harness::{RunOptions, run_scenario};
 use std::path::PathBuf;
 
 /// Arguments of `helinav demo`.

@@ -25,7 +25,8 @@ use crate::report::nav::plot_map;
 use crate::report::outputs::create_dir;
 use crate::report::plots::{plot_errors, plot_trajectory};
 use helinav_control::ControllerKind;
-use helinav_supervisor::{RunOptions, RunResult, Scenario, run_scenario};
+use helinav_harness::{RunOptions, RunResult, run_scenario};
+use helinav_scenario::Scenario;
 use rayon::prelude::*;
 use std::path::PathBuf;
 

@@ -3,7 +3,7 @@
 
 use crate::error::CliError;
 use helinav_control::ControllerKind;
-use helinav_supervisor::RunOptions;
+use helinav_harness::RunOptions;
 use helinav_twin::SensorKind;
 use std::path::{Path, PathBuf};
 

@@ -17,10 +17,10 @@ use crate::cmd::common::run_err;
 use crate::cmd::flags::{ControllerFlag, RunFlags};
 use crate::cmd::sweep::{self, Partial, Row, Sweep, SweepFlags};
 use crate::error::CliError;
+use helinav_harness::apply_options;
+use helinav_harness::{RunOptions, run_scenario};
+use helinav_scenario::overrides::GridPoint;
 use helinav_supervisor::metrics::Metrics;
-use helinav_supervisor::overrides::GridPoint;
-use helinav_supervisor::run::apply_options;
-use helinav_supervisor::{RunOptions, run_scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -93,7 +93,7 @@ pub struct Summary {
     /// The largest per-run frame_compute_p99_ms.
     pub frame_compute_p99_ms: f64,
     /// Faults injected, reactions, safety invariants, how the failures ended.
-    pub faults_and_safety: helinav_supervisor::fault_summary::FaultBatchSummary,
+    pub faults_and_safety: helinav_harness::fault_summary::FaultBatchSummary,
 }
 
 /// Nearest-rank percentile of an ascending slice (`q` ∈ [0, 1]); 0 when empty.
@@ -140,7 +140,7 @@ pub fn summarise(scenario: &str, runs: &[(u64, Metrics)]) -> Summary {
             .iter()
             .map(|(_, m)| m.frame_compute_p99_ms)
             .fold(0.0, f64::max),
-        faults_and_safety: helinav_supervisor::fault_summary::summarise_faults(runs),
+        faults_and_safety: helinav_harness::fault_summary::summarise_faults(runs),
     }
 }
 

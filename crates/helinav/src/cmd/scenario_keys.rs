@@ -1,6 +1,6 @@
 //! The unit and meaning of every scenario key, in one table, and the commented defaults that
 //! `helinav scenarios --defaults` prints from it: each `key = value` line of
-//! [`helinav_supervisor::Scenario::defaults_toml`] gets a `# unit — meaning` comment.
+//! [`helinav_scenario::Scenario::defaults_toml`] gets a `# unit — meaning` comment.
 
 /// Every key of the defaults: (dotted key, unit (empty: none), meaning).
 pub const KEYS: &[(&str, &str, &str)] = &[
@@ -839,7 +839,7 @@ pub fn commented(text: &str) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use helinav_supervisor::Scenario;
+    use helinav_scenario::Scenario;
     use std::path::Path;
 
     fn printed() -> String {

@@ -4,7 +4,7 @@
 //! key with a `# unit — meaning` comment from [`super::scenario_keys`].
 
 use crate::error::CliError;
-use helinav_supervisor::Scenario;
+use helinav_scenario::Scenario;
 use std::path::Path;
 
 /// The scenarios shipped in `scenarios/`, embedded in the binary: (file name, text).

@@ -8,7 +8,7 @@ use super::common::{finish, load, run_err};
 use super::flags::{ControllerFlag, OutputFlags, RunFlags, SeedFlag};
 use crate::error::CliError;
 use crate::report::{OutputDir, plot_runs, print_summary, write_run};
-use helinav_supervisor::run_scenario;
+use helinav_harness::run_scenario;
 use helinav_twin::SensorKind;
 use std::path::PathBuf;
 

@@ -14,9 +14,9 @@
 
 use crate::cmd::common::load;
 use crate::error::CliError;
-use helinav_supervisor::Scenario;
+use helinav_scenario::Scenario;
+use helinav_scenario::overrides::{self, GridPoint, SetArg};
 use helinav_supervisor::metrics::Metrics;
-use helinav_supervisor::overrides::{self, GridPoint, SetArg};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::ops::Range;

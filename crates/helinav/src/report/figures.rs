@@ -10,7 +10,7 @@ use super::style::{
     paper_last,
 };
 use crate::error::CliError;
-use helinav_supervisor::RunResult;
+use helinav_harness::RunResult;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;

@@ -9,8 +9,8 @@ use super::style::{FIG_W, FONT_PX, LINE_PX, PAPER_LINE_PX, TICK_PX, X_AREA_PX, Y
 use super::ticks::plain;
 use crate::error::CliError;
 use helinav_core::Shape;
+use helinav_harness::RunResult;
 use helinav_planning::OccupancyGrid;
-use helinav_supervisor::RunResult;
 use helinav_supervisor::navigate::NavMode;
 use plotters::coord::Shift;
 use plotters::prelude::*;

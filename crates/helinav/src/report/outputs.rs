@@ -7,7 +7,7 @@
 //! as a whole, never half overwritten, and only when helinav made it.
 
 use crate::error::CliError;
-use helinav_supervisor::RunResult;
+use helinav_harness::RunResult;
 use helinav_supervisor::log::write_csv;
 use std::path::{Path, PathBuf};
 

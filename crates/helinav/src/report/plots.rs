@@ -14,7 +14,7 @@ use super::style::{Chart, FIG_W, FONT_PX, X_AREA_PX, Y_AREA_PX, axes};
 use super::style::{controller_width, paper_last};
 use crate::error::CliError;
 use helinav_core::Shape;
-use helinav_supervisor::RunResult;
+use helinav_harness::RunResult;
 use helinav_supervisor::log::LogRow;
 use plotters::coord::Shift;
 use plotters::prelude::*;

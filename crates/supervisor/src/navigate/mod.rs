@@ -6,22 +6,18 @@
 //!
 //! - [`mode`]: the state machine, a pure function of what each frame established;
 //! - [`global_plan`]: a trajectory as the follower's reference (path and speed profile);
-//! - [`nav_loop`]: the loop itself, over the [`crate::follow::Rig`] boundary;
+//! - [`nav_loop`]: the loop itself, over the [`crate::rig::Rig`] boundary;
 //! - [`record`]: plans, local paths, tracks and timings for figures and metrics;
 //! - [`report`]: the loop's state each frame, for a rig that publishes it;
-//! - [`settings`]: the `[navigation]` section;
-//! - [`twin_run`]: a scenario run on the digital twin (and the truth-side metrics).
 
 pub mod global_plan;
 pub mod mode;
 pub mod nav_loop;
 pub mod record;
 pub mod report;
-pub mod settings;
-pub mod twin_run;
 
+pub use helinav_scenario::NavigationSpec;
 pub use mode::{ModeMachine, NavMode};
 pub use nav_loop::{NavError, NavOutcome, NavSettings, run_navigation};
 pub use record::NavRecord;
 pub use report::NavReport;
-pub use settings::NavigationSpec;

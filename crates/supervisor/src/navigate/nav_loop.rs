@@ -21,9 +21,7 @@ use super::global_plan::GlobalPlan;
 use super::mode::{BlockAhead, LocalStatus, ModeInputs, ModeMachine, NavMode, ReplanStatus};
 use super::record::{NavRecord, PlanRecord, StageTimes, TrackEvent, TrackEventKind};
 use super::report::NavReport;
-use super::settings::NavigationSpec;
 use crate::capture_log::CaptureLog;
-use crate::follow::{Rig, TruthProbe};
 use crate::frame_steps::{
     FieldGenerator, TruthErrors, TruthProjector, Watchdog, capture_px, control_position, log_row,
     perceive,
@@ -31,6 +29,7 @@ use crate::frame_steps::{
 use crate::geometry::PathGeometry;
 use crate::log::LogRow;
 use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
+use crate::rig::{Rig, TruthProbe};
 use helinav_actuation::FieldProgram;
 use helinav_actuation::layout::world_um_to_m;
 use helinav_actuation::system::CoilSystem;
@@ -40,6 +39,7 @@ use helinav_planning::iapf::{self, IapfParams, LocalOutcome, MovingObstacle, Nea
 use helinav_planning::world_model::{
     BlockCause, Blockage, MovingPrediction, WorldConfig, WorldModel, first_blockage,
 };
+use helinav_scenario::NavigationSpec;
 use helinav_trajectory::{PlannedTrajectory, State, TrajectoryPlanner, TrajectorySettings};
 use helinav_vision::{TrackStatus, Tracker};
 use std::sync::mpsc;
@@ -172,7 +172,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         height_um: s.workspace_um[1],
         cell_um: nav.map_cell_um,
         inflation_radius_um: nav.inflation_radius_um,
-        distance_cap_um: super::settings::world_distance_cap_um(
+        distance_cap_um: helinav_scenario::navigation::world_distance_cap_um(
             nav.inflation_radius_um,
             s.replanner.influence_um,
             s.robot_half_length_um,

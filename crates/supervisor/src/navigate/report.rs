@@ -1,7 +1,7 @@
 //! What the navigation loop tells its rig each frame, after the command (docs/design.md §3.9):
 //! the estimate, the mode, the path being followed, the map and the commanded field. A rig
 //! that publishes the loop's state (a ROS 2 node) reads it through
-//! [`crate::follow::Rig::report`]; the loop never reads anything back from it, so a report
+//! [`crate::rig::Rig::report`]; the loop never reads anything back from it, so a report
 //! cannot change a decision.
 
 use super::mode::NavMode;

@@ -1,9 +1,9 @@
 //! The ROS 2 topics of `run.mcap`: poses, plans, map, camera, currents, errors, mode.
 
 use super::{CAMERA_FRAME, Collector, Topic, WORLD_FRAME};
+use helinav_harness::RunResult;
 use helinav_planning::OccupancyGrid as Grid;
 use helinav_rosmsg::*;
-use helinav_supervisor::RunResult;
 use helinav_supervisor::capture_log::CapturedFrame;
 
 /// µm → m.

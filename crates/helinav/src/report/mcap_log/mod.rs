@@ -8,8 +8,8 @@ mod messages;
 mod scene;
 
 use crate::error::CliError;
+use helinav_harness::RunResult;
 use helinav_rosmsg::{MsgDef, secs_to_nanos};
-use helinav_supervisor::RunResult;
 use std::collections::BTreeMap;
 use std::path::Path;
 

@@ -6,7 +6,7 @@
 use super::messages::m;
 use super::{Collector, Topic, WORLD_FRAME};
 use helinav_core::Shape;
-use helinav_supervisor::RunResult;
+use helinav_harness::RunResult;
 use helinav_supervisor::navigate::record::TrackEventKind;
 use serde_json::{Value, json};
 

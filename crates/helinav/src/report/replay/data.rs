@@ -4,8 +4,8 @@
 //! the log decimated to about 15 frames per second of simulated time, in columns, rounded.
 
 use helinav_core::{Shape, Vec2};
+use helinav_harness::RunResult;
 use helinav_planning::OccupancyGrid;
-use helinav_supervisor::RunResult;
 use helinav_supervisor::log::LogRow;
 use helinav_supervisor::navigate::record::TrackEventKind;
 use helinav_supervisor::navigate::{NavMode, NavRecord};
@@ -304,7 +304,7 @@ pub fn replay_data(runs: &[&RunResult], name: &str) -> Value {
         .iter()
         .filter_map(|r| r.outcome.log.last().map(|x| x.t_s))
         .fold(0.0, f64::max);
-    let true_map = helinav_supervisor::twin_rig::twin_config(sc, sc.seed)
+    let true_map = helinav_harness::twin_rig::twin_config(sc, sc.seed)
         .ok()
         .and_then(|c| c.world.map.map(|m| runs_json(m.grid())));
     let events: Vec<Value> = sc

@@ -15,7 +15,7 @@ pub use data::replay_data;
 
 use super::outputs::create_dir;
 use crate::error::CliError;
-use helinav_supervisor::RunResult;
+use helinav_harness::RunResult;
 use std::path::Path;
 
 const PAGE_HTML: &str = include_str!("page.html");

@@ -2,13 +2,14 @@
 //! for plain APF in the trap, stop safely with the reason), the runs are repeatable, and no
 //! decision depends on the twin's truth.
 
-use helinav_supervisor::follow::{TruthProbe, TruthSample};
+use helinav_harness::twin_rig::{TwinRig, TwinTruth, twin_config};
+use helinav_harness::{RunOptions, RunResult, run_scenario};
+use helinav_scenario::scenario::Scenario;
+use helinav_supervisor::LoopParts;
 use helinav_supervisor::navigate::NavMode;
+use helinav_supervisor::navigate::NavSettings;
 use helinav_supervisor::navigate::nav_loop::run_navigation;
-use helinav_supervisor::navigate::twin_run::nav_settings;
-use helinav_supervisor::scenario::Scenario;
-use helinav_supervisor::twin_rig::{TwinTruth, twin_config};
-use helinav_supervisor::{RunOptions, RunResult, run_scenario};
+use helinav_supervisor::{TruthProbe, TruthSample};
 use helinav_twin::Twin;
 use std::path::{Path, PathBuf};
 
@@ -165,8 +166,8 @@ fn same_seed_same_navigation_run() {
 /// anything above the Plant boundary read the probe, the commands would differ.
 struct LyingProbe(TwinTruth);
 
-impl TruthProbe<Twin> for LyingProbe {
-    fn sample(&mut self, rig: &Twin) -> TruthSample {
+impl TruthProbe<TwinRig> for LyingProbe {
+    fn sample(&mut self, rig: &TwinRig) -> TruthSample {
         let mut s = self.0.sample(rig);
         s.position_um = [s.position_um[0] + 300.0, s.position_um[1] - 200.0];
         s.course_um_s = [-s.course_um_s[1], s.course_um_s[0]];
@@ -179,22 +180,18 @@ impl TruthProbe<Twin> for LyingProbe {
 #[test]
 fn no_decision_reads_the_truth() {
     let sc = scenario("popup.toml");
-    let go = |probe: &mut dyn TruthProbe<Twin>| {
+    let go = |probe: &mut dyn TruthProbe<TwinRig>| {
         let cfg = twin_config(&sc, sc.seed).unwrap();
-        let mut twin = Twin::new(cfg).unwrap();
-        let coils = helinav_actuation::system::CoilSystem::new(&sc.actuation).unwrap();
-        let mut tracker = helinav_vision::Tracker::new(sc.vision.clone()).unwrap();
-        let mut controller =
-            helinav_control::make_controller(&sc.controller, &sc.robot, sc.actuation.field_mt)
-                .unwrap();
-        let mut s = nav_settings(&sc, true).unwrap();
+        let mut twin = TwinRig(Twin::new(cfg).unwrap());
+        let mut parts = LoopParts::from_scenario(&sc).unwrap();
+        let mut s = NavSettings::from_scenario(&sc, true).unwrap();
         s.duration_s = 40.0;
         run_navigation(
             &mut twin,
             probe,
-            &mut tracker,
-            controller.as_mut(),
-            &coils,
+            &mut parts.tracker,
+            parts.controller.as_mut(),
+            &parts.coils,
             &s,
         )
         .unwrap()

@@ -1,6 +1,7 @@
 //! Faults of the rig (`[faults]` in a scenario, docs/design.md §4): what goes wrong in the
-//! camera, the link, the coils and the world during a run. They live in the twin (it is the
-//! rig); only their effects cross the `Plant` boundary: lost, corrupted, displaced or late
+//! camera, the link, the coils and the world during a run, as plain data, and what the rig
+//! counts of them. The twin injects them (it is the rig); only their effects cross the `Plant`
+//! boundary: lost, corrupted, displaced or late
 //! frames, coil currents that do not follow their set-points (seen in
 //! `Plant::measured_currents_a`), obstacles that appear in the images.
 //!
@@ -20,8 +21,8 @@
 //! | `goal_unreachable = { at_s }` | a closed square wall appears around the goal at `at_s` |
 //! | `camera_stop = { at_s }` | every frame captured from `at_s` on is lost |
 
-use helinav_core::params::ParamError;
-use helinav_core::{Shape, Vec2};
+use crate::params::ParamError;
+use crate::{Shape, Vec2};
 use serde::{Deserialize, Serialize};
 
 /// Largest accepted `drop_rate`, `corrupt_rate`, `outlier_rate`.
@@ -146,11 +147,11 @@ fn check_time(key: &str, t: f64) -> Result<(), ParamError> {
     Ok(())
 }
 
-fn check_coil(key: &str, c: usize) -> Result<(), ParamError> {
-    if !(1..=helinav_actuation::COIL_COUNT).contains(&c) {
+fn check_coil(key: &str, c: usize, coil_count: usize) -> Result<(), ParamError> {
+    if !(1..=coil_count).contains(&c) {
         return Err(ParamError::new(
             key,
-            format!("coil {c} does not exist (coils are numbered 1–8)"),
+            format!("coil {c} does not exist (coils are numbered 1–{coil_count})"),
         ));
     }
     Ok(())
@@ -171,8 +172,8 @@ impl FaultSpec {
     }
 
     /// Checks every key (the error names it, `faults.…`); `max_current_a` (A) bounds a stuck
-    /// coil's current.
-    pub fn validate(&self, max_current_a: f64) -> Result<(), ParamError> {
+    /// coil's current, and coils are numbered 1 to `coil_count`.
+    pub fn validate(&self, max_current_a: f64, coil_count: usize) -> Result<(), ParamError> {
         for (k, v, hi) in [
             ("faults.drop_rate", self.drop_rate, MAX_FRAME_FAULT_RATE),
             (
@@ -211,11 +212,11 @@ impl FaultSpec {
             ));
         }
         if let Some(c) = &self.coil_fail {
-            check_coil("faults.coil_fail.coil", c.coil)?;
+            check_coil("faults.coil_fail.coil", c.coil, coil_count)?;
             check_time("faults.coil_fail.at_s", c.at_s)?;
         }
         if let Some(c) = &self.coil_stuck {
-            check_coil("faults.coil_stuck.coil", c.coil)?;
+            check_coil("faults.coil_stuck.coil", c.coil, coil_count)?;
             check_time("faults.coil_stuck.at_s", c.at_s)?;
             if !(c.current_a.is_finite() && c.current_a.abs() <= max_current_a) {
                 return Err(ParamError::new(
@@ -308,14 +309,14 @@ mod tests {
 
     #[test]
     fn validation_names_the_key() {
-        let bad = |f: FaultSpec| f.validate(2.5).unwrap_err().key;
+        let bad = |f: FaultSpec| f.validate(2.5, 8).unwrap_err().key;
         let mut f = FaultSpec {
             drop_rate: 0.31,
             ..Default::default()
         };
         assert_eq!(bad(f.clone()), "faults.drop_rate");
         f.drop_rate = 0.3;
-        assert!(f.validate(2.5).is_ok());
+        assert!(f.validate(2.5, 8).is_ok());
         f.corrupt_rate = f64::NAN;
         assert_eq!(bad(f.clone()), "faults.corrupt_rate");
         f.corrupt_rate = 0.0;

@@ -2,8 +2,8 @@
 //! faults injected and reactions summed over the runs, the safety invariants' violations, and
 //! how every failed run ended (a safe stop with its reason, or not).
 
-use crate::metrics::Metrics;
-use helinav_twin::FaultCounts;
+use helinav_core::rig_spec::FaultCounts;
+use helinav_supervisor::metrics::Metrics;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

@@ -1,8 +1,8 @@
 //! Collision onset: a follow run (no avoidance) along a line through an obstacle reports when and
 //! where contact began and what was hit, checked against the geometry of the logged true poses.
 
-use helinav_supervisor::scenario::Scenario;
-use helinav_supervisor::{RunOptions, run_scenario};
+use helinav_harness::{RunOptions, run_scenario};
+use helinav_scenario::scenario::Scenario;
 use helinav_twin::Footprint;
 use std::path::Path;
 

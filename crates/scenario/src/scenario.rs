@@ -2,9 +2,9 @@
 //!
 //! Every table is `deny_unknown_fields`; every missing key takes its documented default (the
 //! docs/physics.md defaults live in the parameter structs of the crates that own them: `[robot]` in
-//! `helinav_core::robot`, `[actuation]` in `helinav_actuation`, `[disturbance]` and `[camera]` in
-//! `helinav_twin`, `[controller]` in `helinav_control`, `[vision]` in `helinav_vision`; the
-//! supervisor's own keys are here). [`Scenario::defaults_toml`] prints all of them as one
+//! `helinav_core::robot`, `[actuation]` in `helinav_actuation`, `[disturbance]`, `[camera]` and
+//! `[faults]` in `helinav_core::rig_spec`, `[controller]` in `helinav_control`, `[vision]` in
+//! `helinav_vision`; the supervisor's own keys are here). [`Scenario::defaults_toml`] prints all of them as one
 //! complete TOML document (`helinav scenarios --defaults`).
 //!
 //! Loading is three steps, each of whose errors names the file, the line and the key:
@@ -20,8 +20,8 @@ use helinav_actuation::params::ActuationParams;
 use helinav_control::ControllerParams;
 use helinav_core::Vec2;
 use helinav_core::params::{ParamError, check_positive, check_range};
+use helinav_core::rig_spec::{CameraParams, DisturbanceParams};
 use helinav_core::robot::RobotParams;
-use helinav_twin::{CameraParams, DisturbanceParams};
 use helinav_vision::{VisionError, VisionParams};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -407,7 +407,7 @@ pub struct Scenario {
     pub supervisor: SupervisorSpec,
     /// Navigation settings (navigate mode).
     #[serde(default)]
-    pub navigation: crate::navigate::NavigationSpec,
+    pub navigation: crate::navigation::NavigationSpec,
     /// The emergency local planner (IAPF or plain APF) and its gains (navigate mode).
     #[serde(default)]
     pub replanner: helinav_planning::iapf::IapfParams,
@@ -417,9 +417,9 @@ pub struct Scenario {
     /// How the metrics are measured (the course window of E_θ).
     #[serde(default)]
     pub metrics: crate::metrics_spec::MetricsSpec,
-    /// Faults the rig injects (`helinav_twin::faults`; none by default).
+    /// Faults the rig injects (`helinav_core::rig_spec::faults`; none by default).
     #[serde(default)]
-    pub faults: helinav_twin::FaultSpec,
+    pub faults: helinav_core::rig_spec::FaultSpec,
     /// Folder of the scenario file (for resolving relative paths); not a key.
     #[serde(skip)]
     pub base_dir: PathBuf,
@@ -711,7 +711,7 @@ impl Scenario {
             .validate()
             .map_err(|e| ParamError::new("replanner", e.to_string()))?;
         // The world model keeps its distance field exact out to what the local planner asks.
-        let reach_um = crate::navigate::settings::world_distance_cap_um(
+        let reach_um = crate::navigation::world_distance_cap_um(
             self.navigation.inflation_radius_um,
             self.replanner.influence_um,
             0.5 * self.robot.length_um,
@@ -732,7 +732,8 @@ impl Scenario {
         }
         self.randomize.validate()?;
         self.metrics.validate()?;
-        self.faults.validate(self.actuation.max_current_a)?;
+        self.faults
+            .validate(self.actuation.max_current_a, helinav_actuation::COIL_COUNT)?;
         self.validate_world()?;
         self.validate_task()
     }
@@ -814,7 +815,7 @@ impl Scenario {
     /// robot size and pixel size against the twin's `robot.*` and `camera.pixel_um`).
     /// Otherwise every frame would be rejected and the run would only end in a safe stop.
     fn validate_visibility(&self) -> Result<(), ParamError> {
-        if self.camera.sensor != helinav_twin::SensorKind::Vision {
+        if self.camera.sensor != helinav_core::rig_spec::SensorKind::Vision {
             return Ok(());
         }
         let (bg, dark) = (self.camera.background_level, self.camera.robot_level);

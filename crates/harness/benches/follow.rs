@@ -4,8 +4,8 @@
 //!
 //! `cargo bench -p helinav-supervisor --bench follow`
 
-use helinav_supervisor::scenario::Scenario;
-use helinav_supervisor::{RunOptions, run_scenario};
+use helinav_harness::{RunOptions, run_scenario};
+use helinav_scenario::scenario::Scenario;
 use helinav_twin::SensorKind;
 use std::path::Path;
 use std::time::Instant;

@@ -1,7 +1,7 @@
 //! Scenario parsing: every error path names the key and the line; unknown keys are rejected;
 //! the shipped scenarios load; relative map paths resolve against the scenario file.
 
-use helinav_supervisor::scenario::{ReferenceSpec, Scenario, ScenarioError};
+use helinav_scenario::scenario::{ReferenceSpec, Scenario, ScenarioError};
 use std::path::Path;
 
 fn parse(text: &str) -> Result<Scenario, ScenarioError> {

@@ -3,8 +3,8 @@
 
 use helinav_actuation::{ActuationParams, CoilSystem, max_rotating_field_mt};
 use helinav_control::ControllerKind;
-use helinav_supervisor::scenario::Scenario;
-use helinav_supervisor::{RunOptions, run_scenario};
+use helinav_harness::{RunOptions, run_scenario};
+use helinav_scenario::scenario::Scenario;
 use helinav_twin::SensorKind;
 use helinav_twin::faults::CoilFailSpec;
 use nalgebra::Vector3;

@@ -5,9 +5,9 @@
 //! settle) is at most half of `plos-pid`'s on every seed.
 
 use helinav_control::ControllerKind;
+use helinav_harness::{RunOptions, run_scenario};
+use helinav_scenario::scenario::Scenario;
 use helinav_supervisor::metrics::Metrics;
-use helinav_supervisor::scenario::Scenario;
-use helinav_supervisor::{RunOptions, run_scenario};
 use std::path::Path;
 
 fn curve() -> Scenario {

@@ -17,9 +17,9 @@
 
 use helinav_actuation::{ActuationParams, rotating_field_program, world_um_to_m};
 use helinav_core::Plant;
-use helinav_supervisor::follow::TruthProbe;
+use helinav_harness::twin_rig::TwinTruth;
+use helinav_supervisor::TruthProbe;
 use helinav_supervisor::heading_floor::brownian_heading_floor_sampled_rad;
-use helinav_supervisor::twin_rig::TwinTruth;
 use helinav_twin::{CameraParams, DisturbanceParams, SensorKind, Twin, TwinConfig};
 use std::f64::consts::TAU;
 

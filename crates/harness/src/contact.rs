@@ -2,8 +2,8 @@
 //! the twin's world, names the obstacle the true footprint overlapped at the first frame in
 //! contact.
 
-use crate::metrics::{FirstContact, Metrics};
 use helinav_core::Shape;
+use helinav_supervisor::metrics::{FirstContact, Metrics};
 use helinav_twin::footprint::Footprint;
 use helinav_twin::world::World;
 

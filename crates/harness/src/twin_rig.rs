@@ -1,19 +1,58 @@
-//! The digital twin as the loop's [`Rig`], its truth probe for the metrics, and the
-//! scenario → [`TwinConfig`] mapping.
+//! The digital twin as the loops' [`Rig`] ([`TwinRig`]), its truth probe for the metrics
+//! ([`TwinTruth`]), and the scenario → [`TwinConfig`] mapping.
 
-use crate::follow::{Rig, TruthProbe, TruthSample};
-use crate::metrics::{Metrics, SafetyReport};
-use crate::scenario::Scenario;
 use helinav_actuation::FieldProgram;
 use helinav_core::params::ParamError;
-use helinav_core::{PlantError, Vec2};
+use helinav_core::{CaptureRequest, Frame, Plant, PlantError, Vec2};
+use helinav_scenario::Scenario;
+use helinav_supervisor::metrics::{Metrics, SafetyReport};
+use helinav_supervisor::{Rig, RunError, TruthProbe, TruthSample};
 use helinav_twin::{Event, Twin, TwinConfig, World, WorldMap};
 use std::collections::VecDeque;
 
-impl Rig for Twin {
+/// The twin as a [`Rig`]: every [`Plant`] call goes to the twin, and a field program is played
+/// by the twin itself at its physics rate (a real rig's waveform generator).
+#[derive(Debug)]
+pub struct TwinRig(pub Twin);
+
+impl std::ops::Deref for TwinRig {
+    type Target = Twin;
+    fn deref(&self) -> &Twin {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for TwinRig {
+    fn deref_mut(&mut self) -> &mut Twin {
+        &mut self.0
+    }
+}
+
+impl Plant for TwinRig {
+    fn coil_count(&self) -> usize {
+        self.0.coil_count()
+    }
+    fn command(&mut self, currents_a: &[f64]) -> Result<(), PlantError> {
+        self.0.command(currents_a)
+    }
+    fn next_frame(&mut self) -> Result<Frame, PlantError> {
+        self.0.next_frame()
+    }
+    fn time_s(&self) -> f64 {
+        Plant::time_s(&self.0)
+    }
+    fn request_capture(&mut self, req: CaptureRequest) -> Result<(), PlantError> {
+        self.0.request_capture(req)
+    }
+    fn measured_currents_a(&self) -> Option<Vec<f64>> {
+        self.0.measured_currents_a()
+    }
+}
+
+impl Rig for TwinRig {
     fn command_program(&mut self, p: &FieldProgram) -> Result<(), PlantError> {
         // The twin plays the program itself (its phase counted from `p.t0_s`).
-        Twin::command_program(self, p)
+        self.0.command_program(p)
     }
 }
 
@@ -31,7 +70,9 @@ pub struct TwinTruth {
 
 impl Default for TwinTruth {
     fn default() -> Self {
-        TwinTruth::with_rotations(crate::metrics_spec::MetricsSpec::default().course_rotations)
+        TwinTruth::with_rotations(
+            helinav_scenario::metrics_spec::MetricsSpec::default().course_rotations,
+        )
     }
 }
 
@@ -83,9 +124,22 @@ impl TwinTruth {
     }
 }
 
+impl TruthProbe<TwinRig> for TwinTruth {
+    fn sample(&mut self, rig: &TwinRig) -> TruthSample {
+        self.sample_twin(&rig.0)
+    }
+}
+
 impl TruthProbe<Twin> for TwinTruth {
-    fn sample(&mut self, rig: &Twin) -> TruthSample {
-        let tr = rig.truth();
+    fn sample(&mut self, twin: &Twin) -> TruthSample {
+        self.sample_twin(twin)
+    }
+}
+
+impl TwinTruth {
+    /// The twin's truth now (and the course windows it closes).
+    pub fn sample_twin(&mut self, twin: &Twin) -> TruthSample {
+        let tr = twin.truth();
         self.history.push_back((tr.t_s, tr.body_center_um));
         // Keep what the longest window at the slowest rotation needs.
         let keep_s = self.rotations as f64 / MIN_WINDOW_HZ + 0.2;
@@ -121,11 +175,28 @@ pub fn arm_twin(twin: &mut Twin, sc: &Scenario) -> Result<(), ParamError> {
 
 /// The rig's own reports into the metrics: the faults it injected (when the scenario has
 /// any) and the safety monitor's verdict (a violation fails the run).
+/// Then the obstacle a first contact touched is named (the twin's world is the truth).
 pub fn rig_reports(twin: &Twin, sc: &Scenario, m: &mut Metrics) {
     if !sc.faults.is_empty() {
         m.faults = Some(twin.fault_counts());
     }
     SafetyReport::judge(twin.safety_counts(), m.reached_goal).apply(m);
+    crate::contact::name_first_contact(
+        m,
+        &twin.config().world,
+        sc.robot.length_um,
+        sc.robot.width_um,
+    );
+}
+
+/// The twin of a scenario as a rig, armed (`[faults]`, the watchdog deadline); errors name the
+/// key.
+pub fn twin_for(sc: &Scenario) -> Result<TwinRig, RunError> {
+    let bad = |e: &dyn std::fmt::Display| RunError::BadInput(e.to_string());
+    let cfg = twin_config(sc, sc.seed).map_err(|e| bad(&e))?;
+    let mut twin = Twin::new(cfg).map_err(|e| bad(&e))?;
+    arm_twin(&mut twin, sc).map_err(|e| bad(&e))?;
+    Ok(TwinRig(twin))
 }
 
 /// The twin's configuration for a scenario (and a seed).
@@ -176,7 +247,7 @@ pub fn twin_config(sc: &Scenario, seed: u64) -> Result<TwinConfig, ParamError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::MapSpec;
+    use helinav_scenario::scenario::MapSpec;
     use helinav_twin::Footprint;
 
     #[test]

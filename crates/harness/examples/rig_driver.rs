@@ -11,20 +11,16 @@
 //! (`SimCamera`, `SimAmplifier`, sharing one `Twin`): replace them by your SDK calls. Run with
 //!
 //! ```sh
-//! cargo run --release -p helinav-supervisor --example rig_driver -- scenarios/popup.toml
+//! cargo run --release -p helinav-harness --example rig_driver -- scenarios/popup.toml
 //! ```
 
 use helinav_actuation::FieldProgram;
-use helinav_actuation::system::CoilSystem;
-use helinav_control::make_controller;
 use helinav_core::{CaptureRequest, Frame, FrameContent, ImageFrame, Plant, PlantError};
-use helinav_supervisor::Scenario;
-use helinav_supervisor::follow::{Rig, TruthProbe, TruthSample};
-use helinav_supervisor::navigate::run_navigation;
-use helinav_supervisor::navigate::twin_run::nav_settings;
-use helinav_supervisor::twin_rig::{TwinTruth, twin_config};
+use helinav_harness::twin_rig::{TwinTruth, twin_config};
+use helinav_scenario::Scenario;
+use helinav_supervisor::navigate::{NavSettings, run_navigation};
+use helinav_supervisor::{LoopParts, Rig, TruthProbe, TruthSample};
 use helinav_twin::Twin;
-use helinav_vision::Tracker;
 use std::cell::RefCell;
 use std::path::Path;
 use std::rc::Rc;
@@ -151,7 +147,7 @@ struct SimTruth {
 
 impl<C: Camera, A: Amplifier> TruthProbe<LabRig<C, A>> for SimTruth {
     fn sample(&mut self, _rig: &LabRig<C, A>) -> TruthSample {
-        self.inner.sample(&self.twin.borrow())
+        self.inner.sample_twin(&self.twin.borrow())
     }
 }
 
@@ -160,7 +156,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .nth(1)
         .unwrap_or_else(|| "scenarios/popup.toml".to_string());
     let sc = Scenario::load(Path::new(&path))?;
-    let settings = nav_settings(&sc, false)?;
+    let settings = NavSettings::from_scenario(&sc, false)?;
     let twin = Rc::new(RefCell::new(Twin::new(twin_config(&sc, sc.seed)?)?));
     let mut rig = LabRig {
         camera: SimCamera(twin.clone()),
@@ -172,15 +168,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         inner: TwinTruth::new(),
     };
     // The controller's side: the nominal coil model, the tracker, the path follower.
-    let coils = CoilSystem::new(&sc.actuation)?;
-    let mut tracker = Tracker::new(sc.vision.clone())?;
-    let mut controller = make_controller(&sc.controller, &sc.robot, sc.actuation.field_mt)?;
+    let mut parts = LoopParts::from_scenario(&sc)?;
     let out = run_navigation(
         &mut rig,
         &mut probe,
-        &mut tracker,
-        controller.as_mut(),
-        &coils,
+        &mut parts.tracker,
+        parts.controller.as_mut(),
+        &parts.coils,
         &settings,
     )?;
     let m = &out.metrics;

@@ -3,11 +3,11 @@
 //! with the safety invariants held throughout. The coil faults are found from the measured
 //! currents only: the scenario's `[faults]` reaches the twin, never the supervisor.
 
+use helinav_harness::{RunOptions, run_scenario};
+use helinav_scenario::scenario::Scenario;
 use helinav_supervisor::coil_monitor::PERSIST_WINDOW;
 use helinav_supervisor::metrics::Metrics;
 use helinav_supervisor::reactions::CAMERA_STOP_GRACE_S;
-use helinav_supervisor::scenario::Scenario;
-use helinav_supervisor::{RunOptions, run_scenario};
 use helinav_twin::FaultSpec;
 use helinav_twin::faults::{AtSpec, CoilFailSpec, CoilStuckSpec, ObstacleOnRobotSpec};
 use std::path::PathBuf;

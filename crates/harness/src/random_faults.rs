@@ -10,9 +10,10 @@
 //! walled in (navigate mode; none in follow mode) and the camera stopping, at a time
 //! U(5 s, ½ `duration_s`), on a coil drawn uniformly from 1–8.
 
-use crate::scenario::{Mode, Scenario};
-use helinav_twin::FaultSpec;
-use helinav_twin::faults::{AtSpec, CoilFailSpec, CoilStuckSpec, ObstacleOnRobotSpec};
+use helinav_core::rig_spec::FaultSpec;
+use helinav_core::rig_spec::faults::{AtSpec, CoilFailSpec, CoilStuckSpec, ObstacleOnRobotSpec};
+use helinav_scenario::Scenario;
+use helinav_scenario::scenario::Mode;
 use rand::RngExt;
 use rand_pcg::Pcg64;
 
@@ -82,7 +83,7 @@ mod tests {
         for seed in 1..=300 {
             let f = random_faults(&sc, seed);
             assert_eq!(f, random_faults(&sc, seed), "seed {seed} not repeatable");
-            f.validate(sc.actuation.max_current_a)
+            f.validate(sc.actuation.max_current_a, helinav_actuation::COIL_COUNT)
                 .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
             let flags = [
                 f.drop_rate > 0.0,

@@ -1,0 +1,129 @@
+//! One scenario run on the digital twin: scenario → twin, loop parts and settings →
+//! [`run_follow`] or [`crate::twin_nav::run_navigation_scenario`] → metrics and log.
+
+use crate::twin_rig::{TwinTruth, rig_reports, twin_for};
+use helinav_control::ControllerKind;
+use helinav_core::rig_spec::SensorKind;
+use helinav_scenario::Scenario;
+use helinav_scenario::scenario::Mode;
+use helinav_supervisor::follow::{FollowOutcome, FollowSettings, run_follow};
+use helinav_supervisor::parts::FollowTask;
+use helinav_supervisor::{LoopParts, RunError};
+
+/// Overrides of a scenario for one run (the CLI's flags).
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Controller kind instead of `controller.kind`.
+    pub controller: Option<ControllerKind>,
+    /// Seed instead of `seed`.
+    pub seed: Option<u64>,
+    /// Sensor instead of `camera.sensor`.
+    pub sensor: Option<SensorKind>,
+    /// Duration instead of `duration_s`.
+    pub duration_s: Option<f64>,
+    /// Disturbance scale instead of `disturbance.scale`.
+    pub disturbance_scale: Option<f64>,
+    /// Emergency local planner instead of `replanner.kind` (navigate mode).
+    pub local_planner: Option<helinav_planning::iapf::LocalPlannerKind>,
+    /// Apply the scenario's `[randomize]` draws for the run's seed (what `helinav
+    /// montecarlo` runs; `simulate --randomize --seed N` reproduces its run N).
+    pub randomize: bool,
+    /// Replace the scenario's `[faults]` by random faults drawn for the run's seed
+    /// ([`crate::random_faults`]).
+    pub random_faults: bool,
+    /// Keep the per-frame log.
+    pub keep_log: bool,
+}
+
+/// A finished run: the metrics, the log and what the plots need.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// Metrics and log.
+    pub outcome: FollowOutcome,
+    /// The reference path, µm.
+    pub reference: Vec<[f64; 2]>,
+    /// The scenario as run (overrides applied).
+    pub scenario: Scenario,
+    /// Navigate mode: plans, local paths, obstacle tracks, mode changes.
+    pub nav: Option<helinav_supervisor::navigate::NavRecord>,
+}
+
+/// The scenario with the options applied (and re-validated).
+pub fn apply_options(sc: &Scenario, opts: &RunOptions) -> Result<Scenario, RunError> {
+    let mut s = sc.clone();
+    if let Some(k) = opts.controller {
+        s.controller.kind = k;
+    }
+    if let Some(seed) = opts.seed {
+        s.seed = seed;
+    }
+    if let Some(sensor) = opts.sensor {
+        s.camera.sensor = sensor;
+    }
+    if let Some(d) = opts.duration_s {
+        s.duration_s = d;
+    }
+    if let Some(x) = opts.disturbance_scale {
+        s.disturbance.scale = x;
+    }
+    if let Some(k) = opts.local_planner {
+        s.replanner.kind = k;
+    }
+    if opts.randomize {
+        s = helinav_scenario::randomize::randomized(&s, s.seed)
+            .map_err(|e| RunError::BadInput(e.to_string()))?;
+    }
+    if opts.random_faults {
+        s.faults = crate::random_faults::random_faults(&s, s.seed);
+    }
+    s.validate()
+        .map_err(|e| RunError::BadInput(e.to_string()))?;
+    Ok(s)
+}
+
+/// Runs a follow-mode scenario on the twin.
+pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
+    let sc = apply_options(sc, opts)?;
+    if sc.mode == Mode::Navigate {
+        let out = crate::twin_nav::run_navigation_scenario(&sc, opts.keep_log)?;
+        let reference = out
+            .record
+            .plans
+            .first()
+            .map(|p| p.trajectory_um.clone())
+            .unwrap_or_default();
+        return Ok(RunResult {
+            outcome: FollowOutcome {
+                metrics: out.metrics,
+                log: out.log,
+                captures: out.captures,
+            },
+            reference,
+            scenario: sc,
+            nav: Some(out.record),
+        });
+    }
+    let mut twin = twin_for(&sc)?;
+    let mut parts = LoopParts::from_scenario(&sc)?;
+    let mut task = FollowTask::from_scenario(&sc)?;
+    let settings = FollowSettings::from_scenario(&sc, task.geometry.length_um(), opts.keep_log);
+    let mut probe = TwinTruth::with_rotations(sc.metrics.course_rotations);
+    let mut outcome = run_follow(
+        &mut twin,
+        &mut probe,
+        &mut parts.tracker,
+        parts.controller.as_mut(),
+        &mut task.progress,
+        &parts.coils,
+        &task.geometry,
+        &settings,
+    )
+    .map_err(|e| RunError::Failed(e.to_string()))?;
+    rig_reports(&twin, &sc, &mut outcome.metrics);
+    Ok(RunResult {
+        outcome,
+        reference: task.reference_um,
+        scenario: sc,
+        nav: None,
+    })
+}

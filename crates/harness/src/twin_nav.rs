@@ -1,0 +1,63 @@
+//! A navigate-mode scenario on the digital twin: scenario → twin, loop parts and settings →
+//! [`run_navigation`] → metrics, with the truth-side metrics that need the twin's world (when
+//! each pop-up obstacle appeared, to time its detection; which obstacle a contact touched).
+
+use crate::twin_rig::{TwinTruth, rig_reports, twin_for};
+use helinav_core::{Shape, Vec2};
+use helinav_scenario::Scenario;
+use helinav_supervisor::navigate::{NavOutcome, NavSettings, run_navigation};
+use helinav_supervisor::{LoopParts, RunError};
+
+/// Runs a navigate-mode scenario (options already applied) on the twin.
+pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutcome, RunError> {
+    let settings = NavSettings::from_scenario(sc, keep_log)?;
+    let mut twin = twin_for(sc)?;
+    let mut parts = LoopParts::from_scenario(sc)?;
+    let mut probe = TwinTruth::with_rotations(sc.metrics.course_rotations);
+    let mut out = run_navigation(
+        &mut twin,
+        &mut probe,
+        &mut parts.tracker,
+        parts.controller.as_mut(),
+        &parts.coils,
+        &settings,
+    )
+    .map_err(|e| RunError::Failed(e.to_string()))?;
+    // Detection latency: each obstacle that appeared during the run, from its appearance to
+    // the first confirmation of a track over it (truth side: the harness knows the events).
+    let end_s = out.metrics.time_s;
+    let mut lat = Vec::new();
+    for ev in sc.world.events.iter().filter(|e| e.at_s < end_s) {
+        let Some(shape) = ev.shape() else { continue };
+        let seen = out.record.track_events.iter().find(|te| {
+            te.t_s >= ev.at_s
+                && te.shape.as_ref().is_some_and(|s| {
+                    let c = centre(s);
+                    let dt = te.t_s - ev.at_s;
+                    let truth = centre(&shape);
+                    let tc = [
+                        truth[0] + ev.velocity_um_s[0] * dt,
+                        truth[1] + ev.velocity_um_s[1] * dt,
+                    ];
+                    (c[0] - tc[0]).hypot(c[1] - tc[1]) <= radius(&shape) + 20.0
+                })
+        });
+        if let Some(te) = seen {
+            lat.push(te.t_s - ev.at_s);
+        }
+    }
+    out.record.detection_latency_s = lat;
+    out.metrics.navigation = Some(out.record.nav_metrics());
+    rig_reports(&twin, sc, &mut out.metrics);
+    Ok(out)
+}
+
+fn centre(s: &Shape) -> Vec2 {
+    let b = s.bbox();
+    [0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])]
+}
+
+fn radius(s: &Shape) -> f64 {
+    let b = s.bbox();
+    0.5 * (b[2] - b[0]).max(b[3] - b[1])
+}
