@@ -169,6 +169,20 @@ impl Shape {
         }
     }
 
+    /// The centre of the bounding box, µm.
+    pub fn bbox_centre(&self) -> Vec2 {
+        let b = self.bbox();
+        [0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])]
+    }
+
+    /// The circle about [`Shape::bbox_centre`] that encloses the shape: (centre, radius =
+    /// half the bounding box's diagonal), µm. The one "radius of a shape" helinav uses (moving
+    /// obstacles as discs for the local planner, an obstacle matched to its track).
+    pub fn bounding_circle(&self) -> (Vec2, f64) {
+        let b = self.bbox();
+        (self.bbox_centre(), 0.5 * (b[2] - b[0]).hypot(b[3] - b[1]))
+    }
+
     /// The same shape moved by `d` µm.
     pub fn translated(&self, d: Vec2) -> Shape {
         let mv = |p: &Vec2| [p[0] + d[0], p[1] + d[1]];
@@ -191,6 +205,44 @@ impl Shape {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_bounding_circle_encloses_the_shape_and_is_tight_for_a_rect() {
+        let shapes = [
+            Shape::Circle {
+                center: [3.0, -2.0],
+                radius: 5.0,
+            },
+            Shape::Rect {
+                min: [0.0, 0.0],
+                max: [6.0, 8.0],
+            },
+            Shape::Polygon {
+                vertices: vec![[0.0, 0.0], [10.0, 0.0], [2.0, 4.0]],
+            },
+        ];
+        for sh in &shapes {
+            let (c, r) = sh.bounding_circle();
+            assert_eq!(c, sh.bbox_centre());
+            // Every point of the shape (sampled on its bounding box) lies in the circle.
+            let b = sh.bbox();
+            for i in 0..=20 {
+                for j in 0..=20 {
+                    let p = [
+                        b[0] + (b[2] - b[0]) * i as f64 / 20.0,
+                        b[1] + (b[3] - b[1]) * j as f64 / 20.0,
+                    ];
+                    if sh.contains(p) {
+                        assert!((p[0] - c[0]).hypot(p[1] - c[1]) <= r + 1e-9, "{sh:?} {p:?}");
+                    }
+                }
+            }
+        }
+        // A 6 × 8 rectangle: centre (3, 4), radius half its diagonal, 5; a circle's radius is
+        // √2 times its own (the circle's box).
+        assert_eq!(shapes[1].bounding_circle(), ([3.0, 4.0], 5.0));
+        assert!((shapes[0].bounding_circle().1 - 5.0 * 2f64.sqrt()).abs() < 1e-12);
+    }
     use proptest::prelude::*;
 
     #[test]

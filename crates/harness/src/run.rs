@@ -6,7 +6,8 @@ use helinav_control::ControllerKind;
 use helinav_core::rig_spec::SensorKind;
 use helinav_scenario::Scenario;
 use helinav_scenario::scenario::Mode;
-use helinav_supervisor::follow::{FollowOutcome, FollowSettings, run_follow};
+use helinav_supervisor::LoopSettings;
+use helinav_supervisor::follow::{FollowOutcome, run_follow};
 use helinav_supervisor::parts::FollowTask;
 use helinav_supervisor::{LoopParts, RunError};
 
@@ -106,16 +107,15 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
     let mut twin = twin_for(&sc)?;
     let mut parts = LoopParts::from_scenario(&sc)?;
     let mut task = FollowTask::from_scenario(&sc)?;
-    let settings = FollowSettings::from_scenario(&sc, task.geometry.length_um(), opts.keep_log);
+    let settings = LoopSettings::from_scenario(&sc, task.path.geometry.length_um(), opts.keep_log);
     let mut probe = TwinTruth::with_rotations(sc.metrics.course_rotations);
     let mut outcome = run_follow(
         &mut twin,
         &mut probe,
         &mut parts.tracker,
         parts.controller.as_mut(),
-        &mut task.progress,
+        &mut task.path,
         &parts.coils,
-        &task.geometry,
         &settings,
     )
     .map_err(|e| RunError::Failed(e.to_string()))?;

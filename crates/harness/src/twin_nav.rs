@@ -3,7 +3,6 @@
 //! each pop-up obstacle appeared, to time its detection; which obstacle a contact touched).
 
 use crate::twin_rig::{TwinTruth, rig_reports, twin_for};
-use helinav_core::{Shape, Vec2};
 use helinav_scenario::Scenario;
 use helinav_supervisor::navigate::{NavOutcome, NavSettings, run_navigation};
 use helinav_supervisor::{LoopParts, RunError};
@@ -32,14 +31,14 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
         let seen = out.record.track_events.iter().find(|te| {
             te.t_s >= ev.at_s
                 && te.shape.as_ref().is_some_and(|s| {
-                    let c = centre(s);
+                    let c = s.bbox_centre();
                     let dt = te.t_s - ev.at_s;
-                    let truth = centre(&shape);
+                    let (truth, radius) = shape.bounding_circle();
                     let tc = [
                         truth[0] + ev.velocity_um_s[0] * dt,
                         truth[1] + ev.velocity_um_s[1] * dt,
                     ];
-                    (c[0] - tc[0]).hypot(c[1] - tc[1]) <= radius(&shape) + 20.0
+                    (c[0] - tc[0]).hypot(c[1] - tc[1]) <= radius + 20.0
                 })
         });
         if let Some(te) = seen {
@@ -50,14 +49,4 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
     out.metrics.navigation = Some(out.record.nav_metrics());
     rig_reports(&twin, sc, &mut out.metrics);
     Ok(out)
-}
-
-fn centre(s: &Shape) -> Vec2 {
-    let b = s.bbox();
-    [0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])]
-}
-
-fn radius(s: &Shape) -> f64 {
-    let b = s.bbox();
-    0.5 * (b[2] - b[0]).max(b[3] - b[1])
 }

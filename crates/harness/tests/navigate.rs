@@ -185,7 +185,7 @@ fn no_decision_reads_the_truth() {
         let mut twin = TwinRig(Twin::new(cfg).unwrap());
         let mut parts = LoopParts::from_scenario(&sc).unwrap();
         let mut s = NavSettings::from_scenario(&sc, true).unwrap();
-        s.duration_s = 40.0;
+        s.core.duration_s = 40.0;
         run_navigation(
             &mut twin,
             probe,

@@ -27,49 +27,17 @@
 //! (then the currents are zeroed: mode `arrived`), or at `duration_s`.
 
 use crate::capture_log::CaptureLog;
-use crate::frame_steps::{
-    FieldGenerator, TruthProjector, Watchdog, capture_px, control_position, log_row, perceive,
-};
-use crate::geometry::PathGeometry;
+use crate::followed_path::FollowedPath;
+use crate::frame_steps::{TruthProjector, control_position};
 use crate::log::{LogRow, LoopMode};
-use crate::metrics::{EventCounts, FrameSample, Metrics, MetricsAccumulator, RunInfo};
-use crate::reactions::FaultSupervisor;
+use crate::loop_core::{LoopCore, LoopSettings};
+use crate::metrics::Metrics;
 use crate::rig::{Rig, TruthProbe};
 use helinav_actuation::field_program::FieldProgram;
-use helinav_actuation::layout::world_um_to_m;
-use helinav_actuation::params::ActuationParams;
 use helinav_actuation::system::CoilSystem;
-use helinav_control::{Command, Observation, PathFollower, PathProgress};
-use helinav_core::{CaptureRequest, PlantError, Vec2};
+use helinav_control::{Command, Observation, PathFollower};
+use helinav_core::PlantError;
 use helinav_vision::Tracker;
-use std::time::Instant;
-
-/// The loop's settings (from the scenario).
-#[derive(Debug, Clone)]
-pub struct FollowSettings {
-    /// Longest run, s.
-    pub duration_s: f64,
-    /// Camera period, s.
-    pub frame_period_s: f64,
-    /// Watchdog timeout, s.
-    pub watchdog_s: f64,
-    /// Field amplitude, mT.
-    pub field_mt: f64,
-    /// Coil current time constant the field generator pre-compensates, s.
-    pub coil_tau_s: f64,
-    /// Propulsion-axis pitch α, rad.
-    pub pitch_rad: f64,
-    /// Where the dish centre is in the world, µm (actuation frame origin).
-    pub dish_centre_um: Vec2,
-    /// Success: the true centroid within this distance of the path's end, µm.
-    pub arrive_tolerance_um: f64,
-    /// The metrics' header.
-    pub info: RunInfo,
-    /// Keep the per-frame log.
-    pub keep_log: bool,
-    /// The coils' parameters (the coil monitor's amplifier model, the allocation's mask).
-    pub actuation: ActuationParams,
-}
 
 /// What a run produced.
 #[derive(Debug, Clone)]
@@ -97,62 +65,35 @@ pub fn run_follow<R: Rig + ?Sized>(
     probe: &mut dyn TruthProbe<R>,
     tracker: &mut Tracker,
     controller: &mut dyn PathFollower,
-    progress: &mut PathProgress,
+    path: &mut FollowedPath,
     coils: &CoilSystem,
-    metrics_path: &PathGeometry,
-    s: &FollowSettings,
+    s: &LoopSettings,
 ) -> Result<FollowOutcome, FollowError> {
-    let mut acc = MetricsAccumulator::new();
-    let mut counts = EventCounts::default();
-    let mut log = Vec::new();
-    let mut captures = if s.keep_log {
-        CaptureLog::for_camera(s.frame_period_s)
-    } else {
-        CaptureLog::default()
-    };
-    let mut generator =
-        FieldGenerator::new(s.field_mt, s.pitch_rad, s.coil_tau_s, s.frame_period_s);
-    let mut last_t: Option<f64> = None;
+    let mut core = LoopCore::start(rig, probe, coils, s)?;
     let mut projector = TruthProjector::default();
-    let mut last_cmd = Command::stop(0.0);
-    let mut watchdog = Watchdog::default();
     let mut arrived = false;
-    let mut last_est: Option<Vec2> = None;
-    let mut faults = FaultSupervisor::new(&s.actuation, coils, s.watchdog_s);
+    let mut last_est = None;
     let mut stop: Option<String> = None;
-    // Start with the coils off until the first frame is seen.
-    let off0 = FieldProgram::off(rig.time_s());
-    rig.command_program(&off0)?;
-    faults.commanded(&off0);
-    let _ = probe.sample(rig);
-    let max_frames = (s.duration_s / s.frame_period_s).ceil() as u64 + 1;
-    for _ in 0..max_frames {
-        let frame = rig.next_frame()?;
-        captures.push(&frame);
-        let capture = capture_px(&frame);
-        let t_start = Instant::now();
-        let t = frame.t_s;
-        let dt = last_t.map_or(s.frame_period_s, |t0| (t - t0).max(1e-6));
-        last_t = Some(t);
-        // 1b. The coils as the rig measured them over the last period.
-        if let Some(r) =
-            faults.check_coils(rig.measured_currents_a(), s.frame_period_s, rig.time_s())
-        {
+    for _ in 0..s.max_frames() {
+        // 1. The frame, and the coils as the rig measured them over the last period.
+        let (start, coil_stop) = core.next_frame(rig)?;
+        if let Some(r) = coil_stop {
             stop.get_or_insert(r);
         }
         // 2. Perception.
-        let (tr, pose) = perceive(tracker, &frame, &mut counts);
+        let (tr, pose) = core.perceive(tracker, &start.frame);
         // 3. Watchdog (and the camera's stop beyond it).
-        let watchdog_on = watchdog.update(pose.is_some(), t, s.watchdog_s, &mut counts);
-        if let Some(r) = faults.check_camera(pose.is_some(), t) {
+        let (watchdog_on, camera_stop) = core.watchdog(pose.is_some(), pose.is_some(), start.t_s);
+        if let Some(r) = camera_stop {
             stop.get_or_insert(r);
         }
         // 4. Control.
+        let last_heading = core.last_cmd.heading_rad;
         let (mode, cmd) = if let Some(r) = stop.as_deref() {
-            faults.stop(r);
-            (LoopMode::SafeStop, Command::stop(last_cmd.heading_rad))
+            core.faults.stop(r);
+            (LoopMode::SafeStop, Command::stop(last_heading))
         } else if arrived {
-            (LoopMode::Arrived, Command::stop(last_cmd.heading_rad))
+            (LoopMode::Arrived, Command::stop(last_heading))
         } else if let Some(p) = pose {
             let obs = Observation {
                 t_s: tr.t_s,
@@ -160,67 +101,48 @@ pub fn run_follow<R: Rig + ?Sized>(
                 heading_rad: p.heading_resolved.then_some(p.heading_rad),
             };
             last_est = Some(p.position_um);
-            (LoopMode::Track, controller.step(progress, &obs, dt))
+            (
+                LoopMode::Track,
+                controller.step(&mut path.progress, &obs, start.dt_s),
+            )
         } else if watchdog_on {
-            counts.watchdog_frames += 1;
-            (LoopMode::Watchdog, Command::stop(last_cmd.heading_rad))
+            core.counts.watchdog_frames += 1;
+            (LoopMode::Watchdog, Command::stop(last_heading))
         } else {
-            (LoopMode::Coast, controller.coast(progress, dt))
+            (
+                LoopMode::Coast,
+                controller.coast(&mut path.progress, start.dt_s),
+            )
         };
         if mode == LoopMode::Track && controller.info().at_end {
             arrived = true;
         }
-        last_cmd = cmd;
-        // 5. Field program for the coming frame, allocated at the estimated position.
-        let est_p = control_position(controller, last_est, s.dish_centre_um);
-        let p_m = world_um_to_m(est_p, s.dish_centre_um, 0.0);
+        core.last_cmd = cmd;
+        // 5–6. Field program for the coming frame, allocated at the estimated position; the
+        // command and the coming capture.
+        let here = control_position(controller, last_est, s.dish_centre_um);
         let off = matches!(
             mode,
             LoopMode::Watchdog | LoopMode::Arrived | LoopMode::SafeStop
         ) || arrived;
-        let now = rig.time_s();
-        generator.fixed_a = *faults.health().fixed_a();
-        let field = generator.program(faults.health().system(), off, &cmd, &p_m, now);
-        let (program, saturated) = (field.program, field.saturated);
-        // 6. Command.
-        rig.command_program(&program)?;
-        faults.commanded(&program);
-        // The coming capture is taken one period from now.
-        let req = tracker.capture_request(rig.time_s() + s.frame_period_s);
-        if rig.request_capture(req).is_err() {
-            rig.request_capture(CaptureRequest::Full)?;
-        }
-        let compute_ms = t_start.elapsed().as_secs_f64() * 1e3;
+        let field = core.actuate(rig, tracker, off, &cmd, here, start.now_s)?;
+        let compute_ms = start.compute_start.elapsed().as_secs_f64() * 1e3;
         // 7. Metrics from the truth.
         let truth = probe.sample(rig);
-        let err = projector.measure(metrics_path, &truth);
-        acc.push(FrameSample {
-            t_s: truth.t_s,
-            e_d_um: err.e_d_um,
-            e_theta_rad: err.e_theta_rad,
-            e_theta_1rot_rad: err.e_theta_1rot_rad,
-            tracking: mode == LoopMode::Track,
-            collision: truth.collision,
-            clearance_um: truth.clearance_um,
-            position_um: truth.position_um,
-            heading_rad: truth.heading_rad,
-            saturated,
-            course_speed_um_s: err.course_speed_um_s,
+        let err = projector.measure(&path.geometry, &truth);
+        let tracking = mode == LoopMode::Track;
+        core.record(
+            &start,
+            &truth,
+            &err,
+            true,
+            tracking,
+            pose.as_ref(),
+            mode,
+            &cmd,
+            &field,
             compute_ms,
-        });
-        if s.keep_log {
-            log.push(log_row(
-                &truth,
-                capture,
-                pose.as_ref(),
-                &err,
-                mode,
-                &cmd,
-                &field,
-                now,
-                compute_ms,
-            ));
-        }
+        );
         if arrived || mode == LoopMode::SafeStop {
             break;
         }
@@ -230,11 +152,33 @@ pub fn run_follow<R: Rig + ?Sized>(
         rig.command_program(&FieldProgram::off(rig.time_s()))?;
     }
     let truth = probe.sample(rig);
-    let end = metrics_path.end();
+    let end = path.geometry.end();
     let dist_end = (truth.position_um[0] - end[0]).hypot(truth.position_um[1] - end[1]);
-    let collisions = acc.samples().iter().filter(|x| x.collision).count();
+    let collisions = core.collision_frames();
     let reached = arrived && dist_end <= s.arrive_tolerance_um;
-    let failure = if let Some(r) = &stop {
+    let failure = follow_failure(stop.as_deref(), collisions, arrived, reached, dist_end, s);
+    let (metrics, log, captures) = core.finish(
+        &s.info,
+        reached && collisions == 0 && stop.is_none(),
+        failure,
+    );
+    Ok(FollowOutcome {
+        metrics,
+        log,
+        captures,
+    })
+}
+
+/// Why a follow run failed (`None`: it did not).
+fn follow_failure(
+    stop: Option<&str>,
+    collisions: usize,
+    arrived: bool,
+    reached: bool,
+    dist_end_um: f64,
+    s: &LoopSettings,
+) -> Option<String> {
+    if let Some(r) = stop {
         Some(if collisions > 0 {
             format!("safe stop: {r} (collision in {collisions} frames)")
         } else {
@@ -245,26 +189,14 @@ pub fn run_follow<R: Rig + ?Sized>(
     } else if !arrived {
         Some(format!(
             "the end of the path was not reached within {:.1} s ({:.1} µm short)",
-            s.duration_s, dist_end
+            s.duration_s, dist_end_um
         ))
     } else if !reached {
         Some(format!(
-            "stopped {dist_end:.1} µm from the end of the path (tolerance {:.1} µm)",
+            "stopped {dist_end_um:.1} µm from the end of the path (tolerance {:.1} µm)",
             s.arrive_tolerance_um
         ))
     } else {
         None
-    };
-    let mut metrics = acc.finish(
-        &s.info,
-        &counts,
-        reached && collisions == 0 && stop.is_none(),
-        failure,
-    );
-    metrics.reactions = Some(faults.finish(&counts));
-    Ok(FollowOutcome {
-        metrics,
-        log,
-        captures,
-    })
+    }
 }

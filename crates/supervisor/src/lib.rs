@@ -9,10 +9,12 @@
 pub mod capture_log;
 pub mod coil_monitor;
 pub mod follow;
+pub mod followed_path;
 pub mod frame_steps;
 pub mod geometry;
 pub mod heading_floor;
 pub mod log;
+pub mod loop_core;
 pub mod metrics;
 pub mod navigate;
 pub mod parts;
@@ -20,5 +22,7 @@ pub mod reactions;
 pub mod rig;
 pub mod tracking;
 
+pub use followed_path::FollowedPath;
+pub use loop_core::{LoopCore, LoopSettings};
 pub use parts::{LoopParts, RunError};
 pub use rig::{Rig, TruthProbe, TruthSample};

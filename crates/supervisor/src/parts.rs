@@ -1,15 +1,16 @@
 //! What a loop runs with, built from a scenario once for every rig (docs/design.md §5): the
-//! loops' settings ([`NavSettings::from_scenario`], [`FollowSettings::from_scenario`]), the
+//! loops' settings ([`NavSettings::from_scenario`], [`LoopSettings::from_scenario`]), the
 //! components ([`LoopParts`]: the supervisor's coil model, the tracker, the controller) and the
 //! followed reference of a follow-mode run ([`FollowTask`]). The digital-twin harness, the
 //! ROS 2 node and a lab's own driver all assemble their runs here.
 
-use crate::follow::FollowSettings;
+use crate::followed_path::FollowedPath;
 use crate::geometry::PathGeometry;
+use crate::loop_core::LoopSettings;
 use crate::metrics::RunInfo;
 use crate::navigate::NavSettings;
 use helinav_actuation::system::CoilSystem;
-use helinav_control::{PathFollower, PathProgress, ReferencePath, make_controller};
+use helinav_control::{PathFollower, ReferencePath, make_controller};
 use helinav_core::Vec2;
 use helinav_core::rig_spec::SensorKind;
 use helinav_scenario::Scenario;
@@ -83,13 +84,11 @@ fn sensor_name(sensor: SensorKind) -> &'static str {
     }
 }
 
-/// A follow-mode run's reference: the path the controller follows, its geometry for the
-/// metrics and its points, µm.
+/// A follow-mode run's reference: the path the controller follows (measured against the
+/// scenario's polyline) and that polyline's points, µm.
 pub struct FollowTask {
-    /// The controller's progress along `task.reference`.
-    pub progress: PathProgress,
-    /// The same path for the metrics' projection.
-    pub geometry: PathGeometry,
+    /// `task.reference` as followed.
+    pub path: FollowedPath,
     /// The path's points, µm (what the plots draw).
     pub reference_um: Vec<Vec2>,
 }
@@ -110,17 +109,17 @@ impl FollowTask {
             RunError::BadInput("task.reference: needs two distinct points".into())
         })?;
         Ok(FollowTask {
-            progress: PathProgress::new(path),
-            geometry,
+            path: FollowedPath::with_geometry(path, geometry, 0.0),
             reference_um,
         })
     }
 }
 
-impl FollowSettings {
-    /// The follow loop's settings of `sc`, for a reference `reference_length_um` long.
+impl LoopSettings {
+    /// The settings every loop shares of `sc`, for a reference (or straight line to the goal)
+    /// `reference_length_um` long.
     pub fn from_scenario(sc: &Scenario, reference_length_um: f64, keep_log: bool) -> Self {
-        FollowSettings {
+        LoopSettings {
             duration_s: sc.duration_s,
             frame_period_s: sc.camera.period_s(),
             watchdog_s: sc.supervisor.watchdog_s,
@@ -174,33 +173,16 @@ impl NavSettings {
         trajectory
             .validate()
             .map_err(|e| bad(&format!("navigation: {e}")))?;
-        let workspace_um = sc.workspace_um();
+        let straight_um = (goal[0] - sc.task.start[0]).hypot(goal[1] - sc.task.start[1]);
         Ok(NavSettings {
-            duration_s: sc.duration_s,
-            frame_period_s: sc.camera.period_s(),
-            watchdog_s: sc.supervisor.watchdog_s,
-            field_mt: sc.actuation.field_mt,
-            coil_tau_s: sc.actuation.coil_tau_ms * 1e-3,
-            pitch_rad: sc.robot.pitch_deg.to_radians(),
-            dish_centre_um: dish_centre_um(sc),
-            workspace_um,
+            core: LoopSettings::from_scenario(sc, straight_um, keep_log),
+            workspace_um: sc.workspace_um(),
             goal_um: goal,
-            arrive_tolerance_um: sc.supervisor.arrive_tolerance_um,
             cruise_um_s: trajectory.cruise_speed_um_s,
             robot_half_length_um: 0.5 * r.length_um,
             nav: sc.navigation.clone(),
             trajectory,
             replanner: sc.replanner,
-            info: RunInfo {
-                scenario: sc.name.clone(),
-                controller: sc.controller.kind.as_str().to_string(),
-                sensor: sensor_name(SensorKind::Vision).into(),
-                seed: sc.seed,
-                reference_length_um: (goal[0] - sc.task.start[0]).hypot(goal[1] - sc.task.start[1]),
-                settle_band_um: sc.supervisor.settle_band_um,
-            },
-            keep_log,
-            actuation: sc.actuation.clone(),
         })
     }
 }

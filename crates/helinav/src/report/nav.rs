@@ -181,8 +181,7 @@ fn draw_map<DB: DrawingBackend>(
                 .map_err(perr)?;
             let v = ev.velocity_um_s;
             if v[0] != 0.0 || v[1] != 0.0 {
-                let b = s.bbox();
-                let c = [0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])];
+                let c = s.bbox_centre();
                 let t = m.time_s - ev.at_s;
                 chart
                     .draw_series(std::iter::once(PathElement::new(

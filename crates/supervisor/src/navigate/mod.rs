@@ -5,15 +5,21 @@
 //! reason.
 //!
 //! - [`mode`]: the state machine, a pure function of what each frame established;
+//! - [`blockage`]: the blockage check of the plan ahead (static and moving obstacles);
+//! - [`local_path`]: the emergency's IAPF local path and its status;
+//! - [`replan`]: global replans on a worker thread;
 //! - [`global_plan`]: a trajectory as the follower's reference (path and speed profile);
 //! - [`nav_loop`]: the loop itself, over the [`crate::rig::Rig`] boundary;
 //! - [`record`]: plans, local paths, tracks and timings for figures and metrics;
 //! - [`report`]: the loop's state each frame, for a rig that publishes it;
 
+pub mod blockage;
 pub mod global_plan;
+pub mod local_path;
 pub mod mode;
 pub mod nav_loop;
 pub mod record;
+pub mod replan;
 pub mod report;
 
 pub use helinav_scenario::NavigationSpec;
