@@ -1,9 +1,10 @@
 //! A ROS 2 node over RustDDS (no ROS installation), its topics and QoS (docs/ros.md, "Topics").
 //! DDS topic names are `rt/<name>` (ros2-client maps `/helinav/pose` to `rt/helinav/pose`).
 
-use crate::msg::RosType;
+use helinav_rosmsg::RosMessage;
 use ros2_client::{
-    Context, Name, Node, NodeName, NodeOptions, Publisher, QosProfile, Subscription,
+    Context, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, QosProfile,
+    Subscription,
     qos::{Durability, History, WhenFull},
 };
 use std::net::{IpAddr, Ipv4Addr};
@@ -110,29 +111,35 @@ pub fn make_node(name: &str, net: NetOptions) -> Result<Node, RosError> {
         .map_err(|e| dds("node", e))
 }
 
+/// The ros2-client type name of `M` (DDS type `package::msg::dds_::Type_`).
+pub fn type_name<M: RosMessage>() -> MessageTypeName {
+    let (package, ty) = M::DEF.package_and_type();
+    MessageTypeName::new(package, ty)
+}
+
 /// A publisher of `M` on `topic` with `qos`.
-pub fn publisher<M: RosType>(
+pub fn publisher<M: RosMessage + 'static>(
     node: &mut Node,
     topic: &str,
     qos: &QosProfile,
 ) -> Result<Publisher<M>, RosError> {
     let name = Name::parse(topic).map_err(|e| dds(topic, e))?;
     let t = node
-        .create_topic(&name, M::type_name(), qos)
+        .create_topic(&name, type_name::<M>(), qos)
         .map_err(|e| dds(topic, e))?;
     node.create_publisher::<M>(&t, Some(qos.clone()))
         .map_err(|e| dds(topic, e))
 }
 
 /// A subscription to `M` on `topic` with `qos`.
-pub fn subscription<M: RosType>(
+pub fn subscription<M: RosMessage + 'static>(
     node: &mut Node,
     topic: &str,
     qos: &QosProfile,
 ) -> Result<Subscription<M>, RosError> {
     let name = Name::parse(topic).map_err(|e| dds(topic, e))?;
     let t = node
-        .create_topic(&name, M::type_name(), qos)
+        .create_topic(&name, type_name::<M>(), qos)
         .map_err(|e| dds(topic, e))?;
     node.create_subscription::<M>(&t, Some(qos.clone()))
         .map_err(|e| dds(topic, e))
@@ -140,7 +147,7 @@ pub fn subscription<M: RosType>(
 
 /// Every message waiting on `sub` (a failed read of one sample is skipped: it names its
 /// topic in `errors`).
-pub fn drain<M: RosType>(sub: &Subscription<M>, errors: &mut Vec<String>) -> Vec<M> {
+pub fn drain<M: RosMessage + 'static>(sub: &Subscription<M>, errors: &mut Vec<String>) -> Vec<M> {
     let mut out = Vec::new();
     loop {
         match sub.take() {
@@ -156,6 +163,6 @@ pub fn drain<M: RosType>(sub: &Subscription<M>, errors: &mut Vec<String>) -> Vec
 }
 
 /// Publishes, mapping the error.
-pub fn send<M: RosType>(p: &Publisher<M>, m: M, topic: &str) -> Result<(), RosError> {
+pub fn send<M: RosMessage + 'static>(p: &Publisher<M>, m: M, topic: &str) -> Result<(), RosError> {
     p.publish(m).map_err(|e| dds(topic, e))
 }

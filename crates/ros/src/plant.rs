@@ -17,18 +17,19 @@
 //! number the loop reads crosses as an f64 (the rig state carries the exact clocks beside the
 //! nanosecond header stamps), so a run over ROS equals the in-process run.
 
-use crate::convert::{
-    self, COMMANDED_LAYOUT, RigState, capture_msg, frame_of, program_msg, state_of, truth_of,
-};
-use crate::msg::{
-    CameraInfo, DiagnosticArray, DiagnosticStatus, Empty, Float64MultiArray, Image, KeyValue,
-    OccupancyGrid, Path, PoseStamped,
-};
 use crate::node::{
     RosError, drain, map_qos, protocol_qos, publisher, send, state_qos, subscription, topics,
 };
+use crate::protocol::{
+    COMMANDED_LAYOUT, RigState, capture_msg, frame_of, program_msg, state_of, truth_of,
+};
 use helinav_actuation::{COIL_COUNT, FieldProgram};
 use helinav_core::{CaptureRequest, Frame, FrameContent, Plant, PlantError, Vec2};
+use helinav_rosmsg::convert;
+use helinav_rosmsg::{
+    CameraInfo, DiagnosticArray, DiagnosticStatus, Empty, Float64MultiArray, Image, KeyValue,
+    OccupancyGrid, Path, PoseStamped, Time,
+};
 use helinav_supervisor::follow::{Rig, TruthProbe, TruthSample};
 use helinav_supervisor::navigate::NavReport;
 use ros2_client::{Node, Publisher, Subscription};
@@ -335,7 +336,7 @@ impl RosPlant {
                 content: FrameContent::Lost,
             });
         }
-        let stamp = crate::msg::Time::from_secs(st.frame_t_s);
+        let stamp = Time::from_secs(st.frame_t_s);
         while self.images.front().is_some_and(|i| i.header.stamp != stamp) {
             self.images.pop_front();
         }
@@ -513,7 +514,10 @@ impl Rig for RosPlant {
         }
         if o.map_version != Some(r.map_version) {
             o.map_version = Some(r.map_version);
-            let _ = send(&o.map, convert::occupancy_grid(r.t_s, r.map), topics::MAP);
+            let g = r.map;
+            let blocked = |c, row| if g.is_blocked(c, row) { 100 } else { 0 };
+            let m = convert::occupancy_grid(r.t_s, g.width, g.height, g.cell_um, blocked);
+            let _ = send(&o.map, m, topics::MAP);
         }
         let level = match r.mode.as_str() {
             "failed" | "safe-stop" => 2,

@@ -5,14 +5,13 @@
 //! `sensor_msgs/CameraInfo`), the truth (for the metrics only), the measured coil currents,
 //! the state (exact clocks) and `/clock`. Step 0 (sync) is answered without advancing.
 
-use crate::convert::{
-    self, CURRENTS_LAYOUT, RigState, capture_of, frame_msgs, program_of, state_msg, truth_msg,
-};
-use crate::msg::{CameraInfo, Clock, Float64MultiArray, Header, Image, Time};
 use crate::node::{
     RosError, drain, protocol_qos, publisher, send, state_qos, subscription, topics,
 };
+use crate::protocol::{CURRENTS_LAYOUT, RigState, capture_of, program_of, state_msg, truth_msg};
 use helinav_core::{CaptureRequest, FrameContent, Plant};
+use helinav_rosmsg::convert::{CAMERA_FRAME, camera_msgs};
+use helinav_rosmsg::{CameraInfo, Clock, Float64MultiArray, Header, Image, Time};
 use helinav_supervisor::follow::TruthProbe;
 use helinav_supervisor::twin_rig::TwinTruth;
 use helinav_twin::Twin;
@@ -100,10 +99,7 @@ pub fn serve_twin(
             }
             let t = twin.time_s();
             let truth = probe.sample(&twin);
-            let header = Header {
-                stamp: Time::from_secs(t),
-                frame_id: convert::CAMERA_FRAME.into(),
-            };
+            let header = Header::new(t, CAMERA_FRAME);
             send(
                 &image_pub,
                 Image {
@@ -160,13 +156,14 @@ pub fn serve_twin(
             };
             let truth = probe.sample(&twin);
             let (fill, lost) = match &frame.content {
-                FrameContent::Image(im) => (im.fill, false),
+                FrameContent::Image(im) => {
+                    let (img, info) = camera_msgs(frame.t_s, im);
+                    send(&image_pub, img, topics::RIG_IMAGE)?;
+                    send(&info_pub, info, topics::RIG_CAMERA_INFO)?;
+                    (im.fill, false)
+                }
                 _ => (255, true),
             };
-            if let Some((img, info)) = frame_msgs(&frame) {
-                send(&image_pub, img, topics::RIG_IMAGE)?;
-                send(&info_pub, info, topics::RIG_CAMERA_INFO)?;
-            }
             send(&truth_pub, truth_msg(seq, &truth), topics::RIG_TRUTH)?;
             send(
                 &currents_pub,

@@ -8,7 +8,8 @@
 //! 127.0.0.1 (RustDDS `with_only_networks`) on a domain id drawn from the process id. Both
 //! nodes run with `--localhost-only` either way.
 
-use helinav_ros::msg::{PoseStamped, RosType};
+use helinav_ros::node::type_name;
+use helinav_rosmsg::{PoseStamped, RosMessage};
 use helinav_supervisor::{RunOptions, Scenario, run_scenario};
 use rustdds::{
     DomainParticipantBuilder, QosPolicyBuilder, RepresentationIdentifier, TopicKind,
@@ -100,7 +101,7 @@ fn capture_pose(domain: u16, stop: Arc<AtomicBool>) -> std::thread::JoinHandle<V
             .history(policy::History::KeepAll)
             .durability(policy::Durability::Volatile)
             .build();
-        let type_name = PoseStamped::type_name().dds_msg_type();
+        let type_name = type_name::<PoseStamped>().dds_msg_type();
         assert_eq!(type_name, "geometry_msgs::msg::dds_::PoseStamped_");
         let topic = dp
             .create_topic("rt/helinav/pose".into(), type_name, &qos, TopicKind::NoKey)
@@ -275,6 +276,9 @@ fn rig_and_navigate_complete_popup_over_loopback_and_rosbags_decodes_the_pose() 
             .iter()
             .map(|b| f64::from_bits(u64::from_str_radix(b.as_str().unwrap(), 16).unwrap()))
             .collect();
+        // The run log's encoder (helinav-rosmsg's `to_cdr`, what run.mcap stores) gives the
+        // bytes ros2-client put on the wire.
+        assert_eq!(ours.to_cdr(), r.with_header());
         let (p, q) = (ours.pose.position, ours.pose.orientation);
         assert_eq!(
             [p.x, p.y, p.z, q.x, q.y, q.z, q.w]
@@ -308,8 +312,8 @@ fn rig_and_navigate_complete_popup_over_loopback_and_rosbags_decodes_the_pose() 
 
 #[test]
 fn a_goal_on_the_goal_topic_starts_the_run_and_a_stop_ends_the_node() {
-    use helinav_ros::msg::{DiagnosticArray, Empty};
     use helinav_ros::node::{make_node, publisher, send, state_qos, subscription, topics};
+    use helinav_rosmsg::{DiagnosticArray, Empty};
     if ran_in_netns("a_goal_on_the_goal_topic_starts_the_run_and_a_stop_ends_the_node") {
         return;
     }
@@ -353,7 +357,7 @@ fn a_goal_on_the_goal_topic_starts_the_run_and_a_stop_ends_the_node() {
     // A hang guard, not a timing claim: 20 minutes of wall clock.
     for _ in 0..(20 * 60 * 20) {
         if !started {
-            let g = helinav_ros::convert::pose_stamped(0.0, goal, 0.0);
+            let g = helinav_rosmsg::convert::pose_stamped(0.0, goal, 0.0);
             send(&goal_pub, g, topics::GOAL).unwrap();
         }
         for d in helinav_ros::node::drain(&diag, &mut errs) {

@@ -1,10 +1,11 @@
-//! `builtin_interfaces/Time` and `std_msgs/Header`.
+//! `builtin_interfaces/Time`, `std_msgs/Header` and `rosgraph_msgs/Clock`.
 
-use crate::cdr::CdrWriter;
 use crate::message::{MsgDef, RosMessage};
+use serde::{Deserialize, Serialize};
 
-/// `builtin_interfaces/Time`: seconds and nanoseconds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// `builtin_interfaces/Time`: seconds and nanoseconds (sim time in helinav's headers,
+/// docs/ros.md "Time").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Time {
     /// Whole seconds, s.
     pub sec: i32,
@@ -47,18 +48,14 @@ pub const TIME: MsgDef = MsgDef {
 
 impl RosMessage for Time {
     const DEF: &'static MsgDef = &TIME;
-    fn encode(&self, w: &mut CdrWriter) {
-        w.i32(self.sec);
-        w.u32(self.nanosec);
-    }
 }
 
 /// `std_msgs/Header`: a stamp and a coordinate frame.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Header {
-    /// When the data was taken.
+    /// When the data was taken (sim time).
     pub stamp: Time,
-    /// The coordinate frame.
+    /// The coordinate frame, e.g. `world`.
     pub frame_id: String,
 }
 
@@ -81,8 +78,22 @@ pub const HEADER: MsgDef = MsgDef {
 
 impl RosMessage for Header {
     const DEF: &'static MsgDef = &HEADER;
-    fn encode(&self, w: &mut CdrWriter) {
-        self.stamp.encode(w);
-        w.string(&self.frame_id);
-    }
+}
+
+/// `rosgraph_msgs/Clock`: the sim time (`/clock`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Clock {
+    /// Sim time.
+    pub clock: Time,
+}
+
+/// Definition of `rosgraph_msgs/Clock`.
+pub const CLOCK: MsgDef = MsgDef {
+    name: "rosgraph_msgs/Clock",
+    text: "builtin_interfaces/Time clock\n",
+    deps: &[&TIME],
+};
+
+impl RosMessage for Clock {
+    const DEF: &'static MsgDef = &CLOCK;
 }

@@ -1,11 +1,11 @@
 //! `geometry_msgs/{Point, Quaternion, Pose, PoseStamped}`.
 
 use crate::builtin::{HEADER, Header};
-use crate::cdr::CdrWriter;
 use crate::message::{MsgDef, RosMessage};
+use serde::{Deserialize, Serialize};
 
 /// `geometry_msgs/Point`, m.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Point {
     /// x, m.
     pub x: f64,
@@ -24,15 +24,10 @@ pub const POINT: MsgDef = MsgDef {
 
 impl RosMessage for Point {
     const DEF: &'static MsgDef = &POINT;
-    fn encode(&self, w: &mut CdrWriter) {
-        w.f64(self.x);
-        w.f64(self.y);
-        w.f64(self.z);
-    }
 }
 
 /// `geometry_msgs/Quaternion` (x, y, z, w).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Quaternion {
     /// x.
     pub x: f64,
@@ -77,35 +72,15 @@ pub const QUATERNION: MsgDef = MsgDef {
 
 impl RosMessage for Quaternion {
     const DEF: &'static MsgDef = &QUATERNION;
-    fn encode(&self, w: &mut CdrWriter) {
-        w.f64(self.x);
-        w.f64(self.y);
-        w.f64(self.z);
-        w.f64(self.w);
-    }
 }
 
 /// `geometry_msgs/Pose`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Pose {
     /// Position, m.
     pub position: Point,
     /// Orientation.
     pub orientation: Quaternion,
-}
-
-impl Pose {
-    /// A pose in the plane: (`x_m`, `y_m`, 0) m, heading `yaw_rad` about +z.
-    pub fn planar(x_m: f64, y_m: f64, yaw_rad: f64) -> Self {
-        Pose {
-            position: Point {
-                x: x_m,
-                y: y_m,
-                z: 0.0,
-            },
-            orientation: Quaternion::from_yaw(yaw_rad),
-        }
-    }
 }
 
 /// Definition of `geometry_msgs/Pose`.
@@ -117,14 +92,10 @@ pub const POSE: MsgDef = MsgDef {
 
 impl RosMessage for Pose {
     const DEF: &'static MsgDef = &POSE;
-    fn encode(&self, w: &mut CdrWriter) {
-        self.position.encode(w);
-        self.orientation.encode(w);
-    }
 }
 
 /// `geometry_msgs/PoseStamped`.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct PoseStamped {
     /// Stamp and frame.
     pub header: Header,
@@ -141,8 +112,4 @@ pub const POSE_STAMPED: MsgDef = MsgDef {
 
 impl RosMessage for PoseStamped {
     const DEF: &'static MsgDef = &POSE_STAMPED;
-    fn encode(&self, w: &mut CdrWriter) {
-        self.header.encode(w);
-        self.pose.encode(w);
-    }
 }

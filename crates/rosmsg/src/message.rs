@@ -1,8 +1,17 @@
 //! What makes a Rust struct a ROS 2 message: its type name, its `.msg` definition (with the
 //! definitions it depends on, as rosbag2 stores them in an MCAP schema of encoding
-//! `ros2msg`) and its CDR encoding.
+//! `ros2msg`) and its CDR encoding. The CDR is serde's: the struct's fields in declaration
+//! order (the `.msg` order), each primitive aligned to its own size (1, 2, 4 or 8 bytes)
+//! from the first byte after the 4-byte encapsulation header; strings as a `u32` length that
+//! counts the terminating NUL, the bytes and the NUL; sequences (`Vec`) as a `u32` element
+//! count and the elements; fixed-size arrays as the elements alone. ros2-client (through
+//! RustDDS, with the same `cdr-encoding` crate) sends the live nodes' messages the same way.
 
-use crate::cdr::CdrWriter;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+/// The encapsulation header of a little-endian plain-CDR payload (`CDR_LE`).
+pub const CDR_LE_HEADER: [u8; 4] = [0x00, 0x01, 0x00, 0x00];
 
 /// The `.msg` definition of one ROS 2 type.
 #[derive(Debug, Clone, Copy)]
@@ -22,10 +31,19 @@ pub const SEPARATOR: &str =
 impl MsgDef {
     /// The ROS 2 type name an MCAP schema carries: `package/msg/Type`.
     pub fn schema_name(&self) -> String {
-        match self.name.split_once('/') {
-            Some((pkg, ty)) => format!("{pkg}/msg/{ty}"),
-            None => self.name.to_string(),
-        }
+        let (pkg, ty) = self.package_and_type();
+        format!("{pkg}/msg/{ty}")
+    }
+
+    /// The package and the type, e.g. (`std_msgs`, `Header`) (the DDS type name is
+    /// `package::msg::dds_::Type_`).
+    ///
+    /// # Panics
+    /// When [`MsgDef::name`] has no `/` (every definition of this crate has one).
+    pub fn package_and_type(&self) -> (&'static str, &'static str) {
+        self.name
+            .split_once('/')
+            .expect("a message name is package/Type")
     }
 
     /// The full definition as rosbag2 writes it: this type's text, then every type it uses
@@ -66,18 +84,18 @@ impl MsgDef {
     }
 }
 
-/// A ROS 2 message: its definition and its CDR encoding.
-pub trait RosMessage {
+/// A ROS 2 message (a plain value: cloned, printed): its definition and, through serde, its
+/// CDR encoding.
+pub trait RosMessage: Serialize + DeserializeOwned + Clone + std::fmt::Debug {
     /// The definition.
     const DEF: &'static MsgDef;
 
-    /// Writes the fields (no encapsulation header) into `w`.
-    fn encode(&self, w: &mut CdrWriter);
-
-    /// The serialized message: encapsulation header and fields.
+    /// The serialized message: the little-endian encapsulation header and the fields.
     fn to_cdr(&self) -> Vec<u8> {
-        let mut w = CdrWriter::new();
-        self.encode(&mut w);
-        w.finish()
+        let mut out = CDR_LE_HEADER.to_vec();
+        // Alignment counts from the first byte the serializer writes, after the header.
+        cdr_encoding::to_writer::<_, byteorder::LittleEndian, _>(&mut out, self)
+            .expect("CDR into a Vec cannot fail (every sequence has a known length)");
+        out
     }
 }

@@ -1,12 +1,12 @@
 //! `nav_msgs/{Path, MapMetaData, OccupancyGrid}`.
 
 use crate::builtin::{HEADER, Header, TIME, Time};
-use crate::cdr::CdrWriter;
 use crate::geometry::{POSE, POSE_STAMPED, Pose, PoseStamped};
 use crate::message::{MsgDef, RosMessage};
+use serde::{Deserialize, Serialize};
 
 /// `nav_msgs/Path`: a sequence of stamped poses.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Path {
     /// Stamp and frame.
     pub header: Header,
@@ -23,17 +23,10 @@ pub const PATH: MsgDef = MsgDef {
 
 impl RosMessage for Path {
     const DEF: &'static MsgDef = &PATH;
-    fn encode(&self, w: &mut CdrWriter) {
-        self.header.encode(w);
-        w.seq_len(self.poses.len());
-        for p in &self.poses {
-            p.encode(w);
-        }
-    }
 }
 
 /// `nav_msgs/MapMetaData`.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct MapMetaData {
     /// When the map was loaded.
     pub map_load_time: Time,
@@ -56,18 +49,11 @@ pub const MAP_META_DATA: MsgDef = MsgDef {
 
 impl RosMessage for MapMetaData {
     const DEF: &'static MsgDef = &MAP_META_DATA;
-    fn encode(&self, w: &mut CdrWriter) {
-        self.map_load_time.encode(w);
-        w.f32(self.resolution);
-        w.u32(self.width);
-        w.u32(self.height);
-        self.origin.encode(w);
-    }
 }
 
 /// `nav_msgs/OccupancyGrid`: row-major cells, row 0 at the origin; 0–100 occupancy %, −1
 /// unknown.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct OccupancyGrid {
     /// Stamp and frame.
     pub header: Header,
@@ -86,9 +72,4 @@ pub const OCCUPANCY_GRID: MsgDef = MsgDef {
 
 impl RosMessage for OccupancyGrid {
     const DEF: &'static MsgDef = &OCCUPANCY_GRID;
-    fn encode(&self, w: &mut CdrWriter) {
-        self.header.encode(w);
-        self.info.encode(w);
-        w.i8_seq(&self.data);
-    }
 }

@@ -1,11 +1,11 @@
 //! `sensor_msgs/{Image, RegionOfInterest, CameraInfo}`.
 
 use crate::builtin::{HEADER, Header};
-use crate::cdr::CdrWriter;
 use crate::message::{MsgDef, RosMessage};
+use serde::{Deserialize, Serialize};
 
 /// `sensor_msgs/Image`: an uncompressed image.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Image {
     /// Capture time and camera frame.
     pub header: Header,
@@ -32,19 +32,10 @@ pub const IMAGE: MsgDef = MsgDef {
 
 impl RosMessage for Image {
     const DEF: &'static MsgDef = &IMAGE;
-    fn encode(&self, w: &mut CdrWriter) {
-        self.header.encode(w);
-        w.u32(self.height);
-        w.u32(self.width);
-        w.string(&self.encoding);
-        w.u8(self.is_bigendian);
-        w.u32(self.step);
-        w.u8_seq(&self.data);
-    }
 }
 
 /// `sensor_msgs/RegionOfInterest`: a window of the sensor, full-resolution px.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct RegionOfInterest {
     /// Left column, px.
     pub x_offset: u32,
@@ -67,17 +58,10 @@ pub const REGION_OF_INTEREST: MsgDef = MsgDef {
 
 impl RosMessage for RegionOfInterest {
     const DEF: &'static MsgDef = &REGION_OF_INTEREST;
-    fn encode(&self, w: &mut CdrWriter) {
-        w.u32(self.x_offset);
-        w.u32(self.y_offset);
-        w.u32(self.height);
-        w.u32(self.width);
-        w.bool(self.do_rectify);
-    }
 }
 
 /// `sensor_msgs/CameraInfo`: the sensor's size, calibration, binning and region of interest.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct CameraInfo {
     /// Capture time and camera frame.
     pub header: Header,
@@ -112,17 +96,4 @@ pub const CAMERA_INFO: MsgDef = MsgDef {
 
 impl RosMessage for CameraInfo {
     const DEF: &'static MsgDef = &CAMERA_INFO;
-    fn encode(&self, w: &mut CdrWriter) {
-        self.header.encode(w);
-        w.u32(self.height);
-        w.u32(self.width);
-        w.string(&self.distortion_model);
-        w.f64_seq(&self.d);
-        w.f64_array(&self.k);
-        w.f64_array(&self.r);
-        w.f64_array(&self.p);
-        w.u32(self.binning_x);
-        w.u32(self.binning_y);
-        self.roi.encode(w);
-    }
 }

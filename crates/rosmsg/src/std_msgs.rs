@@ -1,10 +1,10 @@
-//! `std_msgs/{String, Float64MultiArray}` and the array layout types.
+//! `std_msgs/{String, Empty, Float64MultiArray}` and the array layout types.
 
-use crate::cdr::CdrWriter;
 use crate::message::{MsgDef, RosMessage};
+use serde::{Deserialize, Serialize};
 
 /// `std_msgs/String`.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct StringMsg {
     /// The text.
     pub data: String,
@@ -19,13 +19,29 @@ pub const STRING: MsgDef = MsgDef {
 
 impl RosMessage for StringMsg {
     const DEF: &'static MsgDef = &STRING;
-    fn encode(&self, w: &mut CdrWriter) {
-        w.string(&self.data);
-    }
+}
+
+/// `std_msgs/Empty` (the stop command). CDR cannot hold an empty struct: ROS 2's IDL gives it
+/// one dummy byte, as here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Empty {
+    /// Always 0.
+    pub structure_needs_at_least_one_member: u8,
+}
+
+/// Definition of `std_msgs/Empty` (no fields).
+pub const EMPTY: MsgDef = MsgDef {
+    name: "std_msgs/Empty",
+    text: "",
+    deps: &[],
+};
+
+impl RosMessage for Empty {
+    const DEF: &'static MsgDef = &EMPTY;
 }
 
 /// `std_msgs/MultiArrayDimension`.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct MultiArrayDimension {
     /// Name of the dimension.
     pub label: String,
@@ -44,15 +60,10 @@ pub const MULTI_ARRAY_DIMENSION: MsgDef = MsgDef {
 
 impl RosMessage for MultiArrayDimension {
     const DEF: &'static MsgDef = &MULTI_ARRAY_DIMENSION;
-    fn encode(&self, w: &mut CdrWriter) {
-        w.string(&self.label);
-        w.u32(self.size);
-        w.u32(self.stride);
-    }
 }
 
 /// `std_msgs/MultiArrayLayout`.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct MultiArrayLayout {
     /// Dimensions, outermost first.
     pub dim: Vec<MultiArrayDimension>,
@@ -69,17 +80,10 @@ pub const MULTI_ARRAY_LAYOUT: MsgDef = MsgDef {
 
 impl RosMessage for MultiArrayLayout {
     const DEF: &'static MsgDef = &MULTI_ARRAY_LAYOUT;
-    fn encode(&self, w: &mut CdrWriter) {
-        w.seq_len(self.dim.len());
-        for d in &self.dim {
-            d.encode(w);
-        }
-        w.u32(self.data_offset);
-    }
 }
 
 /// `std_msgs/Float64MultiArray`.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Float64MultiArray {
     /// The layout.
     pub layout: MultiArrayLayout,
@@ -114,8 +118,4 @@ pub const FLOAT64_MULTI_ARRAY: MsgDef = MsgDef {
 
 impl RosMessage for Float64MultiArray {
     const DEF: &'static MsgDef = &FLOAT64_MULTI_ARRAY;
-    fn encode(&self, w: &mut CdrWriter) {
-        self.layout.encode(w);
-        w.f64_seq(&self.data);
-    }
 }

@@ -1,5 +1,6 @@
 //! Whole messages against byte strings computed by hand from the CDR rules (header
-//! `00 01 00 00`, alignment from the first byte after it), and the `ros2msg` schema texts.
+//! `00 01 00 00`, alignment from the first byte after it), the messages read back from their
+//! bytes (what a subscriber does), and the `ros2msg` schema texts.
 
 use helinav_rosmsg::message::SEPARATOR;
 use helinav_rosmsg::*;
@@ -123,7 +124,14 @@ fn path_and_string_bytes() {
         header: Header::new(0.0, ""),
         poses: vec![PoseStamped {
             header: Header::new(0.0, ""),
-            pose: Pose::planar(0.25, 0.0, 0.0),
+            pose: Pose {
+                position: Point {
+                    x: 0.25,
+                    y: 0.0,
+                    z: 0.0,
+                },
+                orientation: Quaternion::default(),
+            },
         }],
     };
     let mut want = vec![0, 1, 0, 0];
@@ -159,6 +167,148 @@ fn camera_info_size() {
         ..Default::default()
     };
     assert_eq!(m.to_cdr().len(), 4 + 305);
+}
+
+#[test]
+fn empty_clock_and_diagnostics_bytes() {
+    // std_msgs/Empty: the one dummy byte of ROS 2's IDL.
+    assert_eq!(Empty::default().to_cdr(), vec![0, 1, 0, 0, 0]);
+    let c = Clock {
+        clock: Time { sec: 3, nanosec: 9 },
+    };
+    assert_eq!(c.to_cdr(), [&[0, 1, 0, 0][..], &le32(3), &le32(9)].concat());
+    let d = DiagnosticArray {
+        header: Header::new(0.0, ""),
+        status: vec![DiagnosticStatus {
+            level: 2,
+            name: "n".into(),
+            message: String::new(),
+            hardware_id: "h".into(),
+            values: vec![KeyValue {
+                key: "k".into(),
+                value: "v".into(),
+            }],
+        }],
+    };
+    let mut want = vec![0, 1, 0, 0];
+    want.extend(le32(0));
+    want.extend(le32(0));
+    want.extend(le32(1));
+    want.push(0); // "" at 12
+    want.extend([0, 0, 0]); // 13 → 16
+    want.extend(le32(1)); // one status
+    want.push(2); // level at 20
+    want.extend([0, 0, 0]); // 21 → 24
+    want.extend(le32(2));
+    want.extend(b"n\0"); // 28..30
+    want.extend([0, 0]); // → 32
+    want.extend(le32(1));
+    want.push(0); // "" at 36
+    want.extend([0, 0, 0]); // → 40
+    want.extend(le32(2));
+    want.extend(b"h\0"); // → 46
+    want.extend([0, 0]); // → 48
+    want.extend(le32(1)); // one key/value
+    want.extend(le32(2));
+    want.extend(b"k\0");
+    want.extend([0, 0]); // → 60
+    want.extend(le32(2));
+    want.extend(b"v\0");
+    assert_eq!(d.to_cdr(), want);
+}
+
+/// `m` read back from its CDR bytes (after the encapsulation header), as a subscriber does.
+fn read_back<M: RosMessage>(m: &M) -> M {
+    let b = m.to_cdr();
+    assert_eq!(&b[..4], &CDR_LE_HEADER);
+    let (back, n) = cdr_encoding::from_bytes::<M, byteorder::LittleEndian>(&b[4..]).unwrap();
+    assert_eq!(n, b.len() - 4, "every byte read");
+    back
+}
+
+#[test]
+fn messages_read_back_from_their_bytes() {
+    let header = Header::new(12.345678901, "world");
+    let pose = PoseStamped {
+        header: header.clone(),
+        pose: Pose {
+            position: Point {
+                x: 1e-3,
+                y: -2.5e-4,
+                z: 0.0,
+            },
+            orientation: Quaternion::from_yaw(0.7),
+        },
+    };
+    assert_eq!(read_back(&pose), pose);
+    let path = Path {
+        header: header.clone(),
+        poses: vec![pose.clone(), pose.clone()],
+    };
+    assert_eq!(read_back(&path), path);
+    let grid = OccupancyGrid {
+        header: header.clone(),
+        info: MapMetaData {
+            map_load_time: header.stamp,
+            resolution: 1e-5,
+            width: 2,
+            height: 2,
+            origin: Pose::default(),
+        },
+        data: vec![0, 50, 100, -1],
+    };
+    assert_eq!(read_back(&grid), grid);
+    let image = Image {
+        header: header.clone(),
+        height: 2,
+        width: 3,
+        encoding: "mono8".into(),
+        is_bigendian: 0,
+        step: 3,
+        data: vec![1, 2, 3, 4, 5, 6],
+    };
+    assert_eq!(read_back(&image), image);
+    let info = CameraInfo {
+        header: header.clone(),
+        height: 480,
+        width: 640,
+        d: vec![0.1, -0.2],
+        k: std::array::from_fn(|i| i as f64),
+        p: std::array::from_fn(|i| -(i as f64)),
+        binning_x: 2,
+        binning_y: 2,
+        roi: RegionOfInterest {
+            x_offset: 4,
+            y_offset: 6,
+            height: 8,
+            width: 10,
+            do_rectify: true,
+        },
+        ..Default::default()
+    };
+    assert_eq!(read_back(&info), info);
+    let v = Float64MultiArray::vector("a,b", vec![1.0 / 3.0, f64::MIN_POSITIVE, -0.0]);
+    let back = read_back(&v);
+    assert_eq!(back, v);
+    assert_eq!(back.data[2].to_bits(), (-0.0f64).to_bits());
+    let s = StringMsg {
+        data: "safe stop".into(),
+    };
+    assert_eq!(read_back(&s), s);
+    let d = DiagnosticArray {
+        header,
+        status: vec![DiagnosticStatus {
+            level: 1,
+            name: "helinav/navigate".into(),
+            values: vec![KeyValue {
+                key: "mode".into(),
+                value: "track".into(),
+            }],
+            ..Default::default()
+        }],
+    };
+    assert_eq!(read_back(&d), d);
+    assert_eq!(read_back(&Empty::default()), Empty::default());
 }
 
 #[test]
@@ -203,4 +353,10 @@ fn schema_text_lists_each_dependency_once_depth_first() {
         OccupancyGrid::DEF.schema_name(),
         "nav_msgs/msg/OccupancyGrid"
     );
+    // DiagnosticArray: Header, Time, DiagnosticStatus, KeyValue.
+    let diag = DiagnosticArray::DEF.full_text();
+    assert_eq!(diag.matches("MSG: ").count(), 4);
+    assert!(diag.contains("MSG: diagnostic_msgs/KeyValue\nstring key\nstring value\n"));
+    assert_eq!(Clock::DEF.package_and_type(), ("rosgraph_msgs", "Clock"));
+    assert_eq!(Empty::DEF.full_text(), "\n");
 }

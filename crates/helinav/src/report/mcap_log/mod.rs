@@ -13,12 +13,6 @@ use helinav_supervisor::RunResult;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// The coordinate frame of every world-frame message.
-pub const WORLD_FRAME: &str = "world";
-
-/// The frame of the camera images.
-pub const CAMERA_FRAME: &str = "camera";
-
 /// One message before it is written: topic index, log time (ns), payload.
 pub(crate) struct Pending {
     topic: usize,

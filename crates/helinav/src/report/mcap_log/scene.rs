@@ -3,9 +3,9 @@
 //! Schema of the fields written here). Sizes and positions in metres, frame `world`;
 //! obstacles drawn as 20 µm tall prisms from z = 0.
 
-use super::messages::m;
-use super::{Collector, Topic, WORLD_FRAME};
+use super::{Collector, Topic};
 use helinav_core::Shape;
+use helinav_rosmsg::convert::{WORLD_FRAME, um_to_m as m};
 use helinav_supervisor::RunResult;
 use helinav_supervisor::navigate::record::TrackEventKind;
 use serde_json::{Value, json};

@@ -1,123 +1,14 @@
-//! helinav's data ↔ ROS messages (docs/ros.md, "Conventions"): world frame `world` (x right,
-//! y up in the dish plane, z out of it: docs/design.md §2), metres in ROS messages (µm × 10⁻⁶),
-//! headings as a yaw quaternion about z, sim time in header stamps. The rig protocol's vector
-//! messages (`std_msgs/Float64MultiArray`) carry f64 values exactly, so a lockstep run over
-//! ROS sees the same numbers as in process.
+//! The rig protocol's messages (docs/ros.md, "The rig protocol"): the vector layouts of its
+//! `std_msgs/Float64MultiArray` messages, which carry f64 values exactly so a lockstep run
+//! over ROS sees the same numbers as in process, and a camera frame back from its
+//! `sensor_msgs/Image` and `sensor_msgs/CameraInfo` (the other direction is
+//! [`helinav_rosmsg::convert::camera_msgs`]).
 
-use crate::msg::{
-    CameraInfo, Float64MultiArray, Header, Image, MapMetaData, OccupancyGrid, Path, Point, Pose,
-    PoseStamped, Quaternion, RegionOfInterest, Time,
-};
 use helinav_actuation::{COIL_COUNT, FieldProgram};
-use helinav_core::{CaptureRequest, Frame, FrameContent, ImageFrame, Vec2};
+use helinav_core::{CaptureRequest, Frame, FrameContent, ImageFrame};
+use helinav_rosmsg::{CameraInfo, Float64MultiArray, Image};
 use helinav_supervisor::follow::TruthSample;
 use image::GrayImage;
-
-/// The world frame's `frame_id`.
-pub const WORLD_FRAME: &str = "world";
-/// The camera's `frame_id`.
-pub const CAMERA_FRAME: &str = "camera";
-
-/// µm → m.
-pub fn um_to_m(um: f64) -> f64 {
-    um * 1e-6
-}
-
-/// m → µm.
-pub fn m_to_um(m: f64) -> f64 {
-    m * 1e6
-}
-
-/// A header in the world frame at sim time `t_s` (s).
-pub fn world_header(t_s: f64) -> Header {
-    Header {
-        stamp: Time::from_secs(t_s),
-        frame_id: WORLD_FRAME.into(),
-    }
-}
-
-/// The pose at `p_um` (µm) with heading `heading_rad` (rad, from +x towards +y): metres and
-/// the yaw quaternion (0, 0, sin(ψ/2), cos(ψ/2)).
-pub fn pose(p_um: Vec2, heading_rad: f64) -> Pose {
-    let (s, c) = (0.5 * heading_rad).sin_cos();
-    Pose {
-        position: Point {
-            x: um_to_m(p_um[0]),
-            y: um_to_m(p_um[1]),
-            z: 0.0,
-        },
-        orientation: Quaternion {
-            x: 0.0,
-            y: 0.0,
-            z: s,
-            w: c,
-        },
-    }
-}
-
-/// A stamped pose in the world frame at sim time `t_s` (s).
-pub fn pose_stamped(t_s: f64, p_um: Vec2, heading_rad: f64) -> PoseStamped {
-    PoseStamped {
-        header: world_header(t_s),
-        pose: pose(p_um, heading_rad),
-    }
-}
-
-/// The position (µm) and yaw (rad, (−π, π]) of a pose: the inverse of [`pose`] for a rotation
-/// about z (any other rotation is projected onto its yaw).
-pub fn pose_um(p: &Pose) -> (Vec2, f64) {
-    let q = &p.orientation;
-    let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-    ([m_to_um(p.position.x), m_to_um(p.position.y)], yaw)
-}
-
-/// A path through `points_um` (µm) at sim time `t_s` (s): each pose's heading is the
-/// direction to the next point (the last repeats its predecessor's).
-pub fn path(t_s: f64, points_um: &[Vec2]) -> Path {
-    let n = points_um.len();
-    let poses = (0..n)
-        .map(|i| {
-            let (a, b) = if i + 1 < n {
-                (points_um[i], points_um[i + 1])
-            } else if n >= 2 {
-                (points_um[n - 2], points_um[n - 1])
-            } else {
-                (points_um[i], points_um[i])
-            };
-            let h = (b[1] - a[1]).atan2(b[0] - a[0]);
-            pose_stamped(t_s, points_um[i], h)
-        })
-        .collect();
-    Path {
-        header: world_header(t_s),
-        poses,
-    }
-}
-
-/// The map as a ROS occupancy grid at sim time `t_s` (s): ROS row 0 is the bottom row (at the
-/// origin, y = 0), helinav's row 0 the top one (docs/design.md §2), so ROS row j is helinav row
-/// H − 1 − j; 100 = blocked, 0 = free; resolution in m/cell.
-pub fn occupancy_grid(t_s: f64, g: &helinav_planning::OccupancyGrid) -> OccupancyGrid {
-    let (w, h) = (g.width, g.height);
-    let mut data = Vec::with_capacity(w as usize * h as usize);
-    for j in 0..h {
-        let r = h - 1 - j;
-        for c in 0..w {
-            data.push(if g.is_blocked(c, r) { 100 } else { 0 });
-        }
-    }
-    OccupancyGrid {
-        header: world_header(t_s),
-        info: MapMetaData {
-            map_load_time: Time::from_secs(t_s),
-            resolution: um_to_m(g.cell_um) as f32,
-            width: w,
-            height: h,
-            origin: pose([0.0, 0.0], 0.0),
-        },
-        data,
-    }
-}
 
 /// Layout of `/helinav/rig/coil_program`: `[seq, t0_s, phase0_rad, frequency_hz, cos_a ×8,
 /// sin_a ×8, offset_a ×8]` (eq. 23's program plus the constant currents that cancel a stuck
@@ -346,50 +237,6 @@ pub fn truth_of(m: &Float64MultiArray) -> Result<(u64, TruthSample), String> {
     ))
 }
 
-/// A camera frame as `sensor_msgs/Image` (mono8, the captured window) and
-/// `sensor_msgs/CameraInfo` (full sensor size, binning, the window as `roi` in full-sensor
-/// pixels); both stamped with the capture time. `None` for a frame without an image.
-pub fn frame_msgs(f: &Frame) -> Option<(Image, CameraInfo)> {
-    let FrameContent::Image(im) = &f.content else {
-        return None;
-    };
-    let header = Header {
-        stamp: Time::from_secs(f.t_s),
-        frame_id: CAMERA_FRAME.into(),
-    };
-    let (w, h) = (im.window.width(), im.window.height());
-    let (cx, cy, cw, ch) = im.covered_px();
-    let image = Image {
-        header: header.clone(),
-        height: h,
-        width: w,
-        encoding: "mono8".into(),
-        is_bigendian: 0,
-        step: w,
-        data: im.window.as_raw().clone(),
-    };
-    let info = CameraInfo {
-        header,
-        height: im.height_px,
-        width: im.width_px,
-        distortion_model: String::new(),
-        d: Vec::new(),
-        k: [0.0; 9],
-        r: [0.0; 9],
-        p: [0.0; 12],
-        binning_x: im.bin(),
-        binning_y: im.bin(),
-        roi: RegionOfInterest {
-            x_offset: cx,
-            y_offset: cy,
-            height: ch,
-            width: cw,
-            do_rectify: false,
-        },
-    };
-    Some((image, info))
-}
-
 /// The frame of an image, its camera info and the rig state (index, exact capture time, fill).
 /// Errors name the inconsistent field.
 pub fn frame_of(image: &Image, info: &CameraInfo, st: &RigState) -> Result<Frame, String> {
@@ -432,40 +279,7 @@ pub fn frame_of(image: &Image, info: &CameraInfo, st: &RigState) -> Result<Frame
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn poses_round_trip_through_metres_and_the_yaw_quaternion() {
-        for k in -7..=8 {
-            let h = k as f64 * std::f64::consts::PI / 8.0;
-            let p = pose([1234.5, -67.25], h);
-            assert!((p.position.x - 1.2345e-3).abs() < 1e-18);
-            let q = p.orientation;
-            assert!((q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0).abs() < 1e-15);
-            let (xy, yaw) = pose_um(&p);
-            assert!((xy[0] - 1234.5).abs() < 1e-9 && (xy[1] + 67.25).abs() < 1e-9);
-            // (−π, π]: −π comes back as π.
-            let want = if k == -8 { std::f64::consts::PI } else { h };
-            assert!((yaw - want).abs() < 1e-12, "{h} → {yaw}");
-        }
-    }
-
-    #[test]
-    fn occupancy_rows_are_flipped_to_ros_bottom_first_order() {
-        // helinav row 0 is the top: "#.." blocks the top-left cell, x ∈ [0, 10], y ∈ [10, 20].
-        let g = helinav_planning::OccupancyGrid::from_rows(&["#..", "..#"], 10.0).unwrap();
-        let m = occupancy_grid(1.5, &g);
-        assert_eq!((m.info.width, m.info.height), (3, 2));
-        // ROS row 0 (y ∈ [0, 10]) is helinav's bottom row "..#".
-        assert_eq!(m.data, vec![0, 0, 100, 100, 0, 0]);
-        assert!((m.info.resolution - 1e-5).abs() < 1e-12);
-        assert_eq!(
-            m.header.stamp,
-            Time {
-                sec: 1,
-                nanosec: 500_000_000
-            }
-        );
-    }
+    use helinav_rosmsg::convert::camera_msgs;
 
     #[test]
     fn rig_protocol_vectors_carry_f64_exactly() {
@@ -519,7 +333,10 @@ mod tests {
                 binning: 2,
             }),
         };
-        let (img, info) = frame_msgs(&f).unwrap();
+        let FrameContent::Image(im) = &f.content else {
+            unreachable!("an image frame");
+        };
+        let (img, info) = camera_msgs(f.t_s, im);
         assert_eq!((info.roi.width, info.roi.height), (10, 6));
         let st = RigState {
             seq: 1,
