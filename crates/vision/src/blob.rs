@@ -134,23 +134,64 @@ pub fn measure(
     if runs.is_empty() {
         return None;
     }
+    let bbox = runs_bbox(&runs);
+    // Work area: the blob's box grown by twice the ring (so that other blobs' rings are
+    // known everywhere in ours), clipped to the view.
+    let area = bbox.expand(2 * ring_px).intersect(&view.rect());
+    let mask = ring_mask(&area, &runs, others, ring_px);
+    let mut m = weighted_moments(view, &area, &mask, levels);
+    normalise_to_own_level(&mut m, own_dark_level(view, &area, &runs, levels), levels);
+    let (u, v) = m.centroid()?;
+    let axis_rad = m.axis_angle()?;
+    let (length_px, width_px) = m.axis_lengths(blur_var_px2)?;
+    let hull_px = runs_hull(&runs);
+    let hull_area = polygon_area(&hull_px);
+    let solidity = if hull_area > 0.0 {
+        (pixel_count as f64 / hull_area).min(1.0)
+    } else {
+        1.0
+    };
+    Some(Blob {
+        area_px: m.m00,
+        pixel_count,
+        u,
+        v,
+        axis_rad,
+        length_px,
+        width_px,
+        moments: m,
+        binary_moments: binary,
+        bbox,
+        hull_px,
+        solidity,
+        touches_border,
+        separated: false,
+        runs,
+    })
+}
+
+/// The bounding box of non-empty `runs`.
+fn runs_bbox(runs: &[Run]) -> PixelRect {
     let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
-    for r in &runs {
+    for r in runs {
         x0 = x0.min(r.x0);
         x1 = x1.max(r.x1);
         y0 = y0.min(r.y);
         y1 = y1.max(r.y + 1);
     }
-    let bbox = PixelRect::new(x0, y0, x1 - x0, y1 - y0);
-    // Work area: the blob's box grown by twice the ring (so that other blobs' rings are
-    // known everywhere in ours), clipped to the view.
-    let area = bbox.expand(2 * ring_px).intersect(&view.rect());
+    PixelRect::new(x0, y0, x1 - x0, y1 - y0)
+}
+
+/// The mask of the work area `area` (row-major, its width × height): the blob's own pixels
+/// ([`OWN`]), the other blobs' ([`OTHER`]), and each dilated by `ring_px` ([`OWN_NEAR`],
+/// [`OTHER_NEAR`]; the others' ring only when one of them reaches the area).
+fn ring_mask(area: &PixelRect, runs: &[Run], others: &[&[Run]], ring_px: u32) -> Vec<u8> {
     let (w, h) = (area.width as usize, area.height as usize);
     let mut mask = vec![0u8; w * h];
-    paint(&mut mask, &area, &runs, OWN);
+    paint(&mut mask, area, runs, OWN);
     let mut any_other = false;
     for o in others {
-        paint(&mut mask, &area, o, OTHER);
+        paint(&mut mask, area, o, OTHER);
     }
     if !others.is_empty() {
         any_other = mask.iter().any(|&m| m & OTHER != 0);
@@ -162,9 +203,15 @@ pub fn measure(
             dilate(&mut mask, w, h, r, OTHER, OTHER_NEAR);
         }
     }
-    // Weighted moments about the work area's corner, exactly: with w = (b − I)/(b − f),
-    // Σw·x^p = (b·Σx^p − ΣI·x^p)/(b − f), and the integer sums over the counted pixels of
-    // each row (branch-free, exact in u64) are folded in per row.
+    mask
+}
+
+/// The intensity-weighted moments over the counted pixels of `area` (the blob's own, and its
+/// ring where no other blob or other blob's ring is), about the area's corner, exactly: with
+/// w = (b − I)/(b − f), Σw·x^p = (b·Σx^p − ΣI·x^p)/(b − f), and the integer sums over the
+/// counted pixels of each row (branch-free, exact in u64) are folded in per row.
+fn weighted_moments(view: &View, area: &PixelRect, mask: &[u8], levels: &Levels) -> Moments {
+    let (w, h) = (area.width as usize, area.height as usize);
     let mut m = Moments::new(area.x0 as f64, area.y0 as f64);
     let (b, scale) = (
         levels.background,
@@ -206,9 +253,14 @@ pub fn measure(
         m.m11 += r1 * dv;
         m.m02 += r0 * dv * dv;
     }
-    // The blob's own dark level: a histogram of its dark pixels.
+    m
+}
+
+/// The blob's own dark level, gray levels: the median of its dark pixels inside `area`
+/// (`levels.foreground` when it has none there).
+fn own_dark_level(view: &View, area: &PixelRect, runs: &[Run], levels: &Levels) -> f64 {
     let mut own_hist = [0u32; 256];
-    for r in &runs {
+    for r in runs {
         if r.y < area.y0 || r.y >= area.y1() {
             continue;
         }
@@ -221,22 +273,24 @@ pub fn measure(
             own_hist[i as usize] += 1;
         }
     }
-    // Normalise the area to the blob's own dark level (the median of its dark pixels), so
-    // that a blob darker or lighter than the frame's typical dark level still reports its
-    // covered area. A uniform factor: centroid and axes are unchanged.
-    let own_level = {
-        let n: u32 = own_hist.iter().sum();
-        let mut acc = 0;
-        let mut med = levels.foreground;
-        for (i, &c) in own_hist.iter().enumerate() {
-            acc += c;
-            if 2 * acc >= n {
-                med = i as f64;
-                break;
-            }
+    let n: u32 = own_hist.iter().sum();
+    let mut acc = 0;
+    let mut med = levels.foreground;
+    for (i, &c) in own_hist.iter().enumerate() {
+        acc += c;
+        if 2 * acc >= n {
+            med = i as f64;
+            break;
         }
-        med
-    };
+    }
+    med
+}
+
+/// Normalises the weighted area to the blob's own dark level `own_level`, so that a blob
+/// darker or lighter than the frame's typical dark level still reports its covered area. A
+/// uniform factor on every moment: centroid and axes are unchanged. No change when the level
+/// is within one gray level of the background.
+fn normalise_to_own_level(m: &mut Moments, own_level: f64, levels: &Levels) {
     if levels.background - own_level >= 1.0 {
         let k = (levels.background - levels.foreground) / (levels.background - own_level);
         m.m00 *= k;
@@ -246,33 +300,6 @@ pub fn measure(
         m.m11 *= k;
         m.m02 *= k;
     }
-    let (u, v) = m.centroid()?;
-    let axis_rad = m.axis_angle()?;
-    let (length_px, width_px) = m.axis_lengths(blur_var_px2)?;
-    let hull_px = runs_hull(&runs);
-    let hull_area = polygon_area(&hull_px);
-    let solidity = if hull_area > 0.0 {
-        (pixel_count as f64 / hull_area).min(1.0)
-    } else {
-        1.0
-    };
-    Some(Blob {
-        area_px: m.m00,
-        pixel_count,
-        u,
-        v,
-        axis_rad,
-        length_px,
-        width_px,
-        moments: m,
-        binary_moments: binary,
-        bbox,
-        hull_px,
-        solidity,
-        touches_border,
-        separated: false,
-        runs,
-    })
 }
 
 /// True when the pixel nearest to (u, v) is one of the blob's dark pixels.

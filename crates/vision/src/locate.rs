@@ -5,7 +5,7 @@ use helinav_core::ImageFrame;
 
 use crate::blob::{Blob, measure};
 use crate::classify::{Obstacle, robot_score};
-use crate::components::{dark_runs, group_runs, label};
+use crate::components::{Component, Run, dark_runs, group_runs, label};
 use crate::error::VisionError;
 use crate::hull::{polygon_area, runs_hull};
 use crate::moments::Moments;
@@ -173,54 +173,90 @@ pub fn detect(
     if rect.is_empty() {
         return Ok(out);
     }
-    let comps = if p.threads > 1 && rect.area() >= PARALLEL_MIN_PX {
-        // Rows split between threads; the runs, concatenated in row order, are grouped once.
-        let n = p.threads.min(rect.height as usize).max(1);
-        let rows_per = (rect.height as usize).div_ceil(n) as u32;
-        let chunks: Vec<Vec<crate::components::Run>> = std::thread::scope(|sc| {
-            let handles: Vec<_> = (0..n as u32)
-                .map(|k| {
-                    let y0 = rect.y0 + k * rows_per;
-                    let y1 = (y0 + rows_per).min(rect.y1());
-                    let sub = view.sub(&PixelRect::new(
-                        rect.x0,
-                        y0,
-                        rect.width,
-                        y1.saturating_sub(y0),
-                    ));
-                    sc.spawn(move || {
-                        if sub.rect().is_empty() {
-                            Vec::new()
-                        } else {
-                            dark_runs(&sub, t)
-                        }
-                    })
+    let parts = split_touching(dark_components(&view, t, p), p);
+    for (b, score, ambiguous) in measure_parts(&view, &parts, &levels, p)
+        .into_iter()
+        .flatten()
+    {
+        out.blobs.push(b);
+        out.robot_scores.push(score);
+        out.ambiguous.push(ambiguous);
+    }
+    Ok(out)
+}
+
+/// The connected regions of `view` darker than `t`. A large view (≥ [`PARALLEL_MIN_PX`]) has
+/// its rows split between `p.threads` threads; the runs, concatenated in row order, are grouped
+/// once.
+fn dark_components(view: &View, t: u8, p: &VisionParams) -> Vec<Component> {
+    let rect = view.rect();
+    if !(p.threads > 1 && rect.area() >= PARALLEL_MIN_PX) {
+        return label(view, t, p.min_blob_area_px);
+    }
+    let n = p.threads.min(rect.height as usize).max(1);
+    let rows_per = (rect.height as usize).div_ceil(n) as u32;
+    let chunks: Vec<Vec<Run>> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..n as u32)
+            .map(|k| {
+                let y0 = rect.y0 + k * rows_per;
+                let y1 = (y0 + rows_per).min(rect.y1());
+                let sub = view.sub(&PixelRect::new(
+                    rect.x0,
+                    y0,
+                    rect.width,
+                    y1.saturating_sub(y0),
+                ));
+                sc.spawn(move || {
+                    if sub.rect().is_empty() {
+                        Vec::new()
+                    } else {
+                        dark_runs(&sub, t)
+                    }
                 })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().expect("run scan thread"))
-                .collect()
-        });
-        let runs: Vec<crate::components::Run> = chunks.concat();
-        group_runs(&runs, &rect, p.min_blob_area_px)
-    } else {
-        label(&view, t, p.min_blob_area_px)
-    };
-    // Split regions that are not robot-like but large enough to contain the robot.
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("run scan thread"))
+            .collect()
+    });
+    let runs: Vec<Run> = chunks.concat();
+    group_runs(&runs, &rect, p.min_blob_area_px)
+}
+
+/// One region to measure: a component, or a part of one split at its necks.
+struct Part {
+    /// Its dark pixels.
+    runs: Vec<Run>,
+    /// It was separated from a region it touched.
+    separated: bool,
+    /// Its component reaches the edge of the processed region.
+    border: bool,
+    /// A region that is not robot-like, large enough to contain the robot, and was not split
+    /// (it may hide the robot: see [`Detections::ambiguous`]).
+    unsplit_candidate: bool,
+}
+
+/// Splits the regions that are not robot-like but large enough to contain the robot at their
+/// necks ([`split_at_necks`]); only a non-convex region can be two touching blobs, so a convex
+/// one (a lone disc, a rectangle) skips the distance transform.
+fn split_touching(comps: Vec<Component>, p: &VisionParams) -> Vec<Part> {
     let robot_area = p.robot_area_px();
     let neck = p.split_neck_frac * p.robot_width_px();
-    let mut parts: Vec<(Vec<crate::components::Run>, bool, bool)> = Vec::new(); // runs, separated, border
-    let mut unsplit_candidates: Vec<bool> = Vec::new();
+    let mut parts = Vec::new();
     for c in comps {
         let bm = Moments::of_runs(&c.runs);
         let robot_like = bm
             .axis_lengths(0.0)
             .and_then(|(l, w)| robot_score(bm.m00, l, w, p))
             .is_some();
+        let whole = |runs, unsplit_candidate| Part {
+            runs,
+            separated: false,
+            border: c.touches_border,
+            unsplit_candidate,
+        };
         if !robot_like && (c.pixel_count as f64) >= 0.5 * robot_area {
-            // Only a non-convex region can be two touching blobs: a convex one (a lone disc,
-            // a rectangle) skips the distance transform.
             let hull_area = polygon_area(&runs_hull(&c.runs));
             let solidity = if hull_area > 0.0 {
                 c.pixel_count as f64 / hull_area
@@ -234,29 +270,43 @@ pub fn detect(
             };
             if let Some(split) = split {
                 for s in split {
-                    parts.push((s, true, c.touches_border));
-                    unsplit_candidates.push(false);
+                    parts.push(Part {
+                        runs: s,
+                        separated: true,
+                        border: c.touches_border,
+                        unsplit_candidate: false,
+                    });
                 }
                 continue;
             }
-            parts.push((c.runs, false, c.touches_border));
-            unsplit_candidates.push(true);
+            parts.push(whole(c.runs, true));
         } else {
-            parts.push((c.runs, false, c.touches_border));
-            unsplit_candidates.push(false);
+            parts.push(whole(c.runs, false));
         }
     }
-    // Boxes for the neighbour search.
-    let boxes: Vec<PixelRect> = parts
+    parts
+}
+
+/// The bounding box of each part, for the neighbour search.
+fn part_boxes(parts: &[Part]) -> Vec<PixelRect> {
+    parts
         .iter()
-        .map(|(runs, _, _)| {
+        .map(|part| {
+            let runs = &part.runs;
             let x0 = runs.iter().map(|r| r.x0).min().unwrap_or(0);
             let x1 = runs.iter().map(|r| r.x1).max().unwrap_or(0);
             let y0 = runs.first().map(|r| r.y).unwrap_or(0);
             let y1 = runs.last().map(|r| r.y + 1).unwrap_or(0);
             PixelRect::new(x0, y0, x1 - x0, y1 - y0)
         })
-        .collect();
+        .collect()
+}
+
+/// Measures every part ([`measure`], with the parts within reach of its ring as neighbours)
+/// and scores it, in part order. Many parts of a large view are dealt round-robin to
+/// `p.threads` threads and the results put back in part order.
+fn measure_parts(view: &View, parts: &[Part], levels: &Levels, p: &VisionParams) -> Vec<Measured> {
+    let boxes = part_boxes(parts);
     let reach = 2 * p.ring_px;
     let blur_var = p.blur_sigma_px * p.blur_sigma_px;
     // Each blob's neighbours from a spatial hash of the grown boxes (near-linear in the blob
@@ -265,59 +315,50 @@ pub fn detect(
     let index = crate::box_index::BoxIndex::new(&grown);
     let measure_one = |i: usize| -> Measured {
         let zone = boxes[i].expand(reach + 1);
-        let others: Vec<&[crate::components::Run]> = index
+        let others: Vec<&[Run]> = index
             .overlapping(&zone)
             .into_iter()
             .filter(|&j| j != i)
-            .map(|j| parts[j].0.as_slice())
+            .map(|j| parts[j].runs.as_slice())
             .collect();
-        let (runs, separated, border) = (&parts[i].0, parts[i].1, parts[i].2);
+        let part = &parts[i];
         let mut b = measure(
-            &view,
-            runs.clone(),
+            view,
+            part.runs.clone(),
             &others,
-            &levels,
+            levels,
             p.ring_px,
             blur_var,
-            border,
+            part.border,
         )?;
-        b.separated = separated;
+        b.separated = part.separated;
         let score = robot_score(b.area_px, b.length_px, b.width_px, p);
         let ambiguous =
-            score.is_none() && unsplit_candidates[i] && b.solidity < p.ambiguous_solidity;
+            score.is_none() && part.unsplit_candidate && b.solidity < p.ambiguous_solidity;
         Some((b, score, ambiguous))
     };
-    let measured: Vec<Measured> =
-        if p.threads > 1 && parts.len() > 1 && rect.area() >= PARALLEL_MIN_PX {
-            // Blobs dealt round-robin to the threads; results put back in blob order.
-            let n = p.threads.min(parts.len());
-            let mut slots: Vec<Measured> = vec![None; parts.len()];
-            let results: Vec<Vec<(usize, Measured)>> = std::thread::scope(|sc| {
-                let handles: Vec<_> = (0..n)
-                    .map(|k| {
-                        let f = &measure_one;
-                        let len = parts.len();
-                        sc.spawn(move || (k..len).step_by(n).map(|i| (i, f(i))).collect::<Vec<_>>())
-                    })
-                    .collect();
-                handles
-                    .into_iter()
-                    .map(|h| h.join().expect("measure thread"))
-                    .collect()
-            });
-            for (i, r) in results.into_iter().flatten() {
-                slots[i] = r;
-            }
-            slots
-        } else {
-            (0..parts.len()).map(measure_one).collect()
-        };
-    for (b, score, ambiguous) in measured.into_iter().flatten() {
-        out.blobs.push(b);
-        out.robot_scores.push(score);
-        out.ambiguous.push(ambiguous);
+    if !(p.threads > 1 && parts.len() > 1 && view.rect().area() >= PARALLEL_MIN_PX) {
+        return (0..parts.len()).map(measure_one).collect();
     }
-    Ok(out)
+    let n = p.threads.min(parts.len());
+    let mut slots: Vec<Measured> = vec![None; parts.len()];
+    let results: Vec<Vec<(usize, Measured)>> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..n)
+            .map(|k| {
+                let f = &measure_one;
+                let len = parts.len();
+                sc.spawn(move || (k..len).step_by(n).map(|i| (i, f(i))).collect::<Vec<_>>())
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("measure thread"))
+            .collect()
+    });
+    for (i, r) in results.into_iter().flatten() {
+        slots[i] = r;
+    }
+    slots
 }
 
 /// The robot's description from a blob and the calibration.
