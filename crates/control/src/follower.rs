@@ -259,56 +259,15 @@ impl<G: GuidanceLaw> Follower<G> {
         dt_s: f64,
     ) -> Command {
         let dt = self.sanitize_dt(dt_s);
-        let n = self.s.latency_frames;
         let body = y.and_then(|(o, _)| o.heading_rad).filter(|h| h.is_finite());
-        // 1. Observer: innovation, and the prediction of the next measurement with the command
-        // that acts over that interval when it is already known (latency ≥ 1).
-        let mut pending_r = None;
-        let mut g_used = [0.0, 0.0];
-        if self.eso.is_some() {
-            let c = self.past_command(n.saturating_sub(1));
-            g_used = self.g_of(&c, body);
-            if let Some(eso) = self.eso.as_mut() {
-                let r = match y {
-                    Some((_, p)) => eso.innovation(p),
-                    None => [0.0, 0.0],
-                };
-                if n >= 1 {
-                    eso.advance(r, g_used, dt);
-                } else {
-                    pending_r = Some(r);
-                }
-            }
-        }
+        // 1. Observer.
+        let (pending_r, g_used) = self.observe(y.map(|(_, p)| p), body, dt);
         // 2. The position to control from.
         let measured = y.map(|(_, p)| p);
-        let estimate = self.eso.as_ref().and_then(|e| e.position_um()).map(|p| {
-            // p̂ predicts the measurement after next (latency n ≥ 1: the state at t − (n−1)T);
-            // bring it to now with the commands issued since.
-            let d = self.eso.as_ref().unwrap().disturbance_um_s();
-            let mut q = p;
-            for j in 0..n.saturating_sub(1) {
-                let g = self.past_command(j).velocity_um_s();
-                q[0] += dt * (g[0] + d[0]);
-                q[1] += dt * (g[1] + d[1]);
-            }
-            q
-        });
-        let pos = match (measured, estimate) {
-            (Some(m), Some(e)) if self.s.eso_predict_position => {
-                if dist(m, e) < 1e3 {
-                    e
-                } else {
-                    m
-                }
-            }
-            (Some(m), _) => m,
-            (None, Some(e)) => e,
-            (None, None) => {
-                // Nothing to steer on: hold.
-                self.info.measured = false;
-                return self.last;
-            }
+        let Some(pos) = self.control_position(measured, dt) else {
+            // Nothing to steer on: hold.
+            self.info.measured = false;
+            return self.last;
         };
         // 3. Errors against the path (eqs. 2, 3, 17).
         let proj: Projection = path.update(pos);
@@ -321,27 +280,7 @@ impl<G: GuidanceLaw> Follower<G> {
             .eso
             .as_ref()
             .map_or([0.0, 0.0], |e| e.disturbance_um_s());
-        let est_course = if self.eso.is_some() {
-            let v = [g_used[0] + d_hat[0], g_used[1] + d_hat[1]];
-            if v[0].hypot(v[1]) > 1e-6 {
-                Some(v[1].atan2(v[0]))
-            } else {
-                None
-            }
-        } else {
-            None
-        };
-        let source = match self.s.heading_source {
-            HeadingSource::Auto if self.eso.is_some() => HeadingSource::Estimate,
-            HeadingSource::Auto => HeadingSource::Positions,
-            s => s,
-        };
-        let course = match source {
-            HeadingSource::Body => body.or(course_pos),
-            HeadingSource::Estimate => est_course.or(course_pos),
-            _ => course_pos,
-        }
-        .or(body);
+        let course = self.course_over_ground(course_pos, body, g_used, d_hat);
         let e_theta = course.map_or(0.0, |c| heading_error(proj.gamma_rad, c));
         let la = path.lookahead(&proj, self.s.lookahead_um);
         let geom = Geometry {
@@ -355,44 +294,9 @@ impl<G: GuidanceLaw> Follower<G> {
             speed_um_s: self.s.speed_um_s,
         };
         // 4. Guidance, compensation (eq. 21 in velocity space), frequency.
-        let (cmd, psi, sat) = if proj.at_end && self.s.stop_at_end {
-            (
-                Command::stop(self.last.heading_rad),
-                self.last.heading_rad,
-                false,
-            )
-        } else {
-            let dev = self.law.deviation_rad(&geom, dt);
-            let psi = helinav_core::wrap_angle(proj.gamma_rad + dev);
-            let d_comp = if self.s.eso_compensate {
-                d_hat
-            } else {
-                [0.0, 0.0]
-            };
-            let v = compensate(self.s.speed_um_s, psi, d_comp);
-            let (mut c, sat) = self.s.speed_map.command(v, psi);
-            // Slew limit from the last commanded heading; at the first step from the measured
-            // body axis, or without one from the path direction.
-            let prev = if self.history.is_empty() {
-                body.unwrap_or(proj.gamma_rad)
-            } else {
-                self.last.heading_rad
-            };
-            let max = self.s.max_turn_rate_rad_s * dt;
-            let turn = helinav_core::wrap_angle(c.heading_rad - prev).clamp(-max, max);
-            c.heading_rad = helinav_core::wrap_angle(prev + turn);
-            (c, psi, sat)
-        };
-        // 5. Bookkeeping; with zero latency the observer predicts with this very command.
-        if self.history.len() == n + 1 {
-            self.history.pop_front();
-        }
-        self.history.push_back(cmd);
-        if let Some(r) = pending_r {
-            let g = self.g_of(&cmd, body);
-            self.eso.as_mut().unwrap().advance(r, g, dt);
-        }
-        self.last = cmd;
+        let (cmd, psi, sat) = self.guide(&proj, &geom, d_hat, body, dt);
+        // 5. Bookkeeping.
+        self.issue(cmd, pending_r, body, dt);
         self.info = StepInfo {
             t_s: y.map_or(self.info.t_s + dt, |(o, _)| o.t_s),
             measured: measured.is_some(),
@@ -410,6 +314,159 @@ impl<G: GuidanceLaw> Follower<G> {
             speed_saturated: sat,
         };
         cmd
+    }
+
+    /// Step 1, the observer (eq. 15): the innovation of the measured position `measured_um`
+    /// (zero while coasting), and the prediction of the next measurement with the command that
+    /// acts over that interval when it is already known (latency ≥ 1). Returns the innovation
+    /// still to be applied with this step's own command (latency 0: see [`Self::issue`]) and
+    /// the expected velocity g the observer predicts with, µm/s ([0, 0] without an observer).
+    fn observe(
+        &mut self,
+        measured_um: Option<Vec2>,
+        body: Option<f64>,
+        dt: f64,
+    ) -> (Option<[f64; 2]>, [f64; 2]) {
+        let n = self.s.latency_frames;
+        let mut pending_r = None;
+        let mut g_used = [0.0, 0.0];
+        if self.eso.is_some() {
+            let c = self.past_command(n.saturating_sub(1));
+            g_used = self.g_of(&c, body);
+            if let Some(eso) = self.eso.as_mut() {
+                let r = match measured_um {
+                    Some(p) => eso.innovation(p),
+                    None => [0.0, 0.0],
+                };
+                if n >= 1 {
+                    eso.advance(r, g_used, dt);
+                } else {
+                    pending_r = Some(r);
+                }
+            }
+        }
+        (pending_r, g_used)
+    }
+
+    /// Step 2, the position to control from, µm: the measurement, or the observer's estimate
+    /// brought to now (always while coasting; instead of a measurement within 1 mm of it when
+    /// the settings ask to predict the position). `None`: neither.
+    fn control_position(&self, measured: Option<Vec2>, dt: f64) -> Option<Vec2> {
+        let n = self.s.latency_frames;
+        let estimate = self.eso.as_ref().and_then(|e| e.position_um()).map(|p| {
+            // p̂ predicts the measurement after next (latency n ≥ 1: the state at t − (n−1)T);
+            // bring it to now with the commands issued since.
+            let d = self.eso.as_ref().unwrap().disturbance_um_s();
+            let mut q = p;
+            for j in 0..n.saturating_sub(1) {
+                let g = self.past_command(j).velocity_um_s();
+                q[0] += dt * (g[0] + d[0]);
+                q[1] += dt * (g[1] + d[1]);
+            }
+            q
+        });
+        match (measured, estimate) {
+            (Some(m), Some(e)) if self.s.eso_predict_position => {
+                if dist(m, e) < 1e3 {
+                    Some(e)
+                } else {
+                    Some(m)
+                }
+            }
+            (Some(m), _) => Some(m),
+            (None, Some(e)) => Some(e),
+            (None, None) => None,
+        }
+    }
+
+    /// The robot's course, rad, from the settings' heading source: the course of the recent
+    /// positions (`course_pos`), the measured body axis (`body`), or the direction of the
+    /// observer's velocity estimate g + d̂ (`g_used`, `d_hat`, µm/s), each falling back to the
+    /// positions' course and then to the body axis.
+    fn course_over_ground(
+        &self,
+        course_pos: Option<f64>,
+        body: Option<f64>,
+        g_used: [f64; 2],
+        d_hat: [f64; 2],
+    ) -> Option<f64> {
+        let est_course = if self.eso.is_some() {
+            let v = [g_used[0] + d_hat[0], g_used[1] + d_hat[1]];
+            if v[0].hypot(v[1]) > 1e-6 {
+                Some(v[1].atan2(v[0]))
+            } else {
+                None
+            }
+        } else {
+            None
+        };
+        let source = match self.s.heading_source {
+            HeadingSource::Auto if self.eso.is_some() => HeadingSource::Estimate,
+            HeadingSource::Auto => HeadingSource::Positions,
+            s => s,
+        };
+        match source {
+            HeadingSource::Body => body.or(course_pos),
+            HeadingSource::Estimate => est_course.or(course_pos),
+            _ => course_pos,
+        }
+        .or(body)
+    }
+
+    /// Step 4: the command, the desired course ψ (rad) and whether the speed map saturated.
+    /// A stop at the path's end (with `stop_at_end`); else the guidance law's deviation from
+    /// the path direction, the disturbance compensation of eq. 21 (`d_hat`, µm/s, when the
+    /// settings ask for it), the speed → frequency map, and the slew limit from the last
+    /// commanded heading (at the first step from the measured body axis `body`, or without one
+    /// from the path direction).
+    fn guide(
+        &mut self,
+        proj: &Projection,
+        geom: &Geometry,
+        d_hat: [f64; 2],
+        body: Option<f64>,
+        dt: f64,
+    ) -> (Command, f64, bool) {
+        if proj.at_end && self.s.stop_at_end {
+            return (
+                Command::stop(self.last.heading_rad),
+                self.last.heading_rad,
+                false,
+            );
+        }
+        let dev = self.law.deviation_rad(geom, dt);
+        let psi = helinav_core::wrap_angle(proj.gamma_rad + dev);
+        let d_comp = if self.s.eso_compensate {
+            d_hat
+        } else {
+            [0.0, 0.0]
+        };
+        let v = compensate(self.s.speed_um_s, psi, d_comp);
+        let (mut c, sat) = self.s.speed_map.command(v, psi);
+        let prev = if self.history.is_empty() {
+            body.unwrap_or(proj.gamma_rad)
+        } else {
+            self.last.heading_rad
+        };
+        let max = self.s.max_turn_rate_rad_s * dt;
+        let turn = helinav_core::wrap_angle(c.heading_rad - prev).clamp(-max, max);
+        c.heading_rad = helinav_core::wrap_angle(prev + turn);
+        (c, psi, sat)
+    }
+
+    /// Step 5: records `cmd` as issued (the history keeps the last latency + 1 commands); with
+    /// zero latency the observer predicts with this very command (the innovation `pending_r`
+    /// of [`Self::observe`]).
+    fn issue(&mut self, cmd: Command, pending_r: Option<[f64; 2]>, body: Option<f64>, dt: f64) {
+        if self.history.len() == self.s.latency_frames + 1 {
+            self.history.pop_front();
+        }
+        self.history.push_back(cmd);
+        if let Some(r) = pending_r {
+            let g = self.g_of(&cmd, body);
+            self.eso.as_mut().unwrap().advance(r, g, dt);
+        }
+        self.last = cmd;
     }
 }
 
