@@ -247,7 +247,10 @@ impl TrajectoryPlanner {
         Ok(out)
     }
 
-    /// QP + verification on a given corridor.
+    /// QP + verification on a given corridor: the refinement rounds of [`Self::refine`] at the
+    /// allocated durations; when they end without a verified trajectory, the lazy constraint
+    /// points give way to the fixed grid at the same durations, then every duration is
+    /// lengthened by `retry_time_factor` (at most `max_time_retries` times).
     pub fn optimise(
         &self,
         corridor: &Corridor,
@@ -259,146 +262,51 @@ impl TrajectoryPlanner {
         let goal = State::rest(*path.points.last().unwrap());
         let alloc = allocate(corridor, start, s);
         let grid = || grid_points(m, s.constraint_points);
-        let mut lazy = s.lazy_constraints;
-        let mut points: Vec<Vec<(f64, u8)>> = if lazy { lazy_start_points(m) } else { grid() };
+        let mut st = Refinement {
+            points: if s.lazy_constraints {
+                lazy_start_points(m)
+            } else {
+                grid()
+            },
+            hull: vec![false; m],
+            hull_allowed: s.hull_boxes,
+            lazy: s.lazy_constraints,
+            last_failure: None,
+        };
         let required = s.required_clearance_um();
         let mut rep = PlanReport {
             time_scale: 1.0,
             ..Default::default()
         };
         let mut time_scale = 1.0;
-        let mut last_failure;
-        // Segments whose box is imposed on all Bernstein control points (see `hull_boxes`).
-        let mut hull = vec![false; m];
-        let mut hull_allowed = s.hull_boxes;
-        // The banded solver's exploratory rounds stop at the looser `qp_explore_tol_gap`; once
-        // a round proposes no violated point, the same iterate is resumed to `qp_tol_gap`
-        // (warm: a few more iterations), and each new round starts from the last iterate.
-        let banded = s.qp_solver == QpSolver::Banded;
         loop {
             let durations: Vec<f64> = alloc.base.iter().map(|t| t * time_scale).collect();
-            last_failure = None;
-            let mut warm: Option<QpWarmStart> = None;
-            let mut model: Option<QpModel> = None;
-            let mut tight = !(lazy && banded);
-            for round in 0..=s.max_refinements {
-                let rows = RoundRows {
-                    durations: &durations,
-                    points: &points,
-                    hull: &hull,
-                    tight,
-                    warm: warm.as_ref(),
-                };
-                let inp = qp_input(s, corridor, &alloc, [start, goal], rows);
-                let ta = Instant::now();
-                let model = model.get_or_insert_with(|| QpModel::new(&inp));
-                let res = qp::solve_with(&inp, model);
-                let total = ta.elapsed().as_secs_f64();
-                rep.solves += 1;
-                let mut sol = match res {
-                    Ok(sol) => sol,
-                    Err(_) if lazy => {
-                        // Handled after the loop: the fixed grid at the same durations.
-                        rep.assembly_s += total;
-                        break;
-                    }
-                    Err(QpFailure::Infeasible) => {
-                        last_failure = Some(Err(()));
-                        rep.assembly_s += total;
-                        if hull.iter().any(|&h| h) && round < s.max_refinements {
-                            // The convex-hull condition is only sufficient: fall back to the
-                            // constraint points (already added where the box check failed).
-                            hull.iter_mut().for_each(|h| *h = false);
-                            hull_allowed = false;
-                            continue;
-                        }
-                        break;
-                    }
-                    Err(QpFailure::Solver(msg)) => {
-                        rep.assembly_s += total;
-                        last_failure = Some(Ok(format!("solver: {msg}")));
-                        break;
-                    }
-                };
-                record_solve(&mut rep, &sol, total);
-                warm = sol.warm.take();
-                let tv = Instant::now();
-                if lazy && round < s.max_refinements {
-                    // Lazy constraints: a coarse scan proposes points where the solution comes
-                    // near or past a bound; re-solve while it finds a bound violated.
-                    let added_violated = screen_round(&sol.trajectory, corridor, s, &mut points);
-                    rep.verify_s += tv.elapsed().as_secs_f64();
-                    if added_violated {
-                        rep.refinements += 1;
-                        tight = !(lazy && banded);
-                        continue;
-                    }
-                    if !tight {
-                        tight = true;
-                        let (gap, obj) = sol.final_gap;
-                        if !(gap <= s.qp_tol_gap || gap <= s.qp_tol_gap * obj.abs()) {
-                            // Nothing violated at the exploratory tolerance: resume to the
-                            // full one (unless the iterate already meets it).
-                            continue;
-                        }
-                    }
-                }
-                let tv = Instant::now();
-                // One full pass: with the boxes certified once, the clearance costs a query only
-                // for samples outside their box.
-                let ver = verify(
-                    &sol.trajectory,
-                    &corridor.boxes,
-                    &self.index,
-                    &s.limits,
-                    required,
-                    s.verify_step_um,
-                );
-                rep.verify_s += tv.elapsed().as_secs_f64();
-                if ver.passed() {
-                    rep.time_scale = time_scale;
-                    rep.verification = ver;
-                    return Ok(PlannedTrajectory {
-                        waypoints_um: path.points.clone(),
-                        boxes: corridor.boxes.clone(),
-                        box_clearance_um: corridor.clearance_um.clone(),
-                        trajectory: sol.trajectory,
-                        limits: s.limits,
-                        required_clearance_um: required,
-                        report: rep,
-                    });
-                }
-                if let Some(e) = unsafe_box(&ver, required) {
-                    return Err(e);
-                }
-                last_failure = Some(Ok(worst_violation(&ver)));
-                if round == s.max_refinements {
-                    break;
-                }
-                let mut added = false;
-                for v in &ver.violations {
-                    let bit = violation_bits(&sol.trajectory, corridor, v);
-                    if bit & BOX != 0 && hull_allowed && !hull[v.segment] {
-                        hull[v.segment] = true;
-                        added = true;
-                    }
-                    added |= add_violated(&mut points[v.segment], v.tau, bit, s.refine_bracket);
-                }
-                if !added {
-                    break;
-                }
-                rep.refinements += 1;
-                tight = !(lazy && banded);
+            st.last_failure = None;
+            let ends = [start, goal];
+            if let Some((trajectory, ver)) =
+                self.refine(corridor, &alloc, ends, &durations, &mut st, &mut rep)?
+            {
+                rep.time_scale = time_scale;
+                rep.verification = ver;
+                return Ok(PlannedTrajectory {
+                    waypoints_um: path.points.clone(),
+                    boxes: corridor.boxes.clone(),
+                    box_clearance_um: corridor.clearance_um.clone(),
+                    trajectory,
+                    limits: s.limits,
+                    required_clearance_um: required,
+                    report: rep,
+                });
             }
-            if lazy {
+            if st.lazy {
                 // No verified trajectory from lazily chosen points (an infeasible or failed QP,
                 // or refinement exhausted): the fixed grid at the same durations, so that the
                 // durations are lengthened exactly when the grid fails too. (Lazy rows were
                 // seen to be certified infeasible, and to leave a joint 3 pm outside a sliver of
                 // box overlap, where the grid found a verified trajectory.)
                 rep.lazy_fallbacks += 1;
-                lazy = false;
-                points = grid();
+                st.lazy = false;
+                st.points = grid();
                 continue;
             }
             if rep.time_retries >= s.max_time_retries {
@@ -407,7 +315,165 @@ impl TrajectoryPlanner {
             rep.time_retries += 1;
             time_scale *= s.retry_time_factor;
         }
-        Err(exhausted(last_failure, &rep, time_scale))
+        Err(exhausted(st.last_failure, &rep, time_scale))
+    }
+
+    /// The refinement rounds at fixed `durations` (s): solve the QP from `ends[0]` to
+    /// `ends[1]`, and while the solution fails, add constraint points (`st`) and solve again,
+    /// at most `max_refinements` times. With lazy constraints a coarse scan chooses the points
+    /// ([`screen_round`]) before the dense verification decides. The banded solver's
+    /// exploratory rounds stop at the looser `qp_explore_tol_gap`; once a round proposes no
+    /// violated point, the same iterate is resumed to `qp_tol_gap` (warm: a few more
+    /// iterations), and each new round starts from the last iterate. Returns the verified
+    /// trajectory with its verification, or `None` (the reason in `st.last_failure`); an
+    /// unsafe box is an error.
+    fn refine(
+        &self,
+        corridor: &Corridor,
+        alloc: &Allocation,
+        ends: [State; 2],
+        durations: &[f64],
+        st: &mut Refinement,
+        rep: &mut PlanReport,
+    ) -> Result<Option<(Trajectory, VerifyReport)>, TrajectoryError> {
+        let s = &self.settings;
+        let required = s.required_clearance_um();
+        let banded = s.qp_solver == QpSolver::Banded;
+        let mut warm: Option<QpWarmStart> = None;
+        let mut model: Option<QpModel> = None;
+        let mut tight = !(st.lazy && banded);
+        for round in 0..=s.max_refinements {
+            let rows = RoundRows {
+                durations,
+                points: &st.points,
+                hull: &st.hull,
+                tight,
+                warm: warm.as_ref(),
+            };
+            let inp = qp_input(s, corridor, alloc, ends, rows);
+            let ta = Instant::now();
+            let model = model.get_or_insert_with(|| QpModel::new(&inp));
+            let res = qp::solve_with(&inp, model);
+            let total = ta.elapsed().as_secs_f64();
+            rep.solves += 1;
+            let mut sol = match res {
+                Ok(sol) => sol,
+                Err(_) if st.lazy => {
+                    // Handled by the caller: the fixed grid at the same durations.
+                    rep.assembly_s += total;
+                    break;
+                }
+                Err(QpFailure::Infeasible) => {
+                    st.last_failure = Some(Err(()));
+                    rep.assembly_s += total;
+                    if st.hull.iter().any(|&h| h) && round < s.max_refinements {
+                        // The convex-hull condition is only sufficient: fall back to the
+                        // constraint points (already added where the box check failed).
+                        st.hull.iter_mut().for_each(|h| *h = false);
+                        st.hull_allowed = false;
+                        continue;
+                    }
+                    break;
+                }
+                Err(QpFailure::Solver(msg)) => {
+                    rep.assembly_s += total;
+                    st.last_failure = Some(Ok(format!("solver: {msg}")));
+                    break;
+                }
+            };
+            record_solve(rep, &sol, total);
+            warm = sol.warm.take();
+            let tv = Instant::now();
+            if st.lazy && round < s.max_refinements {
+                // Lazy constraints: a coarse scan proposes points where the solution comes
+                // near or past a bound; re-solve while it finds a bound violated.
+                let added_violated = screen_round(&sol.trajectory, corridor, s, &mut st.points);
+                rep.verify_s += tv.elapsed().as_secs_f64();
+                if added_violated {
+                    rep.refinements += 1;
+                    tight = !(st.lazy && banded);
+                    continue;
+                }
+                if !tight {
+                    tight = true;
+                    let (gap, obj) = sol.final_gap;
+                    if !(gap <= s.qp_tol_gap || gap <= s.qp_tol_gap * obj.abs()) {
+                        // Nothing violated at the exploratory tolerance: resume to the
+                        // full one (unless the iterate already meets it).
+                        continue;
+                    }
+                }
+            }
+            let tv = Instant::now();
+            // One full pass: with the boxes certified once, the clearance costs a query only
+            // for samples outside their box.
+            let ver = verify(
+                &sol.trajectory,
+                &corridor.boxes,
+                &self.index,
+                &s.limits,
+                required,
+                s.verify_step_um,
+            );
+            rep.verify_s += tv.elapsed().as_secs_f64();
+            if ver.passed() {
+                return Ok(Some((sol.trajectory, ver)));
+            }
+            if let Some(e) = unsafe_box(&ver, required) {
+                return Err(e);
+            }
+            st.last_failure = Some(Ok(worst_violation(&ver)));
+            if round == s.max_refinements {
+                break;
+            }
+            if !st.add_violations(&ver, &sol.trajectory, corridor, s.refine_bracket) {
+                break;
+            }
+            rep.refinements += 1;
+            tight = !(st.lazy && banded);
+        }
+        Ok(None)
+    }
+}
+
+/// The constraints [`TrajectoryPlanner::optimise`] carries from one round and one set of
+/// durations to the next.
+struct Refinement {
+    /// Constraint points per segment: (τ, kind bits).
+    points: Vec<Vec<(f64, u8)>>,
+    /// Segments whose box is imposed on all Bernstein control points (see `hull_boxes`).
+    hull: Vec<bool>,
+    /// Whether a segment may still be given its hull box (false once a QP with hull boxes was
+    /// infeasible).
+    hull_allowed: bool,
+    /// Lazy constraint generation (until the fallback to the fixed grid).
+    lazy: bool,
+    /// The last failure at the current durations (`Err(())`: an infeasible QP; `Ok(msg)`: a
+    /// failed verification or a solver error).
+    last_failure: Option<Result<String, ()>>,
+}
+
+impl Refinement {
+    /// Constrains every violation of `ver` (of `traj` on `corridor`): its hull box when a box
+    /// side is violated and hull boxes are allowed, and constraint points at its τ (bracketed
+    /// with `bracketed`). True when something changed.
+    fn add_violations(
+        &mut self,
+        ver: &VerifyReport,
+        traj: &Trajectory,
+        corridor: &Corridor,
+        bracketed: bool,
+    ) -> bool {
+        let mut added = false;
+        for v in &ver.violations {
+            let bit = violation_bits(traj, corridor, v);
+            if bit & BOX != 0 && self.hull_allowed && !self.hull[v.segment] {
+                self.hull[v.segment] = true;
+                added = true;
+            }
+            added |= add_violated(&mut self.points[v.segment], v.tau, bit, bracketed);
+        }
+        added
     }
 }
 
