@@ -7,8 +7,8 @@
 //! twice, a seed twice, another scenario hash or other parameters); exit 1 when any run failed,
 //! as `montecarlo`.
 
+use crate::cmd::batch::read_partials;
 use crate::cmd::montecarlo::report;
-use crate::cmd::sweep::read_partials;
 use crate::error::CliError;
 use std::path::PathBuf;
 

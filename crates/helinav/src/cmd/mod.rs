@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod batch;
 pub mod common;
 pub mod compare;
 pub mod compare_seeds;
@@ -14,4 +15,3 @@ pub mod plan;
 pub mod scenario_keys;
 pub mod scenarios;
 pub mod simulate;
-pub mod sweep;

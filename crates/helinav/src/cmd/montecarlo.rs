@@ -13,9 +13,9 @@
 //! `--shard K/N --out DIR` runs one share of the (grid point, seed) units and writes partial
 //! results for `helinav merge` instead of a summary (exit 0 once written; docs/cluster.md).
 
+use crate::cmd::batch::{self, Batch, BatchFlags, Partial, Row};
 use crate::cmd::common::run_err;
 use crate::cmd::flags::{ControllerFlag, RunFlags};
-use crate::cmd::sweep::{self, Partial, Row, Sweep, SweepFlags};
 use crate::error::CliError;
 use helinav_supervisor::metrics::Metrics;
 use helinav_supervisor::overrides::GridPoint;
@@ -46,7 +46,7 @@ pub struct Args {
     pub json: bool,
     /// `--set`, `--shard`, `--out`.
     #[command(flatten)]
-    pub sweep: SweepFlags,
+    pub batch: BatchFlags,
 }
 
 /// One failed run.
@@ -166,20 +166,20 @@ pub fn run(args: Args) -> Result<(), CliError> {
             args.runs
         )));
     }
-    let sweep = Sweep::load(&args.scenario, &args.sweep.set, args.runs)?;
+    let batch = Batch::load(&args.scenario, &args.batch.set, args.runs)?;
     let controller = args.controller.kind()?;
     let base = args.flags.options(controller, None, false)?;
     // Bad input is found once, before any run starts.
-    for (_, sc) in &sweep.points {
+    for (_, sc) in &batch.points {
         apply_options(sc, &base).map_err(run_err)?;
     }
-    let shard = match (&args.sweep.shard, &args.sweep.out) {
-        (Some(s), Some(_)) => Some(sweep::parse_shard(s, &|k| std::env::var(k).ok())?),
+    let shard = match (&args.batch.shard, &args.batch.out) {
+        (Some(s), Some(_)) => Some(batch::parse_shard(s, &|k| std::env::var(k).ok())?),
         (Some(_), None) => return Err(CliError::bad("--shard: needs --out DIR")),
-        (None, Some(_)) => Some(sweep::Shard { index: 1, count: 1 }),
+        (None, Some(_)) => Some(batch::Shard { index: 1, count: 1 }),
         (None, None) => None,
     };
-    let units = shard.map_or(0..sweep.units(), |s| sweep::share(sweep.units(), s));
+    let units = shard.map_or(0..batch.units(), |s| batch::share(batch.units(), s));
 
     let bar = ProgressBar::new(units.end - units.start);
     bar.set_style(
@@ -187,18 +187,18 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .map_err(CliError::failed)?
             .progress_chars("=> "),
     );
-    bar.set_prefix(format!("helinav montecarlo: {}", sweep.name));
+    bar.set_prefix(format!("helinav montecarlo: {}", batch.name));
     let results: Vec<Result<Row, CliError>> = units
         .clone()
         .into_par_iter()
         .map(|u| {
-            let (point, seed) = sweep.unit(u);
+            let (point, seed) = batch.unit(u);
             let opts = RunOptions {
                 seed: Some(seed),
                 randomize: true,
                 ..base.clone()
             };
-            let r = run_scenario(&sweep.points[point].1, &opts).map_err(run_err);
+            let r = run_scenario(&batch.points[point].1, &opts).map_err(run_err);
             bar.inc(1);
             r.map(|r| Row {
                 point,
@@ -209,34 +209,34 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .collect();
     bar.finish_and_clear();
     let rows: Vec<Row> = results.into_iter().collect::<Result<_, _>>()?;
-    if let (Some(shard), Some(dir)) = (shard, &args.sweep.out) {
+    if let (Some(shard), Some(dir)) = (shard, &args.batch.out) {
         let part = Partial {
-            format: sweep::FORMAT.to_string(),
-            scenario: sweep.name.clone(),
+            format: batch::FORMAT.to_string(),
+            scenario: batch.name.clone(),
             scenario_file: args.scenario.display().to_string(),
-            scenario_hash: sweep.scenario_hash.clone(),
+            scenario_hash: batch.scenario_hash.clone(),
             parameters: parameters(&args),
-            sets: sweep::sets_text(&sweep.sets),
+            sets: batch::sets_text(&batch.sets),
             shard,
-            runs: sweep.runs,
-            units: sweep.units(),
+            runs: batch.runs,
+            units: batch.units(),
             rows,
         };
-        let path = dir.join(sweep::partial_name(shard));
+        let path = dir.join(batch::partial_name(shard));
         let text = serde_json::to_string(&part).map_err(CliError::failed)?;
-        sweep::write_atomic(&path, text.as_bytes())?;
+        batch::write_atomic(&path, text.as_bytes())?;
         eprintln!(
             "helinav montecarlo: shard {} of {}: units {}..{} of {}, wrote {}",
             shard.index,
             shard.count,
             units.start,
             units.end,
-            sweep.units(),
+            batch.units(),
             path.display()
         );
         return Ok(());
     }
-    report(&sweep.name, &sweep.labels(), &rows, args.json)
+    report(&batch.name, &batch.labels(), &rows, args.json)
 }
 
 /// One grid point's summary.

@@ -27,7 +27,7 @@ pub const FORMAT: &str = "helinav-montecarlo-shard/1";
 
 /// `--set`, `--shard`, `--out` of `helinav montecarlo`.
 #[derive(clap::Args, Debug, Clone, Default)]
-pub struct SweepFlags {
+pub struct BatchFlags {
     /// Grid over a scenario key, applied to the scenario TOML before it is validated:
     /// `--set disturbance.scale=0,0.5,1` (repeatable; the grid is the product of the lists).
     #[arg(long = "set", value_name = "KEY=V1,V2,...")]
@@ -144,7 +144,7 @@ pub struct SetText {
 
 /// The batch: the scenario and its grid points.
 #[derive(Debug, Clone)]
-pub struct Sweep {
+pub struct Batch {
     /// The scenario's name (as written in the file).
     pub name: String,
     /// FNV-1a 64 of the scenario file's bytes.
@@ -174,10 +174,10 @@ pub fn sets_text(sets: &[SetArg]) -> Vec<SetText> {
         .collect()
 }
 
-impl Sweep {
+impl Batch {
     /// Loads the scenario file and every grid point's scenario (each validated; exit 2 naming
     /// the file and key).
-    pub fn load(path: &Path, set_args: &[String], runs: u64) -> Result<Sweep, CliError> {
+    pub fn load(path: &Path, set_args: &[String], runs: u64) -> Result<Batch, CliError> {
         let base = load(path)?;
         let bytes = std::fs::read(path)
             .map_err(|e| CliError::bad(format!("{}: cannot read: {e}", path.display())))?;
@@ -193,7 +193,7 @@ impl Sweep {
                     .map_err(CliError::bad)
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Sweep {
+        Ok(Batch {
             name: base.name,
             scenario_hash: fnv1a_hex(&bytes),
             sets,
