@@ -18,12 +18,12 @@
 use super::common::run_err;
 use super::scenarios::shipped;
 use crate::error::CliError;
-use crate::report::figures::{
-    SpeedFrequency, SweepLine, plot_comparison, plot_distribution, plot_speed_frequency, plot_sweep,
-};
 use crate::report::nav::plot_map;
 use crate::report::outputs::create_dir;
 use crate::report::plots::{plot_errors, plot_trajectory};
+use crate::report::summary::{
+    SpeedFrequency, SweepLine, plot_comparison, plot_distribution, plot_speed_frequency, plot_sweep,
+};
 use helinav_control::ControllerKind;
 use helinav_supervisor::{RunOptions, RunResult, Scenario, run_scenario};
 use rayon::prelude::*;

@@ -1,7 +1,6 @@
 //! What a scenario run leaves behind: the run folder ([`outputs`]), the plots ([`plots`]) and
 //! the HTML replay ([`replay`]), the MCAP run log ([`mcap_log`]), shared by `simulate`, `compare` and `demo`.
 
-pub mod figures;
 pub mod legend;
 pub mod mcap_log;
 pub mod nav;
@@ -10,6 +9,7 @@ pub mod pdf;
 pub mod plots;
 pub mod replay;
 pub mod style;
+pub mod summary;
 pub mod ticks;
 
 pub use nav::plot_navigation;

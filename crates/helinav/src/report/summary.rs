@@ -1,7 +1,8 @@
-//! The summary figures of `helinav figures` (the house style of [`super::style`]): the
-//! controller comparison (E_d over time and the mean |E_d| per controller), the Monte Carlo
-//! distribution of the mean error (histogram and box plot), the disturbance-scale sweep and
-//! the speed–frequency curve of the open-loop twin against the docs/physics.md step-out law.
+//! The summary figures `helinav figures` draws (the command and its runs: `cmd/figures.rs`),
+//! in the house style of [`super::style`]: the controller comparison (E_d over time and the
+//! mean |E_d| per controller), the Monte Carlo distribution of the mean error (histogram and
+//! box plot), the disturbance-scale sweep and the speed–frequency curve of the open-loop twin
+//! against the docs/physics.md step-out law.
 
 use super::legend::{Entry, Swatch, draw_legend_strip, entry, strip_height_px};
 use super::plots::{colour, controller_entries, dashed, distinct, plot_err, save_both};
