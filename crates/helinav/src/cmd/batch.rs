@@ -284,6 +284,55 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
 /// scenario (hash), other parameters or shard count, a shard twice or missing, a unit outside
 /// the file's share, a unit twice, a share not complete.
 pub fn read_partials(paths: &[PathBuf]) -> Result<(String, Vec<GridPoint>, Vec<Row>), CliError> {
+    let files = partial_files(paths)?;
+    let parts = files
+        .into_iter()
+        .map(|f| read_partial(&f).map(|p| (f, p)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (f0, p0) = &parts[0];
+    let mut by_index: BTreeMap<u64, &PathBuf> = BTreeMap::new();
+    let mut seen: BTreeMap<(usize, u64), &PathBuf> = BTreeMap::new();
+    for (f, p) in &parts {
+        check_same_batch(f, p, f0, p0)?;
+        if let Some(other) = by_index.insert(p.shard.index, f) {
+            return Err(CliError::bad(format!(
+                "{}: shard {} of {} given twice (also {})",
+                f.display(),
+                p.shard.index,
+                p.shard.count,
+                other.display()
+            )));
+        }
+        check_share(f, p, &mut seen)?;
+    }
+    let missing: Vec<String> = (1..=p0.shard.count)
+        .filter(|k| !by_index.contains_key(k))
+        .map(|k| {
+            partial_name(Shard {
+                index: k,
+                count: p0.shard.count,
+            })
+        })
+        .collect();
+    if !missing.is_empty() {
+        return Err(CliError::bad(format!(
+            "merge: {} missing (have {} of {} shards beside {})",
+            missing.join(", "),
+            by_index.len(),
+            p0.shard.count,
+            f0.display()
+        )));
+    }
+    let points = points_of(&p0.sets, f0)?;
+    let scenario = p0.scenario.clone();
+    let mut rows: Vec<Row> = parts.into_iter().flat_map(|(_, p)| p.rows).collect();
+    rows.sort_by_key(|r| (r.point, r.seed));
+    Ok((scenario, points, rows))
+}
+
+/// The partial results files `paths` name: each folder's `shard-*-of-*.json` files (sorted;
+/// a folder without one is an error), each other path as given.
+fn partial_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
     let mut files = Vec::new();
     for p in paths {
         if p.is_dir() {
@@ -311,132 +360,114 @@ pub fn read_partials(paths: &[PathBuf]) -> Result<(String, Vec<GridPoint>, Vec<R
     if files.is_empty() {
         return Err(CliError::bad("merge: no folder or file given"));
     }
-    let mut parts: Vec<(PathBuf, Partial)> = Vec::new();
-    for f in files {
-        let text = std::fs::read_to_string(&f)
-            .map_err(|e| CliError::bad(format!("{}: cannot read: {e}", f.display())))?;
-        let part: Partial = serde_json::from_str(&text).map_err(|e| {
-            CliError::bad(format!(
-                "{}: not a helinav partial results file: {e}",
-                f.display()
-            ))
-        })?;
-        if part.format != FORMAT {
-            return Err(CliError::bad(format!(
-                "{}: format `{}`, expected `{FORMAT}`",
-                f.display(),
-                part.format
-            )));
-        }
-        parts.push((f, part));
+    Ok(files)
+}
+
+/// One partial results file, of this [`FORMAT`].
+fn read_partial(f: &Path) -> Result<Partial, CliError> {
+    let text = std::fs::read_to_string(f)
+        .map_err(|e| CliError::bad(format!("{}: cannot read: {e}", f.display())))?;
+    let part: Partial = serde_json::from_str(&text).map_err(|e| {
+        CliError::bad(format!(
+            "{}: not a helinav partial results file: {e}",
+            f.display()
+        ))
+    })?;
+    if part.format != FORMAT {
+        return Err(CliError::bad(format!(
+            "{}: format `{}`, expected `{FORMAT}`",
+            f.display(),
+            part.format
+        )));
     }
-    let (f0, p0) = &parts[0];
-    let mut by_index: BTreeMap<u64, &PathBuf> = BTreeMap::new();
-    let mut seen: BTreeMap<(usize, u64), &PathBuf> = BTreeMap::new();
-    for (f, p) in &parts {
-        let differs = |what: &str| {
-            CliError::bad(format!(
-                "{}: {what} differs from {}'s: not the same batch",
-                f.display(),
-                f0.display()
-            ))
-        };
-        if p.scenario_hash != p0.scenario_hash || p.scenario != p0.scenario {
-            return Err(differs("scenario (hash)"));
-        }
-        if p.parameters != p0.parameters {
-            return Err(differs("parameters"));
-        }
-        if p.sets != p0.sets {
-            return Err(differs("--set grid"));
-        }
-        if p.runs != p0.runs || p.units != p0.units {
-            return Err(differs("number of runs"));
-        }
-        if p.shard.count != p0.shard.count {
-            return Err(differs("shard count"));
-        }
-        if p.shard.index == 0 || p.shard.index > p.shard.count {
+    Ok(part)
+}
+
+/// `p` (file `f`) is a shard of the same batch as `p0` (file `f0`): the same scenario,
+/// parameters, grid, runs and shard count; and its shard index is in range.
+fn check_same_batch(f: &Path, p: &Partial, f0: &Path, p0: &Partial) -> Result<(), CliError> {
+    let differs = |what: &str| {
+        CliError::bad(format!(
+            "{}: {what} differs from {}'s: not the same batch",
+            f.display(),
+            f0.display()
+        ))
+    };
+    if p.scenario_hash != p0.scenario_hash || p.scenario != p0.scenario {
+        return Err(differs("scenario (hash)"));
+    }
+    if p.parameters != p0.parameters {
+        return Err(differs("parameters"));
+    }
+    if p.sets != p0.sets {
+        return Err(differs("--set grid"));
+    }
+    if p.runs != p0.runs || p.units != p0.units {
+        return Err(differs("number of runs"));
+    }
+    if p.shard.count != p0.shard.count {
+        return Err(differs("shard count"));
+    }
+    if p.shard.index == 0 || p.shard.index > p.shard.count {
+        return Err(CliError::bad(format!(
+            "{}: shard {} of {} is out of range",
+            f.display(),
+            p.shard.index,
+            p.shard.count
+        )));
+    }
+    Ok(())
+}
+
+/// `p` (file `f`) holds exactly its shard's share of the units: its unit count is grid
+/// points × runs, every row is a unit of its share not `seen` in another file (recorded
+/// there), and no unit of the share is missing.
+fn check_share<'a>(
+    f: &'a PathBuf,
+    p: &Partial,
+    seen: &mut BTreeMap<(usize, u64), &'a PathBuf>,
+) -> Result<(), CliError> {
+    let range = share(p.units, p.shard);
+    let runs = p.runs;
+    if points_of(&p.sets, f)?.len() as u64 * runs != p.units {
+        return Err(CliError::bad(format!(
+            "{}: {} units is not grid points × {runs} runs",
+            f.display(),
+            p.units
+        )));
+    }
+    for r in &p.rows {
+        let u = r.point as u64 * runs + (r.seed.wrapping_sub(1));
+        if r.seed == 0 || r.seed > runs || !range.contains(&u) {
             return Err(CliError::bad(format!(
-                "{}: shard {} of {} is out of range",
+                "{}: point {} seed {} is outside shard {}'s share",
                 f.display(),
-                p.shard.index,
-                p.shard.count
+                r.point,
+                r.seed,
+                p.shard.index
             )));
         }
-        if let Some(other) = by_index.insert(p.shard.index, f) {
+        if let Some(other) = seen.insert((r.point, r.seed), f) {
             return Err(CliError::bad(format!(
-                "{}: shard {} of {} given twice (also {})",
+                "{}: point {} seed {} twice (also in {})",
                 f.display(),
-                p.shard.index,
-                p.shard.count,
+                r.point,
+                r.seed,
                 other.display()
             )));
         }
-        let range = share(p.units, p.shard);
-        let runs = p.runs;
-        if points_of(&p.sets, f)?.len() as u64 * runs != p.units {
-            return Err(CliError::bad(format!(
-                "{}: {} units is not grid points × {runs} runs",
-                f.display(),
-                p.units
-            )));
-        }
-        for r in &p.rows {
-            let u = r.point as u64 * runs + (r.seed.wrapping_sub(1));
-            if r.seed == 0 || r.seed > runs || !range.contains(&u) {
-                return Err(CliError::bad(format!(
-                    "{}: point {} seed {} is outside shard {}'s share",
-                    f.display(),
-                    r.point,
-                    r.seed,
-                    p.shard.index
-                )));
-            }
-            if let Some(other) = seen.insert((r.point, r.seed), f) {
-                return Err(CliError::bad(format!(
-                    "{}: point {} seed {} twice (also in {})",
-                    f.display(),
-                    r.point,
-                    r.seed,
-                    other.display()
-                )));
-            }
-        }
-        if p.rows.len() as u64 != range.end - range.start {
-            return Err(CliError::bad(format!(
-                "{}: {} rows, shard {} of {} has {} units",
-                f.display(),
-                p.rows.len(),
-                p.shard.index,
-                p.shard.count,
-                range.end - range.start
-            )));
-        }
     }
-    let missing: Vec<String> = (1..=p0.shard.count)
-        .filter(|k| !by_index.contains_key(k))
-        .map(|k| {
-            partial_name(Shard {
-                index: k,
-                count: p0.shard.count,
-            })
-        })
-        .collect();
-    if !missing.is_empty() {
+    if p.rows.len() as u64 != range.end - range.start {
         return Err(CliError::bad(format!(
-            "merge: {} missing (have {} of {} shards beside {})",
-            missing.join(", "),
-            by_index.len(),
-            p0.shard.count,
-            f0.display()
+            "{}: {} rows, shard {} of {} has {} units",
+            f.display(),
+            p.rows.len(),
+            p.shard.index,
+            p.shard.count,
+            range.end - range.start
         )));
     }
-    let points = points_of(&p0.sets, f0)?;
-    let scenario = p0.scenario.clone();
-    let mut rows: Vec<Row> = parts.into_iter().flat_map(|(_, p)| p.rows).collect();
-    rows.sort_by_key(|r| (r.point, r.seed));
-    Ok((scenario, points, rows))
+    Ok(())
 }
 
 /// The grid points of a stored grid.
