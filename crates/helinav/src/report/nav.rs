@@ -5,13 +5,15 @@
 
 use super::legend::{Entry, Swatch, draw_legend_strip, entry, strip_height_px};
 use super::plots::{COLLISION, save_both};
-use super::style::{FIG_W, FONT_PX, LINE_PX, PAPER_LINE_PX, TICK_PX, X_AREA_PX, Y_AREA_PX, axes};
+use super::style::{
+    Chart, FIG_W, FONT_PX, LINE_PX, PAPER_LINE_PX, TICK_PX, X_AREA_PX, Y_AREA_PX, axes,
+};
 use super::ticks::plain;
 use crate::error::CliError;
 use helinav_core::Shape;
 use helinav_planning::OccupancyGrid;
 use helinav_supervisor::RunResult;
-use helinav_supervisor::navigate::NavMode;
+use helinav_supervisor::navigate::{NavMode, NavRecord};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -105,16 +107,16 @@ fn map_entries(r: &RunResult) -> Vec<Entry> {
     e
 }
 
+/// The navigation map: the world model, the true and the tracked obstacles, the plans, the
+/// local paths, the robot's track and the start and goal, with the legend strip below.
 fn draw_map<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     r: &RunResult,
     size: (u32, u32),
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(perr)?;
-    let sc = &r.scenario;
     let nav = r.nav.as_ref().ok_or("not a navigation run")?;
-    let [w, h] = sc.workspace_um();
-    let m = &r.outcome.metrics;
+    let [w, h] = r.scenario.workspace_um();
     let entries = map_entries(r);
     let strip_h = strip_height_px(&entries, size.0);
     let (top, strip) = root.split_vertically(size.1 - strip_h);
@@ -127,40 +129,64 @@ fn draw_map<DB: DrawingBackend>(
         .build_cartesian_2d(0.0..w, 0.0..h)
         .map_err(perr)?;
     axes(&mut chart, "x (µm)", "y (µm)")?;
-    // The world model at the end: inflation, then the cells the camera showed.
-    if let Some((blocked, inflated)) = &nav.map {
-        chart
-            .draw_series(cells(inflated).map(|b| {
-                Rectangle::new(
-                    [(b[0], b[1]), (b[2], b[3])],
-                    RGBColor(255, 214, 170).filled(),
-                )
-            }))
-            .map_err(perr)?
-            .label("inflation (world model)")
-            .legend(|(x, y)| {
-                Rectangle::new(
-                    [(x, y - 5), (x + 12, y + 5)],
-                    RGBColor(255, 214, 170).filled(),
-                )
-            });
-        chart
-            .draw_series(cells(blocked).map(|b| {
-                Rectangle::new(
-                    [(b[0], b[1]), (b[2], b[3])],
-                    RGBColor(150, 150, 150).filled(),
-                )
-            }))
-            .map_err(perr)?
-            .label("obstacles in the map (from the camera)")
-            .legend(|(x, y)| {
-                Rectangle::new(
-                    [(x, y - 5), (x + 12, y + 5)],
-                    RGBColor(150, 150, 150).filled(),
-                )
-            });
-    }
-    // The true obstacles (outlines): static, and each event at its appearance.
+    draw_world_model(&mut chart, nav)?;
+    draw_true_obstacles(&mut chart, r)?;
+    draw_plans(&mut chart, nav)?;
+    draw_local_paths(&mut chart, nav)?;
+    draw_tracked_obstacles(&mut chart, nav)?;
+    draw_true_track(&mut chart, nav)?;
+    draw_endpoints(&mut chart, r)?;
+    draw_legend_strip(&strip, &entries)
+}
+
+/// The world model at the end: inflation, then the cells the camera showed.
+fn draw_world_model<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    nav: &NavRecord,
+) -> Result<(), String> {
+    let Some((blocked, inflated)) = &nav.map else {
+        return Ok(());
+    };
+    chart
+        .draw_series(cells(inflated).map(|b| {
+            Rectangle::new(
+                [(b[0], b[1]), (b[2], b[3])],
+                RGBColor(255, 214, 170).filled(),
+            )
+        }))
+        .map_err(perr)?
+        .label("inflation (world model)")
+        .legend(|(x, y)| {
+            Rectangle::new(
+                [(x, y - 5), (x + 12, y + 5)],
+                RGBColor(255, 214, 170).filled(),
+            )
+        });
+    chart
+        .draw_series(cells(blocked).map(|b| {
+            Rectangle::new(
+                [(b[0], b[1]), (b[2], b[3])],
+                RGBColor(150, 150, 150).filled(),
+            )
+        }))
+        .map_err(perr)?
+        .label("obstacles in the map (from the camera)")
+        .legend(|(x, y)| {
+            Rectangle::new(
+                [(x, y - 5), (x + 12, y + 5)],
+                RGBColor(150, 150, 150).filled(),
+            )
+        });
+    Ok(())
+}
+
+/// The true obstacles (outlines): static, and each event at its appearance, a moving one with
+/// the distance it travelled by the end of the run.
+fn draw_true_obstacles<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    r: &RunResult,
+) -> Result<(), String> {
+    let sc = &r.scenario;
     let dark = RGBColor(40, 40, 40);
     for s in &sc.world.obstacles {
         chart
@@ -183,7 +209,7 @@ fn draw_map<DB: DrawingBackend>(
             if v[0] != 0.0 || v[1] != 0.0 {
                 let b = s.bbox();
                 let c = [0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])];
-                let t = m.time_s - ev.at_s;
+                let t = r.outcome.metrics.time_s - ev.at_s;
                 chart
                     .draw_series(std::iter::once(PathElement::new(
                         vec![(c[0], c[1]), (c[0] + v[0] * t, c[1] + v[1] * t)],
@@ -193,7 +219,14 @@ fn draw_map<DB: DrawingBackend>(
             }
         }
     }
-    // Corridors of the first plan, every plan's trajectory.
+    Ok(())
+}
+
+/// The corridors of the first plan and every plan's trajectory.
+fn draw_plans<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    nav: &NavRecord,
+) -> Result<(), String> {
     if let Some(p) = nav.plans.first() {
         chart
             .draw_series(p.boxes_um.iter().map(|b| {
@@ -230,6 +263,14 @@ fn draw_map<DB: DrawingBackend>(
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], col.stroke_width(2)));
         }
     }
+    Ok(())
+}
+
+/// The IAPF local paths.
+fn draw_local_paths<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    nav: &NavRecord,
+) -> Result<(), String> {
     for (k, (_, pts, _)) in nav.local_paths.iter().enumerate() {
         let col = RGBColor(0, 160, 70);
         let s = chart
@@ -244,7 +285,14 @@ fn draw_map<DB: DrawingBackend>(
             });
         }
     }
-    // Tracked obstacles as the vision confirmed them.
+    Ok(())
+}
+
+/// Tracked obstacles as the vision confirmed them.
+fn draw_tracked_obstacles<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    nav: &NavRecord,
+) -> Result<(), String> {
     let blue = RGBColor(0, 90, 200);
     for te in &nav.track_events {
         if let Some(s) = &te.shape {
@@ -256,6 +304,14 @@ fn draw_map<DB: DrawingBackend>(
                 .map_err(perr)?;
         }
     }
+    Ok(())
+}
+
+/// The robot's true track.
+fn draw_true_track<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    nav: &NavRecord,
+) -> Result<(), String> {
     let red = RGBColor(220, 20, 40);
     chart
         .draw_series(std::iter::once(PathElement::new(
@@ -270,6 +326,15 @@ fn draw_map<DB: DrawingBackend>(
         .map_err(perr)?
         .label("robot (true track)")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], red.stroke_width(2)));
+    Ok(())
+}
+
+/// The start, the goal and the first contact, if any.
+fn draw_endpoints<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    r: &RunResult,
+) -> Result<(), String> {
+    let sc = &r.scenario;
     let st = sc.task.start;
     chart
         .draw_series(std::iter::once(Circle::new(
@@ -291,7 +356,7 @@ fn draw_map<DB: DrawingBackend>(
             .label("goal")
             .legend(|(x, y)| Cross::new((x + 6, y), 5, BLACK.stroke_width(2)));
     }
-    if let Some(c) = &m.first_contact {
+    if let Some(c) = &r.outcome.metrics.first_contact {
         chart
             .draw_series(std::iter::once(Cross::new(
                 (c.x_um, c.y_um),
@@ -300,7 +365,7 @@ fn draw_map<DB: DrawingBackend>(
             )))
             .map_err(perr)?;
     }
-    draw_legend_strip(&strip, &entries)
+    Ok(())
 }
 
 fn draw_timeline<DB: DrawingBackend>(
