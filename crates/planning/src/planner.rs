@@ -50,6 +50,22 @@ impl PlannerKind {
             ctx: SearchContext::new(),
         }
     }
+
+    /// An optimal path from `start` to `goal` (cells, (column, row)) on `grid` by this kind of
+    /// search, in the search memory `ctx`.
+    pub fn search(
+        self,
+        ctx: &mut SearchContext,
+        grid: &OccupancyGrid,
+        start: (u32, u32),
+        goal: (u32, u32),
+    ) -> Result<GridPath, PlanError> {
+        match self {
+            PlannerKind::AStar => ctx.astar(grid, start, goal),
+            PlannerKind::Jps => ctx.jps(grid, start, goal),
+            PlannerKind::JpsBlock => ctx.jps_block(grid, start, goal),
+        }
+    }
 }
 
 impl std::fmt::Display for PlannerKind {
@@ -91,11 +107,7 @@ impl GlobalPlanner for Planner {
         start: (u32, u32),
         goal: (u32, u32),
     ) -> Result<GridPath, PlanError> {
-        match self.kind {
-            PlannerKind::AStar => self.ctx.astar(grid, start, goal),
-            PlannerKind::Jps => self.ctx.jps(grid, start, goal),
-            PlannerKind::JpsBlock => self.ctx.jps_block(grid, start, goal),
-        }
+        self.kind.search(&mut self.ctx, grid, start, goal)
     }
 }
 

@@ -29,6 +29,27 @@ pub enum TrajectoryError {
         /// Map height, µm.
         height_um: f64,
     },
+    /// The start or goal lies inside an obstacle (a blocked cell of the map).
+    #[error("{what} {point:?} µm lies inside an obstacle (cell {}, {})", cell.0, cell.1)]
+    InObstacle {
+        /// "start" or "goal".
+        what: &'static str,
+        /// The point, µm.
+        point: Vec2,
+        /// Its cell (column, row).
+        cell: (u32, u32),
+    },
+    /// The start or goal lies within the inflation radius of an obstacle (in a cell the
+    /// inflation blocks).
+    #[error("{what} {point:?} µm lies within the inflation radius ({radius_um} µm) of an obstacle")]
+    WithinInflation {
+        /// "start" or "goal".
+        what: &'static str,
+        /// The point, µm.
+        point: Vec2,
+        /// The inflation radius, µm.
+        radius_um: f64,
+    },
     /// The start or goal is closer to an obstacle than the required clearance.
     #[error(
         "{what} {point:?} µm is {clearance_um:.3} µm from the nearest obstacle; \

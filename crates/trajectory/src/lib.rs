@@ -68,11 +68,13 @@ pub use verify::screen;
 
 pub use corridor::{Corridor, build_corridor};
 pub use error::TrajectoryError;
-pub use global::{global_path, global_path_with, plan_trajectory};
+pub use global::{
+    GlobalPath, PlanStages, global_path, global_path_with, plan_trajectory, search_path,
+};
 pub use helinav_planning::OccupancyGrid;
 pub use obstacles::ObstacleIndex;
 pub use planner::{PlanReport, PlannedTrajectory, TrajectoryPlanner};
 pub use safe_box::SafeBox;
-pub use settings::{CorridorMode, Limits, QpSolver, TrajectorySettings};
+pub use settings::{CorridorMode, GlobalSearch, Inflation, Limits, QpSolver, TrajectorySettings};
 pub use trajectory::{Segment, SegmentEval, State, Trajectory};
 pub use verify::{VerifyReport, Violation, ViolationKind, verify};

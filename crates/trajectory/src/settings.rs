@@ -1,4 +1,5 @@
-//! Settings of the corridor builder and the trajectory optimiser, with validated defaults.
+//! Settings of the global search, the corridor builder and the trajectory optimiser, with
+//! validated defaults.
 //!
 //! # Where the limits come from (docs/physics.md)
 //! - **Speed** `max_speed_um_s = κ·f_so = 2.5 µm × 10 Hz = 25 µm/s`: above the step-out
@@ -18,6 +19,48 @@
 
 use crate::error::TrajectoryError;
 use helinav_core::robot::{DEFAULT_FIELD_MT, RobotParams, step_out_hz};
+use helinav_planning::{OccupancyGrid, PlannerKind, inflate, inflate_true};
+
+/// Which cells inflating the map by a radius blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Inflation {
+    /// Every cell whose centre is within the radius of a blocked cell's centre
+    /// ([`helinav_planning::inflate`]). The default.
+    CellCentres,
+    /// Every cell whose centre is within the radius of a blocked cell's square, the true
+    /// obstacle geometry ([`helinav_planning::inflate_true`]): a path through free cell centres
+    /// keeps the full radius from the obstacles.
+    CellSquares,
+}
+
+impl Inflation {
+    /// `grid` inflated by `radius_um` µm by this rule.
+    pub fn apply(self, grid: &OccupancyGrid, radius_um: f64) -> OccupancyGrid {
+        match self {
+            Inflation::CellCentres => inflate(grid, radius_um),
+            Inflation::CellSquares => inflate_true(grid, radius_um),
+        }
+    }
+}
+
+/// The global stage: how the map is inflated (by `inflation_radius_um`) and which optimal grid
+/// search finds the path on it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GlobalSearch {
+    /// The inflation rule. Default [`Inflation::CellCentres`].
+    pub inflation: Inflation,
+    /// The grid search. Default [`PlannerKind::Jps`].
+    pub planner: PlannerKind,
+}
+
+impl Default for GlobalSearch {
+    fn default() -> Self {
+        GlobalSearch {
+            inflation: Inflation::CellCentres,
+            planner: PlannerKind::Jps,
+        }
+    }
+}
 
 /// How the corridor boxes are sized.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,7 +86,7 @@ pub enum QpSolver {
 }
 
 /// Speed and acceleration limits the trajectory obeys.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Limits {
     /// Largest speed |v|, µm/s.
     pub speed_um_s: f64,
@@ -89,6 +132,9 @@ pub struct TrajectorySettings {
     /// Clearance every trajectory point must keep from the true obstacles, µm: the radius the
     /// grid was inflated by. Default 45 (half the robot length plus 7.5 µm margin).
     pub inflation_radius_um: f64,
+    /// The inflation rule and the grid search of the global stage
+    /// ([`crate::TrajectoryPlanner::plan`]).
+    pub global_search: GlobalSearch,
     /// Verification accepts clearance ≥ `inflation_radius_um − clearance_tolerance_um`. Boxes are
     /// grown with the full radius wherever the start, goal and path allow, and with at most this
     /// much less where the discretised inflation let the path come closer. Default 1 µm.
@@ -194,6 +240,7 @@ impl TrajectorySettings {
         TrajectorySettings {
             robot_length_um: robot.length_um,
             inflation_radius_um: 45.0,
+            global_search: GlobalSearch::default(),
             clearance_tolerance_um: 1.0,
             limits: Limits::for_robot(robot, field_mt),
             cruise_speed_um_s: 20.0,

@@ -1,17 +1,20 @@
-//! `helinav plan` (docs/design.md §5): plan a path on a map.
+//! `helinav plan` (docs/design.md §5): plan a path and a trajectory on a map.
 //!
-//! Pipeline, one function per stage so that later stages (corridors, the minimum-jerk QP) slot
-//! in between `search` and `output`:
-//! `parse_args` → `load_grid` → `inflate_grid` → `locate_endpoints` → `search` → `output`.
-//!
-//! Then `trajectory` (helinav-trajectory: safe corridors, the minimum-jerk QP of eqs. 4–8,
-//! dense verification against the true map) fills the JSON's `boxes`, `segments`, `samples`
-//! and `limits`, and `draw` adds corridors and trajectory to the plot (like the paper's Fig. 3).
+//! One function per stage: `parse_args` → `load_grid` → `trajectory_planner` → `plan` →
+//! `output` → `draw`. `plan` is helinav-trajectory's whole pipeline
+//! ([`TrajectoryPlanner::plan_stages`]: the endpoints checked, the grid search on the inflated
+//! map, safe corridors, the minimum-jerk QP of eqs. 4–8, dense verification against the true
+//! map); `output` turns its stages into the JSON document, and `draw` plots map, inflation,
+//! corridors, path and trajectory (like the paper's Fig. 3).
 
 use crate::error::CliError;
 use helinav_planning::{
-    DEFAULT_INFLATION_UM, GlobalPlanner, GridError, GridPath, OccupancyGrid, PlanError,
-    PlannerKind, inflate_true, read_image_map, read_movingai_map,
+    DEFAULT_INFLATION_UM, GridError, OccupancyGrid, PlanError, PlannerKind, read_image_map,
+    read_movingai_map,
+};
+use helinav_trajectory::{
+    CorridorMode, GlobalSearch, Inflation, Limits, PlanStages, QpSolver, TrajectoryError,
+    TrajectoryPlanner, TrajectorySettings,
 };
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -81,27 +84,7 @@ pub struct PlanRequest {
     pub threshold: u8,
 }
 
-/// Kinematic limits of the robot (docs/physics.md), µm/s and µm/s².
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct Limits {
-    /// Top speed: κ·f_so = 2.5 µm × 10 Hz = 25 µm/s (no speed above step-out).
-    pub speed_um_s: f64,
-    /// Acceleration bound: the centripetal acceleration of a turn at top speed and the maximum
-    /// yaw rate, v·ω_max = 25 µm/s × 1 rad/s = 25 µm/s².
-    pub accel_um_s2: f64,
-}
-
-/// Limits of the default robot at the default field (κ = 2.5 µm/rev, f_so = 10 Hz,
-/// ω_max = 1 rad/s), from the trajectory stage's own derivation.
-pub fn default_limits() -> Limits {
-    let l = helinav_trajectory::Limits::default();
-    Limits {
-        speed_um_s: l.speed_um_s,
-        accel_um_s2: l.accel_um_s2,
-    }
-}
-
-/// One polynomial segment of the trajectory (filled by the trajectory stage).
+/// One polynomial segment of the trajectory.
 #[derive(Debug, Clone, Serialize)]
 pub struct SegmentOut {
     /// Segment start time, s.
@@ -119,13 +102,14 @@ pub struct SegmentOut {
 pub struct PlanOutput {
     /// Start, interior turning points (cell centres) and goal, µm.
     pub waypoints: Vec<[f64; 2]>,
-    /// Safe boxes `[x_min, y_min, x_max, y_max]`, µm (empty until the corridor stage exists).
+    /// Safe boxes `[x_min, y_min, x_max, y_max]`, µm, one per segment.
     pub boxes: Vec<[f64; 4]>,
-    /// Trajectory segments (empty until the trajectory stage exists).
+    /// Trajectory segments.
     pub segments: Vec<SegmentOut>,
-    /// Samples `[t, x, y, vx, vy, ax, ay]` (empty until the trajectory stage exists).
+    /// Samples `[t, x, y, vx, vy, ax, ay]` every `--sample-dt` s.
     pub samples: Vec<[f64; 7]>,
-    /// Kinematic limits.
+    /// The kinematic limits the trajectory obeys (docs/physics.md; the default robot at the
+    /// default field: 25 µm/s, 25 µm/s²).
     pub limits: Limits,
 }
 
@@ -138,11 +122,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map(crate::report::OutputDir::prepare)
         .transpose()?;
     let grid = load_grid(&req)?;
-    let inflated = inflate_grid(&grid, &req);
-    let (start, goal) = locate_endpoints(&grid, &inflated, &req)?;
-    let path = search(&inflated, start, goal, &req)?;
-    let mut out = output(&inflated, &path, &req);
-    let planned = trajectory(&grid, &out, &req, &args)?;
+    let planner = trajectory_planner(&grid, &req, &args)?;
+    let stages = plan(&planner, &req)?;
+    let (planned, path, inflated) = (
+        &stages.planned,
+        &stages.global.grid_path,
+        planner.inflated(),
+    );
     let n_samples = planned.duration() / args.sample_dt;
     if n_samples > MAX_SAMPLES as f64 {
         return Err(CliError::bad(format!(
@@ -152,9 +138,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
             planned.duration()
         )));
     }
-    fill_trajectory(&mut out, &planned, args.sample_dt);
+    let out = output(&stages, args.sample_dt);
     if let Some(stage) = stage {
-        draw(stage.path(), &grid, &inflated, &out, &req)?;
+        draw(stage.path(), &grid, inflated, &out, &req)?;
         stage.commit()?;
     }
     if args.json {
@@ -174,7 +160,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         );
         println!(
             "path: {:.1} µm ({:.3} cells), {} waypoints, {} nodes expanded",
-            path.length_um(&inflated),
+            path.length_um(inflated),
             path.cost,
             out.waypoints.len(),
             path.expanded
@@ -305,118 +291,18 @@ pub fn load_grid(req: &PlanRequest) -> Result<OccupancyGrid, CliError> {
     }
 }
 
-/// Stage 3: inflate the obstacles by the robot's size: every cell whose centre lies within the
-/// radius of a blocked cell's *square* is blocked (exact; `helinav_planning::inflate_true`), so
-/// a path through free cell centres keeps the full radius from the true obstacle geometry, which
-/// the trajectory stage then verifies in continuous coordinates.
-pub fn inflate_grid(grid: &OccupancyGrid, req: &PlanRequest) -> OccupancyGrid {
-    inflate_true(grid, req.inflate_um)
-}
-
-/// A grid cell (column, row).
-pub type Cell = (u32, u32);
-
-/// Stage 4: the start and goal cells; exit 2 naming which when off the map, in an obstacle or
-/// within the inflation radius of one.
-pub fn locate_endpoints(
+/// Stage 3: the trajectory planner of the map. The obstacles are inflated by `--inflate-um`
+/// exactly ([`Inflation::CellSquares`]: every cell whose centre lies within the radius of a
+/// blocked cell's *square* is blocked), so a path through free cell centres keeps the full
+/// radius from the true obstacle geometry, which the trajectory stage then verifies in
+/// continuous coordinates with the inflation less its tolerance, never less than the robot's
+/// half-width. The `--planner` search, `--corridor`, `--qp-solver` and `--lambda`. Exit 2 on
+/// a bad `--sample-dt`, `--corridor`, `--qp-solver` or `--lambda`.
+pub fn trajectory_planner(
     grid: &OccupancyGrid,
-    inflated: &OccupancyGrid,
-    req: &PlanRequest,
-) -> Result<(Cell, Cell), CliError> {
-    let mut cells = [(0, 0); 2];
-    for (k, (name, p)) in [("start", req.start_um), ("goal", req.goal_um)]
-        .into_iter()
-        .enumerate()
-    {
-        let cell = grid.cell_of_world(p).ok_or_else(|| {
-            CliError::bad(format!(
-                "--{name} ({}, {}) µm is outside the map {} (0..{} × 0..{} µm at --cell-um {})",
-                p[0],
-                p[1],
-                req.map.display(),
-                grid.width_um(),
-                grid.height_um(),
-                req.cell_um
-            ))
-        })?;
-        if grid.is_blocked(cell.0, cell.1) {
-            return Err(CliError::bad(format!(
-                "--{name} ({}, {}) µm is inside an obstacle (cell {}, {} of {})",
-                p[0],
-                p[1],
-                cell.0,
-                cell.1,
-                req.map.display()
-            )));
-        }
-        if inflated.is_blocked(cell.0, cell.1) {
-            return Err(CliError::bad(format!(
-                "--{name} ({}, {}) µm is within the inflation radius ({} µm) of an obstacle",
-                p[0], p[1], req.inflate_um
-            )));
-        }
-        cells[k] = cell;
-    }
-    Ok((cells[0], cells[1]))
-}
-
-/// Stage 5: the global search on the inflated grid; exit 1 "no path" when unreachable.
-pub fn search(
-    inflated: &OccupancyGrid,
-    start: (u32, u32),
-    goal: (u32, u32),
-    req: &PlanRequest,
-) -> Result<GridPath, CliError> {
-    let mut planner = req.planner.planner();
-    planner.plan(inflated, start, goal).map_err(|e| match e {
-        PlanError::NoPath { .. } => CliError::failed(format!(
-            "no path from ({}, {}) µm to ({}, {}) µm on the inflated map {}",
-            req.start_um[0],
-            req.start_um[1],
-            req.goal_um[0],
-            req.goal_um[1],
-            req.map.display()
-        )),
-        e => CliError::bad(e),
-    })
-}
-
-/// Stage 6: the JSON document. Waypoints are the exact start, the interior turning points
-/// (cell centres) and the exact goal.
-pub fn output(inflated: &OccupancyGrid, path: &GridPath, req: &PlanRequest) -> PlanOutput {
-    let mut waypoints = path.waypoints_world(inflated);
-    if let Some(first) = waypoints.first_mut() {
-        *first = req.start_um;
-    }
-    if waypoints.len() == 1 {
-        if req.goal_um != req.start_um {
-            waypoints.push(req.goal_um);
-        }
-    } else if let Some(last) = waypoints.last_mut() {
-        *last = req.goal_um;
-    }
-    PlanOutput {
-        waypoints,
-        boxes: Vec::new(),
-        segments: Vec::new(),
-        samples: Vec::new(),
-        limits: default_limits(),
-    }
-}
-
-/// Stage 7: corridors and the minimum-jerk trajectory along the waypoints (helinav-trajectory),
-/// verified collision-free against the true (un-inflated) map. Exit 2 when the inputs are
-/// unusable (start/goal too close to an obstacle, bad `--lambda`/`--corridor`/`--qp-solver`/`--sample-dt`),
-/// exit 1 when no verified trajectory exists.
-pub fn trajectory(
-    grid: &OccupancyGrid,
-    out: &PlanOutput,
     req: &PlanRequest,
     args: &Args,
-) -> Result<helinav_trajectory::PlannedTrajectory, CliError> {
-    use helinav_trajectory::{
-        CorridorMode, QpSolver, TrajectoryError, TrajectoryPlanner, TrajectorySettings,
-    };
+) -> Result<TrajectoryPlanner, CliError> {
     if !(args.sample_dt.is_finite() && args.sample_dt > 0.0) {
         return Err(CliError::bad(format!(
             "--sample-dt must be a positive finite number of seconds, got {}",
@@ -425,6 +311,10 @@ pub fn trajectory(
     }
     let mut settings = TrajectorySettings {
         inflation_radius_um: req.inflate_um,
+        global_search: GlobalSearch {
+            inflation: Inflation::CellSquares,
+            planner: req.planner,
+        },
         ..Default::default()
     };
     // Verification demands inflation − tolerance, never less than the robot's half-width.
@@ -453,15 +343,70 @@ pub fn trajectory(
     if let Some(l) = args.lambda {
         settings.lambda = l;
     }
-    let planner = TrajectoryPlanner::new(grid, &[], settings).map_err(|e| match e {
+    TrajectoryPlanner::new(grid, &[], settings).map_err(|e| match e {
         TrajectoryError::BadSetting { key: "lambda", why } => {
             CliError::bad(format!("--lambda: {why}"))
         }
         e => CliError::bad(e),
-    })?;
-    planner.plan_path(&out.waypoints).map_err(|e| match e {
+    })
+}
+
+/// Stage 4: the plan from `--start` to `--goal` ([`TrajectoryPlanner::plan_stages`]). Exit 2
+/// naming which when off the map, in an obstacle or within the inflation radius of one, or
+/// when the inputs are unusable (start/goal too close to an obstacle); exit 1 "no path" when
+/// the goal cannot be reached on the inflated map, or when no verified trajectory exists.
+pub fn plan(planner: &TrajectoryPlanner, req: &PlanRequest) -> Result<PlanStages, CliError> {
+    planner
+        .plan_stages(req.start_um, req.goal_um)
+        .map_err(|e| plan_error(e, req))
+}
+
+/// The CLI's message and exit code for a failed plan.
+fn plan_error(e: TrajectoryError, req: &PlanRequest) -> CliError {
+    match e {
+        TrajectoryError::OutsideMap {
+            what,
+            point: p,
+            width_um,
+            height_um,
+        } => CliError::bad(format!(
+            "--{what} ({}, {}) µm is outside the map {} (0..{width_um} × 0..{height_um} µm at \
+             --cell-um {})",
+            p[0],
+            p[1],
+            req.map.display(),
+            req.cell_um
+        )),
+        TrajectoryError::InObstacle {
+            what,
+            point: p,
+            cell,
+        } => CliError::bad(format!(
+            "--{what} ({}, {}) µm is inside an obstacle (cell {}, {} of {})",
+            p[0],
+            p[1],
+            cell.0,
+            cell.1,
+            req.map.display()
+        )),
+        TrajectoryError::WithinInflation {
+            what,
+            point: p,
+            radius_um,
+        } => CliError::bad(format!(
+            "--{what} ({}, {}) µm is within the inflation radius ({radius_um} µm) of an obstacle",
+            p[0], p[1]
+        )),
+        TrajectoryError::Global(PlanError::NoPath { .. }) => CliError::failed(format!(
+            "no path from ({}, {}) µm to ({}, {}) µm on the inflated map {}",
+            req.start_um[0],
+            req.start_um[1],
+            req.goal_um[0],
+            req.goal_um[1],
+            req.map.display()
+        )),
+        TrajectoryError::Global(e) => CliError::bad(e),
         TrajectoryError::TooClose { .. }
-        | TrajectoryError::OutsideMap { .. }
         | TrajectoryError::BadInput(_)
         | TrajectoryError::BadSetting { .. } => {
             CliError::bad(format!("{}: {e}", req.map.display()))
@@ -470,32 +415,30 @@ pub fn trajectory(
             "{}: no verified trajectory: {e}",
             req.map.display()
         )),
-    })
+    }
 }
 
-/// Copies boxes, segments (coefficients in ascending powers of t − t0, µm/sʲ), samples every
-/// `dt` s and the limits into the JSON document.
-pub fn fill_trajectory(
-    out: &mut PlanOutput,
-    planned: &helinav_trajectory::PlannedTrajectory,
-    dt: f64,
-) {
-    out.boxes = planned.boxes.iter().map(|b| b.to_array()).collect();
-    out.segments = planned
-        .segments()
-        .iter()
-        .map(|s| SegmentOut {
-            t0: s.t0,
-            t1: s.t1,
-            coef_x: s.coef_x.clone(),
-            coef_y: s.coef_y.clone(),
-        })
-        .collect();
-    out.samples = planned.samples(dt);
-    out.limits = Limits {
-        speed_um_s: planned.limits.speed_um_s,
-        accel_um_s2: planned.limits.accel_um_s2,
-    };
+/// Stage 5: the JSON document: the waypoints (the exact start, the interior turning points as
+/// cell centres, the exact goal), the boxes, the segments (coefficients in ascending powers of
+/// t − t0, µm/sʲ), samples every `dt` s and the limits.
+pub fn output(stages: &PlanStages, dt: f64) -> PlanOutput {
+    let planned = &stages.planned;
+    PlanOutput {
+        waypoints: stages.global.waypoints_um.clone(),
+        boxes: planned.boxes.iter().map(|b| b.to_array()).collect(),
+        segments: planned
+            .segments()
+            .iter()
+            .map(|s| SegmentOut {
+                t0: s.t0,
+                t1: s.t1,
+                coef_x: s.coef_x.clone(),
+                coef_y: s.coef_y.clone(),
+            })
+            .collect(),
+        samples: planned.samples(dt),
+        limits: planned.limits,
+    }
 }
 
 /// Axis-aligned rectangles (in cells: c0, r0, c1, r1 inclusive) covering the cells where `pred`
