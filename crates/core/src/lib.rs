@@ -10,6 +10,8 @@ pub mod calibration;
 pub mod capture;
 pub mod gray_image;
 pub mod grid8;
+pub mod named_kinds;
+pub mod param_table;
 pub mod params;
 pub mod plant;
 pub mod robot;
