@@ -31,17 +31,16 @@
 //! D̂ after k samples is exactly D·β^k·(1 + k(1 − β)/β) (M has a double eigenvalue β, so
 //! M^k = β^k I + kβ^(k−1)(M − βI)); for small ω_o T this is the continuous D·(1 + ω_o t)e^(−ω_o t).
 
-use serde::{Deserialize, Serialize};
-
-/// How the continuous observer (eq. 15) is turned into a discrete one.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Discretisation {
-    /// Pole-matched: discrete error poles at e^(−ω_o T) (stable for any T).
-    #[default]
-    Exact,
-    /// Forward Euler of eq. 15: poles at 1 − ω_o T (stable for ω_o T < 2).
-    Euler,
+helinav_core::named_kinds! {
+    /// How the continuous observer (eq. 15) is turned into a discrete one.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum Discretisation for "controller.eso_discretisation", "ESO discretisation" {
+        /// Pole-matched: discrete error poles at e^(−ω_o T) (stable for any T).
+        #[default]
+        Exact = "exact",
+        /// Forward Euler of eq. 15: poles at 1 − ω_o T (stable for ω_o T < 2).
+        Euler = "euler",
+    }
 }
 
 /// Observer gains (k1 dimensionless, k2 in 1/s) for bandwidth `omega_rad_s` and sample period

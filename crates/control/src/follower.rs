@@ -14,7 +14,6 @@ use crate::path::dist;
 use crate::progress::{PathProgress, Projection};
 use crate::speed::{SpeedMap, compensate};
 use helinav_core::Vec2;
-use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
 /// What the controller is told each frame (from vision or the ideal sensor).
@@ -58,30 +57,33 @@ impl Command {
     }
 }
 
-/// Where E_θ (eq. 3) comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum HeadingSource {
-    /// `estimate` for followers with an ESO, `positions` for the others.
-    #[default]
-    Auto,
-    /// Eq. 3 from the displacement over the last `course_window_frames` positions.
-    Positions,
-    /// The measured body axis (falls back to `positions` when the sensor gives none).
-    Body,
-    /// The ESO's velocity estimate g + D̂ (falls back to `positions` without an ESO).
-    Estimate,
+helinav_core::named_kinds! {
+    /// Where E_θ (eq. 3) comes from.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum HeadingSource for "controller.heading_source", "heading source" {
+        /// `estimate` for followers with an ESO, `positions` for the others.
+        #[default]
+        Auto = "auto",
+        /// Eq. 3 from the displacement over the last `course_window_frames` positions.
+        Positions = "positions",
+        /// The measured body axis (falls back to `positions` when the sensor gives none).
+        Body = "body",
+        /// The ESO's velocity estimate g + D̂ (falls back to `positions` without an ESO).
+        Estimate = "estimate",
+    }
 }
 
-/// Which heading gives the ESO's expected velocity g (eq. 1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum EsoInput {
-    /// The commanded heading θ_C that was acting during the predicted interval (docs/design.md §3.5).
-    #[default]
-    Command,
-    /// The measured body axis, with the commanded speed (falls back to `command`).
-    Body,
+helinav_core::named_kinds! {
+    /// Which heading gives the ESO's expected velocity g (eq. 1).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum EsoInput for "controller.eso_input", "ESO input" {
+        /// The commanded heading θ_C that was acting during the predicted interval
+        /// (docs/design.md §3.5).
+        #[default]
+        Command = "command",
+        /// The measured body axis, with the commanded speed (falls back to `command`).
+        Body = "body",
+    }
 }
 
 /// The settings of a [`Follower`], already validated (see `ControllerParams`).

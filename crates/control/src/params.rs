@@ -13,57 +13,33 @@ use crate::lowpass::LowPass;
 use crate::pid::PidGains;
 use crate::plos::Plos;
 use crate::speed::SpeedMap;
-use helinav_core::params::{ParamError, check_positive, check_range};
+use helinav_core::params::ParamError;
 use helinav_core::robot::{RobotParams, min_turn_radius_um};
-use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::str::FromStr;
 
-/// The controllers by name (scenario `controller.kind`, CLI `--controller`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum ControllerKind {
-    /// Pure pursuit with line of sight alone (eq. 18).
-    Plos,
-    /// PID on the look-ahead error alone (eq. 19).
-    Pid,
-    /// The PLOS-PID blend with low-pass (eq. 20), no observer: the ESO ablation.
-    PlosPid,
-    /// The ESO ablation's middle row: `plos-pid-eso` with the observer (eq. 15) running for
-    /// its heading source (E_θ from g + D̂) and its prediction through lost frames, but no
-    /// compensation (eq. 21 with D̂ = 0). The difference to `plos-pid-eso` is the
-    /// compensation alone.
-    PlosPidEsoh,
-    /// The paper's controller: PLOS-PID with the ESO (eq. 15) and compensation (eq. 21).
-    #[default]
-    PlosPidEso,
-    /// Outside baseline: integral line of sight (Børhaug, Pavlov & Pettersen 2008).
-    Ilos,
+helinav_core::named_kinds! {
+    /// The controllers by name (scenario `controller.kind`, CLI `--controller`).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+    pub enum ControllerKind for "controller.kind", "controller" {
+        /// Pure pursuit with line of sight alone (eq. 18).
+        Plos = "plos",
+        /// PID on the look-ahead error alone (eq. 19).
+        Pid = "pid",
+        /// The PLOS-PID blend with low-pass (eq. 20), no observer: the ESO ablation.
+        PlosPid = "plos-pid",
+        /// The ESO ablation's middle row: `plos-pid-eso` with the observer (eq. 15) running for
+        /// its heading source (E_θ from g + D̂) and its prediction through lost frames, but no
+        /// compensation (eq. 21 with D̂ = 0). The difference to `plos-pid-eso` is the
+        /// compensation alone.
+        PlosPidEsoh = "plos-pid-esoh",
+        /// The paper's controller: PLOS-PID with the ESO (eq. 15) and compensation (eq. 21).
+        #[default]
+        PlosPidEso = "plos-pid-eso",
+        /// Outside baseline: integral line of sight (Børhaug, Pavlov & Pettersen 2008).
+        Ilos = "ilos",
+    }
 }
 
 impl ControllerKind {
-    /// Every controller, in the order `compare` runs them.
-    pub const ALL: [ControllerKind; 6] = [
-        ControllerKind::Plos,
-        ControllerKind::Pid,
-        ControllerKind::PlosPid,
-        ControllerKind::PlosPidEsoh,
-        ControllerKind::PlosPidEso,
-        ControllerKind::Ilos,
-    ];
-
-    /// The scenario / CLI name.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            ControllerKind::Plos => "plos",
-            ControllerKind::Pid => "pid",
-            ControllerKind::PlosPid => "plos-pid",
-            ControllerKind::PlosPidEsoh => "plos-pid-esoh",
-            ControllerKind::PlosPidEso => "plos-pid-eso",
-            ControllerKind::Ilos => "ilos",
-        }
-    }
-
     /// True for the controllers that run the ESO.
     pub fn has_eso(&self) -> bool {
         matches!(
@@ -78,187 +54,81 @@ impl ControllerKind {
     }
 }
 
-impl fmt::Display for ControllerKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl FromStr for ControllerKind {
-    type Err = ParamError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        ControllerKind::ALL
-            .into_iter()
-            .find(|k| k.as_str() == s)
-            .ok_or_else(|| {
-                ParamError::new(
-                    "controller.kind",
-                    format!(
-                        "unknown controller `{s}`; expected one of {}",
-                        ControllerKind::ALL.map(|k| k.as_str()).join(", ")
-                    ),
-                )
-            })
-    }
-}
-
-/// The `[controller]` section. Units in the names: `_per_um` = per µm of cross-track error.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ControllerParams {
-    /// Which controller (default `plos-pid-eso`, the paper's).
-    pub kind: ControllerKind,
-    /// Nominal rotation frequency, Hz; the nominal speed is F at this frequency (eq. 1).
-    /// Default 8 Hz (planner.nominal_hz in docs/physics.md: 0.8·f_so → ≈ 20 µm/s).
-    pub nominal_hz: f64,
-    /// Look-ahead factor: L = factor·R_min with R_min = v/ω_max (eq. 17: factor 2).
-    pub lookahead_factor: f64,
-    /// K_LOS of eq. 18, rad/µm.
-    pub k_los_per_um: f64,
-    /// PLOS aims from the robot at the look-ahead point instead of using −atan2(d, b).
-    pub plos_pursuit: bool,
-    /// K_p of eq. 19, rad/µm.
-    pub kp_rad_per_um: f64,
-    /// K_i of eq. 19, rad/(µm·s).
-    pub ki_rad_per_um_s: f64,
-    /// K_d of eq. 19, rad·s/µm.
-    pub kd_rad_s_per_um: f64,
-    /// Anti-windup: bound on |K_i ∫e_la|, rad.
-    pub integral_limit_rad: f64,
-    /// Integral separation: the PID integrates only while |e_la| ≤ this, µm.
-    pub integral_band_um: f64,
-    /// Time constant of the PID's derivative filter, s.
-    pub derivative_tau_s: f64,
-    /// Bound on every law's deviation |ψ − γ| from the path direction, rad.
-    pub max_deviation_rad: f64,
-    /// μ of eq. 20: weight ratio of PLOS to PID.
-    pub mu: f64,
-    /// Time constant of the low-pass LP(·) of eq. 20, s (0 = none).
-    pub lowpass_tau_s: f64,
-    /// ESO bandwidth ω_o (both observer poles at −ω_o), rad/s.
-    pub eso_bandwidth_rad_s: f64,
-    /// ESO discretisation: `exact` (pole-matched) or `euler`.
-    pub eso_discretisation: Discretisation,
-    /// Heading used for the ESO's expected velocity g: `command` or `body`.
-    pub eso_input: EsoInput,
-    /// Steer from the ESO's latency-compensated position estimate instead of the measurement.
-    pub eso_predict_position: bool,
-    /// Measurement latency the controller assumes, frames (camera.latency_frames: 1).
-    pub latency_frames: u32,
-    /// Source of E_θ: `auto`, `positions`, `body`, `estimate`.
-    pub heading_source: HeadingSource,
-    /// Window of the position-based course (eq. 3 over several frames), frames.
-    pub course_window_frames: u32,
-    /// ILOS integral weight σ (dimensionless).
-    pub ilos_sigma: f64,
-    /// ILOS anti-windup: bound on |σ·y_int|, µm.
-    pub ilos_integral_limit_um: f64,
-    /// Optional cap on the commanded frequency below step-out, Hz.
-    pub max_frequency_hz: Option<f64>,
-    /// Step-out margin: the commanded frequency never exceeds this fraction of the step-out
-    /// frequency at the nominal field (the real field may be weaker: core saturation, coil lag).
-    pub step_out_fraction: f64,
-    /// Stop the robot (f = 0) once it has passed the end of the path.
-    pub stop_at_end: bool,
-    /// Slew limit of the commanded heading as a multiple of the robot's yaw-rate bound
-    /// ω_max (robot.max_yaw_rate_rad_s); 0 = no limit. A helix asked to turn by more than 90°
-    /// at once swims backwards instead of turning.
-    pub turn_rate_factor: f64,
-}
-
-impl Default for ControllerParams {
-    fn default() -> Self {
-        ControllerParams {
-            kind: ControllerKind::PlosPidEso,
-            nominal_hz: 8.0,
-            lookahead_factor: 2.0,
-            k_los_per_um: 0.12,
-            plos_pursuit: false,
-            kp_rad_per_um: 0.03,
-            ki_rad_per_um_s: 0.003,
-            kd_rad_s_per_um: 0.0,
-            integral_limit_rad: 0.3,
-            integral_band_um: 5.0,
-            derivative_tau_s: 0.2,
-            max_deviation_rad: 1.2,
-            mu: 1.0,
-            lowpass_tau_s: 0.1,
-            eso_bandwidth_rad_s: 3.0,
-            eso_discretisation: Discretisation::Exact,
-            eso_input: EsoInput::Command,
-            eso_predict_position: false,
-            latency_frames: 1,
-            heading_source: HeadingSource::Auto,
-            course_window_frames: 8,
-            ilos_sigma: 0.25,
-            ilos_integral_limit_um: 40.0,
-            max_frequency_hz: None,
-            step_out_fraction: 0.95,
-            stop_at_end: true,
-            turn_rate_factor: 1.5,
-        }
+helinav_core::param_table! {
+    /// The `[controller]` section. Units in the names: `_per_um` = per µm of cross-track error.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct ControllerParams in "controller" {
+        /// Which controller (`plos-pid-eso` is the paper's).
+        pub kind: ControllerKind = ControllerKind::PlosPidEso, "",
+            choices(ControllerKind::NAMES);
+        /// Nominal rotation frequency; the nominal speed is F at this frequency (eq. 1).
+        /// planner.nominal_hz in docs/physics.md: 0.8·f_so → ≈ 20 µm/s.
+        pub nominal_hz: f64 = 8.0, "Hz", range(x > 0.0);
+        /// Look-ahead factor: L = factor·R_min with R_min = v/ω_max (eq. 17: factor 2).
+        pub lookahead_factor: f64 = 2.0, "× R_min", range(x > 0.0);
+        /// K_LOS of eq. 18.
+        pub k_los_per_um: f64 = 0.12, "rad/µm", range(0.0 <= x <= 1e3);
+        /// PLOS aims from the robot at the look-ahead point instead of using −atan2(d, b).
+        pub plos_pursuit: bool = false, "";
+        /// K_p of eq. 19.
+        pub kp_rad_per_um: f64 = 0.03, "rad/µm", range(0.0 <= x <= 1e3);
+        /// K_i of eq. 19.
+        pub ki_rad_per_um_s: f64 = 0.003, "rad/(µm·s)", range(0.0 <= x <= 1e3);
+        /// K_d of eq. 19.
+        pub kd_rad_s_per_um: f64 = 0.0, "rad·s/µm", range(0.0 <= x <= 1e3);
+        /// Anti-windup: bound on |K_i ∫e_la|.
+        pub integral_limit_rad: f64 = 0.3, "rad", range(0.0 <= x <= 10.0);
+        /// Integral separation: the PID integrates only while |e_la| ≤ this.
+        pub integral_band_um: f64 = 5.0, "µm";
+        /// Time constant of the PID's derivative filter.
+        pub derivative_tau_s: f64 = 0.2, "s", range(0.0 <= x <= 1e3);
+        /// Bound on every law's deviation |ψ − γ| from the path direction.
+        pub max_deviation_rad: f64 = 1.2, "rad", range(1e-6 <= x <= std::f64::consts::PI);
+        /// μ of eq. 20: weight ratio of PLOS to PID.
+        pub mu: f64 = 1.0, "ratio", range(0.0 <= x <= 1e6);
+        /// Time constant of the low-pass LP(·) of eq. 20 (0 = none).
+        pub lowpass_tau_s: f64 = 0.1, "s", range(0.0 <= x <= 1e3);
+        /// ESO bandwidth ω_o (both observer poles at −ω_o).
+        pub eso_bandwidth_rad_s: f64 = 3.0, "rad/s", range(x > 0.0);
+        /// ESO discretisation (`exact`: pole-matched).
+        pub eso_discretisation: Discretisation = Discretisation::Exact, "",
+            choices(Discretisation::NAMES);
+        /// Heading used for the ESO's expected velocity g.
+        pub eso_input: EsoInput = EsoInput::Command, "", choices(EsoInput::NAMES);
+        /// Steer from the ESO's latency-compensated position estimate instead of the
+        /// measurement.
+        pub eso_predict_position: bool = false, "";
+        /// Measurement latency the controller assumes (camera.latency_frames when absent).
+        pub latency_frames: u32 = 1, "frames", range(x <= 30);
+        /// Source of E_θ.
+        pub heading_source: HeadingSource = HeadingSource::Auto, "",
+            choices(HeadingSource::NAMES);
+        /// Window of the position-based course (eq. 3 over several frames).
+        pub course_window_frames: u32 = 8, "frames", range(1 <= x <= 300);
+        /// ILOS integral weight σ (dimensionless).
+        pub ilos_sigma: f64 = 0.25, "", range(0.0 <= x <= 1e3);
+        /// ILOS anti-windup: bound on |σ·y_int|.
+        pub ilos_integral_limit_um: f64 = 40.0, "µm", range(0.0 <= x <= 1e6);
+        /// Optional cap on the commanded frequency below step-out.
+        pub max_frequency_hz: Option<f64> = None, "Hz", range(x > 0.0);
+        /// Step-out margin: the commanded frequency never exceeds this fraction of the
+        /// step-out frequency at the nominal field (the real field may be weaker: core
+        /// saturation, coil lag).
+        pub step_out_fraction: f64 = 0.95, "fraction", range(0.05 <= x <= 1.0);
+        /// Stop the robot (f = 0) once it has passed the end of the path.
+        pub stop_at_end: bool = true, "";
+        /// Slew limit of the commanded heading as a multiple of the robot's yaw-rate bound
+        /// ω_max (robot.max_yaw_rate_rad_s); 0 = no limit. A helix asked to turn by more than
+        /// 90° at once swims backwards instead of turning.
+        pub turn_rate_factor: f64 = 1.5, "× ω_max";
     }
 }
 
 impl ControllerParams {
-    /// Checks every value, naming the first bad key (`controller.KEY`).
+    /// Checks every value, naming the first bad key (`controller.KEY`): every key's declared
+    /// range (the settings have no bounds between keys).
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("controller.nominal_hz", self.nominal_hz)?;
-        check_positive("controller.lookahead_factor", self.lookahead_factor)?;
-        check_range("controller.k_los_per_um", self.k_los_per_um, 0.0, 1e3)?;
-        check_range("controller.kp_rad_per_um", self.kp_rad_per_um, 0.0, 1e3)?;
-        check_range("controller.ki_rad_per_um_s", self.ki_rad_per_um_s, 0.0, 1e3)?;
-        check_range("controller.kd_rad_s_per_um", self.kd_rad_s_per_um, 0.0, 1e3)?;
-        check_range(
-            "controller.integral_limit_rad",
-            self.integral_limit_rad,
-            0.0,
-            10.0,
-        )?;
-        check_range(
-            "controller.derivative_tau_s",
-            self.derivative_tau_s,
-            0.0,
-            1e3,
-        )?;
-        check_range(
-            "controller.max_deviation_rad",
-            self.max_deviation_rad,
-            1e-6,
-            std::f64::consts::PI,
-        )?;
-        check_range("controller.mu", self.mu, 0.0, 1e6)?;
-        check_range("controller.lowpass_tau_s", self.lowpass_tau_s, 0.0, 1e3)?;
-        check_positive("controller.eso_bandwidth_rad_s", self.eso_bandwidth_rad_s)?;
-        if self.latency_frames > 30 {
-            return Err(ParamError::new(
-                "controller.latency_frames",
-                format!("must be at most 30, got {}", self.latency_frames),
-            ));
-        }
-        if self.course_window_frames == 0 || self.course_window_frames > 300 {
-            return Err(ParamError::new(
-                "controller.course_window_frames",
-                format!("must be in [1, 300], got {}", self.course_window_frames),
-            ));
-        }
-        check_range("controller.ilos_sigma", self.ilos_sigma, 0.0, 1e3)?;
-        check_range(
-            "controller.ilos_integral_limit_um",
-            self.ilos_integral_limit_um,
-            0.0,
-            1e6,
-        )?;
-        check_range(
-            "controller.step_out_fraction",
-            self.step_out_fraction,
-            0.05,
-            1.0,
-        )?;
-        if let Some(m) = self.max_frequency_hz {
-            check_positive("controller.max_frequency_hz", m)?;
-        }
-        Ok(())
+        Ok(self.check_ranges()?)
     }
 
     /// The nominal speed v = F(nominal_hz) (eq. 1) in a field of `field_mt`, µm/s, capped at

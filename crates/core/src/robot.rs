@@ -27,70 +27,55 @@
 //! With the defaults F rises monotonically from 0 to its maximum at f_so (≈ 23.8 µm/s at
 //! 10 mT), and at the nominal 8 Hz F ≈ 19.7 µm/s.
 
-use crate::params::{ParamError, check_positive, check_range};
-use serde::{Deserialize, Serialize};
+use crate::params::ParamError;
 use std::f64::consts::PI;
 
 /// Field magnitude the defaults assume, mT: the `[actuation] field_mt` default (docs/physics.md
 /// defaults; docs/physics.md), at which the default robot steps out at 10 Hz.
 pub const DEFAULT_FIELD_MT: f64 = 10.0;
 
-/// Largest accepted `robot.max_yaw_rate_rad_s`, rad/s.
+/// Largest accepted `robot.max_yaw_rate_rad_s`, rad/s. Bounded so that the planner's limits
+/// (a = v·ω_max) stay ones its verifier can sample (docs/design.md §6); a helical microrobot
+/// turns at a few rad/s.
 pub const MAX_YAW_RATE_RAD_S: f64 = 1000.0;
 
-/// The robot's geometry and propulsion parameters (scenario section `[robot]`, docs/physics.md).
-///
-/// Every key is optional in a scenario file; missing keys take the docs/physics.md defaults.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct RobotParams {
-    /// Body length, µm (paper: 75).
-    pub length_um: f64,
-    /// Body width, µm (paper: 31).
-    pub width_um: f64,
-    /// Advance per body revolution κ, µm (default 2.5, [assume]).
-    pub advance_per_rev_um: f64,
-    /// Step-out frequency f_so_ref at the reference field `step_out_field_mt`, Hz (default 10).
-    pub step_out_hz: f64,
-    /// Reference field B_ref for `step_out_hz`, mT (default 10).
-    pub step_out_field_mt: f64,
-    /// Exponent n of f_so ∝ |B|^n (default 2: nanoparticle composite, torque ∝ B²).
-    pub step_out_exponent: f64,
-    /// Wobble angle ψ_2 at 2 Hz, degrees (default 15).
-    pub wobble_deg_at_2hz: f64,
-    /// Cap on the wobble angle ψ_max, degrees (default 30).
-    pub wobble_max_deg: f64,
-    /// Pitch angle α of the propulsion axis out of the dish plane, degrees (default 0).
-    pub pitch_deg: f64,
-    /// Time constant of the body axis turning toward the field's rotation axis, s (default 0.1).
-    pub heading_tau_s: f64,
-    /// Maximum yaw rate of the body axis ω_max, rad/s (default 1.0); sets R_min (eq. 17).
-    pub max_yaw_rate_rad_s: f64,
-}
-
-impl Default for RobotParams {
-    fn default() -> Self {
-        RobotParams {
-            length_um: 75.0,
-            width_um: 31.0,
-            advance_per_rev_um: 2.5,
-            step_out_hz: 10.0,
-            step_out_field_mt: 10.0,
-            step_out_exponent: 2.0,
-            wobble_deg_at_2hz: 15.0,
-            wobble_max_deg: 30.0,
-            pitch_deg: 0.0,
-            heading_tau_s: 0.1,
-            max_yaw_rate_rad_s: 1.0,
-        }
+crate::param_table! {
+    /// The robot's geometry and propulsion parameters (scenario section `[robot]`,
+    /// docs/physics.md).
+    ///
+    /// Every key is optional in a scenario file; missing keys take the docs/physics.md defaults.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct RobotParams in "robot" {
+        /// Body length (paper: 75 µm).
+        pub length_um: f64 = 75.0, "µm", range(x > 0.0);
+        /// Body width (paper: 31 µm).
+        pub width_um: f64 = 31.0, "µm", range(x > 0.0);
+        /// Advance per body revolution κ \[assume\].
+        pub advance_per_rev_um: f64 = 2.5, "µm", range(x > 0.0);
+        /// Step-out frequency f_so_ref at the reference field `step_out_field_mt`.
+        pub step_out_hz: f64 = 10.0, "Hz", range(x > 0.0);
+        /// Reference field B_ref for `step_out_hz`.
+        pub step_out_field_mt: f64 = 10.0, "mT", range(x > 0.0);
+        /// Exponent n of f_so ∝ |B|^n (2: nanoparticle composite, torque ∝ B²).
+        pub step_out_exponent: f64 = 2.0, "", range(0.0 <= x <= 10.0);
+        /// Wobble angle ψ_2 at 2 Hz.
+        pub wobble_deg_at_2hz: f64 = 15.0, "deg", range(0.0 <= x <= 89.0);
+        /// Cap on the wobble angle ψ_max.
+        pub wobble_max_deg: f64 = 30.0, "deg", range(0.0 <= x <= 89.0);
+        /// Pitch angle α of the propulsion axis out of the dish plane.
+        pub pitch_deg: f64 = 0.0, "deg", range(-89.0 <= x <= 89.0);
+        /// Time constant of the body axis turning toward the field's rotation axis.
+        pub heading_tau_s: f64 = 0.1, "s", range(0.0 <= x <= 1e6);
+        /// Maximum yaw rate of the body axis ω_max; sets R_min (eq. 17).
+        pub max_yaw_rate_rad_s: f64 = 1.0, "rad/s", range(0.0 < x <= MAX_YAW_RATE_RAD_S);
     }
 }
 
 impl RobotParams {
-    /// Checks every value, naming the first bad key (`robot.KEY`).
+    /// Checks every value, naming the first bad key (`robot.KEY`): each key's declared range,
+    /// then the bounds between keys.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("robot.length_um", self.length_um)?;
-        check_positive("robot.width_um", self.width_um)?;
+        self.check_ranges()?;
         if self.width_um > self.length_um {
             return Err(ParamError::new(
                 "robot.width_um",
@@ -100,7 +85,6 @@ impl RobotParams {
                 ),
             ));
         }
-        check_positive("robot.advance_per_rev_um", self.advance_per_rev_um)?;
         // Without slip a helix advances at most one pitch per turn, and its pitch is at most
         // its length (a body of at least one turn).
         if self.advance_per_rev_um > self.length_um {
@@ -113,22 +97,6 @@ impl RobotParams {
                 ),
             ));
         }
-        check_positive("robot.step_out_hz", self.step_out_hz)?;
-        check_positive("robot.step_out_field_mt", self.step_out_field_mt)?;
-        check_range("robot.step_out_exponent", self.step_out_exponent, 0.0, 10.0)?;
-        check_range("robot.wobble_deg_at_2hz", self.wobble_deg_at_2hz, 0.0, 89.0)?;
-        check_range("robot.wobble_max_deg", self.wobble_max_deg, 0.0, 89.0)?;
-        check_range("robot.pitch_deg", self.pitch_deg, -89.0, 89.0)?;
-        check_range("robot.heading_tau_s", self.heading_tau_s, 0.0, 1e6)?;
-        // Bounded so that the planner's limits (a = v·ω_max) stay ones its verifier can sample
-        // (docs/design.md §6); a helical microrobot turns at a few rad/s.
-        check_range(
-            "robot.max_yaw_rate_rad_s",
-            self.max_yaw_rate_rad_s,
-            0.0,
-            MAX_YAW_RATE_RAD_S,
-        )?;
-        check_positive("robot.max_yaw_rate_rad_s", self.max_yaw_rate_rad_s)?;
         Ok(())
     }
 

@@ -29,73 +29,37 @@ use std::collections::VecDeque;
 use helinav_core::Shape;
 
 use crate::error::VisionError;
-use crate::params::{non_negative, positive};
+use crate::params::invalid;
 use crate::tracker::TrackResult;
-use serde::{Deserialize, Serialize};
 
-/// Parameters of the obstacle tracks (the `[vision.obstacle_tracks]` table).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ObstacleTrackParams {
-    /// A track is confirmed after this many associated detections (M). Default 2.
-    pub confirm_detections: u32,
-    /// Constant part of the association gate (centroid noise, binning), µm. Default 15.
-    pub gate_um: f64,
-    /// Largest obstacle speed, µm/s: the gate grows by this × the time since last seen.
-    /// Default 60.
-    pub max_speed_um_s: f64,
-    /// Relative tolerance on the enclosing radius for an association. Default 0.5.
-    pub size_tol: f64,
-    /// A confirmed track is dropped when a processed region covered it and it has not been
-    /// seen for this long, s. Default 1.0.
-    pub drop_after_s: f64,
-    /// Number of recent centres in the velocity fit (≥ 2). Default 15.
-    pub velocity_window: usize,
-    /// Floor of the per-detection centroid noise in the velocity's uncertainty, µm.
-    /// Default 0.5.
-    pub position_sigma_um: f64,
-    /// A track is moving when its speed exceeds both this and 3 × its velocity σ, µm/s.
-    /// Default 2.
-    pub moving_speed_um_s: f64,
-}
-
-impl Default for ObstacleTrackParams {
-    fn default() -> Self {
-        ObstacleTrackParams {
-            confirm_detections: 2,
-            gate_um: 15.0,
-            max_speed_um_s: 60.0,
-            size_tol: 0.5,
-            drop_after_s: 1.0,
-            velocity_window: 15,
-            position_sigma_um: 0.5,
-            moving_speed_um_s: 2.0,
-        }
+helinav_core::param_table! {
+    /// Parameters of the obstacle tracks (the `[vision.obstacle_tracks]` table).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct ObstacleTrackParams in "vision.obstacle_tracks" {
+        /// A track is confirmed after this many associated detections (M).
+        pub confirm_detections: u32 = 2, "detections", range(1 <= x <= 1000);
+        /// Constant part of the association gate (centroid noise, binning).
+        pub gate_um: f64 = 15.0, "µm", range(x >= 0.0);
+        /// Largest obstacle speed: the gate grows by this × the time since last seen.
+        pub max_speed_um_s: f64 = 60.0, "µm/s", range(x >= 0.0);
+        /// Relative tolerance on the enclosing radius for an association.
+        pub size_tol: f64 = 0.5, "fraction", range(x > 0.0);
+        /// A confirmed track is dropped when a processed region covered it and it has not been
+        /// seen for this long.
+        pub drop_after_s: f64 = 1.0, "s", range(x > 0.0);
+        /// Number of recent centres in the velocity fit.
+        pub velocity_window: usize = 15, "centres", range(2 <= x <= 1000);
+        /// Floor of the per-detection centroid noise in the velocity's uncertainty.
+        pub position_sigma_um: f64 = 0.5, "µm", range(x >= 0.0);
+        /// A track is moving when its speed exceeds both this and 3 × its velocity σ.
+        pub moving_speed_um_s: f64 = 2.0, "µm/s", range(x >= 0.0);
     }
 }
 
 impl ObstacleTrackParams {
     /// Checks every field; the error names the key (`obstacle_tracks.KEY`).
     pub fn validate(&self) -> Result<(), VisionError> {
-        if self.confirm_detections == 0 || self.confirm_detections > 1000 {
-            return Err(VisionError::InvalidParam {
-                key: "obstacle_tracks.confirm_detections",
-                reason: format!("must be in 1..=1000, got {}", self.confirm_detections),
-            });
-        }
-        non_negative("obstacle_tracks.gate_um", self.gate_um)?;
-        non_negative("obstacle_tracks.max_speed_um_s", self.max_speed_um_s)?;
-        positive("obstacle_tracks.size_tol", self.size_tol)?;
-        positive("obstacle_tracks.drop_after_s", self.drop_after_s)?;
-        if self.velocity_window < 2 || self.velocity_window > 1000 {
-            return Err(VisionError::InvalidParam {
-                key: "obstacle_tracks.velocity_window",
-                reason: format!("must be in 2..=1000, got {}", self.velocity_window),
-            });
-        }
-        non_negative("obstacle_tracks.position_sigma_um", self.position_sigma_um)?;
-        non_negative("obstacle_tracks.moving_speed_um_s", self.moving_speed_um_s)?;
-        Ok(())
+        self.check_ranges().map_err(invalid)
     }
 }
 
