@@ -28,10 +28,11 @@ helinav_core::param_table! {
         /// Time constant τ = L/R of each coil's first-order current lag. 0 means the current
         /// follows its set-point instantly (the slew limit still applies).
         pub coil_tau_ms: f64 = 10.0, "ms", range(x >= 0.0);
-        /// Maximum rate of change of a coil current \[assume\]: a supply with 10 V of voltage
-        /// headroom above the I·R drop on a coil of L = 20 mH (τ = L/R = 10 ms with R = 2 Ω)
-        /// slews at V/L = 500 A/s. It never binds on the nominal rotating field (5 A at 10 Hz
-        /// needs at most 2π·10·5 A/s = 0.31 A/ms) but limits large reversals.
+        /// Maximum rate of change of a coil current. The default \[assume\] is that of a
+        /// supply with 10 V of voltage headroom above the I·R drop on a coil of L = 20 mH
+        /// (τ = L/R = 10 ms with R = 2 Ω): V/L = 500 A/s. It never binds on the nominal
+        /// rotating field (5 A at 10 Hz needs at most 2π·10·5 A/s = 0.31 A/ms) but limits
+        /// large reversals.
         pub slew_a_per_ms: f64 = 0.5, "A/ms", range(x > 0.0);
         /// Core saturation on (the erf form I_eff = a·erf(b·I), a = 2·I_max, a·b = √π/2, as in
         /// ETH's mag_manip) or off (I_eff = I).

@@ -10,10 +10,18 @@ use std::path::{Path, PathBuf};
 /// `--controller KIND`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct ControllerFlag {
-    /// Controller instead of the scenario's `controller.kind` (plos, pid, plos-pid,
-    /// plos-pid-esoh, plos-pid-eso, ilos).
-    #[arg(long)]
+    /// Controller instead of the scenario's `controller.kind` (one of
+    /// [`ControllerKind::NAMES`]).
+    #[arg(long, help = controller_help())]
     pub controller: Option<String>,
+}
+
+/// The help of `--controller`: the controllers by name.
+fn controller_help() -> String {
+    format!(
+        "Controller instead of the scenario's `controller.kind` ({})",
+        ControllerKind::NAMES.join(", ")
+    )
 }
 
 impl ControllerFlag {

@@ -1,9 +1,28 @@
-//! The unit and meaning of every scenario key, in one table, and the commented defaults that
-//! `helinav scenarios --defaults` prints from it: each `key = value` line of
+//! The unit and meaning of every scenario key, and the commented defaults that
+//! `helinav scenarios --defaults` prints from them: each `key = value` line of
 //! [`helinav_supervisor::Scenario::defaults_toml`] gets a `# unit — meaning` comment.
+//!
+//! The sections declared with [`helinav_core::param_table!`] ([`DECLARED`]) carry their keys'
+//! units and meanings themselves; [`OTHER_KEYS`] lists the keys of the other sections.
 
-/// Every key of the defaults: (dotted key, unit (empty: none), meaning).
-pub const KEYS: &[(&str, &str, &str)] = &[
+use helinav_actuation::ActuationParams;
+use helinav_control::ControllerParams;
+use helinav_core::param_table::ParamSpec;
+use helinav_core::robot::RobotParams;
+use helinav_vision::VisionParams;
+use std::borrow::Cow;
+
+/// The sections declared with [`helinav_core::param_table!`], each with its sub-tables.
+pub const DECLARED: &[&[ParamSpec]] = &[
+    RobotParams::PARAMS,
+    ActuationParams::PARAMS,
+    ControllerParams::PARAMS,
+    VisionParams::PARAMS,
+];
+
+/// The keys of the sections not declared with [`helinav_core::param_table!`]:
+/// (dotted key, unit (empty: none), meaning).
+pub const OTHER_KEYS: &[(&str, &str, &str)] = &[
     (
         "name",
         "",
@@ -32,95 +51,6 @@ pub const KEYS: &[(&str, &str, &str)] = &[
         "task.start_heading_rad",
         "rad",
         "Start heading of the body axis, rad from +x, counter-clockwise",
-    ),
-    ("robot.length_um", "µm", "Body length"),
-    ("robot.width_um", "µm", "Body width"),
-    (
-        "robot.advance_per_rev_um",
-        "µm",
-        "Advance per body revolution κ",
-    ),
-    (
-        "robot.step_out_hz",
-        "Hz",
-        "Step-out frequency f_so_ref at the reference field step_out_field_mt",
-    ),
-    (
-        "robot.step_out_field_mt",
-        "mT",
-        "Reference field B_ref for step_out_hz",
-    ),
-    ("robot.step_out_exponent", "", "Exponent n of f_so ∝ |B|^n"),
-    ("robot.wobble_deg_at_2hz", "deg", "Wobble angle ψ_2 at 2 Hz"),
-    (
-        "robot.wobble_max_deg",
-        "deg",
-        "Cap on the wobble angle ψ_max",
-    ),
-    (
-        "robot.pitch_deg",
-        "deg",
-        "Pitch angle α of the propulsion axis out of the dish plane",
-    ),
-    (
-        "robot.heading_tau_s",
-        "s",
-        "Time constant of the body axis turning toward the field's rotation axis",
-    ),
-    (
-        "robot.max_yaw_rate_rad_s",
-        "rad/s",
-        "Maximum yaw rate of the body axis ω_max; sets R_min (eq. 17)",
-    ),
-    (
-        "actuation.field_mt",
-        "mT",
-        "Amplitude of the rotating field (eq. 23)",
-    ),
-    (
-        "actuation.mt_per_a",
-        "mT/A",
-        "Field per ampere of each coil at the workspace centre",
-    ),
-    (
-        "actuation.max_current_a",
-        "A",
-        "Current limit of every coil's supply, A (set-points are clipped to ±this)",
-    ),
-    (
-        "actuation.coil_tau_ms",
-        "ms",
-        "Time constant τ = L/R of each coil's first-order current lag",
-    ),
-    (
-        "actuation.slew_a_per_ms",
-        "A/ms",
-        "Maximum rate of change of a coil current",
-    ),
-    (
-        "actuation.saturation",
-        "",
-        "Core saturation on (the erf form I_eff = a·erf(b·I), a = 2·I_max, a·b = √π/2, as in ETH's …",
-    ),
-    (
-        "actuation.hysteresis_frac",
-        "fraction",
-        "Width of the play-operator hysteresis on each coil's effective current, as a fraction of …",
-    ),
-    (
-        "actuation.failed_coils",
-        "",
-        "Coils that are out of order, numbered 1–8 as in Table I (see crate::layout)",
-    ),
-    (
-        "actuation.true_gain_error",
-        "",
-        "The twin's true coils: 1σ of each coil's seeded gain error (0.03 = 3 %); the controller keeps the nominal model",
-    ),
-    (
-        "actuation.true_position_error_mm",
-        "mm",
-        "The twin's true coils: 1σ of each coil's seeded position error",
     ),
     (
         "metrics.course_rotations",
@@ -161,26 +91,6 @@ pub const KEYS: &[(&str, &str, &str)] = &[
         "faults.latency_spike_length",
         "frames",
         "Fault: how long a latency spike lasts",
-    ),
-    (
-        "actuation.in_plane_face_mm",
-        "mm",
-        "Distance from the workspace centre to the pole faces of the in-plane coils 1–4",
-    ),
-    (
-        "actuation.tilted_face_radius_mm",
-        "mm",
-        "Horizontal distance from the workspace centre to the pole faces of the tilted coils 5–8",
-    ),
-    (
-        "actuation.tilt_deg",
-        "deg",
-        "Downward tilt of the axes of coils 5–8",
-    ),
-    (
-        "actuation.dipole_setback_mm",
-        "mm",
-        "Distance δ from a pole face back to the coil's equivalent point dipole",
     ),
     (
         "disturbance.scale",
@@ -291,297 +201,6 @@ pub const KEYS: &[(&str, &str, &str)] = &[
         "camera.frame_drop_prob",
         "probability",
         "Probability that a frame is lost (delivered as FrameContent::Lost)",
-    ),
-    (
-        "controller.kind",
-        "",
-        "Which controller: plos, pid, plos-pid, plos-pid-eso (the paper's), ilos",
-    ),
-    (
-        "controller.nominal_hz",
-        "Hz",
-        "Nominal rotation frequency; the nominal speed is F at this frequency (eq. 1)",
-    ),
-    (
-        "controller.lookahead_factor",
-        "× R_min",
-        "Look-ahead factor: L = factor·R_min with R_min = v/ω_max (eq. 17: factor 2)",
-    ),
-    ("controller.k_los_per_um", "rad/µm", "K_LOS of eq. 18"),
-    (
-        "controller.plos_pursuit",
-        "",
-        "PLOS aims from the robot at the look-ahead point instead of using −atan2(d, b)",
-    ),
-    ("controller.kp_rad_per_um", "rad/µm", "K_p of eq. 19"),
-    ("controller.ki_rad_per_um_s", "rad/(µm·s)", "K_i of eq. 19"),
-    ("controller.kd_rad_s_per_um", "rad·s/µm", "K_d of eq. 19"),
-    (
-        "controller.integral_limit_rad",
-        "rad",
-        "Anti-windup: bound on |K_i ∫e_la|",
-    ),
-    (
-        "controller.integral_band_um",
-        "µm",
-        "Integral separation: the PID integrates only while |e_la| ≤ this",
-    ),
-    (
-        "controller.derivative_tau_s",
-        "s",
-        "Time constant of the PID's derivative filter",
-    ),
-    (
-        "controller.max_deviation_rad",
-        "rad",
-        "Bound on every law's deviation |ψ − γ| from the path direction",
-    ),
-    (
-        "controller.mu",
-        "ratio",
-        "μ of eq. 20: weight ratio of PLOS to PID",
-    ),
-    (
-        "controller.lowpass_tau_s",
-        "s",
-        "Time constant of the low-pass LP(·) of eq. 20, s (0 = none)",
-    ),
-    (
-        "controller.eso_bandwidth_rad_s",
-        "rad/s",
-        "ESO bandwidth ω_o (both observer poles at −ω_o)",
-    ),
-    (
-        "controller.eso_discretisation",
-        "",
-        "ESO discretisation: exact (pole-matched) or euler",
-    ),
-    (
-        "controller.eso_input",
-        "",
-        "Heading used for the ESO's expected velocity g: command or body",
-    ),
-    (
-        "controller.eso_predict_position",
-        "",
-        "Steer from the ESO's latency-compensated position estimate instead of the measurement",
-    ),
-    (
-        "controller.latency_frames",
-        "frames",
-        "Measurement latency the controller assumes (camera.latency_frames when absent)",
-    ),
-    (
-        "controller.heading_source",
-        "",
-        "Source of E_θ: auto, positions, body, estimate",
-    ),
-    (
-        "controller.course_window_frames",
-        "frames",
-        "Window of the position-based course (eq. 3 over several frames)",
-    ),
-    (
-        "controller.ilos_sigma",
-        "",
-        "ILOS integral weight σ (dimensionless)",
-    ),
-    (
-        "controller.ilos_integral_limit_um",
-        "µm",
-        "ILOS anti-windup: bound on |σ·y_int|",
-    ),
-    (
-        "controller.step_out_fraction",
-        "fraction",
-        "Step-out margin: the commanded frequency never exceeds this fraction of the step-out …",
-    ),
-    (
-        "controller.stop_at_end",
-        "",
-        "Stop the robot (f = 0) once it has passed the end of the path",
-    ),
-    (
-        "controller.turn_rate_factor",
-        "× ω_max",
-        "Slew limit of the commanded heading as a multiple of the robot's yaw-rate bound ω_max …",
-    ),
-    (
-        "vision.pixel_um",
-        "µm/px",
-        "Size of one (square) pixel in the dish plane",
-    ),
-    (
-        "vision.origin_um",
-        "µm",
-        "World position of the image's lower-left corner, µm (see Calibration)",
-    ),
-    ("vision.robot_length_um", "µm", "Robot body length"),
-    ("vision.robot_width_um", "µm", "Robot body width"),
-    (
-        "vision.robot_area_tol",
-        "fraction",
-        "Relative tolerance on the robot's blob area: accepted when |ln(area / expected)| ≤ ln(1 + tol)",
-    ),
-    (
-        "vision.robot_elongation_tol",
-        "fraction",
-        "Relative tolerance on the robot's elongation (length / width), same form",
-    ),
-    (
-        "vision.threshold",
-        "",
-        "Threshold: \"background\", \"otsu\" or { fixed = 0–255 }",
-    ),
-    (
-        "vision.min_contrast",
-        "fraction",
-        "Minimal background − dark contrast, as a fraction of full scale (0–1)",
-    ),
-    (
-        "vision.noise_sigmas",
-        "σ",
-        "The threshold stays at least this many noise σ below the background level",
-    ),
-    (
-        "vision.min_blob_area_px",
-        "px",
-        "Blobs with fewer dark pixels than this are ignored (specks)",
-    ),
-    (
-        "vision.ring_px",
-        "px",
-        "Width of the ring of sub-threshold pixels around a blob that still counts in the …",
-    ),
-    (
-        "vision.blur_sigma_px",
-        "px",
-        "Gaussian blur σ of the optics; subtracted (as a variance) from the second moments when …",
-    ),
-    (
-        "vision.split_neck_frac",
-        "fraction",
-        "Blobs are split at narrow necks (watershed on the distance transform) when the neck is …",
-    ),
-    (
-        "vision.ambiguous_solidity",
-        "fraction",
-        "A blob that cannot be split but whose solidity (area / convex-hull area) is below this is …",
-    ),
-    (
-        "vision.max_dark_fraction",
-        "fraction",
-        "Frames more than this fraction dark are corrupt (0–1)",
-    ),
-    (
-        "vision.max_noise",
-        "fraction",
-        "Frames whose background noise σ exceeds this fraction of full scale are corrupt",
-    ),
-    (
-        "vision.roi_margin_px",
-        "px",
-        "Margin around the predicted robot footprint for region-of-interest processing",
-    ),
-    (
-        "vision.full_frame_every",
-        "frames",
-        "Process the full frame every this many frames even while tracking (refreshes the obstacles …",
-    ),
-    (
-        "vision.max_speed_um_s",
-        "µm/s",
-        "Largest speed the robot can reach: a measurement further from the prediction than …",
-    ),
-    (
-        "vision.gate_um",
-        "µm",
-        "Constant part of the outlier gate (centroid noise, wobble)",
-    ),
-    (
-        "vision.max_missed",
-        "frames",
-        "After this many consecutive rejected or missing measurements the track is dropped and the …",
-    ),
-    (
-        "vision.velocity_window",
-        "positions",
-        "Number of recent accepted positions used for the velocity estimate (least squares)",
-    ),
-    (
-        "vision.min_resolve_speed_um_s",
-        "µm/s",
-        "Below this speed the motion does not resolve the 180° heading ambiguity",
-    ),
-    (
-        "vision.sensor_height_px",
-        "px",
-        "Sensor height: places pose-only measurements (the twin's ideal sensor) in the image",
-    ),
-    (
-        "vision.threads",
-        "count",
-        "Threads for a large region (≥ 2¹⁸ px, i.e. full frames): the row scan and the blob …",
-    ),
-    (
-        "vision.capture.scan_every_frames",
-        "frames",
-        "Every this many requests one is a binned full-frame scan (1 = always scan; 0 = never …",
-    ),
-    (
-        "vision.capture.scan_binning",
-        "px/px",
-        "Binning factor of the scans, 1–16 (1 = full resolution scans)",
-    ),
-    (
-        "vision.capture.roi_margin_um",
-        "µm",
-        "Margin of the robot's window beyond its half-length and the outlier gate: it covers the …",
-    ),
-    (
-        "vision.capture.moving_reach_um",
-        "µm",
-        "Confirmed moving obstacles whose predicted box comes within this distance of the robot's …",
-    ),
-    (
-        "vision.obstacle_tracks.confirm_detections",
-        "detections",
-        "A track is confirmed after this many associated detections (M)",
-    ),
-    (
-        "vision.obstacle_tracks.gate_um",
-        "µm",
-        "Constant part of the association gate (centroid noise, binning)",
-    ),
-    (
-        "vision.obstacle_tracks.max_speed_um_s",
-        "µm/s",
-        "Largest obstacle speed: the gate grows by this × the time since last seen",
-    ),
-    (
-        "vision.obstacle_tracks.size_tol",
-        "fraction",
-        "Relative tolerance on the enclosing radius for an association",
-    ),
-    (
-        "vision.obstacle_tracks.drop_after_s",
-        "s",
-        "A confirmed track is dropped when a processed region covered it and it has not been seen for …",
-    ),
-    (
-        "vision.obstacle_tracks.velocity_window",
-        "centres",
-        "Number of recent centres in the velocity fit (≥ 2)",
-    ),
-    (
-        "vision.obstacle_tracks.position_sigma_um",
-        "µm",
-        "Floor of the per-detection centroid noise in the velocity's uncertainty",
-    ),
-    (
-        "vision.obstacle_tracks.moving_speed_um_s",
-        "µm/s",
-        "A track is moving when its speed exceeds both this and 3 × its velocity σ",
     ),
     ("planner.nominal_hz", "Hz", "Nominal rotation frequency"),
     (
@@ -750,11 +369,56 @@ pub const KEYS: &[(&str, &str, &str)] = &[
     ),
 ];
 
+/// Longest meaning printed, characters (a longer one is cut at a word, with ` …`).
+const MAX_MEANING: usize = 90;
+
+/// The meaning of a declared key as one comment: the first sentence of its doc comment
+/// without rustdoc markup and `[assume]` marks, cut to [`MAX_MEANING`], then the names it
+/// accepts.
+fn meaning_of(spec: &ParamSpec) -> String {
+    let doc = spec
+        .meaning()
+        .replace(" \\[assume\\]", "")
+        .replace("[`", "")
+        .replace("`]", "")
+        .replace('`', "");
+    // A sentence ends at a full stop before a capital (not in "eq. 17" or "i.e. full").
+    let end = doc
+        .match_indices(". ")
+        .find(|(i, _)| doc[i + 2..].starts_with(char::is_uppercase))
+        .map_or(doc.len(), |(i, _)| i);
+    let first = doc[..end].strip_suffix('.').unwrap_or(&doc[..end]);
+    let mut m = if first.chars().count() <= MAX_MEANING {
+        first.to_string()
+    } else {
+        let cut: String = first.chars().take(MAX_MEANING).collect();
+        let cut = cut.rsplit_once(' ').map_or(cut.as_str(), |(head, _)| head);
+        format!("{} …", cut.trim_end_matches([',', ';', ':']))
+    };
+    if !spec.choices.is_empty() {
+        m.push_str(&format!(": {}", spec.choices.join(", ")));
+    }
+    m
+}
+
+/// Every key of the declared sections (sub-tables expanded).
+pub fn declared_keys() -> Vec<&'static ParamSpec> {
+    let mut keys = Vec::new();
+    for section in DECLARED {
+        ParamSpec::for_each_key(section, &mut |p| keys.push(p));
+    }
+    keys
+}
+
 /// The unit and meaning of `key`.
-pub fn describe(key: &str) -> Option<(&'static str, &'static str)> {
-    KEYS.iter()
+pub fn describe(key: &str) -> Option<(&'static str, Cow<'static, str>)> {
+    if let Some(spec) = declared_keys().into_iter().find(|p| p.key == key) {
+        return Some((spec.unit, Cow::Owned(meaning_of(spec))));
+    }
+    OTHER_KEYS
+        .iter()
         .find(|(k, _, _)| *k == key)
-        .map(|(_, u, m)| (*u, *m))
+        .map(|(_, u, m)| (*u, Cow::Borrowed(*m)))
 }
 
 /// The reference path the printed defaults carry as an example (it has no default), µm.
@@ -765,7 +429,7 @@ const COMMENT_COLUMN: usize = 34;
 
 /// `text` (a TOML document as `toml` pretty-prints it) with every multi-line array joined onto
 /// one line and a `# unit — meaning` comment after every `key = value`. Errors list the keys
-/// that have no entry in [`KEYS`].
+/// that have no description ([`describe`]).
 pub fn commented(text: &str) -> Result<String, String> {
     let mut out = String::new();
     let mut section = String::new();
@@ -779,7 +443,8 @@ pub fn commented(text: &str) -> Result<String, String> {
             out.push('\n');
             if section == "task" && !text.contains("\nreference = ") {
                 // No default: an example, so that the document runs as it is.
-                let (unit, meaning) = describe("task.reference").unwrap_or(("µm", "the path"));
+                let (unit, meaning) =
+                    describe("task.reference").unwrap_or(("µm", Cow::Borrowed("the path")));
                 out.push_str(&format!(
                     "{EXAMPLE_REFERENCE}  # {unit} — {meaning} (no default; an example)\n"
                 ));
@@ -839,6 +504,7 @@ pub fn commented(text: &str) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use helinav_core::param_table::{ParamSection, Range};
     use helinav_supervisor::Scenario;
     use std::path::Path;
 
@@ -876,12 +542,203 @@ mod tests {
             assert!(!unit.is_empty() && meaning.len() > 3, "{line}");
             n += 1;
         }
-        // Every entry of the table is printed (none stale), each once.
-        assert_eq!(n, KEYS.len());
-        let mut keys: Vec<&str> = KEYS.iter().map(|k| k.0).collect();
+        // Every key described is printed (none stale), each once: the declared keys that
+        // have a default and every other entry.
+        let declared = declared_keys();
+        let with_default = declared.iter().filter(|p| p.default != "None").count();
+        assert_eq!(n, with_default + OTHER_KEYS.len());
+        let mut keys: Vec<&str> = declared.iter().map(|p| p.key).collect();
+        keys.extend(OTHER_KEYS.iter().map(|k| k.0));
+        let all = keys.len();
         keys.sort();
         keys.dedup();
-        assert_eq!(keys.len(), KEYS.len());
+        assert_eq!(keys.len(), all);
+    }
+
+    /// The table at the dotted `path` of `doc`.
+    fn table_at<'a>(doc: &'a toml::Table, path: &str) -> &'a toml::Table {
+        path.split('.').fold(doc, |t, k| {
+            t.get(k)
+                .and_then(toml::Value::as_table)
+                .unwrap_or_else(|| panic!("no table {path}"))
+        })
+    }
+
+    /// The printed defaults of section `T` are `T::default()`, key for key, and they are
+    /// exactly the keys `T` declares (those with a default value; sub-tables recursively).
+    fn printed_section_is_declared<T: ParamSection + serde::Serialize>(doc: &toml::Table) {
+        let printed = table_at(doc, T::SECTION);
+        let expected = toml::Table::try_from(T::default()).unwrap();
+        assert_eq!(printed, &expected, "[{}]", T::SECTION);
+        fn keys(specs: &[ParamSpec], t: &toml::Table) {
+            let declared: Vec<&str> = specs
+                .iter()
+                .filter(|p| p.default != "None")
+                .map(ParamSpec::name)
+                .collect();
+            let printed: Vec<&str> = t.keys().map(String::as_str).collect();
+            let mut d = declared.clone();
+            d.sort();
+            let mut p = printed.clone();
+            p.sort();
+            assert_eq!(d, p, "{declared:?}");
+            for s in specs {
+                if let Some(sub) = s.table {
+                    keys(sub, t[s.name()].as_table().unwrap());
+                }
+            }
+        }
+        keys(T::PARAMS, printed);
+    }
+
+    #[test]
+    fn each_declared_section_prints_its_declared_defaults() {
+        let doc: toml::Table = printed().parse().unwrap();
+        printed_section_is_declared::<RobotParams>(&doc);
+        printed_section_is_declared::<ActuationParams>(&doc);
+        printed_section_is_declared::<ControllerParams>(&doc);
+        printed_section_is_declared::<VisionParams>(&doc);
+    }
+
+    /// Values just inside and just outside `range` for a key whose default is `default`
+    /// (integer keys step by 1, float keys by one ulp; floats also try NaN and ±∞).
+    fn probes(
+        range: &Range,
+        default: Option<&toml::Value>,
+    ) -> (Vec<toml::Value>, Vec<toml::Value>) {
+        use toml::Value::{Float, Integer};
+        let (mut inside, mut outside) = (Vec::new(), Vec::new());
+        let integer = matches!(default, Some(Integer(_)));
+        let lo = range.lo > f64::NEG_INFINITY;
+        let hi = range.hi < f64::INFINITY;
+        if integer {
+            let step = |b: f64, open: bool, up: bool| {
+                let b = b as i64;
+                let d = if up { 1 } else { -1 };
+                if open { (b + d, b) } else { (b, b - d) }
+            };
+            if lo {
+                let (i, o) = step(range.lo, range.lo_open, true);
+                inside.push(Integer(i));
+                outside.push(Integer(o));
+            }
+            if hi {
+                let (i, o) = step(range.hi, range.hi_open, false);
+                inside.push(Integer(i));
+                outside.push(Integer(o));
+            }
+        } else {
+            if lo {
+                let b = range.lo;
+                let (i, o) = if range.lo_open {
+                    (b.next_up(), b)
+                } else {
+                    (b, b.next_down())
+                };
+                inside.push(Float(i));
+                outside.push(Float(o));
+            }
+            if hi {
+                let b = range.hi;
+                let (i, o) = if range.hi_open {
+                    (b.next_down(), b)
+                } else {
+                    (b, b.next_up())
+                };
+                inside.push(Float(i));
+                outside.push(Float(o));
+            }
+            if !lo && !hi {
+                inside.push(Float(-1e300));
+                inside.push(Float(1e300));
+            }
+            outside.extend([
+                Float(f64::NAN),
+                Float(f64::INFINITY),
+                Float(f64::NEG_INFINITY),
+            ]);
+        }
+        (inside, outside)
+    }
+
+    /// `doc` with the dotted `key` set to `v` (every element of an array key).
+    fn with_value(doc: &toml::Table, key: &str, v: &toml::Value) -> toml::Table {
+        let mut doc = doc.clone();
+        let (path, name) = key.rsplit_once('.').unwrap();
+        let mut t = &mut doc;
+        for k in path.split('.') {
+            t = t.get_mut(k).and_then(toml::Value::as_table_mut).unwrap();
+        }
+        let value = match t.get(name) {
+            Some(toml::Value::Array(a)) => toml::Value::Array(vec![v.clone(); a.len()]),
+            _ => v.clone(),
+        };
+        t.insert(name.to_string(), value);
+        doc
+    }
+
+    /// Every declared range of section `T` accepts the values just inside it (`T`'s range
+    /// check, the rest at the defaults) and the scenario loader rejects the values just
+    /// outside it, naming the key.
+    fn ranges_hold<T: ParamSection + serde::Serialize + serde::de::DeserializeOwned>(
+        doc: &toml::Table,
+    ) {
+        let mut n = 0;
+        let mut specs = Vec::new();
+        ParamSpec::for_each_key(T::PARAMS, &mut |p| specs.push(p));
+        for spec in specs {
+            let Some(range) = spec.range else { continue };
+            let section = T::SECTION;
+            let path = &spec.key[section.len() + 1..];
+            let defaults = toml::Table::try_from(T::default()).unwrap();
+            let (_, name) = spec.key.rsplit_once('.').unwrap();
+            let parent = path
+                .rsplit_once('.')
+                .map_or(&defaults, |(p, _)| table_at(&defaults, p));
+            let default = match parent.get(name) {
+                Some(toml::Value::Array(a)) => a.first(),
+                other => other,
+            };
+            let (inside, outside) = probes(&range, default);
+            for v in inside {
+                let sub = table_at(&with_value(doc, spec.key, &v), section).clone();
+                let p: T = toml::Value::Table(sub)
+                    .try_into()
+                    .unwrap_or_else(|e| panic!("{} = {v}: {e}", spec.key));
+                assert_eq!(
+                    p.check_ranges(),
+                    Ok(()),
+                    "{} = {v} is inside {range}",
+                    spec.key
+                );
+                n += 1;
+            }
+            for v in outside {
+                let text = toml::to_string(&with_value(doc, spec.key, &v)).unwrap();
+                let e = Scenario::parse(&text, "<probe>", Path::new("."))
+                    .err()
+                    .unwrap_or_else(|| panic!("{} = {v} is outside {range}", spec.key));
+                // The key itself, or one element of an array key.
+                let named = e.key.as_deref().unwrap_or_default();
+                let element = named.strip_prefix(spec.key).unwrap_or("-");
+                assert!(
+                    element.is_empty() || element.starts_with('['),
+                    "{} = {v}: {e}",
+                    spec.key
+                );
+                n += 1;
+            }
+        }
+        assert!(n > 0, "[{}] declares no range", T::SECTION);
+    }
+
+    #[test]
+    fn each_declared_range_accepts_just_inside_and_rejects_just_outside() {
+        let doc: toml::Table = printed().parse().unwrap();
+        ranges_hold::<RobotParams>(&doc);
+        ranges_hold::<ActuationParams>(&doc);
+        ranges_hold::<ControllerParams>(&doc);
+        ranges_hold::<VisionParams>(&doc);
     }
 
     #[test]
