@@ -63,7 +63,7 @@ helinav_core::param_table! {
             choices(ControllerKind::NAMES);
         /// Nominal rotation frequency; the nominal speed is F at this frequency (eq. 1).
         /// planner.nominal_hz in docs/physics.md: 0.8·f_so → ≈ 20 µm/s.
-        pub nominal_hz: f64 = 8.0, "Hz", range(x > 0.0);
+        pub nominal_hz: f64 = 8.0, "Hz", range(x > 0.0), default_from("planner.nominal_hz");
         /// Look-ahead factor: L = factor·R_min with R_min = v/ω_max (eq. 17: factor 2).
         pub lookahead_factor: f64 = 2.0, "× R_min", range(x > 0.0);
         /// K_LOS of eq. 18.
@@ -98,8 +98,9 @@ helinav_core::param_table! {
         /// Steer from the ESO's latency-compensated position estimate instead of the
         /// measurement.
         pub eso_predict_position: bool = false, "";
-        /// Measurement latency the controller assumes (camera.latency_frames when absent).
-        pub latency_frames: u32 = 1, "frames", range(x <= 30);
+        /// Measurement latency the controller assumes.
+        pub latency_frames: u32 = 1, "frames", range(x <= 30),
+            default_from("camera.latency_frames");
         /// Source of E_θ.
         pub heading_source: HeadingSource = HeadingSource::Auto, "",
             choices(HeadingSource::NAMES);

@@ -200,6 +200,10 @@ pub struct ParamSpec {
     pub choices: &'static [&'static str],
     /// The keys of the sub-table it is (else `None`).
     pub table: Option<&'static [ParamSpec]>,
+    /// The key of another section whose value a scenario gives this key when the file does
+    /// not write it (e.g. `camera.latency_frames` for `controller.latency_frames`), else
+    /// `None`.
+    pub default_from: Option<&'static str>,
 }
 
 impl ParamSpec {
@@ -323,6 +327,7 @@ macro_rules! param_table {
                         range: $crate::__param_range!(@find $($opt($($arg)*))*),
                         choices: $crate::__param_choices!(@find $($opt($($arg)*))*),
                         table: $crate::__param_table!($unit, $ty),
+                        default_from: $crate::__param_default_from!(@find $($opt($($arg)*))*),
                     },
                 )*
             ];
@@ -386,6 +391,17 @@ macro_rules! __param_range {
     };
 }
 
+/// The key of a `default_from(...)` option (internal to [`param_table!`]).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __param_default_from {
+    (@find) => { None };
+    (@find default_from ($key:literal) $($rest:tt)*) => { Some($key) };
+    (@find $other:ident ($($a:tt)*) $($rest:tt)*) => {
+        $crate::__param_default_from!(@find $($rest)*)
+    };
+}
+
 /// The names of a `choices(...)` option (internal to [`param_table!`]).
 #[doc(hidden)]
 #[macro_export]
@@ -438,12 +454,21 @@ macro_rules! __param_doc_line {
     };
 }
 
-/// The range part of the generated doc line (internal to [`param_table!`]).
+/// The range and `default_from` parts of the generated doc line (internal to
+/// [`param_table!`]).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __param_doc_range {
     () => { "" };
-    (range ($($r:tt)*) $($rest:tt)*) => { concat!(" Accepted: `", stringify!($($r)*), "`.") };
+    (range ($($r:tt)*) $($rest:tt)*) => {
+        concat!(" Accepted: `", stringify!($($r)*), "`.", $crate::__param_doc_range!($($rest)*))
+    };
+    (default_from ($key:literal) $($rest:tt)*) => {
+        concat!(
+            " A scenario that does not write it takes `", $key, "`.",
+            $crate::__param_doc_range!($($rest)*)
+        )
+    };
     ($other:ident ($($a:tt)*) $($rest:tt)*) => { $crate::__param_doc_range!($($rest)*) };
 }
 
@@ -495,7 +520,7 @@ mod tests {
             /// A point.
             pub origin_um: [f64; 2] = [0.0, 0.0], "µm", range(finite);
             /// A switch.
-            pub on: bool = true, "", choices(["on", "off"]);
+            pub on: bool = true, "", choices(["on", "off"]), default_from("other.on");
             /// The sub-table.
             pub inner: Inner = Inner::default(), table;
         }
@@ -527,6 +552,8 @@ mod tests {
         assert_eq!(Outer::PARAMS[0].unit, "µm");
         assert_eq!(Outer::PARAMS[0].meaning(), "A length. Second doc line.");
         assert_eq!(Outer::PARAMS[6].choices, ["on", "off"]);
+        assert_eq!(Outer::PARAMS[6].default_from, Some("other.on"));
+        assert_eq!(Outer::PARAMS[5].default_from, None);
         assert_eq!(Outer::PARAMS[7].table.unwrap()[0].key, "outer.inner.count");
         let mut keys = Vec::new();
         ParamSpec::for_each_key(Outer::PARAMS, &mut |p| keys.push(p.key));

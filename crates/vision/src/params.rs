@@ -73,14 +73,16 @@ helinav_core::param_table! {
     /// (`VisionParams::default()`), and unknown keys are an error when deserialised.
     #[derive(Debug, Clone, PartialEq)]
     pub struct VisionParams in "vision" {
-        /// Size of one (square) pixel in the dish plane (docs/physics.md: 0.86).
-        pub pixel_um: f64 = 0.86, "µm/px", range(x > 0.0);
+        /// Size of one (square) pixel in the dish plane (docs/physics.md).
+        pub pixel_um: f64 = 0.86, "µm/px", range(x > 0.0), default_from("camera.pixel_um");
         /// World position of the image's lower-left corner (see [`Calibration`]).
         pub origin_um: [f64; 2] = [0.0, 0.0], "µm", range(finite);
         /// Robot body length (paper: 75 µm).
-        pub robot_length_um: f64 = 75.0, "µm", range(x > 0.0);
+        pub robot_length_um: f64 = 75.0, "µm", range(x > 0.0),
+            default_from("robot.length_um");
         /// Robot body width (paper: 31 µm).
-        pub robot_width_um: f64 = 31.0, "µm", range(x > 0.0);
+        pub robot_width_um: f64 = 31.0, "µm", range(x > 0.0),
+            default_from("robot.width_um");
         /// Relative tolerance on the robot's blob area: accepted when
         /// |ln(area / expected)| ≤ ln(1 + tol).
         pub robot_area_tol: f64 = 0.4, "fraction", range(x > 0.0);
@@ -129,9 +131,9 @@ helinav_core::param_table! {
         pub velocity_window: usize = 10, "positions", range(2 <= x <= 1000);
         /// Below this speed the motion does not resolve the 180° heading ambiguity.
         pub min_resolve_speed_um_s: f64 = 3.0, "µm/s", range(x >= 0.0);
-        /// Sensor height (docs/physics.md camera.height_px): places pose-only measurements
-        /// (the twin's `ideal` sensor) in the image. Image frames carry their own size.
-        pub sensor_height_px: u32 = 1536, "px", range(x >= 1);
+        /// Sensor height: places pose-only measurements (the twin's `ideal` sensor) in the
+        /// image. Image frames carry their own size.
+        pub sensor_height_px: u32 = 1536, "px", range(x >= 1), default_from("camera.height_px");
         /// What to ask the camera to capture (see [`CapturePolicy`]).
         pub capture: CapturePolicy = CapturePolicy::default(), table;
         /// Obstacle tracks (see [`ObstacleTrackParams`]).

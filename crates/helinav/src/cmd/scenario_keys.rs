@@ -374,7 +374,7 @@ const MAX_MEANING: usize = 90;
 
 /// The meaning of a declared key as one comment: the first sentence of its doc comment
 /// without rustdoc markup and `[assume]` marks, cut to [`MAX_MEANING`], then the names it
-/// accepts.
+/// accepts and the key it defaults to.
 fn meaning_of(spec: &ParamSpec) -> String {
     let doc = spec
         .meaning()
@@ -397,6 +397,9 @@ fn meaning_of(spec: &ParamSpec) -> String {
     };
     if !spec.choices.is_empty() {
         m.push_str(&format!(": {}", spec.choices.join(", ")));
+    }
+    if let Some(from) = spec.default_from {
+        m.push_str(&format!(" ({from} when absent)"));
     }
     m
 }
@@ -739,6 +742,42 @@ mod tests {
         ranges_hold::<ActuationParams>(&doc);
         ranges_hold::<ControllerParams>(&doc);
         ranges_hold::<VisionParams>(&doc);
+    }
+
+    /// The value at the dotted `key` of `doc`.
+    fn value_at<'a>(doc: &'a toml::Table, key: &str) -> &'a toml::Value {
+        let (path, name) = key.rsplit_once('.').unwrap();
+        &table_at(doc, path)[name]
+    }
+
+    #[test]
+    fn each_declared_default_from_is_what_the_scenario_derives() {
+        let doc: toml::Table = printed().parse().unwrap();
+        let derived: Vec<_> = declared_keys()
+            .into_iter()
+            .filter_map(|p| p.default_from.map(|from| (p.key, from)))
+            .collect();
+        assert_eq!(derived.len(), 6, "{derived:?}");
+        for (key, from) in derived {
+            // The file writes `from` (changed from its default) and not `key`.
+            let changed = match value_at(&doc, from) {
+                toml::Value::Float(v) => toml::Value::Float(v * 1.0625),
+                toml::Value::Integer(v) => toml::Value::Integer(v + 1),
+                other => panic!("{from} = {other}"),
+            };
+            let mut file = with_value(&doc, from, &changed);
+            let (path, name) = key.rsplit_once('.').unwrap();
+            let mut t = &mut file;
+            for k in path.split('.') {
+                t = t.get_mut(k).and_then(toml::Value::as_table_mut).unwrap();
+            }
+            t.remove(name);
+            let text = toml::to_string(&file).unwrap();
+            let sc = Scenario::parse(&text, "<derived>", Path::new("."))
+                .unwrap_or_else(|e| panic!("{from} = {changed}: {e}"));
+            let loaded = toml::Table::try_from(&sc).unwrap();
+            assert_eq!(value_at(&loaded, key), &changed, "{key} from {from}");
+        }
     }
 
     #[test]
