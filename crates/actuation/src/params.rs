@@ -25,7 +25,7 @@ helinav_core::param_table! {
         pub mt_per_a: f64 = 1.5, "mT/A", range(x > 0.0);
         /// Current limit of every coil's supply (set-points are clipped to ±this).
         pub max_current_a: f64 = 5.0, "A", range(x > 0.0);
-        /// Time constant τ = L/R of each coil's first-order current lag. 0 means the current
+        /// Time constant τ = L/R of each coil's first-order current lag. Zero means the current
         /// follows its set-point instantly (the slew limit still applies).
         pub coil_tau_ms: f64 = 10.0, "ms", range(x >= 0.0);
         /// Maximum rate of change of a coil current. The default \[assume\] is that of a

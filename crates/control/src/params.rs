@@ -61,8 +61,8 @@ helinav_core::param_table! {
         /// Which controller (`plos-pid-eso` is the paper's).
         pub kind: ControllerKind = ControllerKind::PlosPidEso, "",
             choices(ControllerKind::NAMES);
-        /// Nominal rotation frequency; the nominal speed is F at this frequency (eq. 1).
-        /// planner.nominal_hz in docs/physics.md: 0.8·f_so → ≈ 20 µm/s.
+        /// Nominal rotation frequency; the nominal speed is F at this frequency (eq. 1). The
+        /// default is planner.nominal_hz of docs/physics.md: 0.8·f_so → ≈ 20 µm/s.
         pub nominal_hz: f64 = 8.0, "Hz", range(x > 0.0), default_from("planner.nominal_hz");
         /// Look-ahead factor: L = factor·R_min with R_min = v/ω_max (eq. 17: factor 2).
         pub lookahead_factor: f64 = 2.0, "× R_min", range(x > 0.0);

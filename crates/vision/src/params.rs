@@ -73,7 +73,7 @@ helinav_core::param_table! {
     /// (`VisionParams::default()`), and unknown keys are an error when deserialised.
     #[derive(Debug, Clone, PartialEq)]
     pub struct VisionParams in "vision" {
-        /// Size of one (square) pixel in the dish plane (docs/physics.md).
+        /// Size of one (square) pixel in the dish plane.
         pub pixel_um: f64 = 0.86, "µm/px", range(x > 0.0), default_from("camera.pixel_um");
         /// World position of the image's lower-left corner (see [`Calibration`]).
         pub origin_um: [f64; 2] = [0.0, 0.0], "µm", range(finite);
