@@ -22,7 +22,7 @@
 //! The wobble angle ψ: in the wobbling regime at low frequency the helix axis precesses about
 //! the rotation axis with ψ ∝ 1/f (Man & Lauga, Phys. Fluids 2013); near step-out the growing
 //! phase lag lets the body tilt again. The 1/f term is calibrated by `wobble_deg_at_2hz`
-//! (ψ_2); the step-out term is ψ_2·(f/f_so)^4 (an assumption, docs/physics.md [assume]: it adds
+//! (ψ_2); the step-out term is ψ_2·(f/f_so)^4 (an assumption, docs/physics.md \[assume\]: it adds
 //! ψ_2 at step-out and is negligible below ½·f_so); the sum is capped at `wobble_max_deg`.
 //! With the defaults F rises monotonically from 0 to its maximum at f_so (≈ 23.8 µm/s at
 //! 10 mT), and at the nominal 8 Hz F ≈ 19.7 µm/s.
