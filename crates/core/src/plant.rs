@@ -130,6 +130,25 @@ pub enum PlantError {
     Stopped(String),
 }
 
+/// Checks a coil command as every plant must before it acts on it: one set-point per coil
+/// (`coil_count`), each a finite current; the error names the coil.
+pub fn check_command(currents_a: &[f64], coil_count: usize) -> Result<(), PlantError> {
+    if currents_a.len() != coil_count {
+        return Err(PlantError::BadCommand(format!(
+            "expected {coil_count} currents, got {}",
+            currents_a.len()
+        )));
+    }
+    if let Some(k) = currents_a.iter().position(|v| !v.is_finite()) {
+        return Err(PlantError::BadCommand(format!(
+            "current of coil {} is {}",
+            k + 1,
+            currents_a[k]
+        )));
+    }
+    Ok(())
+}
+
 /// The boundary between helinav's software and the rig (docs/design.md §1).
 ///
 /// A control cycle is: `command` the coil currents, then `next_frame` to advance the rig by one
@@ -160,6 +179,20 @@ pub trait Plant {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_command_needs_one_finite_current_per_coil() {
+        assert!(check_command(&[0.0, 1.5, -2.0], 3).is_ok());
+        let msg = |r: Result<(), PlantError>| r.unwrap_err().to_string();
+        assert_eq!(
+            msg(check_command(&[0.0; 7], 8)),
+            "bad coil command: expected 8 currents, got 7"
+        );
+        assert_eq!(
+            msg(check_command(&[0.0, f64::NAN, f64::INFINITY], 3)),
+            "bad coil command: current of coil 2 is NaN"
+        );
+    }
 
     #[test]
     fn binned_get_reads_the_block_containing_the_pixel() {

@@ -400,19 +400,7 @@ impl Plant for RosPlant {
     }
 
     fn command(&mut self, currents_a: &[f64]) -> Result<(), PlantError> {
-        if currents_a.len() != COIL_COUNT {
-            return Err(PlantError::BadCommand(format!(
-                "expected {COIL_COUNT} currents, got {}",
-                currents_a.len()
-            )));
-        }
-        if let Some(k) = currents_a.iter().position(|v| !v.is_finite()) {
-            return Err(PlantError::BadCommand(format!(
-                "current of coil {} is {}",
-                k + 1,
-                currents_a[k]
-            )));
-        }
+        helinav_core::plant::check_command(currents_a, COIL_COUNT)?;
         // Constant currents are a program of frequency 0.
         let mut p = FieldProgram::off(self.time_s);
         p.cos_a.copy_from_slice(currents_a);

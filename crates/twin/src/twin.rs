@@ -1037,19 +1037,7 @@ impl Plant for Twin {
     fn command(&mut self, currents_a: &[f64]) -> Result<(), PlantError> {
         self.safety
             .on_command(currents_a.iter().all(|v| v.is_finite()));
-        if currents_a.len() != COIL_COUNT {
-            return Err(PlantError::BadCommand(format!(
-                "expected {COIL_COUNT} currents, got {}",
-                currents_a.len()
-            )));
-        }
-        if let Some(k) = currents_a.iter().position(|v| !v.is_finite()) {
-            return Err(PlantError::BadCommand(format!(
-                "current of coil {} is {}",
-                k + 1,
-                currents_a[k]
-            )));
-        }
+        helinav_core::plant::check_command(currents_a, COIL_COUNT)?;
         let mut i = [0.0; COIL_COUNT];
         i.copy_from_slice(currents_a);
         self.command = Command::Constant(i);
