@@ -187,7 +187,7 @@ impl TruthProjector {
 /// (the path direction at the current projection when the window is not defined).
 fn window_error(
     path: &PathGeometry,
-    proj: &crate::geometry::Projection,
+    proj: &crate::geometry::MetricProjection,
     hints: &mut [usize; 2],
     window: Option<[Vec2; 2]>,
     course_um_s: Vec2,

@@ -17,9 +17,10 @@ pub struct PathGeometry {
     s: Vec<f64>,
 }
 
-/// Where a point projects on the path.
+/// Where a point projects on the metrics' path (clamped to its segments, unlike the
+/// controllers' `helinav_control::Projection`, which extends the end segments).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Projection {
+pub struct MetricProjection {
     /// Segment index (segment i joins point i and i+1).
     pub segment: usize,
     /// Arc length of the projection, µm.
@@ -65,7 +66,7 @@ impl PathGeometry {
         *self.points.last().expect("at least two points")
     }
 
-    fn project_on(&self, i: usize, p: Vec2) -> (f64, Projection) {
+    fn project_on(&self, i: usize, p: Vec2) -> (f64, MetricProjection) {
         let a = self.points[i];
         let b = self.points[i + 1];
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
@@ -78,7 +79,7 @@ impl PathGeometry {
         let e_d = if cross >= 0.0 { dist } else { -dist };
         (
             dist,
-            Projection {
+            MetricProjection {
                 segment: i,
                 s_um: self.s[i] + t * len,
                 point: q,
@@ -90,7 +91,7 @@ impl PathGeometry {
 
     /// Projects `p` with monotone progress from segment `from_segment`, searching forward over
     /// at most `window_um` of arc length beyond the current segment's end. O(window) per call.
-    pub fn project(&self, p: Vec2, from_segment: usize, window_um: f64) -> Projection {
+    pub fn project(&self, p: Vec2, from_segment: usize, window_um: f64) -> MetricProjection {
         let start = from_segment.min(self.points.len() - 2);
         let mut best = self.project_on(start, p);
         let limit = self.s[start + 1] + window_um;
@@ -126,7 +127,7 @@ pub fn course_error_rad(gamma_rad: f64, course_um_s: Vec2) -> Option<f64> {
 /// robot's positions across that window; the path direction it is compared with must be
 /// averaged over the same stretch of path, or a curved path adds a lag bias of ≈ κ·v·T/2
 /// (κ the curvature, T the window) to E_θ that no controller can remove.
-pub fn chord_direction_rad(from: &Projection, to: &Projection) -> Option<f64> {
+pub fn chord_direction_rad(from: &MetricProjection, to: &MetricProjection) -> Option<f64> {
     let (dx, dy) = (to.point[0] - from.point[0], to.point[1] - from.point[1]);
     if dx.hypot(dy) <= 1e-9 {
         return None;
