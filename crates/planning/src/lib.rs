@@ -74,5 +74,5 @@ pub use raster::{add_shape, add_shapes, rasterize_shapes, shape_overlaps_box};
 pub use search::SearchContext;
 pub use world_model::{
     BlockCause, Blockage, MovingPrediction, PolylineBlock, WorldConfig, WorldError, WorldModel,
-    first_blockage, first_blocked_on_polyline, min_time_to_collision,
+    first_blocked_on_polyline,
 };

@@ -1,14 +1,14 @@
 //! World model and blockage check against independent truth: every local update equals a
 //! from-scratch rasterise + `inflate` + `DistanceField::compute`; clearance and the nearest
 //! obstacle's direction equal a brute force over all blocked squares; the blockage check's
-//! first blocked sample equals a brute force over the samples and its time to collision the
-//! closed-form root of the robot–circle quadratic; bad input gives errors.
+//! first static blockage equals a brute force over the samples and its time to collision
+//! against a moving circle the closed-form root of the robot–circle quadratic; bad input gives
+//! errors. Hand-computed cases of the blockage check are in `tests/blockage.rs`.
 
 use helinav_core::Shape;
 use helinav_planning::{
     BlockCause, DistanceField, MovingPrediction, OccupancyGrid, WorldConfig, WorldError,
-    WorldModel, first_blockage, first_blocked_on_polyline, inflate, min_time_to_collision,
-    rasterize_shapes,
+    WorldModel, first_blocked_on_polyline, inflate, rasterize_shapes,
 };
 use proptest::prelude::*;
 use std::collections::BTreeMap;
@@ -298,7 +298,7 @@ fn line_samples(
 }
 
 #[test]
-fn static_blockage_is_the_first_sample_in_the_inflated_map() {
+fn static_blockage_is_the_first_sample_not_statically_clear() {
     let m = scene(0xBEEF);
     // Diagonal sweeps across the scene; 2 µm steps (< half a 5 µm cell).
     for (p0, v) in [
@@ -308,25 +308,38 @@ fn static_blockage_is_the_first_sample_in_the_inflated_map() {
     ] {
         let now = 1.5;
         let samples = line_samples(p0, v, 1.0, 2.0 / v[0].hypot(v[1]), 140);
-        let b = first_blockage(&m, &samples, &[], CFG.inflation_radius_um, now).unwrap();
-        let inf = m.inflated();
-        let want = samples.iter().position(|&(t, p)| {
-            t >= now
-                && inf
+        for required in [0.0, 6.0, CFG.inflation_radius_um] {
+            let b = m
+                .first_blockage(&samples, &[], 0.0, f64::INFINITY, now, required)
+                .unwrap();
+            assert_eq!(b, m.first_static_blockage(&samples, now, required));
+            // Brute force: a free inflated cell is clear; elsewhere (inside the map) every shape
+            // must be at least `required − 2` µm away. Samples before `now` count too.
+            let inf = m.inflated();
+            let shapes = m.shapes();
+            let want = samples.iter().position(|&(_, p)| {
+                let free_cell = inf
                     .cell_of_world(p)
-                    .is_none_or(|(c, r)| inf.is_blocked(c, r))
-        });
-        assert_eq!(b.map(|b| b.sample_index), want, "sweep from {p0:?}");
-        let b = b.expect("the sweeps cross obstacles");
-        let i = b.sample_index;
-        assert_eq!(b.cause, BlockCause::Static);
-        assert_eq!((b.t_s, b.point_um), samples[i]);
-        assert!(b.time_to_collision_s <= samples[i].0 - now + 1e-12);
-        assert!(b.time_to_collision_s > samples[i - 1].0 - now);
-        assert_eq!(
-            min_time_to_collision(&m, &samples, &[], CFG.inflation_radius_um, now).unwrap(),
-            b.time_to_collision_s
-        );
+                    .is_some_and(|(c, r)| !inf.is_blocked(c, r));
+                let in_map = inf.cell_of_world(p).is_some();
+                let far_from_shapes = shapes
+                    .iter()
+                    .all(|sh| sh.signed_distance(p) >= required - 2.0);
+                !(free_cell || (in_map && far_from_shapes))
+            });
+            assert_eq!(b.map(|b| b.sample_index), want, "sweep from {p0:?}");
+            let Some(b) = b else {
+                assert!(
+                    required < CFG.inflation_radius_um,
+                    "the sweeps cross obstacles at R"
+                );
+                continue;
+            };
+            let i = b.sample_index;
+            assert_eq!(b.cause, BlockCause::Static);
+            assert_eq!((b.t_s, b.point_um), samples[i]);
+            assert_eq!(b.time_to_collision_s, (samples[i].0 - now).max(0.0));
+        }
     }
 }
 
@@ -382,7 +395,15 @@ fn moving_circle_time_to_collision_matches_the_quadratic() {
         let d = [p0[0] - c_start[0], p0[1] - c_start[1]];
         let w = [v[0] - u[0], v[1] - u[1]];
         let t_star = t_start + first_contact(d, w, rho + r_clear).expect("a collision course");
-        let b = first_blockage(&m, &samples, std::slice::from_ref(&mv), r_clear, t_start)
+        let b = m
+            .first_blockage(
+                &samples,
+                std::slice::from_ref(&mv),
+                r_clear,
+                f64::INFINITY,
+                t_start,
+                0.0,
+            )
             .unwrap()
             .expect("blocked");
         assert_eq!(b.cause, BlockCause::Moving(7));
@@ -422,19 +443,24 @@ fn a_moving_obstacle_passing_behind_the_robot_is_not_a_blockage() {
     let w = [30.0, 20.0];
     assert!(first_contact(d, w, 30.0 + 20.0).is_none());
     assert_eq!(
-        first_blockage(&m, &samples, std::slice::from_ref(&behind), 20.0, 0.0).unwrap(),
+        m.first_blockage(
+            &samples,
+            std::slice::from_ref(&behind),
+            20.0,
+            f64::INFINITY,
+            0.0,
+            0.0
+        )
+        .unwrap(),
         None
-    );
-    assert_eq!(
-        min_time_to_collision(&m, &samples, std::slice::from_ref(&behind), 20.0, 0.0).unwrap(),
-        f64::INFINITY
     );
     // ... while the same obstacle 20 s earlier on its course meets the robot.
     let ahead = MovingPrediction {
         t0_s: 200.0 / 30.0 - 20.0,
         ..behind.clone()
     };
-    let b = first_blockage(&m, &samples, &[behind, ahead], 20.0, 0.0)
+    let b = m
+        .first_blockage(&samples, &[behind, ahead], 20.0, f64::INFINITY, 0.0, 0.0)
         .unwrap()
         .unwrap();
     assert_eq!(b.cause, BlockCause::Moving(3));
@@ -573,10 +599,28 @@ fn bad_input_is_an_error_not_a_panic() {
     assert_eq!(m.version(), v, "refused updates change nothing");
 
     let ok = [(0.0, [10.0, 10.0]), (0.1, [11.0, 10.0])];
-    assert!(first_blockage(&m, &[(0.0, nan)], &[], 12.0, 0.0).is_err());
-    assert!(first_blockage(&m, &[(0.2, [1.0, 1.0]), (0.1, [1.0, 1.0])], &[], 12.0, 0.0).is_err());
-    assert!(first_blockage(&m, &ok, &[], -1.0, 0.0).is_err());
-    assert!(first_blockage(&m, &ok, &[], 12.0, f64::NAN).is_err());
+    // The moving half validates its inputs (a valid obstacle far away, so nothing blocks).
+    let away = [MovingPrediction {
+        id: 2,
+        shape: Shape::Circle {
+            center: [250.0, 200.0],
+            radius: 1.0,
+        },
+        velocity_um_s: [0.0, 0.0],
+        t0_s: 0.0,
+    }];
+    let check = |samples: &[(f64, [f64; 2])], clearance: f64, now: f64| {
+        m.first_blockage(samples, &away, clearance, f64::INFINITY, now, 0.0)
+    };
+    assert!(check(&[(0.0, nan)], 12.0, 0.0).is_err());
+    assert!(check(&[(0.2, [1.0, 1.0]), (0.1, [1.0, 1.0])], 12.0, 0.0).is_err());
+    assert!(check(&ok, -1.0, 0.0).is_err());
+    assert!(check(&ok, 12.0, f64::NAN).is_err());
+    // Beyond `moving_until_s` the samples are not the moving half's: no error.
+    assert!(
+        m.first_blockage(&[(0.0, [1.0, 1.0]), (0.2, nan)], &away, 12.0, 0.1, 0.0, 0.0)
+            .is_ok()
+    );
     let mv = MovingPrediction {
         id: 1,
         shape: Shape::Circle {
@@ -586,7 +630,9 @@ fn bad_input_is_an_error_not_a_panic() {
         velocity_um_s: [f64::NAN, 0.0],
         t0_s: 0.0,
     };
-    let e = first_blockage(&m, &ok, &[mv], 12.0, 0.0).unwrap_err();
+    let e = m
+        .first_blockage(&ok, &[mv], 12.0, f64::INFINITY, 0.0, 0.0)
+        .unwrap_err();
     assert!(e.to_string().contains("velocity_um_s"), "{e}");
     assert!(first_blocked_on_polyline(&m, &[[1.0, 1.0], nan], 5.0).is_err());
     assert!(first_blocked_on_polyline(&m, &[[1.0, 1.0]], 28.0).is_err());

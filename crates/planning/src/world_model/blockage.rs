@@ -1,5 +1,7 @@
-//! The blockage check (docs/design.md §3.4, §3.9): every frame, the remaining trajectory against
-//! the updated inflated map and each moving obstacle's constant-velocity prediction.
+//! The blockage check (docs/design.md §3.4, §3.9, §3.10): every frame, the remaining trajectory
+//! against the known static obstacles (the inflated map, the exact distance to the shapes) and
+//! each moving obstacle's constant-velocity prediction, in one call
+//! ([`WorldModel::first_blockage`]).
 //!
 //! **Sampling contract.** The caller samples its trajectory from its current time as
 //! `(t_s, [x, y] µm)` pairs, in non-decreasing time, densely enough that consecutive points are
@@ -48,7 +50,8 @@ impl MovingPrediction {
 /// What blocks a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BlockCause {
-    /// A blocked cell of the inflated map (static obstacles and the prior).
+    /// A known static obstacle (see [`WorldModel::statically_clear`]; the prior included), or
+    /// the map's edge.
     Static,
     /// The moving obstacle with this track id.
     Moving(u32),
@@ -61,9 +64,10 @@ pub struct Blockage {
     pub t_s: f64,
     /// Position of the blocked sample, µm.
     pub point_um: [f64; 2],
-    /// Time from `now_s` until the trajectory becomes blocked, s (≥ 0): the entry time found by
-    /// bisection on the straight segment between the previous sample and this one (exact for a
-    /// straight trajectory at constant speed); `t_s − now_s` when this is the first sample.
+    /// Time from `now_s` until the trajectory becomes blocked, s (≥ 0). A moving obstacle's: the
+    /// entry time found by bisection on the straight segment between the previous sample and
+    /// this one (exact for a straight trajectory at constant speed), `t_s − now_s` when this is
+    /// the first sample checked; a static obstacle's: `t_s − now_s`.
     pub time_to_collision_s: f64,
     /// What blocks it.
     pub cause: BlockCause,
@@ -111,32 +115,93 @@ fn check_inputs(
     Ok(())
 }
 
-/// What blocks `p` at `t`, static first, then the moving obstacles in slice order.
-fn cause_at(
-    model: &WorldModel,
-    moving: &[MovingPrediction],
-    clearance_um: f64,
-    t: f64,
-    p: [f64; 2],
-) -> Option<BlockCause> {
-    if !model.is_free_inflated(p).unwrap_or(false) {
-        return Some(BlockCause::Static);
+/// Shape-estimate jitter the static check tolerates, µm: a point is statically clear when its
+/// exact distance to every obstacle shape is at least the required clearance less this.
+pub const SHAPE_JITTER_UM: f64 = 2.0;
+
+impl WorldModel {
+    /// Is `p_um` clear of the known static obstacles by `required_um` µm (less
+    /// [`SHAPE_JITTER_UM`] of shape-estimate jitter)? The inflated grid answers where it can (a
+    /// free inflated cell is clear: the blocked cells cover every shape); elsewhere the exact
+    /// distance to the shapes decides, so that a trajectory verified against the shapes is not
+    /// called blocked by the cells' discretisation. A point outside the map (or not finite) is
+    /// never clear.
+    pub fn statically_clear(&self, p_um: [f64; 2], required_um: f64) -> bool {
+        if self.is_free_inflated(p_um).unwrap_or(false) {
+            return true;
+        }
+        let inside_map = p_um[0] >= 0.0
+            && p_um[1] >= 0.0
+            && p_um[0] <= self.blocked().width_um()
+            && p_um[1] <= self.blocked().height_um();
+        inside_map
+            && self
+                .obstacles()
+                .all(|(_, sh)| sh.signed_distance(p_um) >= required_um - SHAPE_JITTER_UM)
     }
-    moving
-        .iter()
-        .find(|m| m.blocks(p, t, clearance_um))
-        .map(|m| BlockCause::Moving(m.id))
+
+    /// The first of `samples` (`(t_s, [x, y] µm)`) that is not [statically
+    /// clear](Self::statically_clear) by `required_um` µm, with cause [`BlockCause::Static`] and
+    /// time to collision `t_s − now_s` (at least 0); `None` when every sample is clear. Every
+    /// sample counts, those before `now_s` included.
+    pub fn first_static_blockage(
+        &self,
+        samples: &[(f64, [f64; 2])],
+        now_s: f64,
+        required_um: f64,
+    ) -> Option<Blockage> {
+        samples
+            .iter()
+            .enumerate()
+            .find(|(_, (_, p))| !self.statically_clear(*p, required_um))
+            .map(|(i, &(t, p))| Blockage {
+                t_s: t,
+                point_um: p,
+                time_to_collision_s: (t - now_s).max(0.0),
+                cause: BlockCause::Static,
+                sample_index: i,
+            })
+    }
+
+    /// The blockage check: the first blockage of `samples` (`(t_s, [x, y] µm)`, sampled as the
+    /// module docs say), the static obstacles ([`Self::first_static_blockage`] by `required_um`
+    /// µm) over all of them, the moving obstacles' predictions over the samples up to
+    /// `moving_until_s` (s, absolute time): a sample at or after `now_s` (s) blocks when it lies
+    /// within `moving_clearance_um` µm of a predicted shape at its time (signed distance ≤
+    /// clearance, the moving obstacles in slice order), timed by bisection from the previous
+    /// clear sample. When both find a blockage the earlier sample time wins (the static one on a
+    /// tie); `None` when the samples are clear of both.
+    ///
+    /// With moving predictions, errors naming the value on a non-finite or decreasing time or a
+    /// non-finite point among the samples up to `moving_until_s`, an invalid moving shape or
+    /// velocity, a negative `moving_clearance_um` or a non-finite `now_s`; without any, the
+    /// static check needs no validation (a non-finite point is not statically clear).
+    pub fn first_blockage(
+        &self,
+        samples: &[(f64, [f64; 2])],
+        moving: &[MovingPrediction],
+        moving_clearance_um: f64,
+        moving_until_s: f64,
+        now_s: f64,
+        required_um: f64,
+    ) -> Result<Option<Blockage>, WorldError> {
+        let stat = self.first_static_blockage(samples, now_s, required_um);
+        if moving.is_empty() {
+            return Ok(stat);
+        }
+        let end = samples.partition_point(|x| x.0 <= moving_until_s);
+        let mov = first_moving_blockage(&samples[..end], moving, moving_clearance_um, now_s)?;
+        Ok(match (stat, mov) {
+            (Some(a), Some(b)) => Some(if b.t_s < a.t_s { b } else { a }),
+            (a, b) => a.or(b),
+        })
+    }
 }
 
-/// The first sample at or after `now_s` that lies in a blocked cell of the model's inflated map
-/// (or outside the map), or within `clearance_um` (R) of a moving obstacle's predicted shape at
-/// that sample's time; `None` when the whole remaining trajectory is clear. Samples before
-/// `now_s` are skipped. See the module docs for how densely to sample.
-///
-/// Errors naming the value on a non-finite or decreasing time, a non-finite point, an invalid
-/// moving shape or velocity, or a negative clearance.
-pub fn first_blockage(
-    model: &WorldModel,
+/// The first sample at or after `now_s` within `clearance_um` of a moving obstacle's predicted
+/// shape at that sample's time (see [`WorldModel::first_blockage`]); `None` when none is. Reads
+/// only the predictions and the samples, not the map.
+fn first_moving_blockage(
     samples: &[(f64, [f64; 2])],
     moving: &[MovingPrediction],
     clearance_um: f64,
@@ -148,24 +213,27 @@ pub fn first_blockage(
         if t < now_s {
             continue;
         }
-        let Some(cause) = cause_at(model, moving, clearance_um, t, p) else {
+        let Some(id) = moving
+            .iter()
+            .find(|m| m.blocks(p, t, clearance_um))
+            .map(|m| m.id)
+        else {
             prev = Some((t, p));
             continue;
         };
         let t_hit = match prev {
             None => t,
-            Some((t0, p0)) => entry_time(t0, p0, t, p, |tt, pp| match cause {
-                BlockCause::Static => !model.is_free_inflated(pp).unwrap_or(false),
-                BlockCause::Moving(id) => moving
+            Some((t0, p0)) => entry_time(t0, p0, t, p, |tt, pp| {
+                moving
                     .iter()
-                    .any(|m| m.id == id && m.blocks(pp, tt, clearance_um)),
+                    .any(|m| m.id == id && m.blocks(pp, tt, clearance_um))
             }),
         };
         return Ok(Some(Blockage {
             t_s: t,
             point_um: p,
             time_to_collision_s: (t_hit - now_s).max(0.0),
-            cause,
+            cause: BlockCause::Moving(id),
             sample_index: i,
         }));
     }
@@ -198,19 +266,6 @@ fn entry_time(
         }
     }
     at(hi).0
-}
-
-/// Time from `now_s` to the first blockage of the remaining trajectory, s, as
-/// [`first_blockage`]'s `time_to_collision_s`; `f64::INFINITY` when it is clear (a metric).
-pub fn min_time_to_collision(
-    model: &WorldModel,
-    samples: &[(f64, [f64; 2])],
-    moving: &[MovingPrediction],
-    clearance_um: f64,
-    now_s: f64,
-) -> Result<f64, WorldError> {
-    Ok(first_blockage(model, samples, moving, clearance_um, now_s)?
-        .map_or(f64::INFINITY, |b| b.time_to_collision_s))
 }
 
 /// The first point of a polyline whose clearance is below the required one.

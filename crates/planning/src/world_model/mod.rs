@@ -4,8 +4,8 @@
 //!   an optional prior layer), its exact Euclidean inflation by R and its distance field,
 //!   updated locally per obstacle; clearance and nearest-obstacle queries for IAPF and the
 //!   safety checks.
-//! - [`first_blockage`] / [`min_time_to_collision`]: the remaining trajectory against the
-//!   inflated map and each moving obstacle's constant-velocity prediction;
+//! - [`WorldModel::first_blockage`] (in [`blockage`]): the remaining trajectory against the
+//!   known static obstacles and each moving obstacle's constant-velocity prediction;
 //!   [`first_blocked_on_polyline`] for IAPF's local paths.
 
 pub mod blockage;
@@ -15,8 +15,8 @@ mod local_inflation;
 pub mod model;
 
 pub use blockage::{
-    BlockCause, Blockage, MovingPrediction, PolylineBlock, first_blockage,
-    first_blocked_on_polyline, min_time_to_collision,
+    BlockCause, Blockage, MovingPrediction, PolylineBlock, SHAPE_JITTER_UM,
+    first_blocked_on_polyline,
 };
 pub use error::WorldError;
 pub use model::{MAX_DISTANCE_CAP_CELLS, WorldConfig, WorldModel};

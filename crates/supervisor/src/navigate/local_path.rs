@@ -2,7 +2,6 @@
 //! around a blockage, from the robot to the first free point of the global plan beyond it
 //! (eqs. 9–14), and its status each frame.
 
-use super::blockage::statically_clear;
 use super::global_plan::GlobalPlan;
 use super::mode::LocalStatus;
 use super::nav_loop::{NavError, NavSettings};
@@ -54,8 +53,7 @@ pub(super) fn plan_local(
     let start_i = plan.index_at(s_now_um);
     let bi = (start_i + blocked_index).min(plan.samples.len() - 1);
     let required = s.trajectory.required_clearance_um();
-    let free =
-        |p: Vec2| statically_clear(world, p, required) && moving_clear(p, moving, now_s, nav);
+    let free = |p: Vec2| world.statically_clear(p, required) && moving_clear(p, moving, now_s, nav);
     // Skip the blocked stretch, then the margin.
     let mut j = bi;
     while j + 1 < plan.samples.len() && !free(plan.samples[j].1) {
@@ -197,7 +195,7 @@ pub(super) fn local_status(
 ) -> LocalStatus {
     let end = *lp.path.points().last().unwrap();
     let d_end = (here[0] - end[0]).hypot(here[1] - end[1]);
-    let target_free = statically_clear(world, lp.target_um, required_um);
+    let target_free = world.statically_clear(lp.target_um, required_um);
     if !target_free {
         let since = *lp.blocked_since_s.get_or_insert(now_s);
         if now_s - since >= nav.local_target_blocked_s {

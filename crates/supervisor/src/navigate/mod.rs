@@ -5,7 +5,7 @@
 //! reason.
 //!
 //! - [`mode`]: the state machine, a pure function of what each frame established;
-//! - [`blockage`]: the blockage check of the plan ahead (static and moving obstacles);
+//! - [`blockage`]: the blockage policy of the plan ahead (which clearance and horizon apply);
 //! - [`local_path`]: the emergency's IAPF local path and its status;
 //! - [`replan`]: global replans on a worker thread;
 //! - [`global_plan`]: a trajectory as the follower's reference (path and speed profile);

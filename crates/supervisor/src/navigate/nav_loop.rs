@@ -21,7 +21,7 @@
 //! metrics) are [`LoopCore`]'s; the navigation's own are the methods of `NavLoop`, one per
 //! numbered step of [`run_navigation`].
 
-use super::blockage::{blockage_ahead, static_blockage};
+use super::blockage::blockage_ahead;
 use super::global_plan::GlobalPlan;
 use super::local_path::{LocalPath, local_rollout, local_status, plan_local};
 use super::mode::{
@@ -145,8 +145,6 @@ struct NavLoop<'a> {
     s: &'a NavSettings,
     core: LoopCore,
     world: WorldModel,
-    /// An obstacle-free model of the same size: the moving-obstacle part of the blockage check.
-    empty: WorldModel,
     machine: ModeMachine,
     record: NavRecord,
     stages: StageTimes,
@@ -273,12 +271,10 @@ impl<'a> NavLoop<'a> {
     }
 
     fn new(s: &'a NavSettings, core: LoopCore, world: WorldModel) -> Self {
-        let empty = world.clone();
         NavLoop {
             s,
             core,
             world,
-            empty,
             machine: ModeMachine::new(),
             record: NavRecord::default(),
             stages: StageTimes::default(),
@@ -416,8 +412,7 @@ impl<'a> NavLoop<'a> {
         };
         let s_now = g.s_on_plan_um();
         let rem = p.remaining_from(s_now, now);
-        let Some(b) = blockage_ahead(&self.world, &self.empty, &rem, &self.moving, now, self.s)?
-        else {
+        let Some(b) = blockage_ahead(&self.world, &rem, &self.moving, now, self.s)? else {
             return Ok(None);
         };
         self.min_ttc = self.min_ttc.min(b.time_to_collision_s);
@@ -464,7 +459,7 @@ impl<'a> NavLoop<'a> {
                 let gp = GlobalPlan::new(tj, now);
                 let rem = gp.remaining_from(0.0, now);
                 let required = self.s.trajectory.required_clearance_um();
-                let still = static_blockage(&self.world, &rem, now, required);
+                let still = self.world.first_static_blockage(&rem, now, required);
                 if still.is_some_and(|b| b.time_to_collision_s <= self.s.nav.emergency_horizon_s)
                     && !p.initial
                 {
