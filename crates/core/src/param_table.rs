@@ -39,7 +39,8 @@
 //! assert_eq!(Example::PARAMS[2].name(), "frames");
 //! ```
 //!
-//! The field grammar: `/// meaning` doc lines, then `pub NAME: TYPE = DEFAULT, UNIT` where
+//! The field grammar: `/// meaning` doc lines, then optional `#[serde(...)]` attributes of the
+//! field (e.g. `skip_serializing_if` for an optional key), then `pub NAME: TYPE = DEFAULT, UNIT` where
 //! UNIT is a string (`""`: no unit) or the word `table` (a sub-table declared by its own
 //! `param_table!`), then optional `, range(R)` and `, choices(NAMES)` (the accepted names of
 //! an enum key, e.g. a [`named_kinds!`](crate::named_kinds!) enum's `NAMES`), then `;`.
@@ -287,6 +288,7 @@ macro_rules! param_table {
         $vis:vis struct $name:ident in $section:literal {
             $(
                 $(#[doc = $doc:literal])*
+                $(#[serde($($serde:tt)*)])*
                 $fvis:vis $field:ident : $ty:ty = $default:expr , $unit:tt
                 $( , $opt:ident ( $($arg:tt)* ) )* ;
             )*
@@ -300,6 +302,7 @@ macro_rules! param_table {
                 $(#[doc = $doc])*
                 #[doc = ""]
                 #[doc = $crate::__param_doc_line!($unit, $default; $($opt($($arg)*))*)]
+                $(#[serde($($serde)*)])*
                 $fvis $field: $ty,
             )*
         }
@@ -523,6 +526,9 @@ mod tests {
             pub on: bool = true, "", choices(["on", "off"]), default_from("other.on");
             /// The sub-table.
             pub inner: Inner = Inner::default(), table;
+            /// An optional key, absent from the serialised defaults.
+            #[serde(skip_serializing_if = "Option::is_none")]
+            pub extra: Option<u32> = None, "";
         }
     }
 
@@ -545,7 +551,8 @@ mod tests {
                 "cap_hz",
                 "origin_um",
                 "on",
-                "inner"
+                "inner",
+                "extra"
             ]
         );
         assert_eq!(Outer::PARAMS[0].key, "outer.length_um");
@@ -557,8 +564,9 @@ mod tests {
         assert_eq!(Outer::PARAMS[7].table.unwrap()[0].key, "outer.inner.count");
         let mut keys = Vec::new();
         ParamSpec::for_each_key(Outer::PARAMS, &mut |p| keys.push(p.key));
-        assert_eq!(keys.len(), 8);
+        assert_eq!(keys.len(), 9);
         assert_eq!(keys[7], "outer.inner.count");
+        assert_eq!(Outer::PARAMS[8].default, "None");
         // Missing keys take the defaults; unknown keys are an error.
         let p: Outer = toml::from_str("tol = 0.25\ninner = { count = 5 }").unwrap();
         assert_eq!(
@@ -571,6 +579,9 @@ mod tests {
         );
         assert!(toml::from_str::<Outer>("tool = 0.25").is_err());
         assert!(toml::from_str::<Outer>("inner = { cont = 5 }").is_err());
+        // The optional key (with its own serde attribute) reads when written.
+        let p: Outer = toml::from_str("extra = 4").unwrap();
+        assert_eq!(p.extra, Some(4));
     }
 
     #[test]
