@@ -1,72 +1,55 @@
 //! The twin's `[disturbance]` section (docs/physics.md "Disturbances"): the disturbance D of
-//! eq. 1 as plain data. Every key is optional in a scenario file (`#[serde(default)]`); missing
+//! eq. 1 as plain data. Every key is optional in a scenario file; missing
 //! keys take the docs/physics.md defaults, unknown keys are an error; `validate()` names the
 //! first bad key.
 
-use crate::params::{ParamError, check_positive, check_range};
-use serde::{Deserialize, Serialize};
+use crate::params::ParamError;
 
 /// Boltzmann constant times the reference temperature 25 °C (298.15 K), J. Used with the
 /// Einstein relation to turn the Brownian diffusivity into a drag mobility.
 pub const KT_J: f64 = 1.380_649e-23 * 298.15;
 
-/// Disturbances D in eq. 1 (docs/physics.md "Disturbances"). Every magnitude is multiplied by
-/// `scale`; each term can be switched off (a boolean, or a zero magnitude).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct DisturbanceParams {
-    /// Overall scale multiplying every magnitude below (0 = no disturbance), default 1.
-    pub scale: f64,
-    /// Brownian motion on/off (default on).
-    pub brownian: bool,
-    /// Free translational diffusivity D_t from Stokes–Einstein, µm²/s (default 0.016:
-    /// η = 0.89 mPa·s at 25 °C, hydrodynamic radius ≈ 15 µm).
-    pub brownian_d_um2_s: f64,
-    /// Near-wall reduction of the diffusivity (and, by the Einstein relation, of the drag
-    /// mobility): the robot swims on the dish bottom (default 0.5).
-    pub near_wall_factor: f64,
-    /// Stationary standard deviation σ of the Ornstein–Uhlenbeck drift flow, per axis, µm/s
-    /// (default 0.5; evaporation / thermal convection). 0 switches it off.
-    pub drift_sigma_um_s: f64,
-    /// Correlation time τ of the drift flow, s (default 10).
-    pub drift_tau_s: f64,
-    /// Wall-induced lateral drift as a fraction of the forward speed, perpendicular to the
-    /// body axis, to the right of the direction of travel (clockwise normal) for a positive
-    /// rotation; a negative value drifts to the left (default 0.1; Zhang et al. 2009).
-    pub wall_drift_ratio: f64,
-    /// Amplitude of the centroid wobble at the body's rotation phase, µm (default 0.5), lateral
-    /// to the body axis as seen from below.
-    pub wobble_um: f64,
-    /// Field-gradient drift F = ∇(m·B) from the coil model on/off (default on).
-    pub gradient_drift: bool,
-    /// Magnetic moment |m| of the robot for the gradient force, A·m² (default 1.3e-12).
-    pub moment_a_m2: f64,
-    /// Gaussian white velocity noise (docs/design.md §3.8) on top of the Brownian motion: the standard
-    /// deviation, per axis, of the noise velocity averaged over 1 s, µm/s; over a time T the
-    /// displacement it causes has standard deviation `white_noise_um_s`·sqrt(T·1 s) per axis,
-    /// i.e. a random walk with diffusivity σ²/2. Default 0 (off): docs/physics.md gives this term no
-    /// magnitude, and the white velocity noise it does fix is the Brownian motion above
-    /// (Stokes–Einstein; the overdamped Langevin equation's noise *is* a white velocity). A
-    /// non-zero value is a stress case, e.g. 0.5 (≈ 2.5 % of 20 µm/s over 1 s, a diffusivity of
-    /// 0.125 µm²/s, 16× the near-wall Brownian one), which has no measured source.
-    pub white_noise_um_s: f64,
-}
-
-impl Default for DisturbanceParams {
-    fn default() -> Self {
-        DisturbanceParams {
-            scale: 1.0,
-            brownian: true,
-            brownian_d_um2_s: 0.016,
-            near_wall_factor: 0.5,
-            drift_sigma_um_s: 0.5,
-            drift_tau_s: 10.0,
-            wall_drift_ratio: 0.1,
-            wobble_um: 0.5,
-            gradient_drift: true,
-            moment_a_m2: 1.3e-12,
-            white_noise_um_s: 0.0,
-        }
+crate::param_table! {
+    /// Disturbances D in eq. 1 (docs/physics.md "Disturbances"). Every magnitude is multiplied
+    /// by `scale`; each term can be switched off (a boolean, or a zero magnitude).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct DisturbanceParams in "disturbance" {
+        /// Overall scale multiplying every magnitude below (0 = no disturbance).
+        pub scale: f64 = 1.0, "×", range(0.0 <= x <= 1e3);
+        /// Brownian motion on/off.
+        pub brownian: bool = true, "";
+        /// Free translational diffusivity D_t from Stokes–Einstein. The default is that of
+        /// η = 0.89 mPa·s at 25 °C and a hydrodynamic radius ≈ 15 µm.
+        pub brownian_d_um2_s: f64 = 0.016, "µm²/s", range(0.0 <= x <= 1e6);
+        /// Near-wall reduction of the diffusivity (and, by the Einstein relation, of the drag
+        /// mobility): the robot swims on the dish bottom.
+        pub near_wall_factor: f64 = 0.5, "×", range(0.0 <= x <= 1.0);
+        /// Stationary standard deviation σ of the Ornstein–Uhlenbeck drift flow, per axis
+        /// (evaporation / thermal convection). 0 switches it off.
+        pub drift_sigma_um_s: f64 = 0.5, "µm/s", range(0.0 <= x <= 1e6);
+        /// Correlation time τ of the drift flow.
+        pub drift_tau_s: f64 = 10.0, "s", range(x > 0.0);
+        /// Wall-induced lateral drift as a fraction of the forward speed, perpendicular to the
+        /// body axis, to the right of the direction of travel (clockwise normal) for a positive
+        /// rotation; a negative value drifts to the left (Zhang et al. 2009).
+        pub wall_drift_ratio: f64 = 0.1, "fraction of speed", range(-10.0 <= x <= 10.0);
+        /// Amplitude of the centroid wobble at the body's rotation phase, lateral to the body
+        /// axis as seen from below.
+        pub wobble_um: f64 = 0.5, "µm", range(0.0 <= x <= 1e4);
+        /// Field-gradient drift F = ∇(m·B) from the coil model on/off.
+        pub gradient_drift: bool = true, "";
+        /// Magnetic moment |m| of the robot for the gradient force.
+        pub moment_a_m2: f64 = 1.3e-12, "A·m²", range(0.0 <= x <= 1.0);
+        /// Gaussian white velocity noise (docs/design.md §3.8) on top of the Brownian motion:
+        /// the standard deviation, per axis, of the noise velocity averaged over 1 s; over a
+        /// time T the displacement it causes has standard deviation `white_noise_um_s`·sqrt(T·1
+        /// s) per axis, i.e. a random walk with diffusivity σ²/2. Default 0 (off):
+        /// docs/physics.md gives this term no magnitude, and the white velocity noise it does
+        /// fix is the Brownian motion above (Stokes–Einstein; the overdamped Langevin
+        /// equation's noise *is* a white velocity). A non-zero value is a stress case, e.g. 0.5
+        /// (≈ 2.5 % of 20 µm/s over 1 s, a diffusivity of 0.125 µm²/s, 16× the near-wall
+        /// Brownian one), which has no measured source.
+        pub white_noise_um_s: f64 = 0.0, "µm/s", range(0.0 <= x <= 1e6);
     }
 }
 
@@ -79,42 +62,10 @@ impl DisturbanceParams {
         }
     }
 
-    /// Checks every value, naming the first bad key (`disturbance.KEY`).
+    /// Checks every value against its declared range, naming the first bad key
+    /// (`disturbance.KEY`).
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("disturbance.scale", self.scale, 0.0, 1e3)?;
-        check_range(
-            "disturbance.brownian_d_um2_s",
-            self.brownian_d_um2_s,
-            0.0,
-            1e6,
-        )?;
-        check_range(
-            "disturbance.near_wall_factor",
-            self.near_wall_factor,
-            0.0,
-            1.0,
-        )?;
-        check_range(
-            "disturbance.drift_sigma_um_s",
-            self.drift_sigma_um_s,
-            0.0,
-            1e6,
-        )?;
-        check_positive("disturbance.drift_tau_s", self.drift_tau_s)?;
-        check_range(
-            "disturbance.wall_drift_ratio",
-            self.wall_drift_ratio,
-            -10.0,
-            10.0,
-        )?;
-        check_range("disturbance.wobble_um", self.wobble_um, 0.0, 1e4)?;
-        check_range("disturbance.moment_a_m2", self.moment_a_m2, 0.0, 1.0)?;
-        check_range(
-            "disturbance.white_noise_um_s",
-            self.white_noise_um_s,
-            0.0,
-            1e6,
-        )?;
+        self.check_ranges()?;
         Ok(())
     }
 

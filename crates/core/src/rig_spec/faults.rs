@@ -83,57 +83,44 @@ pub struct AtSpec {
     pub at_s: f64,
 }
 
-/// `[faults]` in a scenario file: every fault is off by default.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct FaultSpec {
-    /// Probability that a frame is lost, 0–0.3.
-    pub drop_rate: f64,
-    /// Probability that a frame is corrupted (noise and stripes), 0–0.3.
-    pub corrupt_rate: f64,
-    /// Probability that a frame shows the robot displaced (an outlier), 0–0.3.
-    pub outlier_rate: f64,
-    /// Displacement of an outlier, µm (default 150).
-    pub outlier_jump_um: f64,
-    /// Probability per frame that a latency spike begins, 0–0.1.
-    pub latency_spike_rate: f64,
-    /// Extra delay during a spike, frames (1–10, default 3).
-    pub latency_spike_frames: u32,
-    /// Length of a spike, frames (1–300, default 10).
-    pub latency_spike_length: u32,
-    /// A coil that opens.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub coil_fail: Option<CoilFailSpec>,
-    /// A coil that sticks.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub coil_stuck: Option<CoilStuckSpec>,
-    /// An obstacle that appears on the robot.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub obstacle_on_robot: Option<ObstacleOnRobotSpec>,
-    /// A wall that closes around the goal (navigate mode).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub goal_unreachable: Option<AtSpec>,
-    /// The camera stops delivering.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub camera_stop: Option<AtSpec>,
-}
+/// Largest accepted `latency_spike_rate`.
+pub const MAX_LATENCY_SPIKE_RATE: f64 = 0.1;
 
-impl Default for FaultSpec {
-    fn default() -> Self {
-        FaultSpec {
-            drop_rate: 0.0,
-            corrupt_rate: 0.0,
-            outlier_rate: 0.0,
-            outlier_jump_um: 150.0,
-            latency_spike_rate: 0.0,
-            latency_spike_frames: 3,
-            latency_spike_length: 10,
-            coil_fail: None,
-            coil_stuck: None,
-            obstacle_on_robot: None,
-            goal_unreachable: None,
-            camera_stop: None,
-        }
+crate::param_table! {
+    /// `[faults]` in a scenario file: every fault is off by default.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct FaultSpec in "faults" {
+        /// Fault: each frame is lost with this probability (≤ 0.3).
+        pub drop_rate: f64 = 0.0, "", range(0.0 <= x <= MAX_FRAME_FAULT_RATE);
+        /// Fault: each frame's image gets pixel noise and white stripes with this probability
+        /// (≤ 0.3).
+        pub corrupt_rate: f64 = 0.0, "", range(0.0 <= x <= MAX_FRAME_FAULT_RATE);
+        /// Fault: each frame shows the robot displaced by faults.outlier_jump_um with this
+        /// probability (≤ 0.3).
+        pub outlier_rate: f64 = 0.0, "", range(0.0 <= x <= MAX_FRAME_FAULT_RATE);
+        /// Fault: the outliers' displacement.
+        pub outlier_jump_um: f64 = 150.0, "µm", range(0.0 < x <= 10_000.0);
+        /// Fault: each frame a latency spike begins with this probability (≤ 0.1).
+        pub latency_spike_rate: f64 = 0.0, "", range(0.0 <= x <= MAX_LATENCY_SPIKE_RATE);
+        /// Fault: the extra delay during a latency spike.
+        pub latency_spike_frames: u32 = 3, "frames", range(1 <= x <= 10);
+        /// Fault: how long a latency spike lasts.
+        pub latency_spike_length: u32 = 10, "frames", range(1 <= x <= 300);
+        /// A coil that opens (no default: absent, no coil fails).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub coil_fail: Option<CoilFailSpec> = None, "";
+        /// A coil that sticks (no default: absent).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub coil_stuck: Option<CoilStuckSpec> = None, "";
+        /// An obstacle that appears on the robot (no default: absent).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub obstacle_on_robot: Option<ObstacleOnRobotSpec> = None, "";
+        /// A wall that closes around the goal, navigate mode (no default: absent).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub goal_unreachable: Option<AtSpec> = None, "";
+        /// The camera stops delivering (no default: absent).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub camera_stop: Option<AtSpec> = None, "";
     }
 }
 
@@ -171,46 +158,11 @@ impl FaultSpec {
             && self.camera_stop.is_none()
     }
 
-    /// Checks every key (the error names it, `faults.…`); `max_current_a` (A) bounds a stuck
-    /// coil's current, and coils are numbered 1 to `coil_count`.
+    /// Checks every key (the error names it, `faults.…`): each scalar key's declared range,
+    /// then the optional faults; `max_current_a` (A) bounds a stuck coil's current, and coils
+    /// are numbered 1 to `coil_count`.
     pub fn validate(&self, max_current_a: f64, coil_count: usize) -> Result<(), ParamError> {
-        for (k, v, hi) in [
-            ("faults.drop_rate", self.drop_rate, MAX_FRAME_FAULT_RATE),
-            (
-                "faults.corrupt_rate",
-                self.corrupt_rate,
-                MAX_FRAME_FAULT_RATE,
-            ),
-            (
-                "faults.outlier_rate",
-                self.outlier_rate,
-                MAX_FRAME_FAULT_RATE,
-            ),
-            ("faults.latency_spike_rate", self.latency_spike_rate, 0.1),
-        ] {
-            if !(v.is_finite() && (0.0..=hi).contains(&v)) {
-                return Err(ParamError::new(k, format!("must be in [0, {hi}], got {v}")));
-            }
-        }
-        let j = self.outlier_jump_um;
-        if !(j.is_finite() && j > 0.0 && j <= 10_000.0) {
-            return Err(ParamError::new(
-                "faults.outlier_jump_um",
-                format!("must be in (0, 10000] µm, got {j}"),
-            ));
-        }
-        if !(1..=10).contains(&self.latency_spike_frames) {
-            return Err(ParamError::new(
-                "faults.latency_spike_frames",
-                format!("must be in 1–10 frames, got {}", self.latency_spike_frames),
-            ));
-        }
-        if !(1..=300).contains(&self.latency_spike_length) {
-            return Err(ParamError::new(
-                "faults.latency_spike_length",
-                format!("must be in 1–300 frames, got {}", self.latency_spike_length),
-            ));
-        }
+        self.check_ranges()?;
         if let Some(c) = &self.coil_fail {
             check_coil("faults.coil_fail.coil", c.coil, coil_count)?;
             check_time("faults.coil_fail.at_s", c.at_s)?;

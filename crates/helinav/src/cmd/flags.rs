@@ -67,13 +67,8 @@ pub fn parse_controller(s: &str) -> Result<ControllerKind, CliError> {
 
 /// Parses `--sensor`.
 pub fn parse_sensor(s: &str) -> Result<SensorKind, CliError> {
-    match s {
-        "vision" => Ok(SensorKind::Vision),
-        "ideal" => Ok(SensorKind::Ideal),
-        other => Err(CliError::bad(format!(
-            "--sensor: unknown sensor `{other}`; expected vision or ideal"
-        ))),
-    }
+    s.parse::<SensorKind>()
+        .map_err(|e| CliError::bad(format!("--sensor: {}", e.message)))
 }
 
 /// The overrides `simulate`, `compare` and `montecarlo` share.

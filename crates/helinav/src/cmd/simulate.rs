@@ -9,7 +9,6 @@ use super::flags::{ControllerFlag, OutputFlags, RunFlags, SeedFlag};
 use crate::error::CliError;
 use crate::report::{OutputDir, plot_runs, print_summary, write_run};
 use helinav_harness::run_scenario;
-use helinav_twin::SensorKind;
 use std::path::PathBuf;
 
 /// Arguments of `helinav simulate`.
@@ -43,10 +42,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         args.scenario.display(),
         sc.duration_s,
         opts.controller.unwrap_or(sc.controller.kind),
-        match opts.sensor.unwrap_or(sc.camera.sensor) {
-            SensorKind::Vision => "vision",
-            SensorKind::Ideal => "ideal",
-        }
+        opts.sensor.unwrap_or(sc.camera.sensor)
     );
     let stage = OutputDir::prepare(&out)?;
     let r = run_scenario(&sc, &opts).map_err(run_err)?;
