@@ -8,8 +8,8 @@ use helinav_planning::iapf::forces::{
 };
 use helinav_planning::iapf::stuck::{StuckEvent, force_balance, no_progress, reversals};
 use helinav_planning::iapf::{
-    IapfError, IapfParams, LocalOutcome, LocalPlan, LocalPlanner, LocalPlannerKind, MovingObstacle,
-    Nearest, Side, StuckDetector, StuckReason, rollout,
+    IapfParams, LocalOutcome, LocalPlan, LocalPlanner, LocalPlannerKind, MovingObstacle, Nearest,
+    Side, StuckDetector, StuckReason, rollout,
 };
 use helinav_planning::{DistanceField, rasterize_shapes};
 use proptest::prelude::*;
@@ -860,8 +860,8 @@ fn replanner_section_reads_from_toml_and_kinds_parse_by_name() {
         assert_eq!(k.as_str().parse::<LocalPlannerKind>().unwrap(), k);
     }
     let e = "bug2".parse::<LocalPlannerKind>().unwrap_err();
-    assert!(matches!(&e, IapfError::UnknownKind(s) if s == "bug2"));
-    assert!(e.to_string().contains("bug2"));
+    assert_eq!(e.key, "replanner.kind");
+    assert!(e.to_string().contains("bug2"), "{e}");
 }
 
 // ---------------------------------------------------------------- property

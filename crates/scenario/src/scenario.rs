@@ -19,9 +19,11 @@ use helinav_actuation::ActuationError;
 use helinav_actuation::params::ActuationParams;
 use helinav_control::ControllerParams;
 use helinav_core::Vec2;
+use helinav_core::param_table::ParamSpec;
 use helinav_core::params::{ParamError, check_positive, check_range};
 use helinav_core::rig_spec::{CameraParams, DisturbanceParams};
 use helinav_core::robot::RobotParams;
+use helinav_planning::iapf::IapfError;
 use helinav_vision::{VisionError, VisionParams};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -287,43 +289,29 @@ impl Default for TaskSpec {
     }
 }
 
-/// `[planner]`: the supervisor's speed set-point (and, in navigate mode, the planner's).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct PlannerSpec {
-    /// Nominal rotation frequency, Hz (docs/physics.md `planner.nominal_hz`, default 8: 0.8·f_so,
-    /// ≈ 20 µm/s). The controllers' nominal speed is F(nominal_hz) (eq. 1).
-    pub nominal_hz: f64,
-}
-
-impl Default for PlannerSpec {
-    fn default() -> Self {
-        PlannerSpec { nominal_hz: 8.0 }
+helinav_core::param_table! {
+    /// `[planner]`: the supervisor's speed set-point (and, in navigate mode, the planner's).
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct PlannerSpec in "planner" {
+        /// Nominal rotation frequency (docs/physics.md `planner.nominal_hz`, default 8:
+        /// 0.8·f_so, ≈ 20 µm/s). The controllers' nominal speed is F(nominal_hz) (eq. 1).
+        pub nominal_hz: f64 = 8.0, "Hz", range(1e-3 <= x <= 1e3);
     }
 }
 
-/// `[supervisor]`: the loop's own settings (safety and termination).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SupervisorSpec {
-    /// Watchdog: the coil currents are zeroed when no valid pose has arrived for this long, s
-    /// (default 0.5 s = 15 frames at 30 fps) [assume].
-    pub watchdog_s: f64,
-    /// The task is done when the true robot is within this distance of the end of the
-    /// reference, µm (default 15, a fifth of the body length) [assume].
-    pub arrive_tolerance_um: f64,
-    /// The settling band for the settling-time metric, µm (default 5,
-    /// docs/physics.md "Metrics use ground truth").
-    pub settle_band_um: f64,
-}
-
-impl Default for SupervisorSpec {
-    fn default() -> Self {
-        SupervisorSpec {
-            watchdog_s: 0.5,
-            arrive_tolerance_um: 15.0,
-            settle_band_um: 5.0,
-        }
+helinav_core::param_table! {
+    /// `[supervisor]`: the loop's own settings (safety and termination).
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct SupervisorSpec in "supervisor" {
+        /// Watchdog: the coil currents are zeroed when no valid pose has arrived for this long
+        /// (default 0.5 s = 15 frames at 30 fps) \[assume\].
+        pub watchdog_s: f64 = 0.5, "s", range(x > 0.0);
+        /// The task is done when the true robot is within this distance of the end of the
+        /// reference (default 15, a fifth of the body length) \[assume\].
+        pub arrive_tolerance_um: f64 = 15.0, "µm", range(x > 0.0);
+        /// The settling band for the settling-time metric (docs/physics.md "Metrics use
+        /// ground truth").
+        pub settle_band_um: f64 = 5.0, "µm", range(x > 0.0);
     }
 }
 
@@ -347,6 +335,14 @@ fn vision_key(e: VisionError) -> ParamError {
     }
 }
 
+/// A replanner error as a key-naming parameter error.
+fn replanner_key(e: IapfError) -> ParamError {
+    match e {
+        IapfError::Param(p) => p,
+        other => ParamError::new("replanner", other.to_string()),
+    }
+}
+
 fn default_name() -> String {
     "scenario".to_string()
 }
@@ -355,6 +351,55 @@ fn default_seed() -> u64 {
 }
 fn default_duration() -> f64 {
     120.0
+}
+
+/// Every section of a scenario declared with [`helinav_core::param_table!`], each with its
+/// sub-tables, in file order.
+pub const DECLARED_SECTIONS: &[&[ParamSpec]] = &[
+    RobotParams::PARAMS,
+    ActuationParams::PARAMS,
+    DisturbanceParams::PARAMS,
+    CameraParams::PARAMS,
+    ControllerParams::PARAMS,
+    VisionParams::PARAMS,
+    PlannerSpec::PARAMS,
+    SupervisorSpec::PARAMS,
+    crate::navigation::NavigationSpec::PARAMS,
+    helinav_planning::iapf::IapfParams::PARAMS,
+    crate::metrics_spec::MetricsSpec::PARAMS,
+    helinav_core::rig_spec::FaultSpec::PARAMS,
+];
+
+/// The keys whose value a scenario takes from another key when the file does not write them,
+/// as their sections declare it (`default_from`): (key, the key it defaults to).
+pub fn derived_keys() -> Vec<(&'static str, &'static str)> {
+    let mut derived = Vec::new();
+    for section in DECLARED_SECTIONS {
+        ParamSpec::for_each_key(section, &mut |p| {
+            if let Some(source) = p.default_from {
+                derived.push((p.key, source));
+            }
+        });
+    }
+    derived
+}
+
+/// `text` as `# ` comment lines of at most 92 characters, broken at spaces.
+fn comment_lines(text: &str) -> String {
+    let mut out = String::new();
+    let mut line = String::from("#");
+    for word in text.split(' ') {
+        if line.chars().count() + 1 + word.chars().count() > 92 {
+            out.push_str(&line);
+            out.push('\n');
+            line = String::from("#");
+        }
+        line.push(' ');
+        line.push_str(word);
+    }
+    out.push_str(&line);
+    out.push('\n');
+    out
 }
 
 /// One scenario file (docs/design.md §4).
@@ -458,16 +503,21 @@ impl Scenario {
     /// drift from the code.
     pub fn defaults_toml() -> Result<String, String> {
         let body = toml::to_string_pretty(&Scenario::default()).map_err(|e| e.to_string())?;
+        let derived: Vec<String> = derived_keys()
+            .into_iter()
+            .map(|(key, source)| format!("{key} to {source}"))
+            .collect();
         Ok(format!(
             "# helinav scenario keys and their defaults (docs/physics.md reference conditions).\n\
              # Every key is optional. Not shown because they have no default: world.width_um /\n\
              # height_um (default: the camera's field of view), world.map = {{ file, cell_um,\n\
              # threshold = 128 }}, task.goal (navigate mode), task.reference (follow mode:\n\
              # {{ polyline = [[x, y], ...] }} or {{ sine = {{ from, to, amplitude_um, periods }} }}).\n\
-             # vision.pixel_um, sensor_height_px, robot_length_um, robot_width_um default to\n\
-             # camera.pixel_um, camera.height_px, robot.length_um, robot.width_um;\n\
-             # controller.latency_frames to camera.latency_frames; controller.nominal_hz is\n\
-             # planner.nominal_hz.\n\n{body}"
+             {}\n{body}",
+            comment_lines(&format!(
+                "Keys not written default to another key: {}.",
+                derived.join("; ")
+            ))
         ))
     }
 
@@ -559,15 +609,7 @@ impl Scenario {
     /// the camera's and the robot's) is reported under the key the file wrote, or that the
     /// default came from, when the derived key itself is not written.
     fn source_key(&self, idx: &KeyIndex, key: &str) -> String {
-        const DERIVED: [(&str, &str); 6] = [
-            ("controller.latency_frames", "camera.latency_frames"),
-            ("controller.nominal_hz", "planner.nominal_hz"),
-            ("vision.pixel_um", "camera.pixel_um"),
-            ("vision.sensor_height_px", "camera.height_px"),
-            ("vision.robot_length_um", "robot.length_um"),
-            ("vision.robot_width_um", "robot.width_um"),
-        ];
-        for (derived, source) in DERIVED {
+        for (derived, source) in derived_keys() {
             if key == derived && idx.line_of_key(derived).is_none() {
                 return source.to_string();
             }
@@ -699,17 +741,10 @@ impl Scenario {
         self.validate_field_capability()?;
         self.vision.validate().map_err(vision_key)?;
         self.validate_visibility()?;
-        check_range("planner.nominal_hz", self.planner.nominal_hz, 1e-3, 1e3)?;
-        check_positive("supervisor.watchdog_s", self.supervisor.watchdog_s)?;
-        check_positive(
-            "supervisor.arrive_tolerance_um",
-            self.supervisor.arrive_tolerance_um,
-        )?;
-        check_positive("supervisor.settle_band_um", self.supervisor.settle_band_um)?;
+        self.planner.check_ranges()?;
+        self.supervisor.check_ranges()?;
         self.navigation.validate()?;
-        self.replanner
-            .validate()
-            .map_err(|e| ParamError::new("replanner", e.to_string()))?;
+        self.replanner.validate().map_err(replanner_key)?;
         // The world model keeps its distance field exact out to what the local planner asks.
         let reach_um = crate::navigation::world_distance_cap_um(
             self.navigation.inflation_radius_um,
