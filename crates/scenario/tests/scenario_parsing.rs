@@ -196,3 +196,29 @@ fn shipped_scenarios_load() {
     }
     assert!(n >= 2);
 }
+
+#[test]
+fn the_printed_defaults_name_every_derived_key_and_its_source() {
+    let derived = helinav_scenario::scenario::derived_keys();
+    assert!(derived.contains(&("controller.latency_frames", "camera.latency_frames")));
+    assert_eq!(derived.len(), 6, "{derived:?}");
+    let text = Scenario::defaults_toml().unwrap();
+    let header: String = text
+        .lines()
+        .take_while(|l| l.starts_with('#'))
+        .map(|l| l.trim_start_matches('#'))
+        .collect();
+    for (key, source) in derived {
+        assert!(header.contains(&format!("{key} to {source}")), "{header}");
+    }
+}
+
+#[test]
+fn a_derived_key_out_of_range_is_reported_under_the_key_it_came_from() {
+    // controller.latency_frames is not written: it takes camera.latency_frames, so an
+    // error on it names the camera key the file wrote.
+    // camera.latency_frames accepts up to 100 frames, the controller up to 30.
+    let e = err(&format!("{GOOD}[camera]\nlatency_frames = 50\n"));
+    assert_eq!(e.key.as_deref(), Some("camera.latency_frames"), "{e}");
+    assert!(e.message.contains("30"), "{e}");
+}

@@ -3,25 +3,16 @@
 //! [`helinav_scenario::Scenario::defaults_toml`] gets a `# unit — meaning` comment.
 //!
 //! The sections declared with [`helinav_core::param_table!`] ([`DECLARED`]) carry their keys'
-//! units and meanings themselves; [`OTHER_KEYS`] lists the keys of the other sections.
+//! units and meanings themselves; [`OTHER_KEYS`] lists the other keys.
 
-use helinav_actuation::ActuationParams;
-use helinav_control::ControllerParams;
 use helinav_core::param_table::ParamSpec;
-use helinav_core::robot::RobotParams;
-use helinav_vision::VisionParams;
 use std::borrow::Cow;
 
 /// The sections declared with [`helinav_core::param_table!`], each with its sub-tables.
-pub const DECLARED: &[&[ParamSpec]] = &[
-    RobotParams::PARAMS,
-    ActuationParams::PARAMS,
-    ControllerParams::PARAMS,
-    VisionParams::PARAMS,
-];
+pub const DECLARED: &[&[ParamSpec]] = helinav_scenario::scenario::DECLARED_SECTIONS;
 
-/// The keys of the sections not declared with [`helinav_core::param_table!`]:
-/// (dotted key, unit (empty: none), meaning).
+/// The keys not declared with [`helinav_core::param_table!`] (the top-level keys, `[world]`
+/// and `[task]`): (dotted key, unit (empty: none), meaning).
 pub const OTHER_KEYS: &[(&str, &str, &str)] = &[
     (
         "name",
@@ -51,321 +42,6 @@ pub const OTHER_KEYS: &[(&str, &str, &str)] = &[
         "task.start_heading_rad",
         "rad",
         "Start heading of the body axis, rad from +x, counter-clockwise",
-    ),
-    (
-        "metrics.course_rotations",
-        "",
-        "E_θ window: whole field rotations of the course (8 = 1 s at 8 Hz)",
-    ),
-    (
-        "faults.drop_rate",
-        "",
-        "Fault: each frame is lost with this probability (≤ 0.3)",
-    ),
-    (
-        "faults.corrupt_rate",
-        "",
-        "Fault: each frame's image gets pixel noise and white stripes with this probability",
-    ),
-    (
-        "faults.outlier_rate",
-        "",
-        "Fault: each frame shows the robot displaced by faults.outlier_jump_um with this probability",
-    ),
-    (
-        "faults.outlier_jump_um",
-        "µm",
-        "Fault: the outliers' displacement",
-    ),
-    (
-        "faults.latency_spike_rate",
-        "",
-        "Fault: each frame a latency spike begins with this probability",
-    ),
-    (
-        "faults.latency_spike_frames",
-        "frames",
-        "Fault: the extra delay during a latency spike",
-    ),
-    (
-        "faults.latency_spike_length",
-        "frames",
-        "Fault: how long a latency spike lasts",
-    ),
-    (
-        "disturbance.scale",
-        "×",
-        "Overall scale multiplying every magnitude below (0 = no disturbance)",
-    ),
-    ("disturbance.brownian", "", "Brownian motion on/off"),
-    (
-        "disturbance.brownian_d_um2_s",
-        "µm²/s",
-        "Free translational diffusivity D_t from Stokes–Einstein",
-    ),
-    (
-        "disturbance.near_wall_factor",
-        "×",
-        "Near-wall reduction of the diffusivity (and, by the Einstein relation, of the drag …",
-    ),
-    (
-        "disturbance.drift_sigma_um_s",
-        "µm/s",
-        "Stationary standard deviation σ of the Ornstein–Uhlenbeck drift flow, per axis",
-    ),
-    (
-        "disturbance.drift_tau_s",
-        "s",
-        "Correlation time τ of the drift flow",
-    ),
-    (
-        "disturbance.wall_drift_ratio",
-        "fraction of speed",
-        "Wall-induced lateral drift as a fraction of the forward speed, perpendicular to the body …",
-    ),
-    (
-        "disturbance.wobble_um",
-        "µm",
-        "Amplitude of the centroid wobble at the body's rotation phase, µm, lateral to the body axis …",
-    ),
-    (
-        "disturbance.gradient_drift",
-        "",
-        "Field-gradient drift F = ∇(m·B) from the coil model on/off",
-    ),
-    (
-        "disturbance.moment_a_m2",
-        "A·m²",
-        "Magnetic moment |m| of the robot for the gradient force",
-    ),
-    (
-        "disturbance.white_noise_um_s",
-        "µm/s",
-        "Gaussian white velocity noise (docs/design.md §3.8) on top of the Brownian motion: the …",
-    ),
-    (
-        "camera.sensor",
-        "",
-        "\"vision\" (rendered frames, default) or \"ideal\" (true pose + noise)",
-    ),
-    ("camera.fps", "Hz", "Frame rate"),
-    ("camera.pixel_um", "µm/px", "Pixel size in the object plane"),
-    ("camera.width_px", "px", "Frame width"),
-    ("camera.height_px", "px", "Frame height"),
-    (
-        "camera.centroid_noise_px",
-        "px",
-        "Ideal sensor: standard deviation of the centroid noise, per axis",
-    ),
-    (
-        "camera.heading_noise_rad",
-        "rad",
-        "Ideal sensor: standard deviation of the body-axis heading noise",
-    ),
-    (
-        "camera.latency_frames",
-        "frames",
-        "Latency: the frame delivered now shows the state this many frames ago",
-    ),
-    (
-        "camera.pixel_noise",
-        "fraction",
-        "Rendered frames: standard deviation of the Gaussian pixel noise, fraction of full scale",
-    ),
-    (
-        "camera.blur_sigma_px",
-        "px",
-        "Rendered frames: Gaussian optical blur σ",
-    ),
-    (
-        "camera.background_level",
-        "fraction",
-        "Rendered frames: background (bright-field) level, fraction of full scale",
-    ),
-    (
-        "camera.robot_level",
-        "fraction",
-        "Rendered frames: level inside the robot, fraction of full scale",
-    ),
-    (
-        "camera.obstacle_level",
-        "fraction",
-        "Rendered frames: level inside an obstacle, fraction of full scale",
-    ),
-    (
-        "camera.supersample",
-        "sub-rows/px",
-        "Rendered frames: sub-scanlines per pixel row for anti-aliasing (coverage is exact along each …",
-    ),
-    (
-        "camera.frame_drop_prob",
-        "probability",
-        "Probability that a frame is lost (delivered as FrameContent::Lost)",
-    ),
-    ("planner.nominal_hz", "Hz", "Nominal rotation frequency"),
-    (
-        "supervisor.watchdog_s",
-        "s",
-        "Watchdog: the coil currents are zeroed when no valid pose has arrived for this long",
-    ),
-    (
-        "supervisor.arrive_tolerance_um",
-        "µm",
-        "The task is done when the true robot is within this distance of the end of the reference",
-    ),
-    (
-        "supervisor.settle_band_um",
-        "µm",
-        "The settling band for the settling-time metric",
-    ),
-    (
-        "navigation.map_cell_um",
-        "µm",
-        "Cell size of the world model's occupancy grid",
-    ),
-    (
-        "navigation.inflation_radius_um",
-        "µm",
-        "Inflation radius: the clearance every planned point keeps from the obstacles",
-    ),
-    (
-        "navigation.survey_scans",
-        "scans",
-        "Full-view scans the survey waits for before the first plan",
-    ),
-    (
-        "navigation.emergency_horizon_s",
-        "s",
-        "A blockage reached within this time on the plan switches to the emergency (IAPF); further …",
-    ),
-    (
-        "navigation.prediction_horizon_s",
-        "s",
-        "Moving obstacles are predicted at constant velocity over this horizon",
-    ),
-    (
-        "navigation.replan_latency_frames",
-        "frames",
-        "A global replan, started at frame k, is adopted at frame k + this (it runs beside the loop …",
-    ),
-    (
-        "navigation.local_target_beyond_um",
-        "µm",
-        "The local target is the first free point of the global path at least this far beyond the …",
-    ),
-    (
-        "navigation.local_target_blocked_s",
-        "s",
-        "A local target that stays blocked this long triggers a global replan",
-    ),
-    (
-        "navigation.local_end_tolerance_um",
-        "µm",
-        "The local path ends (past the obstacle) when the robot is this close to its end",
-    ),
-    (
-        "navigation.rejoin_band_um",
-        "µm",
-        "Back on the global path when |E_d| (estimated) stays below this for 10 frames",
-    ),
-    (
-        "navigation.moving_margin_um",
-        "µm",
-        "The moving-obstacle part of the blockage check keeps this extra clearance",
-    ),
-    (
-        "replanner.kind",
-        "",
-        "Emergency local planner: \"iapf\" (the paper's) or \"apf\" (plain)",
-    ),
-    (
-        "replanner.speed_um_s",
-        "µm/s",
-        "Cruise speed v_max: the local path's speed bound",
-    ),
-    ("replanner.k_att", "1/s²", "Attraction gain k_a of eq. 10"),
-    (
-        "replanner.attract_saturation_um",
-        "µm",
-        "Distance beyond which the attraction's magnitude stops growing: |F_a| ≤ k_att · …",
-    ),
-    ("replanner.k_rep", "µm⁴/s²", "Repulsion gain k_r of eq. 11"),
-    (
-        "replanner.influence_um",
-        "µm",
-        "Influence range λ_o of eq. 11, µm beyond the (inflated) obstacle surface",
-    ),
-    (
-        "replanner.k_rot",
-        "µm/s²",
-        "Rotating-force gain k_s of eq. 13",
-    ),
-    (
-        "replanner.rotation_deg",
-        "deg",
-        "Rotation angle of T_R in eq. 13, in (0, 90]",
-    ),
-    ("replanner.damping", "1/s", "Damping gain k of eq. 14"),
-    ("replanner.step_s", "s", "Integration step dt"),
-    (
-        "replanner.horizon_s",
-        "s",
-        "Look-ahead of crate::iapf::LocalPlanner::plan",
-    ),
-    (
-        "replanner.target_tolerance_um",
-        "µm",
-        "The target counts as reached within this distance",
-    ),
-    (
-        "replanner.stuck_window_s",
-        "s",
-        "Window of the no-progress and oscillation tests",
-    ),
-    (
-        "replanner.stuck_progress_fraction",
-        "fraction",
-        "Stuck when the progress toward the target over the window is below this fraction of v_max × …",
-    ),
-    (
-        "replanner.balance_fraction",
-        "fraction",
-        "Eq. 12's condition: stuck when |F_a + ΣF_r| < this fraction of |F_a| while ΣF_r ≠ 0 and the …",
-    ),
-    (
-        "replanner.oscillation_reversals",
-        "count",
-        "Oscillating when the path reverses direction (consecutive steps at > 90°) this many times …",
-    ),
-    (
-        "replanner.max_attempts",
-        "count",
-        "Rotating-force attempts without progress before giving up as Stuck",
-    ),
-    (
-        "replanner.attempt_timeout_s",
-        "s",
-        "One attempt fails when it has not escaped after this long",
-    ),
-    (
-        "replanner.escape_margin_um",
-        "µm",
-        "Escaped once the distance to the target is this much below its value when stuck was detected",
-    ),
-    (
-        "replanner.probe_range_um",
-        "µm",
-        "How far the freer-side probes look",
-    ),
-    (
-        "replanner.clearance_offset_um",
-        "µm",
-        "Subtracted from the static query's distance to get the clearance ρ",
-    ),
-    (
-        "replanner.moving_inflation_um",
-        "µm",
-        "Added to each moving obstacle's radius (the robot's own extent)",
     ),
 ];
 
@@ -507,8 +183,17 @@ pub fn commented(text: &str) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use helinav_actuation::ActuationParams;
+    use helinav_control::ControllerParams;
     use helinav_core::param_table::{ParamSection, Range};
+    use helinav_core::rig_spec::{CameraParams, DisturbanceParams, FaultSpec};
+    use helinav_core::robot::RobotParams;
+    use helinav_planning::iapf::IapfParams;
     use helinav_scenario::Scenario;
+    use helinav_scenario::metrics_spec::MetricsSpec;
+    use helinav_scenario::navigation::NavigationSpec;
+    use helinav_scenario::scenario::{PlannerSpec, SupervisorSpec};
+    use helinav_vision::VisionParams;
     use std::path::Path;
 
     fn printed() -> String {
@@ -601,6 +286,14 @@ mod tests {
         printed_section_is_declared::<ActuationParams>(&doc);
         printed_section_is_declared::<ControllerParams>(&doc);
         printed_section_is_declared::<VisionParams>(&doc);
+        printed_section_is_declared::<CameraParams>(&doc);
+        printed_section_is_declared::<DisturbanceParams>(&doc);
+        printed_section_is_declared::<PlannerSpec>(&doc);
+        printed_section_is_declared::<SupervisorSpec>(&doc);
+        printed_section_is_declared::<NavigationSpec>(&doc);
+        printed_section_is_declared::<IapfParams>(&doc);
+        printed_section_is_declared::<MetricsSpec>(&doc);
+        printed_section_is_declared::<FaultSpec>(&doc);
     }
 
     /// Values just inside and just outside `range` for a key whose default is `default`
@@ -680,6 +373,16 @@ mod tests {
         doc
     }
 
+    /// `doc` without the dotted `key`.
+    fn remove_key(doc: &mut toml::Table, key: &str) {
+        let (path, name) = key.rsplit_once('.').unwrap();
+        let mut t = doc;
+        for k in path.split('.') {
+            t = t.get_mut(k).and_then(toml::Value::as_table_mut).unwrap();
+        }
+        t.remove(name);
+    }
+
     /// Every declared range of section `T` accepts the values just inside it (`T`'s range
     /// check, the rest at the defaults) and the scenario loader rejects the values just
     /// outside it, naming the key.
@@ -717,7 +420,15 @@ mod tests {
                 n += 1;
             }
             for v in outside {
-                let text = toml::to_string(&with_value(doc, spec.key, &v)).unwrap();
+                // The file writes the key and not the keys that default to it (else a key
+                // that must agree with it, controller.nominal_hz, would be refused first).
+                let mut file = with_value(doc, spec.key, &v);
+                for derived in declared_keys() {
+                    if derived.default_from == Some(spec.key) {
+                        remove_key(&mut file, derived.key);
+                    }
+                }
+                let text = toml::to_string(&file).unwrap();
                 let e = Scenario::parse(&text, "<probe>", Path::new("."))
                     .err()
                     .unwrap_or_else(|| panic!("{} = {v} is outside {range}", spec.key));
@@ -742,6 +453,14 @@ mod tests {
         ranges_hold::<ActuationParams>(&doc);
         ranges_hold::<ControllerParams>(&doc);
         ranges_hold::<VisionParams>(&doc);
+        ranges_hold::<CameraParams>(&doc);
+        ranges_hold::<DisturbanceParams>(&doc);
+        ranges_hold::<PlannerSpec>(&doc);
+        ranges_hold::<SupervisorSpec>(&doc);
+        ranges_hold::<NavigationSpec>(&doc);
+        ranges_hold::<IapfParams>(&doc);
+        ranges_hold::<MetricsSpec>(&doc);
+        ranges_hold::<FaultSpec>(&doc);
     }
 
     /// The value at the dotted `key` of `doc`.
@@ -766,12 +485,7 @@ mod tests {
                 other => panic!("{from} = {other}"),
             };
             let mut file = with_value(&doc, from, &changed);
-            let (path, name) = key.rsplit_once('.').unwrap();
-            let mut t = &mut file;
-            for k in path.split('.') {
-                t = t.get_mut(k).and_then(toml::Value::as_table_mut).unwrap();
-            }
-            t.remove(name);
+            remove_key(&mut file, key);
             let text = toml::to_string(&file).unwrap();
             let sc = Scenario::parse(&text, "<derived>", Path::new("."))
                 .unwrap_or_else(|e| panic!("{from} = {changed}: {e}"));
