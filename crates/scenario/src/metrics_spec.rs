@@ -9,9 +9,9 @@ helinav_core::param_table! {
     /// The `[metrics]` section.
     #[derive(Debug, Clone, PartialEq)]
     pub struct MetricsSpec in "metrics" {
-        /// E_θ window: whole field rotations N of the true course (8 = 1 s at 8 Hz) for
-        /// `steady_heading_error_rad`. The one-rotation window is reported beside it
-        /// (`steady_heading_error_1rot_rad`).
+        /// E_θ window: whole field rotations of the course (8 = 1 s at 8 Hz). It is the window
+        /// of the true course for `steady_heading_error_rad`; the one-rotation window is
+        /// reported beside it (`steady_heading_error_1rot_rad`).
         pub course_rotations: u32 = 8, "", range(1 <= x <= MAX_COURSE_ROTATIONS);
     }
 }

@@ -30,8 +30,9 @@ helinav_core::param_table! {
         pub emergency_horizon_s: f64 = 8.0, "s", range(x > 0.0);
         /// Moving obstacles are predicted at constant velocity over this horizon.
         pub prediction_horizon_s: f64 = 12.0, "s", range(x > 0.0);
-        /// A global replan, started at frame k, is adopted at frame k + this (it runs beside the
-        /// loop meanwhile; a fixed adoption frame keeps runs deterministic). Default 3 (0.1 s).
+        /// A global replan, started at frame k, is adopted at frame k + this. It runs beside the
+        /// loop meanwhile; a fixed adoption frame keeps runs deterministic. The default is
+        /// 0.1 s.
         pub replan_latency_frames: u32 = 3, "frames", range(1 <= x <= 300);
         /// The local target is the first free point of the global path at least this far
         /// beyond the blocked stretch.
@@ -42,8 +43,8 @@ helinav_core::param_table! {
         pub local_end_tolerance_um: f64 = 10.0, "µm", range(x > 0.0);
         /// Back on the global path when |E_d| (estimated) stays below this for 10 frames.
         pub rejoin_band_um: f64 = 5.0, "µm", range(x > 0.0);
-        /// The moving-obstacle part of the blockage check keeps this extra clearance (the
-        /// prediction's uncertainty).
+        /// The moving-obstacle part of the blockage check keeps this extra clearance. It covers
+        /// the prediction's uncertainty.
         pub moving_margin_um: f64 = 10.0, "µm", range(x >= 0.0);
     }
 }

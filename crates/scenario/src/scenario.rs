@@ -293,8 +293,8 @@ helinav_core::param_table! {
     /// `[planner]`: the supervisor's speed set-point (and, in navigate mode, the planner's).
     #[derive(Debug, Clone, PartialEq)]
     pub struct PlannerSpec in "planner" {
-        /// Nominal rotation frequency (docs/physics.md `planner.nominal_hz`, default 8:
-        /// 0.8·f_so, ≈ 20 µm/s). The controllers' nominal speed is F(nominal_hz) (eq. 1).
+        /// Nominal rotation frequency. The default (docs/physics.md `planner.nominal_hz`) is
+        /// 0.8·f_so, ≈ 20 µm/s. The controllers' nominal speed is F(nominal_hz) (eq. 1).
         pub nominal_hz: f64 = 8.0, "Hz", range(1e-3 <= x <= 1e3);
     }
 }
@@ -304,13 +304,13 @@ helinav_core::param_table! {
     #[derive(Debug, Clone, PartialEq)]
     pub struct SupervisorSpec in "supervisor" {
         /// Watchdog: the coil currents are zeroed when no valid pose has arrived for this long
-        /// (default 0.5 s = 15 frames at 30 fps) \[assume\].
+        /// \[assume\]. The default is 15 frames at 30 fps.
         pub watchdog_s: f64 = 0.5, "s", range(x > 0.0);
         /// The task is done when the true robot is within this distance of the end of the
-        /// reference (default 15, a fifth of the body length) \[assume\].
+        /// reference \[assume\]. The default is a fifth of the body length.
         pub arrive_tolerance_um: f64 = 15.0, "µm", range(x > 0.0);
-        /// The settling band for the settling-time metric (docs/physics.md "Metrics use
-        /// ground truth").
+        /// The settling band for the settling-time metric. The default is docs/physics.md's
+        /// ("Metrics use ground truth").
         pub settle_band_um: f64 = 5.0, "µm", range(x > 0.0);
     }
 }

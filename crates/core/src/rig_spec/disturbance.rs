@@ -24,8 +24,8 @@ crate::param_table! {
         /// Near-wall reduction of the diffusivity (and, by the Einstein relation, of the drag
         /// mobility): the robot swims on the dish bottom.
         pub near_wall_factor: f64 = 0.5, "×", range(0.0 <= x <= 1.0);
-        /// Stationary standard deviation σ of the Ornstein–Uhlenbeck drift flow, per axis
-        /// (evaporation / thermal convection). 0 switches it off.
+        /// Stationary standard deviation σ of the Ornstein–Uhlenbeck drift flow, per axis. It
+        /// models evaporation / thermal convection; 0 switches it off.
         pub drift_sigma_um_s: f64 = 0.5, "µm/s", range(0.0 <= x <= 1e6);
         /// Correlation time τ of the drift flow.
         pub drift_tau_s: f64 = 10.0, "s", range(x > 0.0);

@@ -92,15 +92,15 @@ crate::param_table! {
     pub struct FaultSpec in "faults" {
         /// Fault: each frame is lost with this probability (≤ 0.3).
         pub drop_rate: f64 = 0.0, "", range(0.0 <= x <= MAX_FRAME_FAULT_RATE);
-        /// Fault: each frame's image gets pixel noise and white stripes with this probability
-        /// (≤ 0.3).
+        /// Fault: each frame's image gets pixel noise and white stripes with this probability.
+        /// At most 0.3.
         pub corrupt_rate: f64 = 0.0, "", range(0.0 <= x <= MAX_FRAME_FAULT_RATE);
-        /// Fault: each frame shows the robot displaced by faults.outlier_jump_um with this
-        /// probability (≤ 0.3).
+        /// Fault: each frame shows the robot displaced by `outlier_jump_um` with this
+        /// probability. At most 0.3.
         pub outlier_rate: f64 = 0.0, "", range(0.0 <= x <= MAX_FRAME_FAULT_RATE);
         /// Fault: the outliers' displacement.
         pub outlier_jump_um: f64 = 150.0, "µm", range(0.0 < x <= 10_000.0);
-        /// Fault: each frame a latency spike begins with this probability (≤ 0.1).
+        /// Fault: each frame a latency spike begins with this probability. At most 0.1.
         pub latency_spike_rate: f64 = 0.0, "", range(0.0 <= x <= MAX_LATENCY_SPIKE_RATE);
         /// Fault: the extra delay during a latency spike.
         pub latency_spike_frames: u32 = 3, "frames", range(1 <= x <= 10);

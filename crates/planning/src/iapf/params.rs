@@ -58,32 +58,32 @@ helinav_core::param_table! {
     pub struct IapfParams in "replanner" {
         /// Emergency local planner: the paper's IAPF or the plain APF.
         pub kind: LocalPlannerKind = LocalPlannerKind::Iapf, "", choices(LocalPlannerKind::NAMES);
-        /// Cruise speed v_max: the local path's speed bound (default 20, the robot's speed at
-        /// its nominal 8 Hz, docs/physics.md).
+        /// Cruise speed v_max: the local path's speed bound. The default is the robot's speed
+        /// at its nominal 8 Hz (docs/physics.md).
         pub speed_um_s: f64 = 20.0, "µm/s", range(x > 0.0);
-        /// Attraction gain k_a of eq. 10 (default 10: full cruise speed down to 10 µm from the
-        /// target, see the module doc).
+        /// Attraction gain k_a of eq. 10. The default gives full cruise speed down to 10 µm
+        /// from the target (see the module doc).
         pub k_att: f64 = 10.0, "1/s²", range(x > 0.0);
         /// Distance beyond which the attraction's magnitude stops growing: |F_a| ≤ k_att ·
         /// attract_saturation_um (200 µm/s²), so a far local target pulls no harder than a
         /// near one and the repulsion's balance distance does not depend on how far the caller
         /// put the target (the potential becomes conic beyond it, C¹ at the joint).
         pub attract_saturation_um: f64 = 20.0, "µm", range(x > 0.0);
-        /// Repulsion gain k_r of eq. 11 (default 2·10⁶: a head-on obstacle balances the
-        /// saturated attraction at ≈ 20 µm from its surface with the default λ_o).
+        /// Repulsion gain k_r of eq. 11. With the default a head-on obstacle balances the
+        /// saturated attraction at ≈ 20 µm from its surface with the default λ_o.
         pub k_rep: f64 = 2.0e6, "µm⁴/s²", range(x > 0.0);
         /// Influence range λ_o of eq. 11, µm beyond the (inflated) obstacle surface.
         pub influence_um: f64 = 80.0, "µm", range(x > 0.0);
-        /// Rotating-force gain k_s of eq. 13 (default 300: 1.5× the saturated attraction, so
-        /// the sideways push beats the attraction's pull back toward the axis).
+        /// Rotating-force gain k_s of eq. 13. The default is 1.5× the saturated attraction, so
+        /// the sideways push beats the attraction's pull back toward the axis.
         pub k_rot: f64 = 300.0, "µm/s²", range(x > 0.0);
-        /// Rotation angle of T_R in eq. 13, in (0, 90] (default 90: purely tangential to the
-        /// obstacle; smaller angles add a back-off component k_s·cos θ).
+        /// Rotation angle of T_R in eq. 13, in (0, 90]. The default 90 is purely tangential to
+        /// the obstacle; smaller angles add a back-off component k_s·cos θ.
         pub rotation_deg: f64 = 90.0, "deg", range(0.0 < x <= 90.0);
-        /// Damping gain k of eq. 14 (default 5: the path's velocity relaxes toward F/k with a
-        /// 0.2 s time constant, about the robot's heading response).
+        /// Damping gain k of eq. 14. With the default the path's velocity relaxes toward F/k
+        /// with a 0.2 s time constant, about the robot's heading response.
         pub damping: f64 = 5.0, "1/s", range(x > 0.0);
-        /// Integration step dt (default one camera frame).
+        /// Integration step dt. The default is one camera frame.
         pub step_s: f64 = 1.0 / 30.0, "s", range(x > 0.0);
         /// Look-ahead of [`crate::iapf::LocalPlanner::plan`].
         pub horizon_s: f64 = 3.0, "s", range(x > 0.0);
@@ -102,21 +102,21 @@ helinav_core::param_table! {
         pub oscillation_reversals: u32 = 3, "count", range(x >= 1);
         /// Rotating-force attempts without progress before giving up as Stuck.
         pub max_attempts: u32 = 3, "count", range(x >= 1);
-        /// One attempt fails when it has not escaped after this long (default 40: enough to
-        /// slide along a 600 µm wall and round its end at cruise speed).
+        /// One attempt fails when it has not escaped after this long. The default is enough to
+        /// slide along a 600 µm wall and round its end at cruise speed.
         pub attempt_timeout_s: f64 = 40.0, "s", range(x > 0.0);
-        /// Escaped once the distance to the target is this much below its value when stuck was
-        /// detected. A new stuck point this much closer than the previous one also counts as
+        /// Escaped once the target is this much closer than when stuck was detected. A new
+        /// stuck point this much closer than the previous one also counts as
         /// progress and restarts the attempt count.
         pub escape_margin_um: f64 = 20.0, "µm", range(x > 0.0);
         /// How far the freer-side probes look.
         pub probe_range_um: f64 = 200.0, "µm", range(x > 0.0);
-        /// Subtracted from the static query's distance to get the clearance ρ (default 0: the
-        /// query measures to the inflated boundary; set it to the inflation radius when the
-        /// query measures to the true obstacles).
+        /// Subtracted from the static query's distance to get the clearance ρ. The default 0 is
+        /// for a query that measures to the inflated boundary; set it to the inflation radius
+        /// when the query measures to the true obstacles.
         pub clearance_offset_um: f64 = 0.0, "µm", range(x >= 0.0);
-        /// Added to each moving obstacle's radius (the robot's own extent; default the default
-        /// inflation radius).
+        /// Added to each moving obstacle's radius (the robot's own extent). The default is the
+        /// default inflation radius.
         pub moving_inflation_um: f64 = 45.0, "µm", range(x >= 0.0);
     }
 }
