@@ -9,13 +9,14 @@ use crate::node::{
     RosError, drain, protocol_qos, publisher, send, state_qos, subscription, topics,
 };
 use crate::protocol::{CURRENTS_LAYOUT, RigState, capture_of, program_of, state_msg, truth_msg};
+use helinav_actuation::FieldProgram;
 use helinav_core::{CaptureRequest, FrameContent, Plant};
 use helinav_harness::twin_rig::TwinTruth;
 use helinav_rosmsg::convert::{CAMERA_FRAME, camera_msgs};
 use helinav_rosmsg::{CameraInfo, Clock, Float64MultiArray, Header, Image, Time};
 use helinav_supervisor::TruthProbe;
 use helinav_twin::Twin;
-use ros2_client::Node;
+use ros2_client::{Node, Publisher, Subscription};
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
@@ -39,154 +40,33 @@ pub struct RigSummary {
 /// first step (wall clock).
 pub fn serve_twin(
     mut node: Node,
-    mut twin: Twin,
+    twin: Twin,
     idle_exit_s: Option<f64>,
     keep_going: &dyn Fn() -> bool,
 ) -> Result<RigSummary, RosError> {
-    let pq = protocol_qos();
-    let n = &mut node;
-    let program_sub = subscription::<Float64MultiArray>(n, topics::RIG_PROGRAM, &pq)?;
-    let capture_sub = subscription::<Float64MultiArray>(n, topics::RIG_CAPTURE, &pq)?;
-    let image_pub = publisher::<Image>(n, topics::RIG_IMAGE, &pq)?;
-    let info_pub = publisher::<CameraInfo>(n, topics::RIG_CAMERA_INFO, &pq)?;
-    let state_pub = publisher::<Float64MultiArray>(n, topics::RIG_STATE, &pq)?;
-    let currents_pub = publisher::<Float64MultiArray>(n, topics::RIG_CURRENTS, &pq)?;
-    let truth_pub = publisher::<Float64MultiArray>(n, topics::RIG_TRUTH, &pq)?;
-    let clock_pub = publisher::<Clock>(n, topics::CLOCK, &state_qos())?;
-    let mut probe = TwinTruth::new();
-    let mut programs = BTreeMap::new();
-    let mut captures = BTreeMap::new();
-    let mut next = 1u64;
-    let mut sum = RigSummary::default();
+    let mut rig = RigServer {
+        ports: RigPorts::open(&mut node)?,
+        twin,
+        probe: TwinTruth::new(),
+        programs: BTreeMap::new(),
+        captures: BTreeMap::new(),
+        next: 1,
+        sum: RigSummary::default(),
+        last_session: None,
+        debug: std::env::var_os("HELINAV_ROS_DEBUG").is_some(),
+    };
     let mut last_step: Option<Instant> = None;
-    let mut last_session: Option<f64> = None;
-    let debug = std::env::var_os("HELINAV_ROS_DEBUG").is_some();
     while keep_going() {
-        let mut errs = Vec::new();
-        for m in drain(&program_sub, &mut errs) {
-            match program_of(&m) {
-                Ok((s, p)) => {
-                    programs.insert(s, p);
-                }
-                Err(e) => errs.push(e),
-            }
-        }
-        for m in drain(&capture_sub, &mut errs) {
-            match capture_of(&m) {
-                Ok((s, r)) => {
-                    captures.insert(s, r);
-                }
-                Err(e) => errs.push(e),
-            }
-        }
-        sum.errors.extend(errs);
+        rig.receive();
         let mut progressed = false;
-        if programs.contains_key(&0) && captures.contains_key(&0) {
-            // Sync: answer without advancing. A new session (a new navigator: the program's
-            // t0_s carries its id) drops what an earlier one left pending and counts from
-            // step 1 again; a repeated sync of the same session (DDS may deliver the retries
-            // late) is answered again and changes nothing.
-            let session = programs.remove(&0).map(|p| p.t0_s);
-            captures.remove(&0);
-            if session != last_session {
-                last_session = session;
-                programs.clear();
-                captures.clear();
-                next = 1;
-            }
-            if debug {
-                eprintln!("rig: sync (session {session:?}), next step {next}");
-            }
-            let t = twin.time_s();
-            let truth = probe.sample(&twin);
-            let header = Header::new(t, CAMERA_FRAME);
-            send(
-                &image_pub,
-                Image {
-                    header: header.clone(),
-                    encoding: "mono8".into(),
-                    ..Image::default()
-                },
-                topics::RIG_IMAGE,
-            )?;
-            send(
-                &info_pub,
-                CameraInfo {
-                    header,
-                    ..CameraInfo::default()
-                },
-                topics::RIG_CAMERA_INFO,
-            )?;
-            send(&truth_pub, truth_msg(0, &truth), topics::RIG_TRUTH)?;
-            send(&currents_pub, currents_msg(0, &twin), topics::RIG_CURRENTS)?;
-            let st = RigState {
-                seq: 0,
-                plant_time_s: t,
-                frame_index: -1,
-                frame_t_s: t,
-                fill: 255,
-                lost: true,
-            };
-            send(&state_pub, state_msg(&st), topics::RIG_STATE)?;
-            sum.syncs += 1;
+        if rig.sync_requested() {
+            rig.answer_sync()?;
             progressed = true;
         }
-        while programs.contains_key(&next) && captures.contains_key(&next) {
-            let (Some(p), Some(r)) = (programs.remove(&next), captures.remove(&next)) else {
+        while let Some((seq, p, r)) = rig.take_step() {
+            if !rig.play_step(seq, &p, r)? {
                 break;
-            };
-            let seq = next;
-            next += 1;
-            if debug {
-                eprintln!("rig: step {seq} {r:?}");
             }
-            if let Err(e) = twin.request_capture(r) {
-                sum.errors.push(format!("step {seq}: capture_request: {e}"));
-                let _ = twin.request_capture(CaptureRequest::Full);
-            }
-            if let Err(e) = twin.command_program(&p) {
-                sum.errors.push(format!("step {seq}: coil_program: {e}"));
-            }
-            let frame = match twin.next_frame() {
-                Ok(f) => f,
-                Err(e) => {
-                    sum.errors.push(format!("step {seq}: {e}"));
-                    break;
-                }
-            };
-            let truth = probe.sample(&twin);
-            let (fill, lost) = match &frame.content {
-                FrameContent::Image(im) => {
-                    let (img, info) = camera_msgs(frame.t_s, im);
-                    send(&image_pub, img, topics::RIG_IMAGE)?;
-                    send(&info_pub, info, topics::RIG_CAMERA_INFO)?;
-                    (im.fill, false)
-                }
-                _ => (255, true),
-            };
-            send(&truth_pub, truth_msg(seq, &truth), topics::RIG_TRUTH)?;
-            send(
-                &currents_pub,
-                currents_msg(seq, &twin),
-                topics::RIG_CURRENTS,
-            )?;
-            let st = RigState {
-                seq,
-                plant_time_s: twin.time_s(),
-                frame_index: frame.index as i64,
-                frame_t_s: frame.t_s,
-                fill,
-                lost,
-            };
-            send(&state_pub, state_msg(&st), topics::RIG_STATE)?;
-            let _ = send(
-                &clock_pub,
-                Clock {
-                    clock: Time::from_secs(twin.time_s()),
-                },
-                topics::CLOCK,
-            );
-            sum.steps += 1;
             last_step = Some(Instant::now());
             progressed = true;
         }
@@ -199,9 +79,224 @@ pub fn serve_twin(
             std::thread::sleep(Duration::from_micros(200));
         }
     }
-    sum.faults = twin.fault_counts();
-    sum.safety = twin.safety_counts();
-    Ok(sum)
+    rig.sum.faults = rig.twin.fault_counts();
+    rig.sum.safety = rig.twin.safety_counts();
+    Ok(rig.sum)
+}
+
+/// The rig protocol's topics as the rig node uses them: the navigator's requests in, the
+/// frame, truth, currents, state and `/clock` out.
+struct RigPorts {
+    program_sub: Subscription<Float64MultiArray>,
+    capture_sub: Subscription<Float64MultiArray>,
+    image_pub: Publisher<Image>,
+    info_pub: Publisher<CameraInfo>,
+    state_pub: Publisher<Float64MultiArray>,
+    currents_pub: Publisher<Float64MultiArray>,
+    truth_pub: Publisher<Float64MultiArray>,
+    clock_pub: Publisher<Clock>,
+}
+
+impl RigPorts {
+    /// Subscribes and advertises on `n` (protocol QoS; `/clock` with the state QoS).
+    fn open(n: &mut Node) -> Result<Self, RosError> {
+        let pq = protocol_qos();
+        Ok(RigPorts {
+            program_sub: subscription(n, topics::RIG_PROGRAM, &pq)?,
+            capture_sub: subscription(n, topics::RIG_CAPTURE, &pq)?,
+            image_pub: publisher(n, topics::RIG_IMAGE, &pq)?,
+            info_pub: publisher(n, topics::RIG_CAMERA_INFO, &pq)?,
+            state_pub: publisher(n, topics::RIG_STATE, &pq)?,
+            currents_pub: publisher(n, topics::RIG_CURRENTS, &pq)?,
+            truth_pub: publisher(n, topics::RIG_TRUTH, &pq)?,
+            clock_pub: publisher(n, topics::CLOCK, &state_qos())?,
+        })
+    }
+}
+
+/// The rig node between messages: the twin, the requests received per step and not yet
+/// played, the next step to play and what it has done so far.
+struct RigServer {
+    ports: RigPorts,
+    twin: Twin,
+    probe: TwinTruth,
+    programs: BTreeMap<u64, FieldProgram>,
+    captures: BTreeMap<u64, CaptureRequest>,
+    /// The next step to play (1 after a sync).
+    next: u64,
+    sum: RigSummary,
+    /// The session of the last sync (its program's `t0_s`).
+    last_session: Option<f64>,
+    /// `HELINAV_ROS_DEBUG` is set: log syncs and steps to stderr.
+    debug: bool,
+}
+
+impl RigServer {
+    /// Takes the field programs and capture requests that arrived, by step; the messages that
+    /// cannot be decoded go to the summary's errors.
+    fn receive(&mut self) {
+        let mut errs = Vec::new();
+        for m in drain(&self.ports.program_sub, &mut errs) {
+            match program_of(&m) {
+                Ok((s, p)) => {
+                    self.programs.insert(s, p);
+                }
+                Err(e) => errs.push(e),
+            }
+        }
+        for m in drain(&self.ports.capture_sub, &mut errs) {
+            match capture_of(&m) {
+                Ok((s, r)) => {
+                    self.captures.insert(s, r);
+                }
+                Err(e) => errs.push(e),
+            }
+        }
+        self.sum.errors.extend(errs);
+    }
+
+    /// Both halves of a sync (step 0) have arrived.
+    fn sync_requested(&self) -> bool {
+        self.programs.contains_key(&0) && self.captures.contains_key(&0)
+    }
+
+    /// Sync: answer without advancing. A new session (a new navigator: the program's t0_s
+    /// carries its id) drops what an earlier one left pending and counts from step 1 again; a
+    /// repeated sync of the same session (DDS may deliver the retries late) is answered again
+    /// and changes nothing.
+    fn answer_sync(&mut self) -> Result<(), RosError> {
+        let session = self.programs.remove(&0).map(|p| p.t0_s);
+        self.captures.remove(&0);
+        if session != self.last_session {
+            self.last_session = session;
+            self.programs.clear();
+            self.captures.clear();
+            self.next = 1;
+        }
+        if self.debug {
+            eprintln!("rig: sync (session {session:?}), next step {}", self.next);
+        }
+        let ports = &self.ports;
+        let t = self.twin.time_s();
+        let truth = self.probe.sample(&self.twin);
+        let header = Header::new(t, CAMERA_FRAME);
+        send(
+            &ports.image_pub,
+            Image {
+                header: header.clone(),
+                encoding: "mono8".into(),
+                ..Image::default()
+            },
+            topics::RIG_IMAGE,
+        )?;
+        send(
+            &ports.info_pub,
+            CameraInfo {
+                header,
+                ..CameraInfo::default()
+            },
+            topics::RIG_CAMERA_INFO,
+        )?;
+        send(&ports.truth_pub, truth_msg(0, &truth), topics::RIG_TRUTH)?;
+        send(
+            &ports.currents_pub,
+            currents_msg(0, &self.twin),
+            topics::RIG_CURRENTS,
+        )?;
+        let st = RigState {
+            seq: 0,
+            plant_time_s: t,
+            frame_index: -1,
+            frame_t_s: t,
+            fill: 255,
+            lost: true,
+        };
+        send(&ports.state_pub, state_msg(&st), topics::RIG_STATE)?;
+        self.sum.syncs += 1;
+        Ok(())
+    }
+
+    /// The next step's number, program and capture request, once both have arrived (taken
+    /// out, and the next step counted on).
+    fn take_step(&mut self) -> Option<(u64, FieldProgram, CaptureRequest)> {
+        if !(self.programs.contains_key(&self.next) && self.captures.contains_key(&self.next)) {
+            return None;
+        }
+        let (Some(p), Some(r)) = (
+            self.programs.remove(&self.next),
+            self.captures.remove(&self.next),
+        ) else {
+            return None;
+        };
+        let seq = self.next;
+        self.next += 1;
+        Some((seq, p, r))
+    }
+
+    /// Plays step `seq`: the capture request `r` and program `p` for one camera period, then
+    /// publishes its frame, truth, currents, state and `/clock`. `Ok(false)` when the twin gave
+    /// no frame (the error goes to the summary): the steps stop for this round.
+    fn play_step(
+        &mut self,
+        seq: u64,
+        p: &FieldProgram,
+        r: CaptureRequest,
+    ) -> Result<bool, RosError> {
+        if self.debug {
+            eprintln!("rig: step {seq} {r:?}");
+        }
+        let twin = &mut self.twin;
+        let errors = &mut self.sum.errors;
+        if let Err(e) = twin.request_capture(r) {
+            errors.push(format!("step {seq}: capture_request: {e}"));
+            let _ = twin.request_capture(CaptureRequest::Full);
+        }
+        if let Err(e) = twin.command_program(p) {
+            errors.push(format!("step {seq}: coil_program: {e}"));
+        }
+        let frame = match twin.next_frame() {
+            Ok(f) => f,
+            Err(e) => {
+                errors.push(format!("step {seq}: {e}"));
+                return Ok(false);
+            }
+        };
+        let truth = self.probe.sample(twin);
+        let ports = &self.ports;
+        let (fill, lost) = match &frame.content {
+            FrameContent::Image(im) => {
+                let (img, info) = camera_msgs(frame.t_s, im);
+                send(&ports.image_pub, img, topics::RIG_IMAGE)?;
+                send(&ports.info_pub, info, topics::RIG_CAMERA_INFO)?;
+                (im.fill, false)
+            }
+            _ => (255, true),
+        };
+        send(&ports.truth_pub, truth_msg(seq, &truth), topics::RIG_TRUTH)?;
+        send(
+            &ports.currents_pub,
+            currents_msg(seq, twin),
+            topics::RIG_CURRENTS,
+        )?;
+        let st = RigState {
+            seq,
+            plant_time_s: twin.time_s(),
+            frame_index: frame.index as i64,
+            frame_t_s: frame.t_s,
+            fill,
+            lost,
+        };
+        send(&ports.state_pub, state_msg(&st), topics::RIG_STATE)?;
+        let _ = send(
+            &ports.clock_pub,
+            Clock {
+                clock: Time::from_secs(twin.time_s()),
+            },
+            topics::CLOCK,
+        );
+        self.sum.steps += 1;
+        Ok(true)
+    }
 }
 
 /// `/helinav/rig/measured_currents` for step `seq`: what the twin's current monitor reported
