@@ -76,14 +76,6 @@ fn dish_centre_um(sc: &Scenario) -> Vec2 {
     [0.5 * w, 0.5 * h]
 }
 
-/// The name of a camera's sensor in the metrics' header.
-fn sensor_name(sensor: SensorKind) -> &'static str {
-    match sensor {
-        SensorKind::Vision => "vision",
-        SensorKind::Ideal => "ideal",
-    }
-}
-
 /// A follow-mode run's reference: the path the controller follows (measured against the
 /// scenario's polyline) and that polyline's points, µm.
 pub struct FollowTask {
@@ -131,7 +123,7 @@ impl LoopSettings {
             info: RunInfo {
                 scenario: sc.name.clone(),
                 controller: sc.controller.kind.as_str().to_string(),
-                sensor: sensor_name(sc.camera.sensor).into(),
+                sensor: sc.camera.sensor.as_str().into(),
                 seed: sc.seed,
                 reference_length_um,
                 settle_band_um: sc.supervisor.settle_band_um,
