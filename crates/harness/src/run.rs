@@ -8,7 +8,7 @@ use helinav_scenario::Scenario;
 use helinav_scenario::scenario::Mode;
 use helinav_supervisor::LoopSettings;
 use helinav_supervisor::follow::{FollowOutcome, run_follow};
-use helinav_supervisor::parts::FollowTask;
+use helinav_supervisor::parts::follow_task;
 use helinav_supervisor::{LoopParts, RunError};
 
 /// Overrides of a scenario for one run (the CLI's flags).
@@ -106,15 +106,15 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
     }
     let mut twin = twin_for(&sc)?;
     let mut parts = LoopParts::from_scenario(&sc)?;
-    let mut task = FollowTask::from_scenario(&sc)?;
-    let settings = LoopSettings::from_scenario(&sc, task.path.geometry.length_um(), opts.keep_log);
+    let mut path = follow_task(&sc)?;
+    let settings = LoopSettings::from_scenario(&sc, path.geometry.length_um(), opts.keep_log);
     let mut probe = TwinTruth::with_rotations(sc.metrics.course_rotations);
     let mut outcome = run_follow(
         &mut twin,
         &mut probe,
         &mut parts.tracker,
         parts.controller.as_mut(),
-        &mut task.path,
+        &mut path,
         &parts.coils,
         &settings,
     )
@@ -122,7 +122,7 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
     rig_reports(&twin, &sc, &mut outcome.metrics);
     Ok(RunResult {
         outcome,
-        reference: task.reference_um,
+        reference: path.points().to_vec(),
         scenario: sc,
         nav: None,
     })

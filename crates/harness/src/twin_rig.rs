@@ -130,12 +130,6 @@ impl TruthProbe<TwinRig> for TwinTruth {
     }
 }
 
-impl TruthProbe<Twin> for TwinTruth {
-    fn sample(&mut self, twin: &Twin) -> TruthSample {
-        self.sample_twin(twin)
-    }
-}
-
 impl TwinTruth {
     /// The twin's truth now (and the course windows it closes).
     pub fn sample_twin(&mut self, twin: &Twin) -> TruthSample {

@@ -18,7 +18,6 @@
 use helinav_actuation::{ActuationParams, rotating_field_program, world_um_to_m};
 use helinav_core::Plant;
 use helinav_harness::twin_rig::TwinTruth;
-use helinav_supervisor::TruthProbe;
 use helinav_supervisor::heading_floor::brownian_heading_floor_sampled_rad;
 use helinav_twin::{CameraParams, DisturbanceParams, SensorKind, Twin, TwinConfig};
 use std::f64::consts::TAU;
@@ -68,7 +67,7 @@ fn open_loop_heading_error(seed: u64, f_hz: f64, seconds: f64, n: u32) -> [f64; 
     for k in 0..frames {
         drive(&mut twin, f_hz);
         twin.advance_period();
-        let s = probe.sample(&twin);
+        let s = probe.sample_twin(&twin);
         if k < 30 || s.course_window_um.is_none() {
             continue; // the coil transient, and until the whole window of history exists
         }

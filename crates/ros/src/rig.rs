@@ -14,7 +14,6 @@ use helinav_core::{CaptureRequest, FrameContent, Plant};
 use helinav_harness::twin_rig::TwinTruth;
 use helinav_rosmsg::convert::{CAMERA_FRAME, camera_msgs};
 use helinav_rosmsg::{CameraInfo, Clock, Float64MultiArray, Header, Image, Time};
-use helinav_supervisor::TruthProbe;
 use helinav_twin::Twin;
 use ros2_client::{Node, Publisher, Subscription};
 use std::collections::BTreeMap;
@@ -178,7 +177,7 @@ impl RigServer {
         }
         let ports = &self.ports;
         let t = self.twin.time_s();
-        let truth = self.probe.sample(&self.twin);
+        let truth = self.probe.sample_twin(&self.twin);
         let header = Header::new(t, CAMERA_FRAME);
         send(
             &ports.image_pub,
@@ -261,7 +260,7 @@ impl RigServer {
                 return Ok(false);
             }
         };
-        let truth = self.probe.sample(twin);
+        let truth = self.probe.sample_twin(twin);
         let ports = &self.ports;
         let (fill, lost) = match &frame.content {
             FrameContent::Image(im) => {

@@ -1,7 +1,7 @@
 //! What a loop runs with, built from a scenario once for every rig (docs/design.md §5): the
 //! loops' settings ([`NavSettings::from_scenario`], [`LoopSettings::from_scenario`]), the
 //! components ([`LoopParts`]: the supervisor's coil model, the tracker, the controller) and the
-//! followed reference of a follow-mode run ([`FollowTask`]). The digital-twin harness, the
+//! followed reference of a follow-mode run ([`follow_task`]). The digital-twin harness, the
 //! ROS 2 node and a lab's own driver all assemble their runs here.
 
 use crate::followed_path::FollowedPath;
@@ -76,35 +76,20 @@ fn dish_centre_um(sc: &Scenario) -> Vec2 {
     [0.5 * w, 0.5 * h]
 }
 
-/// A follow-mode run's reference: the path the controller follows (measured against the
-/// scenario's polyline) and that polyline's points, µm.
-pub struct FollowTask {
-    /// `task.reference` as followed.
-    pub path: FollowedPath,
-    /// The path's points, µm (what the plots draw).
-    pub reference_um: Vec<Vec2>,
-}
-
-impl FollowTask {
-    /// `task.reference` of `sc` (errors name the key).
-    pub fn from_scenario(sc: &Scenario) -> Result<Self, RunError> {
-        let path = match sc.task.reference.as_ref() {
-            Some(ReferenceSpec::Polyline(p)) => ReferencePath::polyline(p),
-            Some(ReferenceSpec::Sine(s)) => {
-                ReferencePath::sine(s.from, s.to, s.amplitude_um, s.periods)
-            }
-            None => return Err(RunError::BadInput("task.reference: missing".into())),
+/// A follow-mode run's `task.reference` as followed: the controller's reference, measured
+/// against the scenario's polyline (errors name the key).
+pub fn follow_task(sc: &Scenario) -> Result<FollowedPath, RunError> {
+    let path = match sc.task.reference.as_ref() {
+        Some(ReferenceSpec::Polyline(p)) => ReferencePath::polyline(p),
+        Some(ReferenceSpec::Sine(s)) => {
+            ReferencePath::sine(s.from, s.to, s.amplitude_um, s.periods)
         }
-        .map_err(|e| RunError::BadInput(format!("task.reference: {e}")))?;
-        let reference_um = sc.reference_polyline();
-        let geometry = PathGeometry::new(reference_um.clone()).ok_or_else(|| {
-            RunError::BadInput("task.reference: needs two distinct points".into())
-        })?;
-        Ok(FollowTask {
-            path: FollowedPath::with_geometry(path, geometry, 0.0),
-            reference_um,
-        })
+        None => return Err(RunError::BadInput("task.reference: missing".into())),
     }
+    .map_err(|e| RunError::BadInput(format!("task.reference: {e}")))?;
+    let geometry = PathGeometry::new(sc.reference_polyline())
+        .ok_or_else(|| RunError::BadInput("task.reference: needs two distinct points".into()))?;
+    Ok(FollowedPath::with_geometry(path, geometry, 0.0))
 }
 
 impl LoopSettings {

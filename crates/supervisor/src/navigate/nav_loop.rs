@@ -33,14 +33,13 @@ use super::report::NavReport;
 use crate::capture_log::CaptureLog;
 use crate::followed_path::FollowedPath;
 use crate::frame_steps::{FieldStep, TruthErrors, TruthProjector, control_position};
-use crate::geometry::PathGeometry;
 use crate::log::LogRow;
 use crate::loop_core::{FrameStart, LoopCore, LoopSettings};
 use crate::metrics::Metrics;
 use crate::rig::{Rig, TruthProbe, TruthSample};
 use helinav_actuation::FieldProgram;
 use helinav_actuation::system::CoilSystem;
-use helinav_control::{Command, Observation, PathFollower, PathProgress, ReferencePath};
+use helinav_control::{Command, Observation, PathFollower, ReferencePath};
 use helinav_core::{PlantError, Shape, Vec2};
 use helinav_planning::iapf::{IapfParams, LocalOutcome};
 use helinav_planning::world_model::{MovingPrediction, WorldConfig, WorldModel};
@@ -239,6 +238,19 @@ pub fn run_navigation<R: Rig + ?Sized>(
         }
     }
     nl.finish(rig, probe)
+}
+
+/// The path the follower follows: the local path in an emergency, the global plan otherwise.
+fn followed_path<'p>(
+    emergency: bool,
+    local: Option<&'p LocalPath>,
+    global: Option<&'p FollowedPath>,
+) -> Option<&'p FollowedPath> {
+    if emergency {
+        local.map(|l| &l.path)
+    } else {
+        global
+    }
 }
 
 /// The six stage times of a frame, ms, from the elapsed times at the end of each stage.
@@ -691,10 +703,13 @@ impl<'a> NavLoop<'a> {
         if mode.coils_off() || hold {
             return Command::stop(last_heading);
         }
-        let progress: Option<&mut PathProgress> = match self.machine.underlying() {
-            NavMode::Emergency => self.local.as_mut().map(|l| &mut l.path.progress),
-            _ => self.global.as_mut().map(|g| &mut g.progress),
-        };
+        let emergency = self.machine.underlying() == NavMode::Emergency;
+        let progress = if emergency {
+            self.local.as_mut().map(|l| &mut l.path)
+        } else {
+            self.global.as_mut()
+        }
+        .map(|f| &mut f.progress);
         match (progress, seen.pose) {
             (Some(prog), Some(p)) => {
                 controller.set_speed_um_s(v_want);
@@ -710,12 +725,13 @@ impl<'a> NavLoop<'a> {
         }
     }
 
-    /// The path being followed: the local path in an emergency, the global plan otherwise.
-    fn followed(&self) -> Option<&PathGeometry> {
-        match self.machine.underlying() {
-            NavMode::Emergency => self.local.as_ref().map(|l| &l.path.geometry),
-            _ => self.global.as_ref().map(|g| &g.geometry),
-        }
+    /// The path being followed now (see [`followed_path`]).
+    fn followed(&self) -> Option<&FollowedPath> {
+        followed_path(
+            self.machine.underlying() == NavMode::Emergency,
+            self.local.as_ref(),
+            self.global.as_ref(),
+        )
     }
 
     /// Step 9's report: the loop's state after the frame's command, for a rig that publishes
@@ -756,13 +772,9 @@ impl<'a> NavLoop<'a> {
         compute_ms: f64,
     ) {
         let emergency = self.machine.underlying() == NavMode::Emergency;
-        // The followed path's geometry, borrowed beside the projector.
-        let followed = if emergency {
-            self.local.as_ref().map(|l| &l.path.geometry)
-        } else {
-            self.global.as_ref().map(|g| &g.geometry)
-        };
-        let err = match followed {
+        // The followed path, borrowed from its fields beside the projector.
+        let followed = followed_path(emergency, self.local.as_ref(), self.global.as_ref());
+        let err = match followed.map(|f| &f.geometry) {
             Some(g) => {
                 let id = self.path_version * 2 + u64::from(emergency);
                 if id != self.metric_path_id {
