@@ -54,6 +54,10 @@ impl Rig for TwinRig {
         // The twin plays the program itself (its phase counted from `p.t0_s`).
         self.0.command_program(p)
     }
+    /// The twin's clock moves only when the loop commands it.
+    fn lockstep(&self) -> bool {
+        true
+    }
 }
 
 /// The twin's ground truth, reduced to what the metrics need. The course is the velocity of

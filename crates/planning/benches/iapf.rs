@@ -27,7 +27,7 @@ fn main() {
     let grid = rasterize_shapes(1761.0, 1321.0, 4.0, &shapes).expect("grid");
     let field = DistanceField::compute(&grid);
     let h = field.cell_um;
-    let query = |q: [f64; 2]| -> Option<Nearest> {
+    let field_nearest = |q: [f64; 2]| -> Option<Nearest> {
         let d = field.distance_at_world_um(q)?;
         let gx = field.distance_at_world_um([q[0] + h, q[1]])?
             - field.distance_at_world_um([q[0] - h, q[1]])?;
@@ -44,6 +44,7 @@ fn main() {
             away,
         })
     };
+    let query = |q: [f64; 2]| field_nearest(q).into_iter().collect::<Vec<_>>();
     let params = IapfParams {
         clearance_offset_um: 45.0,
         ..IapfParams::default()

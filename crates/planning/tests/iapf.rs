@@ -25,9 +25,10 @@ fn params(kind: LocalPlannerKind) -> IapfParams {
     }
 }
 
-/// The scene's query: nearest point over circles and axis-aligned rectangles, closed form.
-fn nearest(shapes: &[Shape], q: [f64; 2]) -> Option<Nearest> {
-    let mut best: Option<Nearest> = None;
+/// The scene's query: each shape's nearest point (circles and axis-aligned rectangles, closed
+/// form), one answer per shape (eq. 11 sums them).
+fn nearest(shapes: &[Shape], q: [f64; 2]) -> Vec<Nearest> {
+    let mut all = Vec::with_capacity(shapes.len());
     for s in shapes {
         let n = match s {
             Shape::Circle { center, radius } => {
@@ -67,11 +68,9 @@ fn nearest(shapes: &[Shape], q: [f64; 2]) -> Option<Nearest> {
             }
             Shape::Polygon { .. } => unimplemented!("scenes use circles and rects"),
         };
-        if best.is_none_or(|b| n.distance_um < b.distance_um) {
-            best = Some(n);
-        }
+        all.push(n);
     }
-    best
+    all
 }
 
 /// Brute force: distance from `q` to the shapes' boundaries sampled every `H` µm, minus `H`/2
@@ -376,7 +375,7 @@ fn obstacle_free_path_is_straight_at_cruise_speed() {
     let d = dist(q0, q_t);
     let dir = [(q_t[0] - q0[0]) / d, (q_t[1] - q0[1]) / d];
     let v0 = [dir[0] * p.speed_um_s, dir[1] * p.speed_um_s];
-    let none = |_: [f64; 2]| None;
+    let none = |_: [f64; 2]| Vec::new();
     let plan = rollout(&p, p.kind, q0, v0, 5.0, q_t, &none, &[], 100.0).unwrap();
     assert_eq!(plan.outcome, LocalOutcome::Reached);
     let (end, t_end) = *plan.path.last().unwrap();
@@ -481,7 +480,7 @@ fn iapf_through_a_distance_field_query() {
     let grid = rasterize_shapes(1761.0, 1321.0, 4.0, &shapes).unwrap();
     let field = DistanceField::compute(&grid);
     let h = field.cell_um;
-    let query = |q: [f64; 2]| -> Option<Nearest> {
+    let field_nearest = |q: [f64; 2]| -> Option<Nearest> {
         let d = field.distance_at_world_um(q)?;
         let gx = field.distance_at_world_um([q[0] + h, q[1]])?
             - field.distance_at_world_um([q[0] - h, q[1]])?;
@@ -497,6 +496,7 @@ fn iapf_through_a_distance_field_query() {
             },
         })
     };
+    let query = |q: [f64; 2]| field_nearest(q).into_iter().collect::<Vec<_>>();
     let (q0, q_t) = ([600.0, 660.0], [1400.0, 660.0]);
     for kind in LocalPlannerKind::ALL {
         let p = params(kind);
@@ -543,7 +543,7 @@ fn a_crossing_moving_obstacle_is_avoided_at_its_predicted_positions() {
         straight_min < reach,
         "the scene must block the straight path"
     );
-    let none = |_: [f64; 2]| None;
+    let none = |_: [f64; 2]| Vec::new();
     for kind in LocalPlannerKind::ALL {
         let plan = rollout(&p, kind, q0, [0.0, 0.0], 0.0, q_t, &none, &[ob], 200.0).unwrap();
         for (q, t) in &plan.path {
@@ -752,7 +752,7 @@ fn bad_params_are_rejected_naming_the_key() {
             msg.starts_with(&format!("replanner.{key}:")),
             "{key}: {msg}"
         );
-        let none = |_: [f64; 2]| None;
+        let none = |_: [f64; 2]| Vec::new();
         assert!(
             rollout(
                 &p,
@@ -779,7 +779,7 @@ fn bad_params_are_rejected_naming_the_key() {
 
 #[test]
 fn bad_inputs_are_errors_naming_the_argument() {
-    let none = |_: [f64; 2]| None;
+    let none = |_: [f64; 2]| Vec::new();
     let mut lp = LocalPlanner::new(IapfParams::default()).unwrap();
     let e = lp
         .plan([f64::NAN, 0.0], [0.0; 2], 0.0, [1.0, 0.0], &none, &[])
@@ -799,10 +799,10 @@ fn bad_inputs_are_errors_naming_the_argument() {
         .unwrap_err();
     assert!(e.to_string().starts_with("moving[0].radius_um:"), "{e}");
     let nan_query = |_: [f64; 2]| {
-        Some(Nearest {
+        vec![Nearest {
             distance_um: f64::NAN,
             away: [1.0, 0.0],
-        })
+        }]
     };
     let e = lp
         .plan([0.0; 2], [0.0; 2], 0.0, [100.0, 0.0], &nan_query, &[])
@@ -824,10 +824,10 @@ fn bad_inputs_are_errors_naming_the_argument() {
     assert!(e.to_string().starts_with("horizon_s:"), "{e}");
     // A start inside an obstacle is a collision, not a panic.
     let inside = |_: [f64; 2]| {
-        Some(Nearest {
+        vec![Nearest {
             distance_um: -3.0,
             away: [1.0, 0.0],
-        })
+        }]
     };
     let plan = rollout(
         &p,

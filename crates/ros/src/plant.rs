@@ -485,6 +485,12 @@ impl Rig for RosPlant {
         Ok(())
     }
 
+    /// The rig node steps its simulation once per frame, when the supervisor's program for it
+    /// arrives: its clock waits for the loop.
+    fn lockstep(&self) -> bool {
+        true
+    }
+
     fn report(&mut self, r: &NavReport<'_>) {
         let Some(o) = self.out.as_mut() else { return };
         if let Some(p) = r.pose {

@@ -126,7 +126,7 @@ pub fn run_follow<R: Rig + ?Sized>(
             LoopMode::Watchdog | LoopMode::Arrived | LoopMode::SafeStop
         ) || arrived;
         let field = core.actuate(rig, tracker, off, &cmd, here, start.now_s)?;
-        let compute_ms = start.compute_start.elapsed().as_secs_f64() * 1e3;
+        let compute = start.compute(0.0);
         // 7. Metrics from the truth.
         let truth = probe.sample(rig);
         let err = projector.measure(&path.geometry, &truth);
@@ -141,7 +141,7 @@ pub fn run_follow<R: Rig + ?Sized>(
             mode,
             &cmd,
             &field,
-            compute_ms,
+            compute,
         );
         if arrived || mode == LoopMode::SafeStop {
             break;

@@ -8,6 +8,7 @@
 
 pub mod capture_log;
 pub mod coil_monitor;
+pub mod cpu_clock;
 pub mod follow;
 pub mod followed_path;
 pub mod frame_steps;

@@ -77,12 +77,38 @@ pub struct FrameStart {
     pub capture_px: Option<[u32; 4]>,
     /// When the frame's compute began (wall clock).
     pub compute_start: Instant,
+    /// The loop thread's CPU time then, s (`None` without a thread clock).
+    pub cpu_start_s: Option<f64>,
     /// Capture time of the frame, s.
     pub t_s: f64,
     /// The rig's clock now, s.
     pub now_s: f64,
     /// Time since the last frame's capture, s (one period for the first frame).
     pub dt_s: f64,
+}
+
+impl FrameStart {
+    /// The frame's compute so far: wall time since its receipt less `excluded_s` (time spent
+    /// waiting on a lockstep rig's behalf, not computing), and the loop thread's CPU time.
+    pub fn compute(&self, excluded_s: f64) -> FrameCompute {
+        let wall = (self.compute_start.elapsed().as_secs_f64() - excluded_s).max(0.0);
+        FrameCompute {
+            wall_ms: wall * 1e3,
+            cpu_ms: match (self.cpu_start_s, crate::cpu_clock::thread_cpu_s()) {
+                (Some(a), Some(b)) => Some((b - a) * 1e3),
+                _ => None,
+            },
+        }
+    }
+}
+
+/// One frame's compute time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameCompute {
+    /// Wall time, ms.
+    pub wall_ms: f64,
+    /// CPU time of the loop's thread, ms (`None` without a thread clock).
+    pub cpu_ms: Option<f64>,
 }
 
 /// The per-frame machinery both loops share, and what it accumulates.
@@ -154,6 +180,7 @@ impl LoopCore {
         self.captures.push(&frame);
         let capture_px = capture_px(&frame);
         let compute_start = Instant::now();
+        let cpu_start_s = crate::cpu_clock::thread_cpu_s();
         let t_s = frame.t_s;
         let now_s = rig.time_s();
         let dt_s = self
@@ -168,6 +195,7 @@ impl LoopCore {
                 frame,
                 capture_px,
                 compute_start,
+                cpu_start_s,
                 t_s,
                 now_s,
                 dt_s,
@@ -239,8 +267,9 @@ impl LoopCore {
         mode: LoopMode,
         cmd: &Command,
         field: &FieldStep,
-        compute_ms: f64,
+        compute: FrameCompute,
     ) {
+        let compute_ms = compute.wall_ms;
         if sample {
             self.acc.push(FrameSample {
                 t_s: truth.t_s,
@@ -255,6 +284,7 @@ impl LoopCore {
                 saturated: field.saturated,
                 course_speed_um_s: err.course_speed_um_s,
                 compute_ms,
+                cpu_ms: compute.cpu_ms,
             });
         }
         if self.keep_log {

@@ -20,7 +20,10 @@
 //!   (`supervisor.settle_band_um`, 5 µm) to the end of the run; `null` when it never settles;
 //! - `path_length_um`: distance travelled along the true course (wobble-free), ∫|v_course| dt;
 //! - `frame_compute_p50_ms`, `frame_compute_p99_ms`: wall time from frame receipt to the coil
-//!   command (perception, control, field, allocation), nearest-rank percentiles.
+//!   command (perception, control, field, allocation), nearest-rank percentiles;
+//! - `frame_cpu_p50_ms`, `frame_cpu_p99_ms`: the same frames' CPU time on the loop's thread
+//!   (what a shared machine's scheduler does not inflate), absent where the platform has no
+//!   thread clock.
 
 use serde::{Deserialize, Serialize};
 
@@ -52,6 +55,8 @@ pub struct FrameSample {
     pub course_speed_um_s: f64,
     /// Wall time of this frame's perception + control + actuation, ms.
     pub compute_ms: f64,
+    /// The same frame's CPU time on the loop's thread, ms (`None` without a thread clock).
+    pub cpu_ms: Option<f64>,
 }
 
 /// Counters the loop keeps itself.
@@ -143,6 +148,12 @@ pub struct Metrics {
     pub frame_compute_p50_ms: f64,
     /// 99th-percentile per-frame compute time, ms.
     pub frame_compute_p99_ms: f64,
+    /// Median per-frame CPU time of the loop's thread, ms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame_cpu_p50_ms: Option<f64>,
+    /// 99th-percentile per-frame CPU time of the loop's thread, ms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame_cpu_p99_ms: Option<f64>,
     /// Why the run failed (`null` when it succeeded).
     pub failure: Option<String>,
     /// Faults the rig injected (absent without a `[faults]` section).
@@ -255,14 +266,40 @@ pub struct NavMetrics {
     /// Wall time of the global replans (beside the loop), ms.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub replan_ms: Option<P50P99>,
-    /// Replans not finished by their adoption frame.
+    /// CPU time of the global replans' threads, ms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replan_cpu_ms: Option<P50P99>,
+    /// Replans whose thread's CPU time exceeded the adoption budget
+    /// (`navigation.replan_latency_frames` frame periods).
     pub replan_overruns: u64,
+    /// Frames at which a lockstep rig waited in wall time (not in simulated time) for a due
+    /// replan.
+    #[serde(default)]
+    pub replan_waits: u64,
+    /// Frames a real-time rig went on with the old plan because a due replan had not arrived.
+    #[serde(default)]
+    pub replan_late_frames: u64,
+    /// Replans planned from rest because the QP had no trajectory from the moving state.
+    #[serde(default)]
+    pub replan_rest_fallbacks: u64,
+    /// Back-away manoeuvres (inside the clearance or in contact).
+    #[serde(default)]
+    pub escapes: u64,
+    /// Time in emergency (IAPF), s.
+    #[serde(default)]
+    pub emergency_s: f64,
+    /// Time yielding to a moving obstacle, s.
+    #[serde(default)]
+    pub yield_s: f64,
     /// Compute time of each stage of the frame, ms.
     pub stage_compute_ms: std::collections::BTreeMap<String, P50P99>,
     /// 99th percentile of the whole frame's compute over every frame (survey and plan
     /// included), ms.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub all_frames_compute_p99_ms: Option<f64>,
+    /// 99th percentile of the whole frame's CPU time (loop thread) over every frame, ms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub all_frames_cpu_p99_ms: Option<f64>,
     /// IAPF local paths planned.
     pub local_paths: u64,
     /// The supervisor's final mode.
@@ -279,11 +316,17 @@ impl Metrics {
         Metrics {
             frame_compute_p50_ms: 0.0,
             frame_compute_p99_ms: 0.0,
+            frame_cpu_p50_ms: None,
+            frame_cpu_p99_ms: None,
             navigation: self.navigation.as_ref().map(|n| NavMetrics {
                 replan_ms: None,
+                replan_cpu_ms: None,
                 replan_overruns: 0,
+                replan_waits: 0,
+                replan_late_frames: 0,
                 stage_compute_ms: Default::default(),
                 all_frames_compute_p99_ms: None,
+                all_frames_cpu_p99_ms: None,
                 ..n.clone()
             }),
             ..self.clone()
@@ -391,6 +434,15 @@ impl MetricsAccumulator {
         let mut compute: Vec<f64> = s.iter().map(|x| x.compute_ms).collect();
         let p50 = percentile(&mut compute, 0.50);
         let p99 = percentile(&mut compute, 0.99);
+        let mut cpu: Vec<f64> = s.iter().filter_map(|x| x.cpu_ms).collect();
+        let (cpu50, cpu99) = if cpu.is_empty() {
+            (None, None)
+        } else {
+            (
+                Some(percentile(&mut cpu, 0.50)),
+                Some(percentile(&mut cpu, 0.99)),
+            )
+        };
         Metrics {
             scenario: info.scenario.clone(),
             controller: info.controller.clone(),
@@ -430,6 +482,8 @@ impl MetricsAccumulator {
             watchdog_frames: counts.watchdog_frames,
             frame_compute_p50_ms: p50,
             frame_compute_p99_ms: p99,
+            frame_cpu_p50_ms: cpu50,
+            frame_cpu_p99_ms: cpu99,
             failure,
             faults: None,
             reactions: None,
@@ -457,6 +511,7 @@ mod tests {
             saturated: false,
             course_speed_um_s: 2.0,
             compute_ms: t,
+            cpu_ms: None,
         }
     }
 

@@ -14,6 +14,13 @@ pub trait Rig: Plant {
     /// The navigation loop's state after each frame's command (a rig that publishes it, e.g.
     /// a ROS 2 node); the default ignores it. Nothing flows back into the loop.
     fn report(&mut self, _report: &crate::navigate::NavReport<'_>) {}
+    /// Whether the rig's clock waits for the loop (a simulation in lockstep, whose time moves
+    /// only when the loop commands it). A lockstep rig gets replans adopted at a fixed frame,
+    /// so that its runs repeat bit for bit; a real-time rig (the default) never has a frame
+    /// wait for one.
+    fn lockstep(&self) -> bool {
+        false
+    }
 }
 
 /// Ground truth for the metrics only (docs/design.md §1: nothing else above the plant reads it).

@@ -34,6 +34,7 @@ mod tests {
             saturated: false,
             course_speed_um_s: 0.0,
             compute_ms: 0.0,
+            cpu_ms: None,
             position_um: [0.0, 0.0],
             heading_rad: 0.0,
         }

@@ -54,6 +54,7 @@ pub fn mode_colour(m: NavMode) -> RGBColor {
         NavMode::Emergency => RGBColor(230, 60, 30),
         NavMode::Rejoin => RGBColor(240, 170, 0),
         NavMode::Replan => RGBColor(150, 60, 200),
+        NavMode::Yield => RGBColor(200, 120, 200),
         NavMode::Coast => RGBColor(120, 200, 220),
         NavMode::Watchdog => RGBColor(0, 0, 0),
         NavMode::Arrived => RGBColor(0, 160, 70),

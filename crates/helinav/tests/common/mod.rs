@@ -51,13 +51,15 @@ pub fn tmp(prefix: &str, name: &str) -> PathBuf {
     d
 }
 
-/// A results document without its wall-clock fields (`frame_compute_p99_ms`), for comparing
+/// A results document without its wall-clock fields (`frame_compute_p99_ms`, `frame_cpu_*`), for comparing
 /// runs field for field.
 pub fn without_timing(v: &Value) -> Value {
     match v {
         Value::Object(m) => Value::Object(
             m.iter()
-                .filter(|(k, _)| k.as_str() != "frame_compute_p99_ms")
+                .filter(|(k, _)| {
+                    k.as_str() != "frame_compute_p99_ms" && !k.starts_with("frame_cpu_")
+                })
                 .map(|(k, v)| (k.clone(), without_timing(v)))
                 .collect(),
         ),

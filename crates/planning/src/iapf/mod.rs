@@ -4,8 +4,9 @@
 //!
 //! Inputs are plain data: the robot's position q and velocity v (µm, µm/s), a local target q_t
 //! on the global path beyond the obstacle (the caller picks it), the static obstacles through a
-//! query `&dyn Fn([f64; 2]) -> Option<Nearest>` (the caller backs it by the world model's
-//! distance field), and moving obstacles predicted at constant velocity. The output is a local
+//! query ([`StaticQuery`]: every obstacle within reach of a point, each as its nearest point's
+//! distance and direction; the caller backs it by the world model's shapes and the workspace
+//! edge), and moving obstacles predicted at constant velocity. The output is a local
 //! path `(q, t)` at the step `step_s` and an outcome ([`LocalOutcome`]).
 //!
 //! # The forces (µm/s², per unit virtual mass)
@@ -16,8 +17,10 @@
 //!   the inflated surface, or the true one minus `clearance_offset_um` — rather than eq. 11's
 //!   distance to a centre point q_o) is below λ_o and which lies ahead (eq. 11's angle
 //!   condition: in the half-plane of the target direction or of the motion; a moving obstacle
-//!   also when it closes in): F_r = k_r (1/ρ − 1/λ_o)(1/ρ²)·away. The static query yields the
-//!   nearest obstacle point only, so static obstacles contribute one term.
+//!   also when it closes in): F_r = k_r (1/ρ − 1/λ_o)(1/ρ²)·away, summed over the obstacles
+//!   (eq. 11's Σ): the static query answers one term per obstacle within reach (each shape and
+//!   each wall of the dish), so that in clutter the pushes of neighbouring obstacles balance
+//!   instead of the nearest one alone deciding.
 //! - Rotating force, eq. 13, only while stuck (IAPF only).
 //! - Damping, eq. 14: −k v.
 //!
@@ -69,7 +72,11 @@ pub use planner::LocalPlanner;
 pub use rollout::rollout;
 pub use stuck::{StuckDetector, StuckReason};
 
-/// The nearest static obstacle point as the caller's query reports it.
+/// The static obstacles near a point: one [`Nearest`] per obstacle within reach (an empty
+/// answer: none). The clearance used for the collision test is the smallest of them.
+pub type StaticQuery<'a> = &'a dyn Fn([f64; 2]) -> Vec<Nearest>;
+
+/// One static obstacle's nearest point as the caller's query reports it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Nearest {
     /// Distance from the query point to the obstacle boundary, µm (negative or zero inside).

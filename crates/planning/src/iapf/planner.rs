@@ -6,7 +6,7 @@
 use super::params::{IapfError, IapfParams, LocalPlannerKind};
 use super::rollout::{World, check_moving, check_point, steps_for};
 use super::stuck::StuckDetector;
-use super::{LocalPlan, MovingObstacle, Nearest};
+use super::{LocalPlan, MovingObstacle, StaticQuery};
 
 /// A stateful IAPF / APF local planner.
 #[derive(Debug, Clone)]
@@ -63,7 +63,7 @@ impl LocalPlanner {
         v_um_s: [f64; 2],
         t_s: f64,
         q_t_um: [f64; 2],
-        static_query: &dyn Fn([f64; 2]) -> Option<Nearest>,
+        static_query: StaticQuery<'_>,
         moving: &[MovingObstacle],
     ) -> Result<LocalPlan, IapfError> {
         check_point("q_um", q_um)?;

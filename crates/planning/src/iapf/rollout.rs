@@ -8,7 +8,7 @@ use super::forces::{
 };
 use super::params::{IapfError, IapfParams, LocalPlannerKind};
 use super::stuck::{StuckDetector, StuckEvent, StuckReason};
-use super::{LocalOutcome, LocalPlan, MovingObstacle, Nearest};
+use super::{LocalOutcome, LocalPlan, MovingObstacle, StaticQuery};
 
 /// Probe points per direction when choosing the freer side.
 const PROBES: usize = 4;
@@ -18,7 +18,7 @@ pub(crate) struct World<'a> {
     pub p: &'a IapfParams,
     pub kind: LocalPlannerKind,
     pub q_t: [f64; 2],
-    pub static_query: &'a dyn Fn([f64; 2]) -> Option<Nearest>,
+    pub static_query: StaticQuery<'a>,
     pub moving: &'a [MovingObstacle],
     /// The time the moving obstacles' centres refer to, s.
     pub t_ref: f64,
@@ -69,25 +69,25 @@ pub(crate) fn check_moving(moving: &[MovingObstacle]) -> Result<(), IapfError> {
 }
 
 impl World<'_> {
-    /// The static query's answer at `q` as (clearance ρ, unit away or None).
-    fn query_static(&self, q: [f64; 2]) -> Result<Option<StaticHit>, IapfError> {
-        let Some(n) = (self.static_query)(q) else {
-            return Ok(None);
-        };
-        if !n.distance_um.is_finite() || !finite2(n.away) {
-            return Err(IapfError::input(
-                "static_query",
-                format!(
-                    "answered a non-finite Nearest {{ distance_um: {}, away: [{}, {}] }} at [{}, {}]",
-                    n.distance_um, n.away[0], n.away[1], q[0], q[1]
-                ),
-            ));
+    /// The static query's answers at `q`, one per obstacle within reach, as (clearance ρ,
+    /// unit away or None).
+    fn query_static(&self, q: [f64; 2]) -> Result<Vec<StaticHit>, IapfError> {
+        let hits = (self.static_query)(q);
+        let mut out = Vec::with_capacity(hits.len());
+        for n in hits {
+            if !n.distance_um.is_finite() || !finite2(n.away) {
+                return Err(IapfError::input(
+                    "static_query",
+                    format!(
+                        "answered a non-finite Nearest {{ distance_um: {}, away: [{}, {}] }} at [{}, {}]",
+                        n.distance_um, n.away[0], n.away[1], q[0], q[1]
+                    ),
+                ));
+            }
+            // A zero gradient (a ridge of the distance field) has no direction: clearance only.
+            out.push((n.distance_um - self.p.clearance_offset_um, unit(n.away)));
         }
-        // A zero gradient (a ridge of the distance field) has no direction: clearance only.
-        Ok(Some((
-            n.distance_um - self.p.clearance_offset_um,
-            unit(n.away),
-        )))
+        Ok(out)
     }
 
     /// Repulsion (eq. 11, with the angle condition) and the smallest clearance at `q`, time `t`.
@@ -95,7 +95,8 @@ impl World<'_> {
         let p = self.p;
         let mut rep = [0.0, 0.0];
         let mut clearance = f64::INFINITY;
-        if let Some((rho, away)) = self.query_static(q)? {
+        // Eq. 11 as written: the sum over every obstacle within its range and ahead.
+        for (rho, away) in self.query_static(q)? {
             clearance = clearance.min(rho);
             if let Some(away) = away
                 && is_ahead(away, q, self.q_t, v)
@@ -126,7 +127,7 @@ impl World<'_> {
     /// The smallest clearance at `q`, time `t`, capped at λ_o (no obstacle: λ_o).
     fn clearance_capped(&self, q: [f64; 2], t: f64) -> Result<f64, IapfError> {
         let mut c = self.p.influence_um;
-        if let Some((rho, _)) = self.query_static(q)? {
+        for (rho, _) in self.query_static(q)? {
             c = c.min(rho);
         }
         for m in self.moving {
@@ -315,7 +316,7 @@ pub fn rollout(
     v0_um_s: [f64; 2],
     t0_s: f64,
     q_t_um: [f64; 2],
-    static_query: &dyn Fn([f64; 2]) -> Option<Nearest>,
+    static_query: StaticQuery<'_>,
     moving: &[MovingObstacle],
     horizon_s: f64,
 ) -> Result<LocalPlan, IapfError> {

@@ -7,12 +7,15 @@
 //! - [`WorldModel::first_blockage`] (in [`blockage`]): the remaining trajectory against the
 //!   known static obstacles and each moving obstacle's constant-velocity prediction;
 //!   [`first_blocked_on_polyline`] for IAPF's local paths.
+//! - [`WorldModel::obstacles_near`] (in [`near`]): every obstacle (shape, wall, prior cell)
+//!   within reach of a point, for IAPF's summed repulsion.
 
 pub mod blockage;
 mod clearance;
 pub mod error;
 mod local_inflation;
 pub mod model;
+pub mod near;
 
 pub use blockage::{
     BlockCause, Blockage, MovingPrediction, PolylineBlock, SHAPE_JITTER_UM,
@@ -20,3 +23,4 @@ pub use blockage::{
 };
 pub use error::WorldError;
 pub use model::{MAX_DISTANCE_CAP_CELLS, WorldConfig, WorldModel};
+pub use near::{NearObstacle, NearSource};

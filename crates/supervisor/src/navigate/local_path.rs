@@ -4,7 +4,7 @@
 
 use super::global_plan::GlobalPlan;
 use super::mode::LocalStatus;
-use super::nav_loop::{NavError, NavSettings};
+use super::nav_loop::{NavError, NavSettings, bad_map};
 use crate::followed_path::FollowedPath;
 use helinav_control::ReferencePath;
 use helinav_core::Vec2;
@@ -14,9 +14,6 @@ use helinav_scenario::NavigationSpec;
 
 /// Points of a local path are at least this far apart, µm.
 const LOCAL_PATH_SPACING_UM: f64 = 2.0;
-
-/// A local path that keeps finding no clearance gives up after this long, s.
-const LOCAL_GIVE_UP_S: f64 = 20.0;
 
 /// The emergency's local path.
 pub(super) struct LocalPath {
@@ -32,8 +29,8 @@ pub(super) struct LocalPath {
     pub(super) blocked_since_s: Option<f64>,
     /// When this local path was planned, s.
     pub(super) planned_at_s: f64,
-    /// When the emergency began, s.
-    pub(super) began_s: f64,
+    /// The world model's version it was planned on (a change re-plans it).
+    pub(super) map_version: u64,
 }
 
 /// The local path around the blockage: IAPF (or plain APF) from the robot to the first free
@@ -71,16 +68,17 @@ pub(super) fn plan_local(
         outcome,
         blocked_since_s: None,
         planned_at_s: now_s,
-        began_s: now_s,
+        map_version: 0,
     })
 }
 
-/// The IAPF (or plain APF) rollout from `here` to `target` (eqs. 9–14). Distances are taken
-/// from the robot's body: the query reports the distance to the nearest map cell less half
-/// the body length, and moving obstacles are inflated by `replanner.moving_inflation_um`;
-/// where the robot is already closer than that (a moving obstacle came near), the offsets
-/// shrink to what it has, so that the repulsion pushes it out instead of the rollout
-/// refusing to start.
+/// The IAPF (or plain APF) rollout from `here` to `target` (eqs. 9–14). The repulsion sums
+/// every obstacle within reach (eq. 11): each known shape and each wall of the workspace
+/// ([`WorldModel::obstacles_near`]), its distance taken from the robot's body: less half the
+/// body length; moving obstacles are inflated by `replanner.moving_inflation_um`. Where the
+/// robot is already closer than that (a moving obstacle came near, an obstacle appeared beside
+/// it), the offsets shrink to what it has, so that the repulsion pushes it out instead of the
+/// rollout refusing to start.
 pub(super) fn local_rollout(
     here: Vec2,
     now_s: f64,
@@ -89,11 +87,6 @@ pub(super) fn local_rollout(
     moving: &[MovingPrediction],
     s: &NavSettings,
 ) -> Result<(LocalOutcome, FollowedPath), NavError> {
-    let d_here = world
-        .nearest_obstacle(here)
-        .ok()
-        .flatten()
-        .map_or(f64::INFINITY, |x| x.0);
     // The offset is the clearance the global plan keeps (the inflation radius less its
     // tolerance, ≥ half the body length): a local path that only cleared the body would leave
     // no room for the robot's tracking error. Where the robot already stands closer, the
@@ -101,18 +94,27 @@ pub(super) fn local_rollout(
     let body = s
         .robot_half_length_um
         .max(s.trajectory.required_clearance_um());
+    let reach = body + s.replanner.clearance_offset_um + s.replanner.influence_um;
+    let near_here = world.obstacles_near(here, reach).map_err(bad_map)?;
+    let d_here = near_here
+        .iter()
+        .map(|n| n.distance_um)
+        .fold(f64::INFINITY, f64::min);
     let half_here = body.min((d_here - 2.0).max(0.0));
-    let query = |p: Vec2| -> Option<Nearest> {
+    let query = |p: Vec2| -> Vec<Nearest> {
         let from_start = (p[0] - here[0]).hypot(p[1] - here[1]);
         let half = body.min(half_here + from_start);
         world
-            .nearest_obstacle(p)
-            .ok()
-            .flatten()
-            .map(|(d, away)| Nearest {
-                distance_um: d - half,
-                away,
+            .obstacles_near(p, reach)
+            .map(|v| {
+                v.into_iter()
+                    .map(|n| Nearest {
+                        distance_um: n.distance_um - half,
+                        away: n.away,
+                    })
+                    .collect()
             })
+            .unwrap_or_default()
     };
     let movers: Vec<MovingObstacle> = moving.iter().map(|m| moving_obstacle(m, now_s)).collect();
     let mut params = s.replanner;
@@ -183,7 +185,9 @@ fn moving_clear(p: Vec2, moving: &[MovingPrediction], now_s: f64, nav: &Navigati
     })
 }
 
-/// The emergency's state this frame.
+/// The emergency's state this frame. A local path that does not reach its target (no
+/// clearance, stuck, oscillating, out of horizon) hands over at once to a global replan
+/// (SPEC §3.10: give-up rules hand over upward); the robot holds meanwhile.
 pub(super) fn local_status(
     lp: &mut LocalPath,
     here: Vec2,
@@ -205,31 +209,21 @@ pub(super) fn local_status(
         lp.blocked_since_s = None;
     }
     let at_end = d_end <= nav.local_end_tolerance_um || follower_at_end;
-    match (&lp.outcome, at_end) {
-        (LocalOutcome::Reached, true) => return LocalStatus::PastObstacle,
-        (LocalOutcome::Collision { at_um }, _) if now_s - lp.began_s >= LOCAL_GIVE_UP_S => {
-            return LocalStatus::Stuck(format!(
-                "no clearance for a local path for {LOCAL_GIVE_UP_S} s (last at [{:.1}, {:.1}] µm)",
-                at_um[0], at_um[1]
-            ));
-        }
-        (LocalOutcome::Collision { .. }, _) => {}
-        (LocalOutcome::Stuck { at_um, reason }, true) => {
-            return LocalStatus::Stuck(format!(
-                "stuck at [{:.1}, {:.1}] µm ({reason:?})",
-                at_um[0], at_um[1]
-            ));
-        }
-        (LocalOutcome::Oscillating { at_um }, true) => {
-            return LocalStatus::Stuck(format!(
-                "oscillating at [{:.1}, {:.1}] µm",
-                at_um[0], at_um[1]
-            ));
-        }
-        (LocalOutcome::Horizon, true) => {
-            return LocalStatus::Stuck("the local path ended before its target".into());
-        }
-        _ => {}
+    match &lp.outcome {
+        LocalOutcome::Reached if at_end => LocalStatus::PastObstacle,
+        LocalOutcome::Reached => LocalStatus::Following,
+        LocalOutcome::Collision { at_um } => LocalStatus::Stuck(format!(
+            "no clearance for a local path at [{:.1}, {:.1}] µm",
+            at_um[0], at_um[1]
+        )),
+        LocalOutcome::Stuck { at_um, reason } => LocalStatus::Stuck(format!(
+            "stuck at [{:.1}, {:.1}] µm ({reason:?})",
+            at_um[0], at_um[1]
+        )),
+        LocalOutcome::Oscillating { at_um } => LocalStatus::Stuck(format!(
+            "oscillating at [{:.1}, {:.1}] µm",
+            at_um[0], at_um[1]
+        )),
+        LocalOutcome::Horizon => LocalStatus::Stuck("the local path ends before its target".into()),
     }
-    LocalStatus::Following
 }

@@ -14,13 +14,21 @@
 //!                      Failed                 │ └──── plan arrives ◄───────────┘      │ ▼
 //!                                             │ ◄──────────── back on the path ───── Rejoin
 //!                                             ▼ goal reached
-//!                                          Arrived      local planner stuck / replan failed → SafeStop
+//!                                          Arrived
 //! ```
+//! Give-up rules hand over upward (SPEC §3.10): a stuck local planner, or a local target that
+//! stays blocked, starts a global replan from the moving state (the loop holds or backs away
+//! meanwhile); a replan that fails for any reason but "no path" is started again, up to
+//! [`MAX_REPLAN_ATTEMPTS`] in a row; only a global planner that finds no path in the world
+//! model ([`ReplanStatus::NoPath`]), or that many failures, ends in a safe stop.
 //! Any non-terminal mode drops to `Coast` on a frame without a pose and to `Watchdog` (coils
 //! off) when no pose has arrived for the watchdog time; it resumes where it was when poses
 //! return.
 
 use serde::Serialize;
+
+/// Consecutive failed replans (other than "no path") before the machine stops safely.
+pub const MAX_REPLAN_ATTEMPTS: u32 = 3;
 
 /// A navigation mode: what the loop does this frame (logged every frame).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -38,6 +46,9 @@ pub enum NavMode {
     Rejoin,
     /// Following the global trajectory while a global replan runs beside the loop.
     Replan,
+    /// Holding position while a moving obstacle crosses the path ahead (its prediction blocks
+    /// the path within the emergency horizon but does not reach the robot where it stands).
+    Yield,
     /// No pose this frame: the controller coasts on its prediction.
     Coast,
     /// No pose for the watchdog time: coils off until a pose arrives.
@@ -60,6 +71,7 @@ impl NavMode {
             NavMode::Emergency => "emergency",
             NavMode::Rejoin => "rejoin",
             NavMode::Replan => "replan",
+            NavMode::Yield => "yield",
             NavMode::Coast => "coast",
             NavMode::Watchdog => "watchdog",
             NavMode::Arrived => "arrived",
@@ -99,6 +111,9 @@ pub struct BlockAhead {
     pub time_to_collision_s: f64,
     /// The blocked point lies within the emergency horizon.
     pub within_horizon: bool,
+    /// The blockage is a moving obstacle's prediction that does not reach the robot where it
+    /// stands within the prediction horizon: the robot waits for it to pass.
+    pub yield_to_mover: bool,
 }
 
 /// The local (IAPF) path's state, in an emergency.
@@ -123,8 +138,12 @@ pub enum ReplanStatus {
     Pending,
     /// One arrived this frame and is valid from the robot's state now.
     Arrived,
-    /// One failed this frame (why).
+    /// One failed this frame for a reason other than the world having no path (why): the
+    /// machine starts another, up to [`MAX_REPLAN_ATTEMPTS`] in a row.
     Failed(String),
+    /// The global planner found no path to the goal in the world model (why): the task cannot
+    /// go on.
+    NoPath(String),
 }
 
 /// What this frame established, for the state machine.
@@ -187,6 +206,8 @@ pub struct ModeMachine {
     mode: NavMode,
     resume: NavMode,
     reason: Option<String>,
+    /// Failed replans in a row (reset when a plan is adopted).
+    failures: u32,
 }
 
 impl Default for ModeMachine {
@@ -202,6 +223,7 @@ impl ModeMachine {
             mode: NavMode::Survey,
             resume: NavMode::Survey,
             reason: None,
+            failures: 0,
         }
     }
 
@@ -269,8 +291,42 @@ impl ModeMachine {
         (mode, Some(why), Actions::default())
     }
 
+    /// A failed replan: another is started, unless this was the last attempt (then `give_up`
+    /// with the reason).
+    fn replan_failed(
+        &mut self,
+        why: &str,
+        stay: NavMode,
+        give_up: NavMode,
+        context: &str,
+        act: &mut Actions,
+    ) -> (NavMode, Option<String>) {
+        self.failures += 1;
+        if self.failures >= MAX_REPLAN_ATTEMPTS {
+            return (
+                give_up,
+                Some(format!(
+                    "{context}: replan failed {} times in a row: {why}",
+                    self.failures
+                )),
+            );
+        }
+        act.start_replan = true;
+        (
+            stay,
+            Some(format!("{context}: replan failed ({why}): replanning")),
+        )
+    }
+
+    /// Adopt the plan that arrived.
+    fn adopt(&mut self, act: &mut Actions, why: &str) -> (NavMode, Option<String>) {
+        self.failures = 0;
+        act.adopt_plan = true;
+        (NavMode::Track, Some(why.to_string()))
+    }
+
     /// The underlying transition (poses aside).
-    fn decide(&self, x: &ModeInputs, act: &mut Actions) -> (NavMode, Option<String>) {
+    fn decide(&mut self, x: &ModeInputs, act: &mut Actions) -> (NavMode, Option<String>) {
         use NavMode::*;
         let cur = self.resume;
         let s = |m: NavMode, w: &str| (m, Some(w.to_string()));
@@ -284,11 +340,17 @@ impl ModeMachine {
                 }
             }
             Plan => match &x.replan {
-                ReplanStatus::Arrived => {
-                    act.adopt_plan = true;
-                    s(Track, "plan ready")
+                ReplanStatus::Arrived => self.adopt(act, "plan ready"),
+                ReplanStatus::NoPath(w) => (Failed, Some(format!("no plan: {w}"))),
+                ReplanStatus::Failed(w) => {
+                    let w = w.clone();
+                    let (m, why) = self.replan_failed(&w, Plan, Failed, "first plan", act);
+                    if m == Failed {
+                        (Failed, Some(format!("no plan: {w}")))
+                    } else {
+                        (m, why)
+                    }
                 }
-                ReplanStatus::Failed(w) => (Failed, Some(format!("no plan: {w}"))),
                 ReplanStatus::Idle => {
                     act.start_replan = true;
                     (Plan, None)
@@ -300,16 +362,25 @@ impl ModeMachine {
                     return s(Arrived, "at the goal");
                 }
                 if let ReplanStatus::Arrived = x.replan {
-                    act.adopt_plan = true;
-                    return s(Track, "replan adopted");
+                    return self.adopt(act, "replan adopted");
                 }
                 match x.blockage {
+                    Some(b) if b.within_horizon && b.yield_to_mover => s(
+                        Yield,
+                        "a moving obstacle crosses the path ahead: waiting for it to pass",
+                    ),
                     Some(b) if b.within_horizon => {
                         act.enter_emergency = true;
                         s(Emergency, "path blocked within the emergency horizon")
                     }
                     Some(_) => match &x.replan {
-                        ReplanStatus::Failed(w) => (SafeStop, Some(format!("replan failed: {w}"))),
+                        ReplanStatus::NoPath(w) => {
+                            (SafeStop, Some(format!("no path to the goal: {w}")))
+                        }
+                        ReplanStatus::Failed(w) => {
+                            let w = w.clone();
+                            self.replan_failed(&w, Replan, SafeStop, "path blocked ahead", act)
+                        }
                         ReplanStatus::Idle => {
                             act.start_replan = true;
                             s(Replan, "path blocked further ahead: replanning")
@@ -318,7 +389,9 @@ impl ModeMachine {
                     },
                     None => match (&x.replan, cur) {
                         // The blockage cleared before the replan arrived: carry on.
-                        (ReplanStatus::Failed(_), Replan) => s(Track, "blockage cleared"),
+                        (ReplanStatus::Failed(_) | ReplanStatus::NoPath(_), Replan) => {
+                            s(Track, "blockage cleared")
+                        }
                         (_, Rejoin) if x.rejoined => s(Track, "back on the path"),
                         (_, Replan) if x.replan == ReplanStatus::Idle => {
                             s(Track, "blockage cleared")
@@ -327,29 +400,52 @@ impl ModeMachine {
                     },
                 }
             }
-            Emergency => {
+            Yield => {
                 if x.at_goal {
                     return s(Arrived, "at the goal");
                 }
                 if let ReplanStatus::Arrived = x.replan {
-                    act.adopt_plan = true;
-                    return s(Track, "replan adopted");
+                    return self.adopt(act, "replan adopted");
                 }
+                match x.blockage {
+                    Some(b) if b.within_horizon && b.yield_to_mover => (Yield, None),
+                    Some(b) if b.within_horizon => {
+                        act.enter_emergency = true;
+                        s(Emergency, "path blocked within the emergency horizon")
+                    }
+                    _ => s(Track, "the moving obstacle has passed"),
+                }
+            }
+            Emergency => {
+                if x.at_goal {
+                    return s(Arrived, "at the goal");
+                }
+                match &x.replan {
+                    ReplanStatus::Arrived => return self.adopt(act, "replan adopted"),
+                    ReplanStatus::NoPath(w) => {
+                        return (SafeStop, Some(format!("no path to the goal: {w}")));
+                    }
+                    ReplanStatus::Failed(w) => {
+                        let w = w.clone();
+                        return self.replan_failed(&w, Emergency, SafeStop, "emergency", act);
+                    }
+                    ReplanStatus::Idle | ReplanStatus::Pending => {}
+                }
+                let idle = x.replan == ReplanStatus::Idle;
                 match &x.local {
-                    LocalStatus::Stuck(w) => (SafeStop, Some(format!("local planner: {w}"))),
+                    LocalStatus::Stuck(w) if idle => {
+                        act.start_replan = true;
+                        (
+                            Emergency,
+                            Some(format!("local planner: {w}: replanning globally")),
+                        )
+                    }
+                    LocalStatus::TargetBlocked if idle => {
+                        act.start_replan = true;
+                        (Emergency, Some("local target blocked: replanning".into()))
+                    }
                     LocalStatus::PastObstacle => s(Rejoin, "past the obstacle"),
-                    LocalStatus::TargetBlocked => match &x.replan {
-                        ReplanStatus::Idle => {
-                            act.start_replan = true;
-                            (Emergency, Some("local target blocked: replanning".into()))
-                        }
-                        ReplanStatus::Failed(w) => (
-                            SafeStop,
-                            Some(format!("local target blocked, replan failed: {w}")),
-                        ),
-                        _ => (Emergency, None),
-                    },
-                    LocalStatus::Following => (Emergency, None),
+                    _ => (Emergency, None),
                 }
             }
             Coast | Watchdog | Arrived | SafeStop | Failed => (cur, None),
@@ -417,11 +513,24 @@ mod tests {
     fn no_plan_fails_with_the_reason() {
         let seq = [
             ready(),
-            with(|x| x.replan = ReplanStatus::Failed("no path".into())),
+            with(|x| x.replan = ReplanStatus::NoPath("no path".into())),
         ];
         let (modes, _, m) = run(&seq);
         assert_eq!(modes, [NavMode::Plan, NavMode::Failed]);
         assert_eq!(m.reason(), Some("no plan: no path"));
+    }
+
+    #[test]
+    fn a_failed_first_plan_is_tried_again_then_fails() {
+        let fail = || with(|x| x.replan = ReplanStatus::Failed("corridor".into()));
+        let (modes, acts, m) = run(&[ready(), fail(), pending(), fail(), pending(), fail()]);
+        use NavMode::*;
+        assert_eq!(modes, [Plan, Plan, Plan, Plan, Plan, Failed]);
+        assert!(acts[1].start_replan && acts[3].start_replan && !acts[5].start_replan);
+        assert_eq!(m.reason(), Some("no plan: corridor"));
+        // One success between failures resets the count.
+        let (modes, _, _) = run(&[ready(), fail(), pending(), fail(), arrived()]);
+        assert_eq!(modes.last(), Some(&Track));
     }
 
     fn to_track() -> Vec<ModeInputs> {
@@ -432,6 +541,7 @@ mod tests {
         Some(BlockAhead {
             time_to_collision_s: 2.0,
             within_horizon: true,
+            yield_to_mover: false,
         })
     }
 
@@ -439,6 +549,7 @@ mod tests {
         Some(BlockAhead {
             time_to_collision_s: 20.0,
             within_horizon: false,
+            yield_to_mover: false,
         })
     }
 
@@ -495,16 +606,94 @@ mod tests {
     }
 
     #[test]
-    fn failed_replan_with_far_blockage_stops_safely() {
+    fn a_world_without_a_path_stops_safely() {
         let mut seq = to_track();
         seq.push(with(|x| x.blockage = far()));
         seq.push(with(|x| {
             x.blockage = far();
-            x.replan = ReplanStatus::Failed("goal enclosed".into())
+            x.replan = ReplanStatus::NoPath("goal enclosed".into())
         }));
         let (modes, _, m) = run(&seq);
         assert_eq!(modes.last(), Some(&NavMode::SafeStop));
-        assert_eq!(m.reason(), Some("replan failed: goal enclosed"));
+        assert_eq!(m.reason(), Some("no path to the goal: goal enclosed"));
+    }
+
+    #[test]
+    fn failed_replans_with_far_blockage_are_retried_then_stop_safely() {
+        let fail = || {
+            with(|x| {
+                x.blockage = far();
+                x.replan = ReplanStatus::Failed("world changed".into())
+            })
+        };
+        let busy = || {
+            with(|x| {
+                x.blockage = far();
+                x.replan = ReplanStatus::Pending
+            })
+        };
+        let mut seq = to_track();
+        seq.extend([
+            with(|x| x.blockage = far()),
+            fail(),
+            busy(),
+            fail(),
+            busy(),
+            fail(),
+        ]);
+        let (modes, acts, m) = run(&seq);
+        use NavMode::*;
+        assert_eq!(
+            modes[2..],
+            [Replan, Replan, Replan, Replan, Replan, SafeStop]
+        );
+        assert!(acts[3].start_replan && acts[5].start_replan && !acts[7].start_replan);
+        assert!(m.reason().unwrap().contains("3 times"), "{:?}", m.reason());
+    }
+
+    #[test]
+    fn replan_returns_to_track_when_the_blockage_clears() {
+        let mut seq = to_track();
+        seq.push(with(|x| x.blockage = far()));
+        seq.push(pending());
+        seq.push(ready());
+        let (modes, _, _) = run(&seq);
+        use NavMode::*;
+        // Blockage gone while pending: still Replan until the result; then idle → Track.
+        assert_eq!(modes, [Plan, Track, Replan, Replan, Track]);
+        let mut seq = to_track();
+        seq.push(with(|x| x.blockage = far()));
+        seq.push(with(|x| x.replan = ReplanStatus::Failed("stale".into())));
+        let (modes, _, _) = run(&seq);
+        assert_eq!(modes.last(), Some(&Track));
+    }
+
+    #[test]
+    fn an_emergency_can_end_at_the_goal() {
+        let mut seq = to_track();
+        seq.push(with(|x| x.blockage = near()));
+        seq.push(with(|x| x.at_goal = true));
+        let (modes, _, m) = run(&seq);
+        assert_eq!(modes.last(), Some(&NavMode::Arrived));
+        assert_eq!(m.reason(), Some("at the goal"));
+    }
+
+    #[test]
+    fn rejoin_can_turn_into_an_emergency_or_a_replan() {
+        let mut base = to_track();
+        base.push(with(|x| x.blockage = near()));
+        base.push(with(|x| x.local = LocalStatus::PastObstacle));
+        let mut seq = base.clone();
+        seq.push(with(|x| x.blockage = near()));
+        let (modes, acts, _) = run(&seq);
+        use NavMode::*;
+        assert_eq!(modes[2..], [Emergency, Rejoin, Emergency]);
+        assert!(acts[4].enter_emergency);
+        let mut seq = base;
+        seq.push(with(|x| x.blockage = far()));
+        let (modes, acts, _) = run(&seq);
+        assert_eq!(modes[2..], [Emergency, Rejoin, Replan]);
+        assert!(acts[4].start_replan);
     }
 
     #[test]
@@ -521,21 +710,38 @@ mod tests {
     }
 
     #[test]
-    fn stuck_local_planner_stops_safely_and_stays_stopped() {
+    fn stuck_local_planner_hands_over_to_a_global_replan() {
         let mut seq = to_track();
         seq.push(with(|x| x.blockage = near()));
         seq.push(with(|x| {
             x.local = LocalStatus::Stuck("local minimum".into())
         }));
+        seq.push(with(|x| {
+            x.local = LocalStatus::Stuck("local minimum".into());
+            x.replan = ReplanStatus::Pending
+        }));
         seq.push(arrived());
+        let (modes, acts, _) = run(&seq);
+        use NavMode::*;
+        assert_eq!(modes, [Plan, Track, Emergency, Emergency, Emergency, Track]);
+        assert!(acts[3].start_replan && !acts[4].start_replan && acts[5].adopt_plan);
+        // Only a world without a path stops it.
+        let mut seq = to_track();
+        seq.push(with(|x| x.blockage = near()));
+        seq.push(with(|x| {
+            x.local = LocalStatus::Stuck("local minimum".into())
+        }));
+        seq.push(with(|x| {
+            x.local = LocalStatus::Stuck("local minimum".into());
+            x.replan = ReplanStatus::NoPath("no path from (1, 1) to (9, 9)".into())
+        }));
         seq.push(with(|x| x.at_goal = true));
         let (modes, _, m) = run(&seq);
-        use NavMode::*;
+        assert_eq!(modes[4..], [SafeStop, SafeStop]);
         assert_eq!(
-            modes,
-            [Plan, Track, Emergency, SafeStop, SafeStop, SafeStop]
+            m.reason(),
+            Some("no path to the goal: no path from (1, 1) to (9, 9)")
         );
-        assert_eq!(m.reason(), Some("local planner: local minimum"));
     }
 
     #[test]
@@ -552,6 +758,63 @@ mod tests {
         use NavMode::*;
         assert_eq!(modes, [Plan, Track, Emergency, Emergency, Emergency, Track]);
         assert!(acts[3].start_replan && !acts[4].start_replan && acts[5].adopt_plan);
+    }
+
+    #[test]
+    fn blocked_local_target_with_failed_replans() {
+        let failed = |w: &str| {
+            let w = w.to_string();
+            with(move |x| {
+                x.local = LocalStatus::TargetBlocked;
+                x.replan = ReplanStatus::Failed(w)
+            })
+        };
+        let mut seq = to_track();
+        seq.push(with(|x| x.blockage = near()));
+        seq.push(with(|x| x.local = LocalStatus::TargetBlocked));
+        seq.push(failed("start too close"));
+        let (modes, acts, _) = run(&seq);
+        use NavMode::*;
+        // A failure other than "no path" is retried at once.
+        assert_eq!(modes.last(), Some(&Emergency));
+        assert!(acts.last().unwrap().start_replan);
+        seq.push(failed("again"));
+        seq.push(failed("and again"));
+        let (modes, _, m) = run(&seq);
+        assert_eq!(modes.last(), Some(&SafeStop));
+        assert!(
+            m.reason()
+                .unwrap()
+                .starts_with("emergency: replan failed 3 times")
+        );
+    }
+
+    #[test]
+    fn a_crossing_mover_is_waited_for_and_one_that_comes_at_the_robot_is_evaded() {
+        let crossing = || {
+            with(|x| {
+                x.blockage = Some(BlockAhead {
+                    time_to_collision_s: 3.0,
+                    within_horizon: true,
+                    yield_to_mover: true,
+                })
+            })
+        };
+        let mut seq = to_track();
+        seq.extend([crossing(), crossing(), ready()]);
+        let (modes, acts, _) = run(&seq);
+        use NavMode::*;
+        assert_eq!(modes[1..], [Track, Yield, Yield, Track]);
+        assert!(
+            acts[2..]
+                .iter()
+                .all(|a| !a.enter_emergency && !a.start_replan)
+        );
+        let mut seq = to_track();
+        seq.extend([crossing(), with(|x| x.blockage = near())]);
+        let (modes, acts, _) = run(&seq);
+        assert_eq!(modes[2..], [Yield, Emergency]);
+        assert!(acts[3].enter_emergency);
     }
 
     #[test]
@@ -593,7 +856,7 @@ mod tests {
         for m in [Survey, Plan, Watchdog, Arrived, SafeStop, Failed] {
             assert!(m.coils_off(), "{m:?}");
         }
-        for m in [Track, Emergency, Rejoin, Replan, Coast] {
+        for m in [Track, Emergency, Rejoin, Replan, Yield, Coast] {
             assert!(!m.coils_off(), "{m:?}");
         }
     }

@@ -12,10 +12,21 @@
 //! passes, whose samples go to the metrics and the log's `true_*` columns, never back into a
 //! decision: the loop's state is built before the probe is read each frame.
 //!
-//! Global replans run on a worker thread on a snapshot of the world model and are adopted at a
-//! fixed number of frames after they were started (`navigation.replan_latency_frames`): the
-//! frame never waits for the planner unless it overran that budget (counted), and a run stays
-//! bit-for-bit repeatable whatever the machine's speed.
+//! Global replans run on a worker thread on a snapshot of the world model; the loop keeps
+//! following the old plan (or holds, or backs away) until the result is adopted. On a
+//! lockstep rig ([`Rig::lockstep`]: the twin, whose clock only moves when the loop commands it)
+//! the result is adopted exactly `navigation.replan_latency_frames` frames after the start, so
+//! that a run stays bit-for-bit repeatable whatever the machine's speed; the rare wall-clock
+//! wait for it is the simulation's, not a frame's (counted apart and left out of the frame's
+//! compute). On a real-time rig the frame never waits: the result is adopted on the first frame
+//! at or after that one by which it has arrived. Replans whose CPU time exceeded the budget are
+//! counted either way.
+//!
+//! Moving obstacles (docs/navigation.md, "moving obstacles"): a mover whose constant-velocity
+//! prediction blocks the path ahead but never comes near the robot where it stands is waited
+//! for ([`NavMode::Yield`]: hold, pass behind it); one whose prediction reaches the robot is
+//! evaded by the IAPF with the mover's repulsion. Global replans plan around the static world;
+//! the same policy then applies to the new plan's time-stamped samples.
 //!
 //! The frame's steps shared with the follow loop (frame, perception, watchdog, actuation,
 //! metrics) are [`LoopCore`]'s; the navigation's own are the methods of `NavLoop`, one per
@@ -34,7 +45,7 @@ use crate::capture_log::CaptureLog;
 use crate::followed_path::FollowedPath;
 use crate::frame_steps::{FieldStep, TruthErrors, TruthProjector, control_position};
 use crate::log::LogRow;
-use crate::loop_core::{FrameStart, LoopCore, LoopSettings};
+use crate::loop_core::{FrameCompute, FrameStart, LoopCore, LoopSettings};
 use crate::metrics::Metrics;
 use crate::rig::{Rig, TruthProbe, TruthSample};
 use helinav_actuation::FieldProgram;
@@ -42,19 +53,23 @@ use helinav_actuation::system::CoilSystem;
 use helinav_control::{Command, Observation, PathFollower, ReferencePath};
 use helinav_core::{PlantError, Shape, Vec2};
 use helinav_planning::iapf::{IapfParams, LocalOutcome};
-use helinav_planning::world_model::{MovingPrediction, WorldConfig, WorldModel};
+use helinav_planning::world_model::{
+    BlockCause, MovingPrediction, SHAPE_JITTER_UM, WorldConfig, WorldModel,
+};
 use helinav_scenario::NavigationSpec;
 use helinav_trajectory::{State, TrajectorySettings};
 use helinav_vision::{RobotEstimate, TrackEvents, TrackResult, TrackStatus, Tracker};
 use std::collections::BTreeSet;
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 /// A static obstacle's map entry is replaced when its shape estimate has moved by more than
 /// this, µm (sub-pixel jitter of the estimate leaves the map alone).
 const SHAPE_UPDATE_UM: f64 = 2.0;
 
-/// While moving obstacles are near, or the last local path found no clearance, the local path
-/// is planned again this often from the robot's pose, s.
+/// While a moving obstacle's prediction blocks the rest of the local path (see
+/// `NavLoop::local_blocked_by_mover`), the local path is planned again from the robot's pose at
+/// most this often, s; a change of the map plans it again at once.
 const LOCAL_REPLAN_S: f64 = 0.5;
 
 /// How far two shape estimates differ: the largest change of a bounding-box side, µm.
@@ -118,6 +133,22 @@ pub(super) fn bad_map(e: impl std::fmt::Display) -> NavError {
 /// first blocked sample among the remaining ones, and the arc length the robot is at, µm.
 type Ahead = (BlockAhead, usize, f64);
 
+/// A back-away manoeuvre starts when the robot's centre is this much closer to an obstacle
+/// than the clearance it should keep while holding, µm.
+const ESCAPE_DEFICIT_UM: f64 = 2.0;
+
+/// A back-away manoeuvre goes this far beyond the clearance it restores, µm.
+const ESCAPE_OVERSHOOT_UM: f64 = 4.0;
+
+/// Speed of a back-away manoeuvre, as a fraction of the cruise speed.
+const ESCAPE_SPEED_FRACTION: f64 = 0.5;
+
+/// Step of the finite differences of the exact clearance's gradient, µm.
+const GRADIENT_STEP_UM: f64 = 0.25;
+
+/// Time step of the check whether a moving obstacle's prediction reaches the robot, s.
+const MOVER_REACH_STEP_S: f64 = 0.1;
+
 /// The global plan (or the path that rejoins it) as followed, or why it could not be.
 fn followed_global(
     reference: ReferencePath,
@@ -161,9 +192,15 @@ struct NavLoop<'a> {
     /// Bumped whenever the global or the local path is replaced (the metrics re-project).
     path_version: u64,
     min_ttc: f64,
-    /// Bumped whenever the map changes (for the rig's report).
+    /// Bumped whenever the map changes (for the rig's report, and to re-plan the local path).
     map_version: u64,
     fault_stop: Option<String>,
+    /// The back-away path being followed (inside the clearance or in contact).
+    escape: Option<FollowedPath>,
+    /// The rig waits for the loop (simulated time): replans are adopted at their fixed frame.
+    lockstep: bool,
+    /// Wall time this frame waited for a replan on a lockstep rig's behalf, s.
+    waited_s: f64,
 }
 
 /// Runs the navigation loop on `rig` until the goal, a safe stop, a failure or the duration.
@@ -178,7 +215,9 @@ pub fn run_navigation<R: Rig + ?Sized>(
     let world = NavLoop::world_model(s)?;
     let core = LoopCore::start(rig, probe, coils, &s.core)?;
     let mut nl = NavLoop::new(s, core, world);
+    nl.lockstep = rig.lockstep();
     for frame_no in 0..s.core.max_frames() {
+        nl.waited_s = 0.0;
         // 1. The frame; the coils as the rig measured them.
         let (start, coil_stop) = nl.core.next_frame(rig)?;
         if let Some(r) = coil_stop {
@@ -195,7 +234,7 @@ pub fn run_navigation<R: Rig + ?Sized>(
         // 3. Watchdog, pose and the faults to stop for.
         let seen = nl.pose_and_faults(controller, track, pose, &start);
         // 4. Check the plan ahead.
-        let ahead = nl.check_ahead(start.now_s)?;
+        let ahead = nl.check_ahead(seen.here, start.now_s)?;
         let t_check = start.compute_start.elapsed();
         // 5. The replan beside the loop.
         let (replan, arrived_plan) = nl.poll_replan(frame_no, start.now_s);
@@ -226,13 +265,19 @@ pub fn run_navigation<R: Rig + ?Sized>(
             .actuate(rig, tracker, off, &cmd, seen.here, start.now_s)?;
         rig.report(&nl.report(&start, seen.pose.as_ref(), mode, &field));
         let t_end = start.compute_start.elapsed();
-        let compute_ms = t_end.as_secs_f64() * 1e3;
+        let compute = start.compute(nl.waited_s);
+        let waited = Duration::from_secs_f64(nl.waited_s);
+        let (t_mode, t_control, t_end) = (
+            t_mode.saturating_sub(waited),
+            t_control.saturating_sub(waited),
+            t_end.saturating_sub(waited),
+        );
         nl.stages.push(stage_ms([
             t_perceive, t_map, t_check, t_mode, t_control, t_end,
         ]));
         // 10. Metrics from the truth, against the path being followed.
         let truth = probe.sample(rig);
-        nl.measure(&start, &truth, &seen, mode, &cmd, &field, compute_ms);
+        nl.measure(&start, &truth, &seen, mode, &cmd, &field, compute);
         if mode.is_terminal() {
             break;
         }
@@ -240,13 +285,17 @@ pub fn run_navigation<R: Rig + ?Sized>(
     nl.finish(rig, probe)
 }
 
-/// The path the follower follows: the local path in an emergency, the global plan otherwise.
+/// The path the follower follows: a back-away path first, the local path in an emergency, the
+/// global plan otherwise.
 fn followed_path<'p>(
     emergency: bool,
+    escape: Option<&'p FollowedPath>,
     local: Option<&'p LocalPath>,
     global: Option<&'p FollowedPath>,
 ) -> Option<&'p FollowedPath> {
-    if emergency {
+    if escape.is_some() {
+        escape
+    } else if emergency {
         local.map(|l| &l.path)
     } else {
         global
@@ -305,6 +354,9 @@ impl<'a> NavLoop<'a> {
             min_ttc: f64::INFINITY,
             map_version: 0,
             fault_stop: None,
+            escape: None,
+            lockstep: true,
+            waited_s: 0.0,
         }
     }
 
@@ -417,8 +469,10 @@ impl<'a> NavLoop<'a> {
         }
     }
 
-    /// Step 4: the first blockage of the global plan ahead of the robot.
-    fn check_ahead(&mut self, now: f64) -> Result<Option<Ahead>, NavError> {
+    /// Step 4: the first blockage of the global plan ahead of the robot, in every mode; a
+    /// moving obstacle's is one to wait for when its prediction never comes near the robot
+    /// where it stands.
+    fn check_ahead(&mut self, here: Vec2, now: f64) -> Result<Option<Ahead>, NavError> {
         let (Some(p), Some(g)) = (self.plan.as_ref(), self.global.as_ref()) else {
             return Ok(None);
         };
@@ -428,18 +482,140 @@ impl<'a> NavLoop<'a> {
             return Ok(None);
         };
         self.min_ttc = self.min_ttc.min(b.time_to_collision_s);
+        let yield_to_mover = match b.cause {
+            BlockCause::Moving(id) => self
+                .moving
+                .iter()
+                .find(|m| m.id == id)
+                .is_some_and(|m| !self.mover_reaches(m, here, now)),
+            BlockCause::Static => false,
+        };
         Ok(Some((
             BlockAhead {
                 time_to_collision_s: b.time_to_collision_s,
                 within_horizon: b.time_to_collision_s <= self.s.nav.emergency_horizon_s,
+                yield_to_mover,
             },
             b.sample_index,
             s_now,
         )))
     }
 
-    /// Step 5: a replan due this frame is taken from its thread and checked against the world
-    /// now; returns its status and the plan to adopt (with when it was started, s).
+    /// Does the moving obstacle's prediction come within the clearance the robot keeps from
+    /// movers (the body, the inflation and the moving margin) of `here` within the prediction
+    /// horizon?
+    fn mover_reaches(&self, m: &MovingPrediction, here: Vec2, now: f64) -> bool {
+        let nav = &self.s.nav;
+        let keep = self.s.robot_half_length_um.max(nav.inflation_radius_um) + nav.moving_margin_um;
+        let n = (nav.prediction_horizon_s / MOVER_REACH_STEP_S).ceil() as usize;
+        (0..=n).any(|k| m.blocks(here, now + k as f64 * MOVER_REACH_STEP_S, keep))
+    }
+
+    /// Does the map as it is now block the rest of the local path? A point is blocked when its
+    /// exact clearance to the known shapes and the walls is below what the rollout kept there
+    /// (half the body and the offset, less the shape jitter the static check tolerates).
+    fn local_blocked_statically(&self) -> bool {
+        let Some(lp) = self.local.as_ref() else {
+            return false;
+        };
+        let s = self.s;
+        let body = s
+            .robot_half_length_um
+            .max(s.trajectory.required_clearance_um());
+        let keep = body + s.replanner.clearance_offset_um - SHAPE_JITTER_UM;
+        let s0 = lp.path.s_on_plan_um();
+        let pts = lp.path.points();
+        let mut arc = 0.0;
+        for k in 0..pts.len() {
+            if k > 0 {
+                arc += (pts[k][0] - pts[k - 1][0]).hypot(pts[k][1] - pts[k - 1][1]);
+            }
+            // Near its start the rollout kept only what the robot had (it shrinks the offset
+            // there); checking from one body length on leaves that stretch to the robot.
+            if arc < s0 + body {
+                continue;
+            }
+            let d = self
+                .world
+                .obstacles_near(pts[k], keep.max(0.0))
+                .map_or(0.0, |v| {
+                    v.iter()
+                        .map(|n| n.distance_um)
+                        .fold(f64::INFINITY, f64::min)
+                });
+            if d < keep {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Does a moving obstacle's prediction, as tracked now, block the rest of the local path?
+    /// The robot is taken along it at the cruise speed from where the follower is; a point is
+    /// blocked when it comes within 80 % of the IAPF's moving inflation of the predicted shape
+    /// (the path was planned to keep the whole inflation from the prediction it had). Only
+    /// then is the local path planned again: re-planning it for every frame a mover is near
+    /// would flip its side back and forth in front of the mover.
+    fn local_blocked_by_mover(&self, now: f64) -> bool {
+        let Some(lp) = self.local.as_ref() else {
+            return false;
+        };
+        if self.moving.is_empty() {
+            return false;
+        }
+        let s = self.s;
+        let keep = 0.8 * s.replanner.moving_inflation_um;
+        let until = now + s.nav.prediction_horizon_s;
+        let s0 = lp.path.s_on_plan_um();
+        let pts = lp.path.points();
+        let mut arc = 0.0;
+        for k in 0..pts.len() {
+            if k > 0 {
+                arc += (pts[k][0] - pts[k - 1][0]).hypot(pts[k][1] - pts[k - 1][1]);
+            }
+            if arc < s0 {
+                continue;
+            }
+            let t = now + (arc - s0) / s.cruise_um_s;
+            if t > until {
+                break;
+            }
+            if self.moving.iter().any(|m| m.blocks(pts[k], t, keep)) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// The exact clearance of `p` (µm: the distance to the nearest known obstacle shape, moving
+    /// obstacles where predicted now, or the workspace edge) and its gradient, the unit
+    /// direction in which it grows (central differences; `None` on a ridge).
+    fn clearance_gradient(&self, p: Vec2, now: f64) -> (f64, Option<Vec2>) {
+        let (w, h) = (self.s.workspace_um[0], self.s.workspace_um[1]);
+        let at = |q: Vec2| -> f64 {
+            let walls = q[0].min(w - q[0]).min(q[1]).min(h - q[1]);
+            let stat = self
+                .world
+                .obstacles()
+                .map(|(_, sh)| sh.signed_distance(q))
+                .fold(walls, f64::min);
+            self.moving
+                .iter()
+                .map(|m| m.shape_at(now).signed_distance(q))
+                .fold(stat, f64::min)
+        };
+        let d = at(p);
+        let e = GRADIENT_STEP_UM;
+        let gx = at([p[0] + e, p[1]]) - at([p[0] - e, p[1]]);
+        let gy = at([p[0], p[1] + e]) - at([p[0], p[1] - e]);
+        let n = gx.hypot(gy);
+        (d, (n > 1e-9).then(|| [gx / n, gy / n]))
+    }
+
+    /// Step 5: a replan due this frame is taken from its thread (on a lockstep rig at its
+    /// frame, waiting on the simulation's behalf if need be; on a real-time rig only once it
+    /// has arrived) and checked against the world now; returns its status and the plan to
+    /// adopt (with when it was started, s).
     fn poll_replan(
         &mut self,
         frame_no: u64,
@@ -457,16 +633,47 @@ impl<'a> NavLoop<'a> {
             };
             return (status, None);
         }
+        let got = {
+            let p = self.pending.as_ref().unwrap();
+            if self.lockstep {
+                let waited = Instant::now();
+                let got = p.rx.recv().ok();
+                let w = waited.elapsed().as_secs_f64();
+                if w > 1e-3 {
+                    self.record.replan_waits += 1;
+                }
+                self.waited_s += w;
+                got
+            } else {
+                match p.rx.try_recv() {
+                    Ok(r) => Some(r),
+                    Err(mpsc::TryRecvError::Empty) => {
+                        self.record.replan_late_frames += 1;
+                        return (ReplanStatus::Pending, None);
+                    }
+                    Err(mpsc::TryRecvError::Disconnected) => None,
+                }
+            }
+        };
         let p = self.pending.take().unwrap();
-        let waited = Instant::now();
-        let got = p.rx.recv();
         let _ = p.handle.join();
-        if waited.elapsed().as_secs_f64() > 1e-3 {
-            self.record.replan_overruns += 1;
+        let Some(r) = got else {
+            return (ReplanStatus::Failed("planner thread died".into()), None);
+        };
+        self.record.replan_ms.push(r.wall_ms);
+        if let Some(c) = r.cpu_ms {
+            self.record.replan_cpu_ms.push(c);
+            let budget_ms =
+                self.s.nav.replan_latency_frames as f64 * self.s.core.frame_period_s * 1e3;
+            if c > budget_ms {
+                self.record.replan_overruns += 1;
+            }
         }
-        match got {
-            Ok((Ok(tj), ms)) => {
-                self.record.replan_ms.push(ms);
+        if r.rest_fallback {
+            self.record.replan_rest_fallbacks += 1;
+        }
+        match r.trajectory {
+            Ok(tj) => {
                 // Still valid from the robot's state now?
                 let gp = GlobalPlan::new(tj, now);
                 let rem = gp.remaining_from(0.0, now);
@@ -483,11 +690,8 @@ impl<'a> NavLoop<'a> {
                     (ReplanStatus::Arrived, Some((gp, p.started_at_s)))
                 }
             }
-            Ok((Err(e), ms)) => {
-                self.record.replan_ms.push(ms);
-                (ReplanStatus::Failed(e), None)
-            }
-            Err(_) => (ReplanStatus::Failed("planner thread died".into()), None),
+            Err(e) if e.no_path => (ReplanStatus::NoPath(e.message), None),
+            Err(e) => (ReplanStatus::Failed(e.message), None),
         }
     }
 
@@ -499,16 +703,23 @@ impl<'a> NavLoop<'a> {
         here: Vec2,
         now: f64,
     ) -> Result<LocalStatus, NavError> {
+        let map_version = self.map_version;
+        let mover_blocks = self.local_blocked_by_mover(now);
+        let static_blocks = self
+            .local
+            .as_ref()
+            .is_some_and(|lp| lp.map_version != map_version && self.local_blocked_statically());
         if self.machine.underlying() == NavMode::Emergency
             && let Some(lp) = self.local.as_mut()
-            && (!self.moving.is_empty() || matches!(lp.outcome, LocalOutcome::Collision { .. }))
-            && now - lp.planned_at_s >= LOCAL_REPLAN_S
+            && ((lp.map_version != map_version && static_blocks)
+                || (mover_blocks && now - lp.planned_at_s >= LOCAL_REPLAN_S))
         {
             let (outcome, path) =
                 local_rollout(here, now, lp.target_um, &self.world, &self.moving, self.s)?;
             lp.outcome = outcome;
             lp.path = path;
             lp.planned_at_s = now;
+            lp.map_version = map_version;
             self.path_version += 1;
             self.record
                 .local_paths
@@ -601,7 +812,8 @@ impl<'a> NavLoop<'a> {
             self.core.counts.emergencies += 1;
             let p = self.plan.as_ref().unwrap();
             let (_, idx, s_now) = ahead.unwrap();
-            let lp = plan_local(p, s_now, idx, here, now, &self.world, &self.moving, self.s)?;
+            let mut lp = plan_local(p, s_now, idx, here, now, &self.world, &self.moving, self.s)?;
+            lp.map_version = self.map_version;
             self.path_version += 1;
             self.record
                 .local_paths
@@ -637,15 +849,19 @@ impl<'a> NavLoop<'a> {
         Ok(())
     }
 
-    /// Starts a global replan from the robot's moving state (from rest for the first plan).
+    /// Starts a global replan from the robot's estimated moving state: where it is, moving
+    /// with the velocity its last command gives (eq. 1), at rest for the first plan. A robot
+    /// inside the map's inflation (after an emergency it may stand closer than the plan's
+    /// clearance) starts the plan from the nearest point up its clearance gradient that the
+    /// inflation leaves free.
     fn start_replan(&mut self, mode: NavMode, here: Vec2, now: f64, frame_no: u64) {
-        let start = match (self.plan.as_ref(), self.global.as_ref()) {
-            (Some(p), Some(g)) if mode != NavMode::Plan => {
-                let mut st = p.state_at(g.s_on_plan_um());
-                st.p = here;
-                st
-            }
-            _ => State::rest(here),
+        let p = self.free_start(here, now);
+        let start = if mode == NavMode::Plan || p != here {
+            State::rest(p)
+        } else {
+            let mut st = State::rest(p);
+            st.v = self.core.last_cmd.velocity_um_s();
+            st
         };
         self.pending = Some(spawn_replan(
             &self.world,
@@ -656,6 +872,27 @@ impl<'a> NavLoop<'a> {
             now,
             mode == NavMode::Plan,
         ));
+    }
+
+    /// `here`, or the nearest point up the clearance gradient from it in a free cell of the
+    /// inflated map (within twice the inflation radius; `here` when there is none).
+    fn free_start(&self, here: Vec2, now: f64) -> Vec2 {
+        if self.world.is_free_inflated(here).unwrap_or(true) {
+            return here;
+        }
+        let step = 0.5 * self.s.nav.map_cell_um;
+        let mut p = here;
+        let n = (2.0 * self.s.nav.inflation_radius_um / step).ceil() as usize;
+        for _ in 0..n {
+            let Some(g) = self.clearance_gradient(p, now).1 else {
+                return here;
+            };
+            p = [p[0] + step * g[0], p[1] + step * g[1]];
+            if self.world.is_free_inflated(p).unwrap_or(false) {
+                return p;
+            }
+        }
+        here
     }
 
     /// Back onto the global plan from the local target on.
@@ -675,9 +912,11 @@ impl<'a> NavLoop<'a> {
         Ok(())
     }
 
-    /// Step 8: the command, on the local path in an emergency and on the global plan otherwise;
-    /// a local path without clearance holds the robot where it is (f = 0) until the next local
-    /// plan finds one.
+    /// Step 8: the command, on the local path in an emergency and on the global plan otherwise.
+    /// While the robot must hold (waiting for a moving obstacle to pass, or for the global
+    /// replan a failed local path handed over to) it stops (f = 0); and whenever it stands
+    /// inside the clearance it should keep (in contact, or in a hold) it first backs out along
+    /// the clearance gradient (SPEC §3.10).
     fn control(
         &mut self,
         controller: &mut dyn PathFollower,
@@ -687,24 +926,30 @@ impl<'a> NavLoop<'a> {
     ) -> Command {
         let s = self.s;
         let last_heading = self.core.last_cmd.heading_rad;
-        let v_want = match (
-            self.machine.underlying(),
-            self.plan.as_ref(),
-            self.global.as_ref(),
-        ) {
+        let under = self.machine.underlying();
+        let hold = under == NavMode::Yield
+            || (under == NavMode::Emergency
+                && self
+                    .local
+                    .as_ref()
+                    .is_none_or(|l| l.outcome != LocalOutcome::Reached));
+        if mode.coils_off() {
+            self.escape = None;
+            return Command::stop(last_heading);
+        }
+        self.update_escape(controller, hold, seen.here, seen.track.t_s);
+        let escaping = self.escape.is_some();
+        if hold && !escaping {
+            return Command::stop(last_heading);
+        }
+        let v_want = match (under, self.plan.as_ref(), self.global.as_ref()) {
+            _ if escaping => ESCAPE_SPEED_FRACTION * s.cruise_um_s,
             (NavMode::Emergency, _, _) | (_, None, _) | (_, _, None) => s.cruise_um_s,
             (_, Some(pl), Some(g)) => pl.speed_at(g.s_on_plan_um(), s.cruise_um_s),
         };
-        let hold = self.machine.underlying() == NavMode::Emergency
-            && self
-                .local
-                .as_ref()
-                .is_some_and(|l| matches!(l.outcome, LocalOutcome::Collision { .. }));
-        if mode.coils_off() || hold {
-            return Command::stop(last_heading);
-        }
-        let emergency = self.machine.underlying() == NavMode::Emergency;
-        let progress = if emergency {
+        let progress = if escaping {
+            self.escape.as_mut()
+        } else if under == NavMode::Emergency {
             self.local.as_mut().map(|l| &mut l.path)
         } else {
             self.global.as_mut()
@@ -725,10 +970,47 @@ impl<'a> NavLoop<'a> {
         }
     }
 
+    /// Starts, keeps or ends the back-away path: it starts when the robot's centre is closer to
+    /// an obstacle than half its body length (in contact, whatever the mode) or, in a hold,
+    /// than the clearance the plan keeps, and leads straight up the clearance gradient to that
+    /// clearance and a little beyond; it ends at its end or once the clearance is restored.
+    fn update_escape(&mut self, controller: &dyn PathFollower, hold: bool, here: Vec2, now: f64) {
+        let s = self.s;
+        let keep = if hold {
+            s.robot_half_length_um
+                .max(s.trajectory.required_clearance_um())
+        } else {
+            s.robot_half_length_um
+        };
+        let (d, grad) = self.clearance_gradient(here, now);
+        if self.escape.is_some() {
+            if controller.info().at_end || d >= keep + 0.5 * ESCAPE_OVERSHOOT_UM {
+                self.escape = None;
+                self.path_version += 1;
+            }
+            return;
+        }
+        let Some(g) = grad else {
+            return;
+        };
+        if d < keep - ESCAPE_DEFICIT_UM {
+            let run = keep - d + ESCAPE_OVERSHOOT_UM;
+            let end = [here[0] + run * g[0], here[1] + run * g[1]];
+            if let Ok(r) = ReferencePath::polyline(&[here, end])
+                && let Some(f) = FollowedPath::new(r, 0.0)
+            {
+                self.escape = Some(f);
+                self.path_version += 1;
+                self.record.escapes += 1;
+            }
+        }
+    }
+
     /// The path being followed now (see [`followed_path`]).
     fn followed(&self) -> Option<&FollowedPath> {
         followed_path(
             self.machine.underlying() == NavMode::Emergency,
+            self.escape.as_ref(),
             self.local.as_ref(),
             self.global.as_ref(),
         )
@@ -769,11 +1051,16 @@ impl<'a> NavLoop<'a> {
         mode: NavMode,
         cmd: &Command,
         field: &FieldStep,
-        compute_ms: f64,
+        compute: FrameCompute,
     ) {
         let emergency = self.machine.underlying() == NavMode::Emergency;
         // The followed path, borrowed from its fields beside the projector.
-        let followed = followed_path(emergency, self.local.as_ref(), self.global.as_ref());
+        let followed = followed_path(
+            emergency,
+            self.escape.as_ref(),
+            self.local.as_ref(),
+            self.global.as_ref(),
+        );
         let err = match followed.map(|f| &f.geometry) {
             Some(g) => {
                 let id = self.path_version * 2 + u64::from(emergency);
@@ -802,9 +1089,12 @@ impl<'a> NavLoop<'a> {
             mode,
             cmd,
             field,
-            compute_ms,
+            compute,
         );
-        self.record.compute_ms.push(compute_ms);
+        self.record.compute_ms.push(compute.wall_ms);
+        if let Some(c) = compute.cpu_ms {
+            self.record.cpu_ms.push(c);
+        }
         self.record.true_track.push((truth.t_s, truth.position_um));
     }
 

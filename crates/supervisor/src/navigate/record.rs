@@ -97,12 +97,26 @@ pub struct NavRecord {
     pub mode_changes: Vec<(f64, NavMode, String)>,
     /// Wall time of each replan, ms.
     pub replan_ms: Vec<f64>,
-    /// Replans that had not finished by their adoption frame (the loop waited).
+    /// CPU time of each replan's thread, ms.
+    pub replan_cpu_ms: Vec<f64>,
+    /// Replans whose thread's CPU time exceeded the adoption budget
+    /// (`navigation.replan_latency_frames` frame periods).
     pub replan_overruns: u64,
+    /// Frames at which a lockstep rig waited (wall time, not simulated time) for a replan due
+    /// then; the wait is not counted in the frame's compute.
+    pub replan_waits: u64,
+    /// Frames a real-time rig went on with the old plan because a due replan had not arrived.
+    pub replan_late_frames: u64,
+    /// Replans whose QP had no trajectory from the moving state and planned from rest.
+    pub replan_rest_fallbacks: u64,
+    /// Back-away manoeuvres started (inside the clearance or in contact).
+    pub escapes: u64,
     /// Per-stage compute times.
     pub stages: StageTimes,
     /// Whole-frame compute time, ms, every frame.
     pub compute_ms: Vec<f64>,
+    /// Whole-frame CPU time of the loop's thread, ms, every frame (empty without a clock).
+    pub cpu_ms: Vec<f64>,
     /// The true track (metrics and figures only), µm.
     pub true_track: Vec<(f64, Vec2)>,
     /// Smallest time to collision seen on the plan ahead, s.
@@ -119,6 +133,19 @@ pub struct NavRecord {
 }
 
 impl NavRecord {
+    /// Time spent in `mode` (as shown: a Coast frame inside an emergency is not counted), s,
+    /// from the mode changes up to `end_s`.
+    pub fn time_in(&self, mode: NavMode, end_s: f64) -> f64 {
+        let mut total = 0.0;
+        for (k, (t, m, _)) in self.mode_changes.iter().enumerate() {
+            if *m == mode {
+                let until = self.mode_changes.get(k + 1).map_or(end_s, |x| x.0);
+                total += (until - t).max(0.0);
+            }
+        }
+        total
+    }
+
     /// The navigation metrics (absent parts stay `None`).
     pub fn nav_metrics(&self) -> NavMetrics {
         let pct = |v: &[f64]| -> Option<P50P99> {
@@ -147,13 +174,23 @@ impl NavRecord {
             })
             .collect();
         let mut all = self.compute_ms.clone();
+        let mut all_cpu = self.cpu_ms.clone();
+        let end_s = self.true_track.last().map_or(0.0, |x| x.0);
         NavMetrics {
             min_time_to_collision_s: self.min_time_to_collision_s,
             detection_latency_s,
             replan_ms: pct(&self.replan_ms),
+            replan_cpu_ms: pct(&self.replan_cpu_ms),
             replan_overruns: self.replan_overruns,
+            replan_waits: self.replan_waits,
+            replan_late_frames: self.replan_late_frames,
+            replan_rest_fallbacks: self.replan_rest_fallbacks,
+            escapes: self.escapes,
+            emergency_s: self.time_in(NavMode::Emergency, end_s),
+            yield_s: self.time_in(NavMode::Yield, end_s),
             stage_compute_ms,
             all_frames_compute_p99_ms: (!all.is_empty()).then(|| percentile(&mut all, 0.99)),
+            all_frames_cpu_p99_ms: (!all_cpu.is_empty()).then(|| percentile(&mut all_cpu, 0.99)),
             local_paths: self.local_paths.len() as u64,
             final_mode: self.final_mode.map(|m| m.as_str().to_string()),
             reason: self.reason.clone(),

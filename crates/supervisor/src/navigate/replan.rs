@@ -1,20 +1,48 @@
 //! Global replans beside the loop (docs/design.md §3.10): a snapshot of the world model goes
 //! to a worker thread that plans JPS + corridors + QP from the robot's moving state; the loop
-//! adopts the result a fixed number of frames later.
+//! adopts the result a fixed number of frames later on a lockstep rig, or on the first frame
+//! after it arrived on a real-time one (the frame never waits for it there).
 
+use crate::cpu_clock::thread_cpu_s;
 use helinav_core::{Shape, Vec2};
+use helinav_planning::PlanError;
+use helinav_planning::path::Endpoint;
 use helinav_planning::world_model::WorldModel;
-use helinav_trajectory::{PlannedTrajectory, State, TrajectoryPlanner, TrajectorySettings};
+use helinav_trajectory::{
+    PlannedTrajectory, State, TrajectoryError, TrajectoryPlanner, TrajectorySettings,
+};
 use std::sync::mpsc;
 use std::thread::JoinHandle;
 use std::time::Instant;
 
+/// Why a replan produced no trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct ReplanError {
+    /// The planner's message.
+    pub(super) message: String,
+    /// The global planner found no path in the world model (or the goal is blocked): the task
+    /// cannot go on. Any other failure may be retried.
+    pub(super) no_path: bool,
+}
+
+/// A finished replan.
+pub(super) struct ReplanResult {
+    /// The planned trajectory, or why not.
+    pub(super) trajectory: Result<PlannedTrajectory, ReplanError>,
+    /// The planner's wall time, ms.
+    pub(super) wall_ms: f64,
+    /// The planner thread's CPU time, ms (`None` where the platform has no thread clock).
+    pub(super) cpu_ms: Option<f64>,
+    /// The QP found no trajectory from the moving state and planned from rest instead.
+    pub(super) rest_fallback: bool,
+}
+
 /// A replan running beside the loop.
 pub(super) struct PendingReplan {
-    /// The frame at which its result is adopted.
+    /// The first frame at which its result is adopted.
     pub(super) adopt_at_frame: u64,
-    /// The planned trajectory (or why not) and the planner's time, ms.
-    pub(super) rx: mpsc::Receiver<(Result<PlannedTrajectory, String>, f64)>,
+    /// The result, when it arrives.
+    pub(super) rx: mpsc::Receiver<ReplanResult>,
     /// The planner's thread.
     pub(super) handle: JoinHandle<()>,
     /// When it was started, s.
@@ -23,8 +51,24 @@ pub(super) struct PendingReplan {
     pub(super) initial: bool,
 }
 
+/// Does this planner error mean that the world model holds no path to the goal?
+fn is_no_path(e: &TrajectoryError) -> bool {
+    match e {
+        TrajectoryError::Global(PlanError::NoPath { .. })
+        | TrajectoryError::Global(PlanError::Blocked {
+            which: Endpoint::Goal,
+            ..
+        }) => true,
+        TrajectoryError::InObstacle { what, .. }
+        | TrajectoryError::WithinInflation { what, .. }
+        | TrajectoryError::TooClose { what, .. } => *what == "goal",
+        _ => false,
+    }
+}
+
 /// Starts a global replan on a snapshot of the world model (JPS + corridors + QP from the
-/// moving state `start`).
+/// moving state `start`; from rest at the same point when the QP has no trajectory from it,
+/// reported in [`ReplanResult::rest_fallback`]).
 pub(super) fn spawn_replan(
     world: &WorldModel,
     start: State,
@@ -37,22 +81,33 @@ pub(super) fn spawn_replan(
     let snapshot = world.clone();
     let (tx, rx) = mpsc::channel();
     let handle = std::thread::spawn(move || {
-        let t = Instant::now();
+        let (t, cpu0) = (Instant::now(), thread_cpu_s());
         let shapes: Vec<Shape> = snapshot.shapes();
-        // From the moving state; where its velocity and acceleration leave the QP no feasible
-        // trajectory, from rest at the same point (the follower re-projects onto whatever it
-        // is given, so continuity of the command does not depend on it).
+        let mut rest_fallback = false;
         let r = TrajectoryPlanner::new(snapshot.blocked(), &shapes, settings).and_then(|p| {
             p.plan_on(snapshot.inflated(), start, goal_um).or_else(|e| {
-                if start.speed() > 0.0 || start.accel() > 0.0 {
+                if (start.speed() > 0.0 || start.accel() > 0.0) && !is_no_path(&e) {
+                    rest_fallback = true;
                     p.plan_on(snapshot.inflated(), State::rest(start.p), goal_um)
                 } else {
                     Err(e)
                 }
             })
         });
-        let r = r.map_err(|e| e.to_string());
-        let _ = tx.send((r, t.elapsed().as_secs_f64() * 1e3));
+        let trajectory = r.map_err(|e| ReplanError {
+            message: e.to_string(),
+            no_path: is_no_path(&e),
+        });
+        let cpu_ms = match (cpu0, thread_cpu_s()) {
+            (Some(a), Some(b)) => Some((b - a) * 1e3),
+            _ => None,
+        };
+        let _ = tx.send(ReplanResult {
+            trajectory,
+            wall_ms: t.elapsed().as_secs_f64() * 1e3,
+            cpu_ms,
+            rest_fallback,
+        });
     });
     PendingReplan {
         adopt_at_frame,

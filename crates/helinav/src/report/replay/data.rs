@@ -15,13 +15,14 @@ use serde_json::{Value, json};
 pub const REPLAY_FPS: f64 = 15.0;
 
 /// The modes, in the order of the page's mode indices.
-pub const MODES: [NavMode; 11] = [
+pub const MODES: [NavMode; 12] = [
     NavMode::Survey,
     NavMode::Plan,
     NavMode::Track,
     NavMode::Emergency,
     NavMode::Rejoin,
     NavMode::Replan,
+    NavMode::Yield,
     NavMode::Coast,
     NavMode::Watchdog,
     NavMode::Arrived,

@@ -6,7 +6,7 @@ const $ = id => document.getElementById(id);
 const TAU = 2 * Math.PI;
 const MODE_COLOUR = {
   survey: '#a0a0a0', plan: '#a0a0a0', track: '#2878dc', emergency: '#e63c1e', rejoin: '#f0aa00',
-  replan: '#963cc8', coast: '#78c8dc', watchdog: '#000000', arrived: '#00a046',
+  replan: '#963cc8', yield: '#c878c8', coast: '#78c8dc', watchdog: '#000000', arrived: '#00a046',
   'safe-stop': '#780000', failed: '#780000',
 };
 const T = Math.max(D.t_end, 1e-9);
