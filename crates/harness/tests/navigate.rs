@@ -99,23 +99,27 @@ fn popup_obstacle_is_seen_and_avoided_by_an_emergency() {
 }
 
 #[test]
-fn a_second_emergency_next_to_the_obstacle_keeps_the_body_clear() {
-    // The demo with its pop-up at 46 s instead of 44 s: seen inside the emergency horizon, it
-    // is avoided by a first emergency, and right after the rejoin a second emergency starts
-    // next to it. Its local path used to clear only half the body length (no room for the
-    // tracking error), and the robot's nose brushed the obstacle for 55 frames at 81 s.
+fn an_emergency_next_to_the_obstacle_keeps_the_body_clear() {
+    // The demo with its first pop-up at 46 s instead of 44 s (and without its second): seen
+    // inside the emergency horizon, it is avoided by an emergency that passes close to it. A
+    // local path used to clear only half the body length (no room for the tracking error),
+    // and the robot's nose brushed the obstacle for 55 frames at 81 s.
     let mut sc = scenario("demo.toml");
     assert_eq!(
-        sc.world.events[0].at_s, 44.0,
-        "the demo's pop-up moved: update this test"
+        (sc.world.events[0].at_s, sc.world.events[1].at_s),
+        (44.0, 72.0),
+        "the demo's pop-ups moved: update this test"
     );
     sc.world.events[0].at_s = 46.0;
+    sc.world.events.remove(1);
     let r = run(&sc);
     eprintln!("{}", summary(&r));
     let m = &r.outcome.metrics;
     assert!(m.reached_goal, "{}", summary(&r));
     assert_eq!(m.collisions, 0, "{}", summary(&r));
-    assert!(m.emergencies >= 2, "{}", summary(&r));
+    assert!(m.emergencies >= 1, "{}", summary(&r));
+    let clear = m.min_clearance_um.expect("obstacles near the track");
+    assert!(clear > 0.0, "min clearance {clear} µm");
 }
 
 #[test]
@@ -128,23 +132,45 @@ fn moving_obstacle_is_avoided() {
 }
 
 #[test]
-fn iapf_escapes_the_trap_that_holds_plain_apf() {
+fn iapf_escapes_the_trap_and_plain_apf_hands_over_to_a_global_replan() {
     let sc = scenario("trap.toml");
     let r = run(&sc);
     eprintln!("{}", summary(&r));
     assert!(r.outcome.metrics.reached_goal, "{}", summary(&r));
     assert_eq!(r.outcome.metrics.collisions, 0);
+    assert_eq!(r.outcome.metrics.replans, 0, "IAPF alone gets through");
+    // Plain APF is stuck in the trap's local minimum: the emergency hands over to a global
+    // replan from where the robot stands (SPEC §3.10), which plans around the trap.
     let mut apf = sc.clone();
     apf.replanner.kind = helinav_planning::iapf::LocalPlannerKind::Apf;
     let a = run(&apf);
     eprintln!("{}", summary(&a));
     let m = &a.outcome.metrics;
-    assert!(!m.reached_goal);
-    assert_eq!(m.collisions, 0, "plain APF must stop safely, not collide");
+    assert!(m.reached_goal, "{}", summary(&a));
+    assert_eq!(m.collisions, 0);
     let nav = a.nav.as_ref().unwrap();
-    assert_eq!(nav.final_mode, Some(NavMode::SafeStop), "{}", summary(&a));
-    let why = nav.reason.clone().unwrap_or_default().to_lowercase();
-    assert!(why.contains("stuck") || why.contains("oscillat"), "{why}");
+    let stuck = nav
+        .local_paths
+        .iter()
+        .any(|(_, _, o)| !matches!(o, helinav_planning::iapf::LocalOutcome::Reached));
+    assert!(
+        stuck,
+        "APF's local path must not reach its target in the trap"
+    );
+    let modes: Vec<(NavMode, &str)> = nav
+        .mode_changes
+        .iter()
+        .map(|(_, m, w)| (*m, w.as_str()))
+        .collect();
+    let e = modes
+        .iter()
+        .position(|x| x.0 == NavMode::Emergency)
+        .expect("an emergency");
+    assert_eq!(
+        modes.get(e + 1),
+        Some(&(NavMode::Track, "replan adopted")),
+        "{modes:?}"
+    );
 }
 
 #[test]
