@@ -5,6 +5,9 @@
 //! windows of the OpenCV cross-check (committed under `tests/fixtures`).
 //! `cargo run --release -p helinav-vision --example gen_frames -- bench DIR`: three full
 //! 2048×1536 frames for `tools/bench_vision.sh`.
+//! `cargo run --release -p helinav-vision --example gen_frames -- shapes DIR`: three full
+//! 2048×1536 frames of non-round obstacles (rectangles, a triangle, an L and a U of three
+//! touching rectangles, beside two discs), for the cost of their outlines (`cpu_time DIR`).
 //! Both write `DIR/truth.json` (robot centre u, v in the written image's pixels, heading).
 
 use std::path::Path;
@@ -30,10 +33,45 @@ fn disc(x: f64, y: f64, r: f64) -> Shape {
     }
 }
 
+fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Shape {
+    Shape::Rect {
+        min: [x0, y0],
+        max: [x1, y1],
+    }
+}
+
+/// Non-round obstacles shifted by `d` µm: a U of three touching rectangles (the dock of
+/// `u-dock`), an L polygon, a triangle, two rectangles and two discs.
+fn shapes_scene(d: [f64; 2]) -> Vec<Shape> {
+    let mv = |s: Shape| s.translated(d);
+    vec![
+        mv(rect(900.0, 300.0, 940.0, 900.0)),
+        mv(rect(900.0, 300.0, 1300.0, 340.0)),
+        mv(rect(1260.0, 300.0, 1300.0, 900.0)),
+        mv(Shape::Polygon {
+            vertices: vec![
+                [200.0, 900.0],
+                [500.0, 900.0],
+                [500.0, 950.0],
+                [260.0, 950.0],
+                [260.0, 1150.0],
+                [200.0, 1150.0],
+            ],
+        }),
+        mv(Shape::Polygon {
+            vertices: vec![[150.0, 150.0], [380.0, 180.0], [230.0, 330.0]],
+        }),
+        mv(rect(1450.0, 700.0, 1520.0, 1100.0)),
+        mv(rect(550.0, 200.0, 800.0, 240.0)),
+        mv(disc(1500.0, 250.0, 60.0)),
+        mv(disc(650.0, 1150.0, 35.0)),
+    ]
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if args.len() != 3 || !(args[1] == "fixtures" || args[1] == "bench") {
-        eprintln!("usage: gen_frames fixtures|bench DIR");
+    if args.len() != 3 || !["fixtures", "bench", "shapes"].contains(&args[1].as_str()) {
+        eprintln!("usage: gen_frames fixtures|bench|shapes DIR");
         std::process::exit(2);
     }
     let dir = Path::new(&args[2]);
@@ -70,6 +108,18 @@ fn main() {
                 win(1240.0, 900.0, 200.0, 170.0),
             ),
         ]
+    } else if args[1] == "shapes" {
+        (0..3u64)
+            .map(|k| {
+                let d = [-40.0 * k as f64, 30.0 * k as f64];
+                (
+                    format!("shapes{k}.png"),
+                    robot(650.0 + 20.0 * k as f64, 600.0, 0.3 + k as f64),
+                    shapes_scene(d),
+                    Region::Full,
+                )
+            })
+            .collect()
     } else {
         (0..3u64)
             .map(|k| {

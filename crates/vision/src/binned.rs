@@ -68,6 +68,16 @@ impl Unbinned {
         )
     }
 
+    /// Points of the virtual sensor in full-frame pixels.
+    fn points_to_full(&self, pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        pts.iter()
+            .map(|p| {
+                let (a, b) = self.to_full_px(p[0], p[1]);
+                [a, b]
+            })
+            .collect()
+    }
+
     /// An obstacle measured on the virtual sensor, in full-frame pixels (lengths × k,
     /// area × k²).
     pub fn obstacle_to_full(&self, o: &Obstacle) -> Obstacle {
@@ -79,14 +89,8 @@ impl Unbinned {
             radius_px: o.radius_px * kf,
             max_radius_px: o.max_radius_px * kf,
             area_px: o.area_px * kf * kf,
-            hull_px: o
-                .hull_px
-                .iter()
-                .map(|p| {
-                    let (a, b) = self.to_full_px(p[0], p[1]);
-                    [a, b]
-                })
-                .collect(),
+            hull_px: self.points_to_full(&o.hull_px),
+            outline_px: self.points_to_full(&o.outline_px),
             ..o.clone()
         }
     }

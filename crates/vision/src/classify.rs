@@ -1,10 +1,12 @@
 //! Classification of blobs: the robot is the blob whose area and elongation match a
 //! `robot_length_um` × `robot_width_um` ellipse at the pixel size; every other blob is an
-//! obstacle, described by its centre and radius and, for large or non-round ones, its hull.
+//! obstacle, described by its centre and radius and, for non-round ones, its outline (a
+//! simple polygon, concave where the blob is: [`crate::outline`]).
 
 use helinav_core::{Calibration, Shape};
 
 use crate::blob::Blob;
+use crate::outline::runs_outline;
 use crate::params::VisionParams;
 
 /// How well a blob's area and elongation match the robot's: `None` when either is outside
@@ -36,12 +38,21 @@ pub struct Obstacle {
     pub area_px: f64,
     /// Convex hull of the dark pixels, px (u, v).
     pub hull_px: Vec<[f64; 2]>,
+    /// Outline of the dark pixels, px (u, v), a simple polygon ([`crate::outline`]): the
+    /// shape estimate of a blob that is not round. Empty for a
+    /// round blob, which its equal-area disc describes ([`Obstacle::is_round`]).
+    pub outline_px: Vec<[f64; 2]>,
     /// Dark pixels / hull area.
     pub solidity: f64,
     /// The blob reaches the edge of the processed region (its true extent may be larger).
     pub clipped: bool,
     /// The blob may hide the robot touching an obstacle (not convex, could not be split).
     pub ambiguous: bool,
+}
+
+/// The roundness test of [`Obstacle::is_round`] on an enclosing and an equal-area radius, px.
+fn round(max_radius_px: f64, radius_px: f64) -> bool {
+    max_radius_px <= 1.15 * radius_px + 0.75
 }
 
 impl Obstacle {
@@ -52,13 +63,20 @@ impl Obstacle {
             .iter()
             .map(|p| ((p[0] - b.u).powi(2) + (p[1] - b.v).powi(2)).sqrt())
             .fold(0.0, f64::max);
+        let radius_px = (b.area_px.max(0.0) / std::f64::consts::PI).sqrt();
+        let outline_px = if round(max_radius_px, radius_px) {
+            Vec::new()
+        } else {
+            runs_outline(&b.runs)
+        };
         Obstacle {
             u: b.u,
             v: b.v,
-            radius_px: (b.area_px.max(0.0) / std::f64::consts::PI).sqrt(),
+            radius_px,
             max_radius_px,
             area_px: b.area_px,
             hull_px: b.hull_px.clone(),
+            outline_px,
             solidity: b.solidity,
             clipped: b.touches_border,
             ambiguous,
@@ -68,7 +86,7 @@ impl Obstacle {
     /// True when a disc describes it well: the enclosing radius is within 15 % (plus the
     /// half-pixel of the hull's pixel corners) of the equal-area radius.
     pub fn is_round(&self) -> bool {
-        self.max_radius_px <= 1.15 * self.radius_px + 0.75
+        round(self.max_radius_px, self.radius_px)
     }
 
     /// Centre in the world frame, µm.
@@ -77,9 +95,10 @@ impl Obstacle {
     }
 
     /// The obstacle as a world shape (µm): a circle of the equal-area radius when round,
-    /// else its convex hull as a polygon (conservative: it contains every dark pixel).
+    /// else its outline as a simple polygon, concave where the blob is (at most 1.35 px beyond
+    /// the dark pixels' squares and 0.6 px inside them; holes filled: [`crate::outline`]).
     pub fn to_shape(&self, cal: &Calibration) -> Shape {
-        if self.is_round() || self.hull_px.len() < 3 {
+        if self.is_round() || self.outline_px.len() < 3 {
             Shape::Circle {
                 center: self.center_um(cal),
                 radius: self.radius_px.max(0.5) * cal.pixel_um,
@@ -87,7 +106,7 @@ impl Obstacle {
         } else {
             Shape::Polygon {
                 vertices: self
-                    .hull_px
+                    .outline_px
                     .iter()
                     .map(|p| cal.image_to_world(p[0], p[1]))
                     .collect(),

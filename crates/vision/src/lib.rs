@@ -6,7 +6,8 @@
 //! blobs at narrow necks (distance transform + watershed) → [`blob`] measurement with
 //! intensity-weighted [`moments`] (centroid to sub-pixel precision, body axis and axis
 //! lengths from second moments) → [`classify`] (robot by size and elongation, obstacles by
-//! centre, radius and hull). [`locate()`] does this for one frame; the [`Tracker`] adds
+//! centre, radius and, unless round, their [`outline`]: a simple polygon, concave where the
+//! blob is). [`locate()`] does this for one frame; the [`Tracker`] adds
 //! prediction, a region of interest, outlier rejection, lost/corrupt frame handling,
 //! velocity and the resolution of the heading's 180° ambiguity. Image ↔ world goes through
 //! [`helinav_core::Calibration`] only. Frames come through a [`FrameSource`].
@@ -51,6 +52,7 @@ pub mod hull;
 pub mod locate;
 pub mod moments;
 pub mod obstacle_tracks;
+pub mod outline;
 pub mod params;
 pub mod region;
 pub mod source;

@@ -66,7 +66,8 @@ impl ObstacleTrackParams {
 /// One obstacle as a frame showed it, world frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeenObstacle {
-    /// Shape estimate, world µm (circle of the equal-area radius when round, else the hull).
+    /// Shape estimate, world µm: a circle of the equal-area radius when round, else the blob's
+    /// outline, a simple polygon, concave where the blob is ([`crate::outline`]).
     pub shape: Shape,
     /// Centroid, world µm.
     pub center_um: [f64; 2],
@@ -494,5 +495,77 @@ mod tests {
         let want = p.position_sigma_um / den.sqrt();
         assert!((s.velocity_sigma_um_s - want).abs() < 1e-12);
         assert_eq!(s.predicted_shape(99.0), s.shape);
+    }
+
+    /// The U of `u-dock` (three touching 40 µm bars) as its outline, moved by `d`.
+    fn u_outline(d: [f64; 2]) -> SeenObstacle {
+        let v = [
+            [900.0, 300.0],
+            [1300.0, 300.0],
+            [1300.0, 900.0],
+            [1260.0, 900.0],
+            [1260.0, 340.0],
+            [940.0, 340.0],
+            [940.0, 900.0],
+            [900.0, 900.0],
+        ];
+        let shape = Shape::Polygon {
+            vertices: v.iter().map(|p| [p[0] + d[0], p[1] + d[1]]).collect(),
+        };
+        // Area-weighted centroid of the three bars (24 000, 12 800 and 24 000 µm²), and the
+        // farthest vertex from it.
+        let c = [1100.0 + d[0], (2.0 * 24_000.0 * 600.0 + 12_800.0 * 320.0) / 60_800.0 + d[1]];
+        let radius_um = v
+            .iter()
+            .map(|p| (p[0] + d[0] - c[0]).hypot(p[1] + d[1] - c[1]))
+            .fold(0.0, f64::max);
+        SeenObstacle {
+            shape,
+            center_um: c,
+            radius_um,
+            clipped: false,
+            at_sensor_edge: false,
+            ambiguous: false,
+        }
+    }
+
+    #[test]
+    fn concave_outlines_associate_by_centroid_and_move_by_translation() {
+        let p = ObstacleTrackParams::default();
+        let view = [0.0, 0.0, 1800.0, 1400.0];
+        // A static U seen with ±0.4 µm of jitter beside a disc: one track each, confirmed,
+        // not moving, its shape the latest outline (the dock stays open).
+        let mut ot = ObstacleTracker::new(p).unwrap();
+        for k in 0..12 {
+            let e = if k % 2 == 0 { 0.4 } else { -0.4 };
+            let seen = vec![u_outline([e, -e]), disc([300.0, 300.0], 30.0)];
+            ot.update(&result(0.2 * k as f64, seen, view));
+        }
+        assert_eq!(ot.tracks().len(), 2);
+        let u = &ot.tracks()[0];
+        assert!(u.confirmed && !u.moving && u.detections == 12, "{u:?}");
+        assert_eq!(u.shape, u_outline([-0.4, 0.4]).shape);
+        assert!(!u.predicted_shape(10.0).contains([1100.0, 600.0]));
+        // A U crossing at 20 µm/s is one moving track; its prediction is the outline
+        // translated by the velocity, concave as seen.
+        let mut ot = ObstacleTracker::new(p).unwrap();
+        let v = [20.0, 0.0];
+        for k in 0..10 {
+            let t = 0.2 * k as f64;
+            ot.update(&result(t, vec![u_outline([v[0] * t, 0.0])], view));
+        }
+        assert_eq!(ot.tracks().len(), 1);
+        let m = &ot.tracks()[0];
+        assert!(m.moving && (m.velocity_um_s[0] - 20.0).abs() < 1e-9, "{m:?}");
+        let ahead = m.predicted_shape(2.8);
+        let (Shape::Polygon { vertices: got }, Shape::Polygon { vertices: want }) =
+            (&ahead, &u_outline([20.0 * 2.8, 0.0]).shape)
+        else {
+            panic!("a polygon predicts a polygon: {ahead:?}");
+        };
+        for (g, w) in got.iter().zip(want) {
+            assert!((g[0] - w[0]).abs() < 1e-9 && (g[1] - w[1]).abs() < 1e-9, "{g:?} {w:?}");
+        }
+        assert!(!ahead.contains([1100.0 + 56.0, 600.0]) && ahead.contains([1100.0 + 56.0, 320.0]));
     }
 }

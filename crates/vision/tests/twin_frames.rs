@@ -5,7 +5,9 @@
 //! robot, touching blobs separated or flagged, tracking through the twin's windows.
 
 use helinav_core::{Calibration, Frame, FrameContent, ImageFrame, Shape};
-use helinav_twin::{CameraParams, Region, RobotPose, Scene, render};
+use helinav_twin::{CameraParams, Region, RobotPose, Scene, render, render_binned};
+use helinav_vision::hull::polygon_area;
+use helinav_vision::outline::is_simple;
 use helinav_vision::{TrackStatus, Tracker, VisionParams, locate};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
@@ -162,7 +164,7 @@ fn full_twin_frame_with_obstacles() {
                 s => panic!("a disc should map to a circle, got {s:?}"),
             }
         } else {
-            // The rectangle becomes its hull, which reaches the true corners to within
+            // The rectangle becomes its outline, which reaches the true corners to within
             // 2.5 px: the dark pixels are those at least half covered, and the blur (σ 1.2 px)
             // rounds a right-angle corner's half-level contour by ≈ 1.3 px.
             let shape = o.to_shape(&cal);
@@ -186,6 +188,96 @@ fn full_twin_frame_with_obstacles() {
                 assert!(d < c.pixel_um, "{mid:?}: {d} µm");
             }
         }
+    }
+}
+
+/// The dock of `u-dock`: three touching 40 µm bars, open towards +y, 320 µm wide inside.
+fn u_bars() -> Vec<Shape> {
+    let rect = |min, max| Shape::Rect { min, max };
+    vec![
+        rect([900.0, 300.0], [940.0, 900.0]),
+        rect([900.0, 300.0], [1300.0, 340.0]),
+        rect([1260.0, 300.0], [1300.0, 900.0]),
+    ]
+}
+
+#[test]
+fn a_u_of_touching_rectangles_is_one_concave_outline() {
+    // The true U as one polygon (its signed distance is the reference) and its area.
+    let truth = Shape::Polygon {
+        vertices: vec![
+            [900.0, 300.0],
+            [1300.0, 300.0],
+            [1300.0, 900.0],
+            [1260.0, 900.0],
+            [1260.0, 340.0],
+            [940.0, 340.0],
+            [940.0, 900.0],
+            [900.0, 900.0],
+        ],
+    };
+    let true_area = 2.0 * 40.0 * 600.0 + 320.0 * 40.0;
+    let dock = [1100.0, 600.0];
+    let c = cam();
+    let cal = calib(&c);
+    let bars = u_bars();
+    let scene = Scene {
+        robot: Some(pose(300.0, 300.0, 0.8)),
+        obstacles: &bars,
+        map: None,
+    };
+    // A full frame and the ×4 binned scan the navigation loop sees every 6th frame.
+    for k in [1u32, 4] {
+        let f = render_binned(&c, &cal, &scene, k, &mut Pcg64::seed_from_u64(11 + k as u64));
+        let l = locate(&f, &VisionParams::default()).unwrap();
+        assert!(l.robot.is_some());
+        assert_eq!(l.obstacles.len(), 1, "×{k}: one blob, {:?}", l.obstacles);
+        let o = &l.obstacles[0];
+        let Shape::Polygon { vertices } = o.to_shape(&cal) else {
+            panic!("×{k}: a U is not round: {:?}", o.to_shape(&cal));
+        };
+        let shape = Shape::Polygon {
+            vertices: vertices.clone(),
+        };
+        assert!(is_simple(&vertices), "×{k}: {vertices:?}");
+        // Concave: some vertex turns the other way.
+        let n = vertices.len();
+        let turns: Vec<f64> = (0..n)
+            .map(|i| {
+                let (a, b, d) = (vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]);
+                (b[0] - a[0]) * (d[1] - b[1]) - (b[1] - a[1]) * (d[0] - b[0])
+            })
+            .collect();
+        assert!(turns.iter().any(|&t| t > 1e-6) && turns.iter().any(|&t| t < -1e-6));
+        // Area within 4 % of the true U (measured: +1.6 % at ×1, +3.0 % at ×4): the
+        // simplification may pass up to 1 px outside the traced pixels (over a noisy edge
+        // pixel, a notch) but only ¼ px inside them, so it errs outwards.
+        let a = polygon_area(&vertices);
+        assert!((a / true_area - 1.0).abs() < 0.04, "×{k}: area {a} µm² of {true_area}");
+        // The dock is open: its inside point lies 160 µm from the arms, within the blur's
+        // corner rounding and the outline's tolerance (≤ 3 processed pixels) of that.
+        let px = k as f64 * c.pixel_um;
+        assert!(!shape.contains(dock));
+        assert!((shape.signed_distance(dock) - 160.0).abs() < 3.0 * px, "×{k}");
+        // Every vertex lies on the true outline to within 3 processed pixels, and every
+        // true corner within 3 of the estimate's outline.
+        for v in &vertices {
+            assert!(truth.signed_distance(*v).abs() < 3.0 * px, "×{k}: vertex {v:?}");
+        }
+        let Shape::Polygon { vertices: corners } = &truth else {
+            unreachable!()
+        };
+        for q in corners {
+            assert!(shape.signed_distance(*q).abs() < 3.0 * px, "×{k}: corner {q:?}");
+        }
+        // The convex hull (the shape estimate before outlines) closes the dock.
+        let hull: Vec<[f64; 2]> = o
+            .hull_px
+            .iter()
+            .map(|p| cal.image_to_world(p[0], p[1]))
+            .collect();
+        assert!(Shape::Polygon { vertices: hull }.contains(dock));
+        eprintln!("U at ×{k}: {n} vertices, area {a:.0} of {true_area} µm²");
     }
 }
 
