@@ -243,6 +243,99 @@ mod tests {
         assert_eq!(shapes[1].bounding_circle(), ([3.0, 4.0], 5.0));
         assert!((shapes[0].bounding_circle().1 - 5.0 * 2f64.sqrt()).abs() < 1e-12);
     }
+
+    /// An L (a 4 × 1 foot and a 1 × 3 stem) and a U (6 × 5, arms and base 1 thick, the dock
+    /// 4 wide and 4 deep), both concave.
+    fn l_and_u() -> (Shape, Shape) {
+        (
+            Shape::Polygon {
+                vertices: vec![
+                    [0.0, 0.0],
+                    [4.0, 0.0],
+                    [4.0, 1.0],
+                    [1.0, 1.0],
+                    [1.0, 3.0],
+                    [0.0, 3.0],
+                ],
+            },
+            Shape::Polygon {
+                vertices: vec![
+                    [0.0, 0.0],
+                    [6.0, 0.0],
+                    [6.0, 5.0],
+                    [5.0, 5.0],
+                    [5.0, 1.0],
+                    [1.0, 1.0],
+                    [1.0, 5.0],
+                    [0.0, 5.0],
+                ],
+            },
+        )
+    }
+
+    #[test]
+    fn concave_polygons_have_closed_form_distances_boxes_and_circles() {
+        let (l, u) = l_and_u();
+        let s2 = 2f64.sqrt();
+        // (point, signed distance): inside the arms, in the notch (inside the convex hull but
+        // outside the shape), at the reflex corner, beyond a convex corner.
+        for (shape, cases) in [
+            (
+                &l,
+                vec![
+                    ([0.5, 2.0], -0.5),
+                    ([2.0, 0.5], -0.5),
+                    ([0.5, 0.5], -0.5),
+                    ([2.5, 1.5], 0.5),
+                    ([1.5, 1.5], 0.5),
+                    ([3.0, 3.0], 2.0),
+                    ([2.0, 2.0], 1.0),
+                    ([1.0, 1.0], 0.0),
+                    ([5.0, 2.0], s2),
+                ],
+            ),
+            (
+                &u,
+                vec![
+                    ([3.0, 3.0], 2.0),
+                    ([1.5, 4.0], 0.5),
+                    ([3.0, 6.0], 5f64.sqrt()),
+                    ([0.5, 3.0], -0.5),
+                    ([5.5, 4.5], -0.5),
+                    ([3.0, 0.25], -0.25),
+                    ([3.0, 1.0], 0.0),
+                    ([-1.0, -1.0], s2),
+                ],
+            ),
+        ] {
+            for (p, want) in cases {
+                let d = shape.signed_distance(p);
+                assert!(
+                    (d - want).abs() < 1e-12,
+                    "{shape:?} at {p:?}: {d}, want {want}"
+                );
+                assert_eq!(shape.contains(p), want <= 0.0, "{p:?}");
+            }
+        }
+        // The vertex order does not matter.
+        let Shape::Polygon { vertices } = &u else {
+            unreachable!()
+        };
+        let rev = Shape::Polygon {
+            vertices: vertices.iter().rev().copied().collect(),
+        };
+        for p in [[3.0, 3.0], [0.5, 3.0], [3.0, 6.0]] {
+            assert!((rev.signed_distance(p) - u.signed_distance(p)).abs() < 1e-12);
+        }
+        assert_eq!(l.bbox(), [0.0, 0.0, 4.0, 3.0]);
+        assert_eq!(l.bounding_circle(), ([2.0, 1.5], 2.5));
+        assert_eq!(u.bbox(), [0.0, 0.0, 6.0, 5.0]);
+        assert_eq!(u.bounding_circle(), ([3.0, 2.5], 0.5 * 61f64.sqrt()));
+        assert_eq!(
+            u.translated([1.0, -2.0]).signed_distance([4.0, 1.0]),
+            u.signed_distance([3.0, 3.0])
+        );
+    }
     use proptest::prelude::*;
 
     #[test]

@@ -223,6 +223,112 @@ mod tests {
         assert_eq!(g2.count_blocked(), 100);
     }
 
+    /// Area of the polygon `v` inside the box `[x0, y0, x1, y1]`: Sutherland–Hodgman clipping
+    /// by the box's four half-planes (exact for any simple polygon, convex or not: a concave
+    /// one may leave zero-width seams, which add no area), then the shoelace formula.
+    fn clipped_area(v: &[[f64; 2]], b: [f64; 4]) -> f64 {
+        let mut poly = v.to_vec();
+        // (axis, bound, keep the side ≥ bound)
+        for (k, bound, ge) in [
+            (0, b[0], true),
+            (0, b[2], false),
+            (1, b[1], true),
+            (1, b[3], false),
+        ] {
+            let inside = |p: &[f64; 2]| if ge { p[k] >= bound } else { p[k] <= bound };
+            let mut out = Vec::new();
+            for i in 0..poly.len() {
+                let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+                let cut = |p: [f64; 2], q: [f64; 2]| {
+                    let t = (bound - p[k]) / (q[k] - p[k]);
+                    [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]
+                };
+                match (inside(&p), inside(&q)) {
+                    (true, true) => out.push(q),
+                    (true, false) => out.push(cut(p, q)),
+                    (false, true) => {
+                        out.push(cut(p, q));
+                        out.push(q);
+                    }
+                    (false, false) => {}
+                }
+            }
+            poly = out;
+            if poly.is_empty() {
+                return 0.0;
+            }
+        }
+        let n = poly.len();
+        0.5 * (0..n)
+            .map(|i| poly[i][0] * poly[(i + 1) % n][1] - poly[(i + 1) % n][0] * poly[i][1])
+            .sum::<f64>()
+            .abs()
+    }
+
+    #[test]
+    fn concave_polygons_block_exactly_the_cells_they_overlap() {
+        // A U (the dock 60 wide and 70 deep between 20-wide arms) and an L, turned by 0.3 rad
+        // so that no edge lies on a cell edge; the truth is the exact clipped area per cell.
+        let (c, s) = (0.3f64.cos(), 0.3f64.sin());
+        let turn = |v: &[[f64; 2]]| -> Vec<[f64; 2]> {
+            v.iter()
+                .map(|p| {
+                    let (x, y) = (p[0] - 50.0, p[1] - 50.0);
+                    [50.0 + c * x - s * y, 50.0 + s * x + c * y]
+                })
+                .collect()
+        };
+        let u = turn(&[
+            [0.0, 0.0],
+            [100.0, 0.0],
+            [100.0, 90.0],
+            [80.0, 90.0],
+            [80.0, 20.0],
+            [20.0, 20.0],
+            [20.0, 90.0],
+            [0.0, 90.0],
+        ]);
+        let l = turn(&[
+            [10.0, 10.0],
+            [90.0, 10.0],
+            [90.0, 25.0],
+            [25.0, 25.0],
+            [25.0, 90.0],
+            [10.0, 90.0],
+        ]);
+        for v in [u, l] {
+            let shape = Shape::Polygon {
+                vertices: v.clone(),
+            };
+            let g = rasterize_shapes(120.0, 120.0, 5.0, std::slice::from_ref(&shape)).unwrap();
+            for r in 0..g.height {
+                for col in 0..g.width {
+                    let b = g.cell_bounds_world(col, r);
+                    let a = clipped_area(&v, b);
+                    // Areas below 1e-9 µm² are seams and rounding, not overlap.
+                    assert_eq!(g.is_blocked(col, r), a > 1e-9, "cell {col},{r}: area {a}");
+                }
+            }
+        }
+        // The cell at the U's dock centre (30 µm from either arm) is free.
+        let (cx, cy) = (50.0 + c * 0.0 - s * 5.0, 50.0 + s * 0.0 + c * 5.0);
+        let u = Shape::Polygon {
+            vertices: turn(&[
+                [0.0, 0.0],
+                [100.0, 0.0],
+                [100.0, 90.0],
+                [80.0, 90.0],
+                [80.0, 20.0],
+                [20.0, 20.0],
+                [20.0, 90.0],
+                [0.0, 90.0],
+            ]),
+        };
+        let g = rasterize_shapes(120.0, 120.0, 5.0, &[u]).unwrap();
+        let (col, row) = g.cell_of_world([cx, cy]).expect("in the grid");
+        assert!(!g.is_blocked(col, row));
+    }
+
     #[test]
     fn add_shapes_ors_and_validates() {
         let mut g = OccupancyGrid::new(10, 10, 1.0).unwrap();

@@ -400,6 +400,41 @@ mod tests {
     }
 
     #[test]
+    fn a_body_in_a_u_dock_is_clear_of_it() {
+        // The dock of `u-dock` as one concave polygon: arms x ∈ [900, 940] and [1260, 1300],
+        // base y ∈ [300, 340], open towards +y.
+        let u = Shape::Polygon {
+            vertices: vec![
+                [900.0, 300.0],
+                [1300.0, 300.0],
+                [1300.0, 900.0],
+                [1260.0, 900.0],
+                [1260.0, 340.0],
+                [940.0, 340.0],
+                [940.0, 900.0],
+                [900.0, 900.0],
+            ],
+        };
+        // At the dock's centre, along x: the tips are 160 − 37.5 from the arms, the flanks
+        // 260 − 15.5 from the base.
+        let along = Footprint::new([1100.0, 600.0], 0.0, 75.0, 31.0);
+        assert!(!along.overlaps(&u));
+        assert!((along.clearance(&u) - 122.5).abs() < 1e-9);
+        assert_eq!(along.contact(&u), (false, along.clearance(&u)));
+        // Along y: the flanks 160 − 15.5 from the arms.
+        let up = Footprint::new([1100.0, 600.0], std::f64::consts::FRAC_PI_2, 75.0, 31.0);
+        assert!((up.clearance(&u) - 144.5).abs() < 1e-9);
+        // Against the base's inner edge, 2 µm deep: a collision about that deep.
+        let pressed = Footprint::new([1100.0, 340.0 + 15.5 - 2.0], 0.0, 75.0, 31.0);
+        let (hit, depth) = pressed.contact(&u);
+        assert!(hit && pressed.overlaps(&u));
+        assert!((depth + 2.0).abs() < 0.1, "{depth}");
+        // In an arm: inside the polygon, far from every edge's end.
+        let inside = Footprint::new([920.0, 600.0], std::f64::consts::FRAC_PI_2, 30.0, 10.0);
+        assert!(inside.overlaps(&u) && inside.clearance(&u) < -15.0);
+    }
+
+    #[test]
     fn contact_agrees_with_overlaps_and_clearance() {
         let shapes = [
             Shape::Circle {

@@ -76,3 +76,45 @@ pub fn box_shape_distance(b: &SafeBox, shape: &Shape) -> f64 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn b(x_min: f64, y_min: f64, x_max: f64, y_max: f64) -> SafeBox {
+        SafeBox {
+            x_min,
+            y_min,
+            x_max,
+            y_max,
+        }
+    }
+
+    #[test]
+    fn boxes_in_and_around_a_concave_dock() {
+        // A U: arms x ∈ [0, 1] and [5, 6], base y ∈ [0, 1], open towards +y up to y = 5.
+        let u = Shape::Polygon {
+            vertices: vec![
+                [0.0, 0.0],
+                [6.0, 0.0],
+                [6.0, 5.0],
+                [5.0, 5.0],
+                [5.0, 1.0],
+                [1.0, 1.0],
+                [1.0, 5.0],
+                [0.0, 5.0],
+            ],
+        };
+        // In the dock (inside the convex hull): the gap to the nearest arm or the base.
+        assert!((box_shape_distance(&b(2.0, 2.0, 3.5, 4.0), &u) - 1.0).abs() < 1e-12);
+        assert!((box_shape_distance(&b(2.5, 3.0, 3.5, 4.0), &u) - 1.5).abs() < 1e-12);
+        // Above the opening: to the arms' tips (the corners (1, 5) and (5, 5)).
+        let d = box_shape_distance(&b(2.0, 6.0, 4.0, 7.0), &u);
+        assert!((d - 2f64.sqrt()).abs() < 1e-12, "{d}");
+        // Spanning the opening, or reaching into an arm or the base: they meet.
+        assert_eq!(box_shape_distance(&b(0.5, 4.0, 5.5, 4.5), &u), 0.0);
+        assert_eq!(box_shape_distance(&b(2.0, 0.5, 3.0, 2.0), &u), 0.0);
+        // Entirely inside an arm.
+        assert_eq!(box_shape_distance(&b(0.2, 2.0, 0.8, 3.0), &u), 0.0);
+    }
+}
