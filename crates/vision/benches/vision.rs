@@ -1,5 +1,7 @@
 //! Per-frame time on 2048×1536 frames: full-frame `locate`, a region of interest around the
-//! robot (what the tracker processes each frame), and a tracker update in ROI mode.
+//! robot (what the tracker processes each frame), and a tracker update in ROI mode; and the
+//! outline of the largest non-round obstacle a shipped case shows (the U of `u-dock`, three
+//! touching 40 µm bars rendered by the twin), at full resolution and in a ×4 binned scan.
 //!
 //! Frames: the PNGs of `$HELINAV_BENCH_FRAMES` (written by `tools/bench_vision.sh`, which also
 //! times OpenCV on the same files), else one frame rendered here.
@@ -12,7 +14,32 @@ use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use helinav_core::{Frame, FrameContent, ImageFrame};
+use helinav_vision::outline::runs_outline;
 use helinav_vision::{PixelRect, Tracker, VisionParams, detect, load_image, locate};
+use rand::SeedableRng;
+
+/// The dark pixels of the U of `u-dock`, rendered by the twin at binning `k`.
+fn u_dock_runs(k: u32) -> Vec<helinav_vision::components::Run> {
+    let cam = helinav_twin::CameraParams::default();
+    let cal = helinav_core::Calibration::new(cam.pixel_um, cam.height_px);
+    let rect = |min, max| helinav_core::Shape::Rect { min, max };
+    let bars = [
+        rect([900.0, 300.0], [940.0, 900.0]),
+        rect([900.0, 300.0], [1300.0, 340.0]),
+        rect([1260.0, 300.0], [1300.0, 900.0]),
+    ];
+    let scene = helinav_twin::Scene {
+        robot: None,
+        obstacles: &bars,
+        map: None,
+    };
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(5);
+    let f = helinav_twin::render_binned(&cam, &cal, &scene, k, &mut rng);
+    let ub = helinav_vision::binned::Unbinned::of(&f, &VisionParams::default());
+    let d = detect(&ub.frame, None, None, &ub.params).unwrap();
+    assert_eq!(d.blobs.len(), 1, "the U is one blob");
+    d.blobs[0].runs.clone()
+}
 
 fn frames() -> Vec<ImageFrame> {
     if let Ok(dir) = std::env::var("HELINAV_BENCH_FRAMES") {
@@ -120,6 +147,17 @@ fn bench(c: &mut Criterion) {
             criterion::BatchSize::LargeInput,
         )
     });
+    for k in [1, 4] {
+        let runs = u_dock_runs(k);
+        eprintln!(
+            "U at ×{k}: {} runs, outline of {} vertices",
+            runs.len(),
+            runs_outline(&runs).len()
+        );
+        g.bench_function(format!("outline_u_dock_x{k}"), |b| {
+            b.iter(|| black_box(runs_outline(black_box(&runs))))
+        });
+    }
     g.finish();
 }
 

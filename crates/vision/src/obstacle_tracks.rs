@@ -514,7 +514,10 @@ mod tests {
         };
         // Area-weighted centroid of the three bars (24 000, 12 800 and 24 000 µm²), and the
         // farthest vertex from it.
-        let c = [1100.0 + d[0], (2.0 * 24_000.0 * 600.0 + 12_800.0 * 320.0) / 60_800.0 + d[1]];
+        let c = [
+            1100.0 + d[0],
+            (2.0 * 24_000.0 * 600.0 + 12_800.0 * 320.0) / 60_800.0 + d[1],
+        ];
         let radius_um = v
             .iter()
             .map(|p| (p[0] + d[0] - c[0]).hypot(p[1] + d[1] - c[1]))
@@ -556,7 +559,10 @@ mod tests {
         }
         assert_eq!(ot.tracks().len(), 1);
         let m = &ot.tracks()[0];
-        assert!(m.moving && (m.velocity_um_s[0] - 20.0).abs() < 1e-9, "{m:?}");
+        assert!(
+            m.moving && (m.velocity_um_s[0] - 20.0).abs() < 1e-9,
+            "{m:?}"
+        );
         let ahead = m.predicted_shape(2.8);
         let (Shape::Polygon { vertices: got }, Shape::Polygon { vertices: want }) =
             (&ahead, &u_outline([20.0 * 2.8, 0.0]).shape)
@@ -564,7 +570,10 @@ mod tests {
             panic!("a polygon predicts a polygon: {ahead:?}");
         };
         for (g, w) in got.iter().zip(want) {
-            assert!((g[0] - w[0]).abs() < 1e-9 && (g[1] - w[1]).abs() < 1e-9, "{g:?} {w:?}");
+            assert!(
+                (g[0] - w[0]).abs() < 1e-9 && (g[1] - w[1]).abs() < 1e-9,
+                "{g:?} {w:?}"
+            );
         }
         assert!(!ahead.contains([1100.0 + 56.0, 600.0]) && ahead.contains([1100.0 + 56.0, 320.0]));
     }

@@ -41,36 +41,50 @@ pub const OUTLINE_CUT_PX: f64 = 0.25;
 /// seen) is the next one.
 const DIRS: [(i64, i64); 4] = [(1, 0), (0, 1), (-1, 0), (0, -1)];
 
-/// The blob's pixels as a byte mask over its bounding box padded by one bright pixel.
-struct Mask {
-    x0: i64,
+/// The blob's pixels, looked up in its runs row by row (no mask over its bounding box: a
+/// large blob's outline costs its perimeter and its rows, not its area).
+struct Rows<'a> {
+    /// The runs, ordered by row, then column.
+    runs: std::borrow::Cow<'a, [Run]>,
+    /// First row.
     y0: i64,
-    w: i64,
-    h: i64,
-    on: Vec<bool>,
+    /// `start[j]..start[j + 1]`: the runs of row `y0 + j`.
+    start: Vec<usize>,
 }
 
-impl Mask {
-    fn of(runs: &[Run]) -> Mask {
-        let x0 = runs.iter().map(|r| r.x0).min().unwrap_or(0) as i64 - 1;
-        let x1 = runs.iter().map(|r| r.x1).max().unwrap_or(0) as i64 + 1;
-        let y0 = runs.iter().map(|r| r.y).min().unwrap_or(0) as i64 - 1;
-        let y1 = runs.iter().map(|r| r.y).max().unwrap_or(0) as i64 + 2;
-        let (w, h) = (x1 - x0, y1 - y0);
-        let mut on = vec![false; (w * h) as usize];
-        for r in runs {
-            let row = ((r.y as i64 - y0) * w) as usize;
-            let (a, b) = ((r.x0 as i64 - x0) as usize, (r.x1 as i64 - x0) as usize);
-            on[row + a..row + b].fill(true);
+impl<'a> Rows<'a> {
+    fn of(runs: &'a [Run]) -> Rows<'a> {
+        let runs = if runs.is_sorted_by_key(|r| (r.y, r.x0)) {
+            std::borrow::Cow::Borrowed(runs)
+        } else {
+            let mut v = runs.to_vec();
+            v.sort_by_key(|r| (r.y, r.x0));
+            std::borrow::Cow::Owned(v)
+        };
+        let y0 = runs.first().map_or(0, |r| r.y as i64);
+        let y1 = runs.last().map_or(0, |r| r.y as i64 + 1);
+        let mut start = Vec::with_capacity((y1 - y0 + 1) as usize);
+        let mut k = 0;
+        for y in y0..=y1 {
+            while k < runs.len() && (runs[k].y as i64) < y {
+                k += 1;
+            }
+            start.push(k);
         }
-        Mask { x0, y0, w, h, on }
+        Rows { runs, y0, start }
     }
 
-    /// Pixel (x, y) in full-frame coordinates is one of the blob's (false outside the box).
+    /// Pixel (x, y) in full-frame coordinates is one of the blob's.
     #[inline]
     fn at(&self, x: i64, y: i64) -> bool {
-        let (i, j) = (x - self.x0, y - self.y0);
-        i >= 0 && j >= 0 && i < self.w && j < self.h && self.on[(j * self.w + i) as usize]
+        let j = y - self.y0;
+        if j < 0 || j + 1 >= self.start.len() as i64 {
+            return false;
+        }
+        let row = &self.runs[self.start[j as usize]..self.start[j as usize + 1]];
+        // The first run ending after x holds x if it starts at or before it.
+        let i = row.partition_point(|r| (r.x1 as i64) <= x);
+        i < row.len() && row[i].x0 as i64 <= x
     }
 }
 
@@ -80,21 +94,20 @@ pub fn trace(runs: &[Run]) -> Vec<[f64; 2]> {
     let Some(first) = runs.iter().min_by_key(|r| (r.y, r.x0)) else {
         return Vec::new();
     };
-    let m = Mask::of(runs);
+    let m = Rows::of(runs);
     // Corner (a, b) is the top-left corner of pixel (a, b), at (a − ½, b − ½).
     let start = (first.x0 as i64, first.y as i64);
     let (mut a, mut b) = start;
-    let mut d = 0usize;
-    let mut mids: Vec<([f64; 2], usize)> = Vec::new();
+    // The walk always reaches the start going up the first pixel's left edge, then turns
+    // right: the direction before the first edge is −v.
+    let (mut before, mut d) = (3usize, 0usize);
+    let mut out = Vec::new();
     loop {
         let (dx, dy) = DIRS[d];
-        mids.push((
-            [
-                a as f64 - 0.5 + 0.5 * dx as f64,
-                b as f64 - 0.5 + 0.5 * dy as f64,
-            ],
-            d,
-        ));
+        let mid = [
+            a as f64 - 0.5 + 0.5 * dx as f64,
+            b as f64 - 0.5 + 0.5 * dy as f64,
+        ];
         a += dx;
         b += dy;
         // The two pixels ahead of the corner, left and right of the walking direction.
@@ -104,22 +117,24 @@ pub fn trace(runs: &[Run]) -> Vec<[f64; 2]> {
             2 => ((a - 1, b), (a - 1, b - 1)),
             _ => ((a - 1, b - 1), (a, b - 1)),
         };
-        d = if m.at(left.0, left.1) {
+        let next = if m.at(left.0, left.1) {
             (d + 3) % 4
         } else if m.at(right.0, right.1) {
             d
         } else {
             (d + 1) % 4
         };
+        // This edge's midpoint is a vertex unless the edges before and after it are parallel
+        // (then it lies on the segment joining their midpoints).
+        if before != next {
+            out.push(mid);
+        }
+        (before, d) = (d, next);
         if (a, b) == start && d == 0 {
             break;
         }
     }
-    let n = mids.len();
-    (0..n)
-        .filter(|&k| mids[(k + n - 1) % n].1 != mids[(k + 1) % n].1)
-        .map(|k| mids[k].0)
-        .collect()
+    out
 }
 
 /// Douglas–Peucker on the closed polygon `p` (interior on the side where
@@ -171,7 +186,10 @@ fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 
 /// `c`, known collinear with a–b, lies on the closed segment a–b.
 fn on_segment(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> bool {
-    c[0] >= a[0].min(b[0]) && c[0] <= a[0].max(b[0]) && c[1] >= a[1].min(b[1]) && c[1] <= a[1].max(b[1])
+    c[0] >= a[0].min(b[0])
+        && c[0] <= a[0].max(b[0])
+        && c[1] >= a[1].min(b[1])
+        && c[1] <= a[1].max(b[1])
 }
 
 /// The closed segments a–b and c–d share a point.
@@ -329,7 +347,11 @@ mod tests {
         // Pixel area 78, less ⅛ per convex and plus ⅛ per concave corner (6 and 2).
         let t = trace(&r);
         assert!((polygon_area(&t) - (78.0 - 6.0 / 8.0 + 2.0 / 8.0)).abs() < 1e-12);
-        assert!((polygon_area(&s) - 78.0).abs() < 3.0, "{}", polygon_area(&s));
+        assert!(
+            (polygon_area(&s) - 78.0).abs() < 3.0,
+            "{}",
+            polygon_area(&s)
+        );
         // Inside the notch is outside the polygon; inside an arm is inside it.
         assert!(!inside([5.5, 3.0], &s));
         assert!(inside([1.0, 3.0], &s) && inside([10.0, 3.0], &s) && inside([5.5, 8.0], &s));
@@ -349,7 +371,11 @@ mod tests {
             // Every pixel centre is inside the traced polygon.
             for run in &r {
                 for x in run.x0..run.x1 {
-                    assert!(inside([x as f64, run.y as f64], &t), "{rows:?} ({x}, {})", run.y);
+                    assert!(
+                        inside([x as f64, run.y as f64], &t),
+                        "{rows:?} ({x}, {})",
+                        run.y
+                    );
                 }
             }
             assert!((polygon_area(&t) - npx as f64).abs() <= 0.25 * npx as f64 + 1.0);
@@ -362,7 +388,11 @@ mod tests {
         let r = runs_of(&["#####", "#...#", "#...#", "#####"]);
         let s = runs_outline(&r);
         assert!(inside([2.0, 1.5], &s));
-        assert!((polygon_area(&s) - 20.0).abs() < 1.5, "{}", polygon_area(&s));
+        assert!(
+            (polygon_area(&s) - 20.0).abs() < 1.5,
+            "{}",
+            polygon_area(&s)
+        );
     }
 
     #[test]
@@ -370,9 +400,19 @@ mod tests {
         let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         assert!(is_simple(&sq));
         // Bow tie.
-        assert!(!is_simple(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]));
+        assert!(!is_simple(&[
+            [0.0, 0.0],
+            [1.0, 1.0],
+            [1.0, 0.0],
+            [0.0, 1.0]
+        ]));
         // A spike folding back along its edge.
-        assert!(!is_simple(&[[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]]));
+        assert!(!is_simple(&[
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0]
+        ]));
         // A vertex touching a non-adjacent edge.
         assert!(!is_simple(&[
             [0.0, 0.0],

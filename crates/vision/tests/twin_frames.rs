@@ -228,7 +228,13 @@ fn a_u_of_touching_rectangles_is_one_concave_outline() {
     };
     // A full frame and the ×4 binned scan the navigation loop sees every 6th frame.
     for k in [1u32, 4] {
-        let f = render_binned(&c, &cal, &scene, k, &mut Pcg64::seed_from_u64(11 + k as u64));
+        let f = render_binned(
+            &c,
+            &cal,
+            &scene,
+            k,
+            &mut Pcg64::seed_from_u64(11 + k as u64),
+        );
         let l = locate(&f, &VisionParams::default()).unwrap();
         assert!(l.robot.is_some());
         assert_eq!(l.obstacles.len(), 1, "×{k}: one blob, {:?}", l.obstacles);
@@ -253,22 +259,34 @@ fn a_u_of_touching_rectangles_is_one_concave_outline() {
         // simplification may pass up to 1 px outside the traced pixels (over a noisy edge
         // pixel, a notch) but only ¼ px inside them, so it errs outwards.
         let a = polygon_area(&vertices);
-        assert!((a / true_area - 1.0).abs() < 0.04, "×{k}: area {a} µm² of {true_area}");
+        assert!(
+            (a / true_area - 1.0).abs() < 0.04,
+            "×{k}: area {a} µm² of {true_area}"
+        );
         // The dock is open: its inside point lies 160 µm from the arms, within the blur's
         // corner rounding and the outline's tolerance (≤ 3 processed pixels) of that.
         let px = k as f64 * c.pixel_um;
         assert!(!shape.contains(dock));
-        assert!((shape.signed_distance(dock) - 160.0).abs() < 3.0 * px, "×{k}");
+        assert!(
+            (shape.signed_distance(dock) - 160.0).abs() < 3.0 * px,
+            "×{k}"
+        );
         // Every vertex lies on the true outline to within 3 processed pixels, and every
         // true corner within 3 of the estimate's outline.
         for v in &vertices {
-            assert!(truth.signed_distance(*v).abs() < 3.0 * px, "×{k}: vertex {v:?}");
+            assert!(
+                truth.signed_distance(*v).abs() < 3.0 * px,
+                "×{k}: vertex {v:?}"
+            );
         }
         let Shape::Polygon { vertices: corners } = &truth else {
             unreachable!()
         };
         for q in corners {
-            assert!(shape.signed_distance(*q).abs() < 3.0 * px, "×{k}: corner {q:?}");
+            assert!(
+                shape.signed_distance(*q).abs() < 3.0 * px,
+                "×{k}: corner {q:?}"
+            );
         }
         // The convex hull (the shape estimate before outlines) closes the dock.
         let hull: Vec<[f64; 2]> = o
