@@ -54,16 +54,88 @@ pub fn add_shapes(grid: &mut OccupancyGrid, shapes: &[Shape]) -> Result<(), Grid
 
 /// ORs one (valid) shape into the grid.
 pub fn add_shape(grid: &mut OccupancyGrid, shape: &Shape) {
+    for (c, r) in shape_cells(grid, shape) {
+        grid.set_blocked(c, r, true);
+    }
+}
+
+/// The cells (column, row) of the grid that a (valid) shape overlaps, row by row, each row by
+/// column: those of [`shape_cell_range`] that pass [`shape_overlaps_box`].
+///
+/// A polygon is decided row by row, at a cost that grows with its edges times its rows plus
+/// its cells (not edges × cells): on a row, only the cells whose closed square an edge meets
+/// (found from each edge's stretch across the row) take the exact box test; the boundary
+/// misses every other cell's square, which therefore lies wholly inside or outside the
+/// polygon, as the even–odd parity of its centre on the row's centre line says.
+pub fn shape_cells(grid: &OccupancyGrid, shape: &Shape) -> Vec<(u32, u32)> {
     let Some([c0, c1, r0, r1]) = shape_cell_range(grid, shape) else {
-        return;
+        return Vec::new();
     };
+    let mut out = Vec::new();
+    let Shape::Polygon { vertices } = shape else {
+        for r in r0..=r1 {
+            for c in c0..=c1 {
+                if shape_overlaps_box(shape, grid.cell_bounds_world(c, r)) {
+                    out.push((c, r));
+                }
+            }
+        }
+        return out;
+    };
+    let s = grid.cell_um;
+    let n = vertices.len();
+    let mut candidate = vec![false; (c1 - c0 + 1) as usize];
+    let mut xs: Vec<f64> = Vec::new();
     for r in r0..=r1 {
+        let [_, y0, _, y1] = grid.cell_bounds_world(c0, r);
+        let yc = 0.5 * (y0 + y1);
+        candidate.fill(false);
+        xs.clear();
+        for i in 0..n {
+            let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+            if (a[1] > yc) != (b[1] > yc) {
+                xs.push(a[0] + (yc - a[1]) * (b[0] - a[0]) / (b[1] - a[1]));
+            }
+            if a[1].max(b[1]) < y0 || a[1].min(b[1]) > y1 {
+                continue;
+            }
+            // The edge's x-range within the closed row, widened by a column each side.
+            let (xa, xb) = if a[1] == b[1] {
+                (a[0].min(b[0]), a[0].max(b[0]))
+            } else {
+                let (ta, tb) = ((y0 - a[1]) / (b[1] - a[1]), (y1 - a[1]) / (b[1] - a[1]));
+                let (t0, t1) = (ta.min(tb).max(0.0), ta.max(tb).min(1.0));
+                let (p, q) = (a[0] + t0 * (b[0] - a[0]), a[0] + t1 * (b[0] - a[0]));
+                (p.min(q), p.max(q))
+            };
+            let lo = ((xa / s).floor() - 1.0).max(c0 as f64);
+            let hi = ((xb / s).floor() + 1.0).min(c1 as f64);
+            if lo <= hi {
+                for k in lo as u32..=hi as u32 {
+                    candidate[(k - c0) as usize] = true;
+                }
+            }
+        }
+        xs.sort_by(f64::total_cmp);
+        // Crossings at or left of the current cell's centre.
+        let mut left = 0;
         for c in c0..=c1 {
-            if shape_overlaps_box(shape, grid.cell_bounds_world(c, r)) {
-                grid.set_blocked(c, r, true);
+            let b = grid.cell_bounds_world(c, r);
+            let inside = if candidate[(c - c0) as usize] {
+                shape_overlaps_box(shape, b)
+            } else {
+                let xc = 0.5 * (b[0] + b[2]);
+                while left < xs.len() && xs[left] <= xc {
+                    left += 1;
+                }
+                (xs.len() - left) % 2 == 1
+            };
+            if inside {
+                out.push((c, r));
             }
         }
     }
+    out
 }
 
 /// The inclusive range `[c0, c1, r0, r1]` of grid cells that a (valid) shape may overlap: its
@@ -327,6 +399,51 @@ mod tests {
         let g = rasterize_shapes(120.0, 120.0, 5.0, &[u]).unwrap();
         let (col, row) = g.cell_of_world([cx, cy]).expect("in the grid");
         assert!(!g.is_blocked(col, row));
+    }
+
+    #[test]
+    fn row_by_row_cells_equal_the_per_cell_test() {
+        // Random simple polygons (star-shaped: sorted angles, random radii, so concave),
+        // against every cell's own box test over the shape's cell range.
+        let g = OccupancyGrid::new(60, 50, 5.0).unwrap();
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            (z >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for k in 0..200 {
+            let n = 3 + k % 20;
+            let (cx, cy) = (40.0 + 220.0 * next(), 40.0 + 170.0 * next());
+            let mut angles: Vec<f64> = (0..n).map(|_| next() * std::f64::consts::TAU).collect();
+            angles.sort_by(f64::total_cmp);
+            let vertices = angles
+                .iter()
+                .map(|t| {
+                    let rad = 5.0 + 60.0 * next();
+                    // Every 7th polygon on the cell lattice (edges along cell edges).
+                    let p = [cx + rad * t.cos(), cy + rad * t.sin()];
+                    if k % 7 == 0 {
+                        [p[0].round(), (p[1] / 5.0).round() * 5.0]
+                    } else {
+                        p
+                    }
+                })
+                .collect();
+            let shape = Shape::Polygon { vertices };
+            let mut want = Vec::new();
+            if let Some([c0, c1, r0, r1]) = shape_cell_range(&g, &shape) {
+                for r in r0..=r1 {
+                    for c in c0..=c1 {
+                        if shape_overlaps_box(&shape, g.cell_bounds_world(c, r)) {
+                            want.push((c, r));
+                        }
+                    }
+                }
+            }
+            assert_eq!(shape_cells(&g, &shape), want, "{shape:?}");
+        }
     }
 
     #[test]

@@ -19,7 +19,7 @@ use super::clearance::nearest_square;
 use super::error::{WorldError, check_point};
 use super::local_inflation::{BEYOND_CAP, Caps, CellRect, merge_dirty, refresh_window};
 use crate::grid::OccupancyGrid;
-use crate::raster::{shape_cell_range, shape_overlaps_box};
+use crate::raster::shape_cells;
 use helinav_core::Shape;
 use std::collections::BTreeMap;
 
@@ -346,21 +346,15 @@ impl WorldModel {
             .map_err(|e| WorldError::BadArgument(format!("obstacle {id}: {e}")))?;
         let g = &self.blocked;
         let mut cells = Vec::new();
-        if let Some([c0, c1, r0, r1]) = shape_cell_range(g, shape) {
-            for r in r0..=r1 {
-                for c in c0..=c1 {
-                    if shape_overlaps_box(shape, g.cell_bounds_world(c, r)) {
-                        let i = r * g.width + c;
-                        if self.counts[i as usize] == u16::MAX {
-                            return Err(WorldError::BadArgument(format!(
-                                "obstacle {id}: more than {} obstacles on cell ({c}, {r})",
-                                u16::MAX
-                            )));
-                        }
-                        cells.push(i);
-                    }
-                }
+        for (c, r) in shape_cells(g, shape) {
+            let i = r * g.width + c;
+            if self.counts[i as usize] == u16::MAX {
+                return Err(WorldError::BadArgument(format!(
+                    "obstacle {id}: more than {} obstacles on cell ({c}, {r})",
+                    u16::MAX
+                )));
             }
+            cells.push(i);
         }
         if cells.is_empty() {
             return Err(WorldError::OutsideMap {
