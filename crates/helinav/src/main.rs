@@ -44,6 +44,12 @@ enum Command {
     /// Run one scenario with seeds 1..N in parallel and summarise.
     #[command(after_help = "Example:\n  helinav montecarlo scenarios/popup.toml --runs 50 --json")]
     Montecarlo(cmd::montecarlo::Args),
+    /// The navigation benchmark: N generated worlds, graded, checked by an oracle, run and
+    /// measured.
+    #[command(
+        after_help = "Example:\n  helinav bench --worlds 20 --seed 1 --grades 0,1,2,3,4 --out runs/bench"
+    )]
+    Bench(cmd::bench::Args),
     /// Combine the partial results of `montecarlo --shard` into the single-run summary.
     Merge(cmd::merge::Args),
     /// The main job on a built-in scenario.
@@ -82,6 +88,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Compare(a) => cmd::compare::run(a),
         Command::Montecarlo(a) => cmd::montecarlo::run(a),
+        Command::Bench(a) => cmd::bench::run(a),
         Command::Merge(a) => cmd::merge::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Scenarios(a) => cmd::scenarios::run(a),

@@ -253,3 +253,20 @@ fn the_loops_and_the_scenario_schema_do_not_link_the_twin() {
     let harness = normal_closure(&cargo, "helinav-harness");
     assert!(harness.contains("helinav-twin") && harness.contains("helinav-supervisor"));
 }
+
+#[test]
+fn the_benchmark_worlds_do_not_link_the_navigation_they_judge() {
+    let cargo = cargo_graph(&metadata());
+    // The benchmark's oracle judges the navigation stack: it shares none of its code above the
+    // planning crate, and no simulator (docs/navigation.md, "Benchmark").
+    let worlds = normal_closure(&cargo, "helinav-worlds");
+    for krate in [
+        "helinav-supervisor",
+        "helinav-trajectory",
+        "helinav-twin",
+        "helinav-harness",
+    ] {
+        assert!(!worlds.contains(krate), "helinav-worlds links {krate}");
+    }
+    assert!(worlds.contains("helinav-planning") && worlds.contains("helinav-scenario"));
+}

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod batch;
+pub mod bench;
 pub mod common;
 pub mod compare;
 pub mod compare_seeds;

@@ -1,6 +1,7 @@
 //! What a scenario run leaves behind: the run folder ([`outputs`]), the plots ([`plots`]) and
 //! the HTML replay ([`replay`]), the MCAP run log ([`mcap_log`]), shared by `simulate`, `compare` and `demo`.
 
+pub mod bench;
 pub mod legend;
 pub mod mcap_log;
 pub mod nav;
