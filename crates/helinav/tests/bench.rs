@@ -87,6 +87,38 @@ fn three_worlds_of_grade_zero_give_consistent_outputs() {
         assert!(runs.iter().any(|r| r["name"] == name));
         assert!(p.with_extension("png").is_file());
     }
+    // One of them re-run with `helinav simulate` is the same run, to the frame.
+    let first = &saved_names(&out)[0];
+    let sim = helinav(&[
+        "simulate",
+        out.join("worlds")
+            .join(format!("{first}.toml"))
+            .to_str()
+            .unwrap(),
+        "--out",
+        out.join("rerun").to_str().unwrap(),
+        "--json",
+    ]);
+    let m: Value = serde_json::from_slice(&sim.stdout).expect("simulate --json");
+    let bench = &runs.iter().find(|r| &r["name"] == first).unwrap()["measures"];
+    assert_eq!(m["time_s"], bench["time_s"]);
+    assert_eq!(m["path_length_um"], bench["path_length_um"]);
+    assert_eq!(m["collisions"], bench["collision_frames"]);
+    assert_eq!(
+        m["reached_goal"].as_bool().unwrap(),
+        bench["class"] == "reached"
+    );
+}
+
+fn saved_names(out: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(out.join("worlds"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .map(|p| p.file_stem().unwrap().to_str().unwrap().to_string())
+        .collect();
+    v.sort();
+    v
 }
 
 #[test]

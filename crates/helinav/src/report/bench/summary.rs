@@ -359,13 +359,28 @@ pub fn markdown(summaries: &[GradeSummary], command: &str) -> String {
             g.rejected_draws
         ));
         if !g.reasons.is_empty() {
-            s.push_str("\n| outcome | reason | worlds | e.g. |\n|---|---|---|---|\n");
+            s.push_str(
+                "\n| outcome | reason | worlds | by grade | e.g. |\n|---|---|---|---|---|\n",
+            );
             for r in &g.reasons {
+                let by_grade: Vec<String> = summaries
+                    .iter()
+                    .filter(|x| x.local_planner == g.local_planner)
+                    .filter_map(|x| {
+                        let n = x
+                            .reasons
+                            .iter()
+                            .find(|y| y.class == r.class && y.reason == r.reason)?
+                            .count;
+                        Some(format!("{}: {n}", x.grade?))
+                    })
+                    .collect();
                 s.push_str(&format!(
-                    "| {} | {} | {} | {} |\n",
+                    "| {} | {} | {} | {} | {} |\n",
                     r.class,
                     r.reason.replace('|', "\\|"),
                     r.count,
+                    by_grade.join(", "),
                     r.example
                 ));
             }
