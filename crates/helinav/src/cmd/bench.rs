@@ -18,7 +18,8 @@
 //!   worlds/NAME.toml` re-runs one.
 //!
 //! Exit 0 when every feasible world was reached without a collision frame, 1 otherwise (after
-//! writing everything), 2 on a bad argument.
+//! writing everything), 2 on a bad argument. A run that panics is that world's failure
+//! (`failed`, "the run could not be made: panicked: …"), not the end of the benchmark.
 
 use crate::error::CliError;
 use crate::report::bench::figures::{plot_success, plot_world};
@@ -210,7 +211,21 @@ fn run_world(
         keep_log: true,
         ..RunOptions::default()
     };
-    match run_scenario(&sc, &opts) {
+    // A panic in the navigation stack is one world's failure, reported with its message, not
+    // the end of the benchmark.
+    let result =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_scenario(&sc, &opts)))
+            .unwrap_or_else(|p| {
+                let msg = p
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_else(|| "a panic".into());
+                Err(helinav_harness::RunError::Failed(format!(
+                    "panicked: {msg}"
+                )))
+            });
+    match result {
         Ok(r) => {
             row.measures = Ok(measure(w, &r));
             if let Some(nav) = &r.nav {
