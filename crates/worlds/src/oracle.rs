@@ -154,7 +154,7 @@ pub fn line_of_sight(g: &OccupancyGrid, a: Vec2, b: Vec2) -> bool {
 }
 
 /// A free cell for an end point: its own cell, else the nearest free cell within two cells
-/// that it sees.
+/// (the end point itself keeps the clearance, checked before; its own cell's centre may not).
 fn end_cell(g: &OccupancyGrid, p: Vec2) -> Option<(u32, u32)> {
     let (c, r) = g.cell_of_world(p)?;
     if !g.is_blocked(c, r) {
