@@ -19,8 +19,9 @@
 //! Give-up rules hand over upward (SPEC §3.10): a stuck local planner, or a local target that
 //! stays blocked, starts a global replan from the moving state (the loop holds or backs away
 //! meanwhile); a replan that fails for any reason but "no path" is started again, up to
-//! [`MAX_REPLAN_ATTEMPTS`] in a row; only a global planner that finds no path in the world
-//! model ([`ReplanStatus::NoPath`]), or that many failures, ends in a safe stop.
+//! [`MAX_REPLAN_ATTEMPTS`] in a row; only a global planner that keeps finding no path in the
+//! world model ([`ReplanStatus::NoPath`]) for [`NO_PATH_PATIENCE_S`], or that many failures,
+//! ends in a safe stop.
 //! Any non-terminal mode drops to `Coast` on a frame without a pose and to `Watchdog` (coils
 //! off) when no pose has arrived for the watchdog time; it resumes where it was when poses
 //! return.
@@ -29,6 +30,11 @@ use serde::Serialize;
 
 /// Consecutive failed replans (other than "no path") before the machine stops safely.
 pub const MAX_REPLAN_ATTEMPTS: u32 = 3;
+
+/// How long the global planner may keep finding no path before the machine stops safely, s:
+/// a mover passing through a narrow gap, or a shape estimate still settling, can close the map
+/// for a while; replans are started again meanwhile.
+pub const NO_PATH_PATIENCE_S: f64 = 20.0;
 
 /// A navigation mode: what the loop does this frame (logged every frame).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -170,6 +176,8 @@ pub struct ModeInputs {
     /// A fault the supervisor must stop for (camera stopped, obstacle on the robot, coils
     /// that cannot make the field): safe stop with this reason.
     pub fault_stop: Option<String>,
+    /// The frame's time, s.
+    pub t_s: f64,
 }
 
 impl Default for ModeInputs {
@@ -185,6 +193,7 @@ impl Default for ModeInputs {
             rejoined: false,
             time_up: false,
             fault_stop: None,
+            t_s: 0.0,
         }
     }
 }
@@ -208,6 +217,8 @@ pub struct ModeMachine {
     reason: Option<String>,
     /// Failed replans in a row (reset when a plan is adopted).
     failures: u32,
+    /// Since when the global planner has found no path, s (reset when a plan is adopted).
+    no_path_since: Option<f64>,
 }
 
 impl Default for ModeMachine {
@@ -224,6 +235,7 @@ impl ModeMachine {
             resume: NavMode::Survey,
             reason: None,
             failures: 0,
+            no_path_since: None,
         }
     }
 
@@ -318,9 +330,28 @@ impl ModeMachine {
         )
     }
 
+    /// The global planner found no path: another replan is started, unless it has found none
+    /// for [`NO_PATH_PATIENCE_S`] (then `give_up` with the reason).
+    fn no_path(
+        &mut self,
+        why: &str,
+        t_s: f64,
+        stay: NavMode,
+        give_up: (NavMode, &str),
+        act: &mut Actions,
+    ) -> (NavMode, Option<String>) {
+        let since = *self.no_path_since.get_or_insert(t_s);
+        if t_s - since >= NO_PATH_PATIENCE_S {
+            return (give_up.0, Some(format!("{}{why}", give_up.1)));
+        }
+        act.start_replan = true;
+        (stay, Some(format!("no path yet ({why}): replanning")))
+    }
+
     /// Adopt the plan that arrived.
     fn adopt(&mut self, act: &mut Actions, why: &str) -> (NavMode, Option<String>) {
         self.failures = 0;
+        self.no_path_since = None;
         act.adopt_plan = true;
         (NavMode::Track, Some(why.to_string()))
     }
@@ -341,7 +372,10 @@ impl ModeMachine {
             }
             Plan => match &x.replan {
                 ReplanStatus::Arrived => self.adopt(act, "plan ready"),
-                ReplanStatus::NoPath(w) => (Failed, Some(format!("no plan: {w}"))),
+                ReplanStatus::NoPath(w) => {
+                    let w = w.clone();
+                    self.no_path(&w, x.t_s, Plan, (Failed, "no plan: "), act)
+                }
                 ReplanStatus::Failed(w) => {
                     let w = w.clone();
                     let (m, why) = self.replan_failed(&w, Plan, Failed, "first plan", act);
@@ -375,7 +409,9 @@ impl ModeMachine {
                     }
                     Some(_) => match &x.replan {
                         ReplanStatus::NoPath(w) => {
-                            (SafeStop, Some(format!("no path to the goal: {w}")))
+                            let w = w.clone();
+                            let stop = (SafeStop, "no path to the goal: ");
+                            self.no_path(&w, x.t_s, Replan, stop, act)
                         }
                         ReplanStatus::Failed(w) => {
                             let w = w.clone();
@@ -423,7 +459,9 @@ impl ModeMachine {
                 match &x.replan {
                     ReplanStatus::Arrived => return self.adopt(act, "replan adopted"),
                     ReplanStatus::NoPath(w) => {
-                        return (SafeStop, Some(format!("no path to the goal: {w}")));
+                        let w = w.clone();
+                        let stop = (SafeStop, "no path to the goal: ");
+                        return self.no_path(&w, x.t_s, Emergency, stop, act);
                     }
                     ReplanStatus::Failed(w) => {
                         let w = w.clone();
@@ -509,14 +547,28 @@ mod tests {
         assert_eq!(m.reason(), Some("at the goal"));
     }
 
+    fn no_path_at(t_s: f64, f: impl Fn(&mut ModeInputs)) -> ModeInputs {
+        with(|x| {
+            f(x);
+            x.replan = ReplanStatus::NoPath("no path".into());
+            x.t_s = t_s;
+        })
+    }
+
     #[test]
-    fn no_plan_fails_with_the_reason() {
+    fn no_plan_is_retried_for_the_patience_then_fails_with_the_reason() {
         let seq = [
             ready(),
-            with(|x| x.replan = ReplanStatus::NoPath("no path".into())),
+            no_path_at(1.0, |_| {}),
+            pending(),
+            no_path_at(1.0 + NO_PATH_PATIENCE_S - 0.1, |_| {}),
+            pending(),
+            no_path_at(1.0 + NO_PATH_PATIENCE_S, |_| {}),
         ];
-        let (modes, _, m) = run(&seq);
-        assert_eq!(modes, [NavMode::Plan, NavMode::Failed]);
+        let (modes, acts, m) = run(&seq);
+        use NavMode::*;
+        assert_eq!(modes, [Plan, Plan, Plan, Plan, Plan, Failed]);
+        assert!(acts[1].start_replan && acts[3].start_replan && !acts[5].start_replan);
         assert_eq!(m.reason(), Some("no plan: no path"));
     }
 
@@ -606,16 +658,30 @@ mod tests {
     }
 
     #[test]
-    fn a_world_without_a_path_stops_safely() {
+    fn a_world_without_a_path_stops_safely_after_the_patience() {
         let mut seq = to_track();
         seq.push(with(|x| x.blockage = far()));
-        seq.push(with(|x| {
-            x.blockage = far();
-            x.replan = ReplanStatus::NoPath("goal enclosed".into())
+        seq.push(no_path_at(10.0, |x| x.blockage = far()));
+        let (modes, acts, _) = run(&seq);
+        assert_eq!(modes.last(), Some(&NavMode::Replan), "still trying");
+        assert!(acts.last().unwrap().start_replan);
+        seq.push(no_path_at(10.0 + NO_PATH_PATIENCE_S, |x| {
+            x.blockage = far()
         }));
         let (modes, _, m) = run(&seq);
         assert_eq!(modes.last(), Some(&NavMode::SafeStop));
-        assert_eq!(m.reason(), Some("no path to the goal: goal enclosed"));
+        assert_eq!(m.reason(), Some("no path to the goal: no path"));
+        // A plan adopted in between starts the patience afresh.
+        let mut seq = to_track();
+        seq.push(with(|x| x.blockage = far()));
+        seq.push(no_path_at(10.0, |x| x.blockage = far()));
+        seq.push(arrived());
+        seq.push(with(|x| x.blockage = far()));
+        seq.push(no_path_at(10.0 + NO_PATH_PATIENCE_S, |x| {
+            x.blockage = far()
+        }));
+        let (modes, _, _) = run(&seq);
+        assert_eq!(modes.last(), Some(&NavMode::Replan));
     }
 
     #[test]
@@ -731,17 +797,16 @@ mod tests {
         seq.push(with(|x| {
             x.local = LocalStatus::Stuck("local minimum".into())
         }));
-        seq.push(with(|x| {
-            x.local = LocalStatus::Stuck("local minimum".into());
-            x.replan = ReplanStatus::NoPath("no path from (1, 1) to (9, 9)".into())
+        seq.push(no_path_at(0.0, |x| {
+            x.local = LocalStatus::Stuck("local minimum".into())
+        }));
+        seq.push(no_path_at(NO_PATH_PATIENCE_S, |x| {
+            x.local = LocalStatus::Stuck("local minimum".into())
         }));
         seq.push(with(|x| x.at_goal = true));
         let (modes, _, m) = run(&seq);
-        assert_eq!(modes[4..], [SafeStop, SafeStop]);
-        assert_eq!(
-            m.reason(),
-            Some("no path to the goal: no path from (1, 1) to (9, 9)")
-        );
+        assert_eq!(modes[4..], [Emergency, SafeStop, SafeStop]);
+        assert_eq!(m.reason(), Some("no path to the goal: no path"));
     }
 
     #[test]

@@ -778,6 +778,7 @@ impl<'a> NavLoop<'a> {
             rejoined: self.rejoin_frames >= 10,
             time_up: false,
             fault_stop: self.fault_stop.clone(),
+            t_s: now,
         };
         let (mode, why, act) = self.machine.step(&inputs);
         if let Some(w) = why {
@@ -875,9 +876,15 @@ impl<'a> NavLoop<'a> {
     }
 
     /// `here`, or the nearest point up the clearance gradient from it in a free cell of the
-    /// inflated map (within twice the inflation radius; `here` when there is none).
+    /// inflated map whose exact clearance is what the planner requires of a start (within
+    /// twice the inflation radius; `here` when there is none).
     fn free_start(&self, here: Vec2, now: f64) -> Vec2 {
-        if self.world.is_free_inflated(here).unwrap_or(true) {
+        let required = self.s.trajectory.required_clearance_um() + 1.0;
+        let ok = |p: Vec2| {
+            self.world.is_free_inflated(p).unwrap_or(false)
+                && self.clearance_gradient(p, now).0 >= required
+        };
+        if ok(here) {
             return here;
         }
         let step = 0.5 * self.s.nav.map_cell_um;
@@ -888,7 +895,7 @@ impl<'a> NavLoop<'a> {
                 return here;
             };
             p = [p[0] + step * g[0], p[1] + step * g[1]];
-            if self.world.is_free_inflated(p).unwrap_or(false) {
+            if ok(p) {
                 return p;
             }
         }
