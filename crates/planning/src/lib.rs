@@ -5,6 +5,7 @@
 //! - Sources: [`read_movingai_map`], [`read_image_map`] (PNG/PGM, dark = obstacle),
 //!   [`rasterize_shapes`] / [`add_shapes`] (scenario circles, rectangles, polygons).
 //! - [`DistanceField`]: exact Euclidean distance transform; [`inflate`] built on it.
+//! - [`wall`]: the workspace edge as an obstacle (the map's border ring blocked).
 //! - Planners: [`astar`], [`jps`], [`jps_block`] (free functions), a reusable
 //!   [`SearchContext`], and the [`GlobalPlanner`] trait with [`PlannerKind`] / [`Planner`].
 //! - [`benchmark_data`]: where tests and benches find the Moving AI benchmarks
@@ -53,6 +54,7 @@ pub mod path;
 pub mod planner;
 pub mod raster;
 pub mod search;
+pub mod wall;
 pub mod world_model;
 
 pub use astar::astar;
@@ -72,6 +74,7 @@ pub use path::{Endpoint, GridPath, PlanError, check_endpoints, octile, turning_p
 pub use planner::{GlobalPlanner, Planner, PlannerKind};
 pub use raster::{add_shape, add_shapes, rasterize_shapes, shape_overlaps_box};
 pub use search::SearchContext;
+pub use wall::{block_border, border_gap_um, is_border_cell};
 pub use world_model::{
     BlockCause, Blockage, MovingPrediction, PolylineBlock, WorldConfig, WorldError, WorldModel,
     first_blocked_on_polyline,

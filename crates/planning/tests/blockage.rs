@@ -16,7 +16,7 @@ const CFG: WorldConfig = WorldConfig {
 };
 
 /// A circle of radius 20 µm at (150, 100) µm. Its blocked cells in the row y ∈ [95, 100] start
-/// at column 26 (x ≥ 130); inflated by 12 µm (centre to centre) from column 24 (x ≥ 120).
+/// at column 26 (x ≥ 130); inflated by 12 µm (centre to square) from column 24 (x ≥ 120).
 fn world_with_circle() -> WorldModel {
     let mut m = WorldModel::new(CFG).unwrap();
     m.add_obstacle(
@@ -67,11 +67,34 @@ fn static_clearance_tolerates_two_micrometres_of_shape_jitter() {
     // x = 119: a free inflated cell answers, whatever the clearance asked for.
     assert!(m.is_free_inflated([119.0, 100.0]).unwrap());
     assert!(m.statically_clear([119.0, 100.0], 100.0));
-    // Outside the map (or not finite): never clear; the map's far corner is inside.
+    // Outside the map (or not finite): never clear; the map's far corner is the wall.
     assert!(!m.statically_clear([-0.5, 100.0], 0.0));
     assert!(!m.statically_clear([50.0, 225.5], 0.0));
     assert!(!m.statically_clear([f64::NAN, 100.0], 0.0));
-    assert!(m.statically_clear([300.0, 225.0], 0.0));
+    assert!(!m.statically_clear([300.0, 225.0], 0.0));
+}
+
+#[test]
+fn the_wall_is_a_static_obstacle_with_the_same_jitter() {
+    let m = WorldModel::new(CFG).unwrap();
+    // The wall is the border ring of 5 µm cells: its inner side at x = 5. x = 14 lies in an
+    // inflated cell (centre 12.5, 7.5 µm from the ring) and 9 µm from the wall: clear for
+    // 10 µm (9 ≥ 10 − 2), not for 11.5 µm.
+    assert!(!m.is_free_inflated([14.0, 100.0]).unwrap());
+    assert!(m.statically_clear([14.0, 100.0], 10.0));
+    assert!(!m.statically_clear([14.0, 100.0], 11.5));
+    // The same by the far wall (inner side y = 220), and on the ring itself never.
+    assert!(m.statically_clear([150.0, 211.0], 10.0));
+    assert!(!m.statically_clear([150.0, 211.0], 11.5));
+    assert!(!m.statically_clear([2.0, 100.0], 0.0));
+    // A line of samples toward the wall is blocked at the first one within 12 − 2 µm of it.
+    let s: Vec<(f64, [f64; 2])> = (0..120)
+        .map(|k| (k as f64, [150.0, 100.0 + k as f64]))
+        .collect();
+    let b = m.first_static_blockage(&s, 0.0, 12.0).unwrap();
+    assert_eq!(b.cause, BlockCause::Static);
+    // y = 211 is 9 µm from the wall (blocked), y = 210 is 10 µm (clear).
+    assert_eq!(b.point_um, [150.0, 211.0]);
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! World model and blockage check against independent truth: every local update equals a
-//! from-scratch rasterise + `inflate` + `DistanceField::compute`; clearance and the nearest
+//! from-scratch rasterise + border wall + `inflate_true` + `DistanceField::compute`; clearance and the nearest
 //! obstacle's direction equal a brute force over all blocked squares; the blockage check's
 //! first static blockage equals a brute force over the samples and its time to collision
 //! against a moving circle the closed-form root of the robot–circle quadratic; bad input gives
@@ -8,7 +8,7 @@
 use helinav_core::Shape;
 use helinav_planning::{
     BlockCause, DistanceField, MovingPrediction, OccupancyGrid, WorldConfig, WorldError,
-    WorldModel, first_blocked_on_polyline, inflate, rasterize_shapes,
+    WorldModel, block_border, first_blocked_on_polyline, inflate_true, rasterize_shapes,
 };
 use proptest::prelude::*;
 use std::collections::BTreeMap;
@@ -62,7 +62,8 @@ fn op() -> impl Strategy<Value = Op> {
     ]
 }
 
-/// From scratch: the shapes rasterised (with the prior OR-ed in), inflated, and their EDT.
+/// From scratch: the shapes rasterised (with the prior and the border wall OR-ed in),
+/// inflated by the square rule, and their EDT.
 fn check_against_scratch(
     m: &WorldModel,
     shapes: &BTreeMap<u32, Shape>,
@@ -73,8 +74,9 @@ fn check_against_scratch(
     if let Some(p) = prior {
         g.union_with(p).unwrap();
     }
+    block_border(&mut g);
     prop_assert_eq!(m.blocked(), &g);
-    prop_assert_eq!(m.inflated(), &inflate(&g, CFG.inflation_radius_um));
+    prop_assert_eq!(m.inflated(), &inflate_true(&g, CFG.inflation_radius_um));
     let df = DistanceField::compute(&g);
     for r in 0..g.height {
         for c in 0..g.width {
@@ -314,7 +316,8 @@ fn static_blockage_is_the_first_sample_not_statically_clear() {
                 .unwrap();
             assert_eq!(b, m.first_static_blockage(&samples, now, required));
             // Brute force: a free inflated cell is clear; elsewhere (inside the map) every shape
-            // must be at least `required − 2` µm away. Samples before `now` count too.
+            // and the wall's inner side (the border ring of 5 µm cells) must be at least
+            // `required − 2` µm away. Samples before `now` count too.
             let inf = m.inflated();
             let shapes = m.shapes();
             let want = samples.iter().position(|&(_, p)| {
@@ -322,9 +325,14 @@ fn static_blockage_is_the_first_sample_not_statically_clear() {
                     .cell_of_world(p)
                     .is_some_and(|(c, r)| !inf.is_blocked(c, r));
                 let in_map = inf.cell_of_world(p).is_some();
-                let far_from_shapes = shapes
-                    .iter()
-                    .all(|sh| sh.signed_distance(p) >= required - 2.0);
+                let wall = (p[0] - 5.0)
+                    .min(295.0 - p[0])
+                    .min(p[1] - 5.0)
+                    .min(220.0 - p[1]);
+                let far_from_shapes = wall >= required - 2.0
+                    && shapes
+                        .iter()
+                        .all(|sh| sh.signed_distance(p) >= required - 2.0);
                 !(free_cell || (in_map && far_from_shapes))
             });
             assert_eq!(b.map(|b| b.sample_index), want, "sweep from {p0:?}");
@@ -637,4 +645,49 @@ fn bad_input_is_an_error_not_a_panic() {
     assert!(first_blocked_on_polyline(&m, &[[1.0, 1.0], nan], 5.0).is_err());
     assert!(first_blocked_on_polyline(&m, &[[1.0, 1.0]], 28.0).is_err());
     assert_eq!(first_blocked_on_polyline(&m, &[], 5.0).unwrap(), None);
+}
+
+#[test]
+fn an_empty_world_reports_the_wall_distance_and_its_inward_normal() {
+    // 300 × 225 µm of 5 µm cells: the wall is the border ring, its inner side the rectangle
+    // [5, 295] × [5, 220]. No obstacle: the nearest "obstacle" is the wall.
+    let m = WorldModel::new(CFG).unwrap();
+    let cases = [
+        ([20.0, 100.0], 15.0, [1.0, 0.0]),
+        ([290.0, 100.0], 5.0, [-1.0, 0.0]),
+        ([150.0, 210.0], 10.0, [0.0, -1.0]),
+        ([150.0, 12.0], 7.0, [0.0, 1.0]),
+    ];
+    for (p, d, dir) in cases {
+        assert!((m.clearance_um(p).unwrap() - d).abs() < 1e-9, "{p:?}");
+        let (nd, ndir) = m
+            .nearest_obstacle(p)
+            .unwrap()
+            .expect("the wall is within the cap");
+        assert!((nd - d).abs() < 1e-9, "{p:?}: {nd}");
+        assert!(
+            (ndir[0] - dir[0]).abs() < 1e-12 && (ndir[1] - dir[1]).abs() < 1e-12,
+            "{p:?}: {ndir:?}"
+        );
+        assert!((m.wall_gap_um(p) - d).abs() < 1e-9);
+    }
+    // Beyond the cap (27 µm) from every wall: nothing near.
+    assert_eq!(m.nearest_obstacle([150.0, 100.0]).unwrap(), None);
+    assert_eq!(m.clearance_um([150.0, 100.0]).unwrap(), CFG.distance_cap_um);
+    // The wall's cells are blocked and inflated by R = 12 µm from its inner side: the cell
+    // centred 12.5 µm from x = 5 is free, the one centred 7.5 µm from it is not.
+    assert!(m.blocked().is_blocked(0, 20) && !m.blocked().is_blocked(1, 20));
+    assert!(m.inflated().is_blocked(2, 20) && !m.inflated().is_blocked(3, 20));
+    // An obstacle nearer than the wall wins.
+    let mut m = m;
+    m.add_obstacle(
+        1,
+        &Shape::Circle {
+            center: [40.0, 100.0],
+            radius: 5.0,
+        },
+    )
+    .unwrap();
+    let (nd, ndir) = m.nearest_obstacle([28.0, 100.0]).unwrap().unwrap();
+    assert!(nd < 23.0 - 5.0 && ndir[0] < 0.0, "{nd} {ndir:?}");
 }

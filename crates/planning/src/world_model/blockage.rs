@@ -51,7 +51,7 @@ impl MovingPrediction {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BlockCause {
     /// A known static obstacle (see [`WorldModel::statically_clear`]; the prior included), or
-    /// the map's edge.
+    /// the wall (the workspace edge).
     Static,
     /// The moving obstacle with this track id.
     Moving(u32),
@@ -120,12 +120,12 @@ fn check_inputs(
 pub const SHAPE_JITTER_UM: f64 = 2.0;
 
 impl WorldModel {
-    /// Is `p_um` clear of the known static obstacles by `required_um` µm (less
+    /// Is `p_um` clear of the known static obstacles and the wall by `required_um` µm (less
     /// [`SHAPE_JITTER_UM`] of shape-estimate jitter)? The inflated grid answers where it can (a
-    /// free inflated cell is clear: the blocked cells cover every shape); elsewhere the exact
-    /// distance to the shapes decides, so that a trajectory verified against the shapes is not
-    /// called blocked by the cells' discretisation. A point outside the map (or not finite) is
-    /// never clear.
+    /// free inflated cell is clear: the blocked cells cover every shape and the wall); elsewhere
+    /// the exact distance to the shapes and to the wall ([`WorldModel::wall_gap_um`]) decides,
+    /// so that a trajectory verified against the true geometry is not called blocked by the
+    /// cells' discretisation. A point outside the map (or not finite) is never clear.
     pub fn statically_clear(&self, p_um: [f64; 2], required_um: f64) -> bool {
         if self.is_free_inflated(p_um).unwrap_or(false) {
             return true;
@@ -135,6 +135,7 @@ impl WorldModel {
             && p_um[0] <= self.blocked().width_um()
             && p_um[1] <= self.blocked().height_um();
         inside_map
+            && self.wall_gap_um(p_um) >= required_um - SHAPE_JITTER_UM
             && self
                 .obstacles()
                 .all(|(_, sh)| sh.signed_distance(p_um) >= required_um - SHAPE_JITTER_UM)

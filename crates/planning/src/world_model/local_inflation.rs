@@ -7,9 +7,17 @@
 //! change: the inner window is `W₁ = D ⊕ k`. A cell of `W₁` whose true distance is ≤ `cap` has
 //! its nearest blocked cell within `k` cells, i.e. inside `W₂ = W₁ ⊕ k`. So the exact EDT of
 //! the blocked cells of `W₂` alone, read on `W₁` and capped, equals the whole map's EDT capped
-//! there (a subset's minimum is ≥ the true one and contains the true minimiser). The inflated
-//! grid is the set `d ≤ R` with `R ≤ cap`, so it is exact on `W₁` too and unchanged elsewhere.
+//! there (a subset's minimum is ≥ the true one and contains the true minimiser).
+//!
+//! **The inflation** is the conservative one of [`crate::inflate_true`]: a cell is inflated when
+//! its centre lies within R of a blocked cell's *square* (the true geometry), so that a grid
+//! path through free cell centres keeps R from the obstacles, as the corridors require. A
+//! square within R of a centre has its own centre within `R + s/√2` of it, so `k` is at least
+//! `⌈R/s + 1⌉` (the reach covers it) and the rule reads the exact centre distance `d`: `d ≤ R`
+//! is inflated, `d > R + s/√2` is not, and the thin band between is decided by the exact
+//! point-to-square distance ([`super::clearance::nearest_square`]).
 
+use super::clearance::nearest_square;
 use crate::grid::OccupancyGrid;
 
 /// Stored squared distance meaning "more than the cap from every blocked cell".
@@ -77,12 +85,16 @@ impl CellRect {
 /// Caps of the refresh, in cell units.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Caps {
-    /// `k = ⌈cap / cell⌉`, cells.
+    /// `k = ⌈max(cap / cell, R / cell + 1)⌉`, cells.
     pub reach: i64,
     /// Largest stored squared distance, cells² (`(cap/cell)²` with a 1e-12 relative slack).
     pub cap2: f64,
-    /// Squared inflation radius, cells² (same slack as [`crate::inflate`]).
+    /// Squared inflation radius, cells² (same slack as [`crate::inflate_true`]).
     pub radius2: f64,
+    /// Squared `R/cell + 1/√2`, cells²: beyond it no blocked square is within R.
+    pub band2: f64,
+    /// Inflation radius R, µm, with the slack of `radius2` (the band's exact test).
+    pub radius_um: f64,
 }
 
 /// Merges dirty rectangles whose refresh windows would overlap (one EDT instead of two), so
@@ -124,8 +136,9 @@ fn column_has_blocked(g: &OccupancyGrid, c: i64, r0: i64, r1: i64) -> bool {
 }
 
 /// Recomputes the capped squared distances (`dist2`, row-major, [`BEYOND_CAP`] beyond the cap)
-/// and the inflated grid on the window `W₁ = dirty ⊕ reach`, from the blocked cells of
-/// `W₂ = W₁ ⊕ reach` (see the module docs for why this is exact).
+/// and the inflated grid (centre within R of a blocked square) on the window
+/// `W₁ = dirty ⊕ reach`, from the blocked cells of `W₂ = W₁ ⊕ reach` (see the module docs for
+/// why this is exact).
 ///
 /// The EDT is the separable one of Felzenszwalb & Huttenlocher restricted to what `W₁` needs:
 /// the vertical pass (nearest blocked cell in the same column, a linear scan) on the columns of
@@ -193,7 +206,16 @@ pub(crate) fn refresh_window(
             } else {
                 BEYOND_CAP
             };
-            inflated.set_blocked(c as u32, r as u32, d2 <= caps.radius2);
+            let inside = d2 <= caps.radius2
+                || (d2 <= caps.band2
+                    && nearest_square(
+                        blocked,
+                        blocked.cell_center_world(c as u32, r as u32),
+                        caps.radius_um,
+                        false,
+                    )
+                    .is_some());
+            inflated.set_blocked(c as u32, r as u32, inside);
         }
     }
 }

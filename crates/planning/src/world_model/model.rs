@@ -7,10 +7,16 @@
 //! - per-cell reference counts of the obstacles (shapes rasterised conservatively, every cell
 //!   whose open square the shape's interior overlaps, as [`crate::rasterize_shapes`]), and an
 //!   optional prior map ([`WorldModel::set_prior`]) kept as its own layer;
-//! - `blocked` = count > 0 or prior;
+//! - the wall: the map's border ring of cells, always blocked ([`crate::wall`]: the workspace
+//!   edge is an obstacle for every stage, docs/design.md §3.10);
+//! - `blocked` = count > 0 or prior or wall;
 //! - the squared centre-to-centre distance to the nearest blocked cell, exact up to the cap
 //!   (`distance_cap_um`) and "beyond the cap" past it;
-//! - `inflated` = distance ≤ `inflation_radius_um`, equal to [`crate::inflate`] of `blocked`.
+//! - `inflated` = every cell whose centre lies within `inflation_radius_um` of a blocked cell's
+//!   square, equal to [`crate::inflate_true`] of `blocked`: a grid path through free cell
+//!   centres keeps the full radius from the true geometry, the clearance the corridors and
+//!   their verification require (with the centre-to-centre rule of [`crate::inflate`] a free
+//!   centre could lie `cell/√2` closer, and the corridor then failed on a path the grid allowed).
 //!
 //! An update re-rasterises only the changed shape and refreshes the two derived layers on a
 //! window around the changed cells ([`super::local_inflation`]), never the whole map.
@@ -20,6 +26,7 @@ use super::error::{WorldError, check_point};
 use super::local_inflation::{BEYOND_CAP, Caps, CellRect, merge_dirty, refresh_window};
 use crate::grid::OccupancyGrid;
 use crate::raster::{shape_cell_range, shape_overlaps_box};
+use crate::wall::{block_border, border_gap_um, is_border_cell};
 use helinav_core::Shape;
 use std::collections::BTreeMap;
 
@@ -109,17 +116,22 @@ impl WorldModel {
                 config.distance_cap_um, config.cell_um
             )));
         }
-        let blocked =
+        let mut blocked =
             crate::raster::rasterize_shapes(config.width_um, config.height_um, config.cell_um, &[])
                 .map_err(|e| WorldError::BadArgument(e.to_string()))?;
+        block_border(&mut blocked);
         let rc = r / config.cell_um;
+        let band = rc + std::f64::consts::FRAC_1_SQRT_2;
         let caps = Caps {
-            reach: capc.ceil() as i64,
+            reach: capc.max(rc + 1.0).ceil() as i64,
             cap2: capc * capc * (1.0 + 1e-12),
             radius2: rc * rc * (1.0 + 1e-12),
+            band2: band * band * (1.0 + 1e-12),
+            radius_um: r * (1.0 + 5e-13),
         };
         let n = blocked.len();
-        Ok(WorldModel {
+        let (w, h) = (blocked.width, blocked.height);
+        let mut m = WorldModel {
             config,
             caps,
             counts: vec![0; n],
@@ -129,7 +141,15 @@ impl WorldModel {
             dist2: vec![BEYOND_CAP; n],
             obstacles: BTreeMap::new(),
             version: 0,
-        })
+        };
+        refresh_window(
+            &m.blocked,
+            &mut m.dist2,
+            &mut m.inflated,
+            CellRect::whole(w, h),
+            m.caps,
+        );
+        Ok(m)
     }
 
     /// The configuration this model was built with.
@@ -147,13 +167,15 @@ impl WorldModel {
         self.config.distance_cap_um
     }
 
-    /// Blocked cells: every obstacle's cells and the prior's.
+    /// Blocked cells: every obstacle's cells, the prior's and the wall (the border ring,
+    /// [`crate::wall`]).
     pub fn blocked(&self) -> &OccupancyGrid {
         &self.blocked
     }
 
-    /// The blocked grid inflated by R (cell centre within R of a blocked cell centre), equal to
-    /// `crate::inflate(self.blocked(), R)`. The planners and the blockage check read this.
+    /// The blocked grid inflated by R (cell centre within R of a blocked cell's square), equal
+    /// to `crate::inflate_true(self.blocked(), R)`. The planners and the blockage check read
+    /// this.
     pub fn inflated(&self) -> &OccupancyGrid {
         &self.inflated
     }
@@ -287,16 +309,18 @@ impl WorldModel {
 
     /// Clearance of `p_um`, µm: the exact Euclidean distance to the nearest blocked cell's
     /// square (0 on or inside one), saturated at [`Self::cap_um`] (a value equal to the cap means
-    /// "at least the cap"). The map edge is not an obstacle here. Errors on a non-finite point or
-    /// one outside the map.
+    /// "at least the cap"). The wall (the map's border ring) is blocked, so this is also at most
+    /// the distance to the workspace edge. Errors on a non-finite point or one outside the map.
     pub fn clearance_um(&self, p_um: [f64; 2]) -> Result<f64, WorldError> {
         self.check_in_map(p_um)?;
         Ok(nearest_square(&self.blocked, p_um, self.cap_um(), false)
             .map_or(self.cap_um(), |n| n.dist_um))
     }
 
-    /// The nearest blocked cell within the cap: `(distance µm, unit vector pointing away from
-    /// it)`, or `None` when none lies within [`Self::cap_um`]. Exact: the distance is to the
+    /// The nearest blocked cell within the cap, the wall's (the border ring) included: `(distance
+    /// µm, unit vector pointing away from it)`, or `None` when none lies within
+    /// [`Self::cap_um`]. Near the workspace edge and away from obstacles this is the wall's
+    /// distance and its inward normal. Exact: the distance is to the
     /// nearest point `q` of the nearest blocked square and the direction is `(p − q)/|p − q|`
     /// (the distance field's gradient, for IAPF's repulsion, eq. 11). Inside a blocked cell the
     /// distance is 0 and the direction points toward the nearest free cell (its nearest point,
@@ -387,7 +411,9 @@ impl WorldModel {
             }
             let now = *n > 0;
             let (c, r) = (i % w, i / w);
-            if was != now && !self.prior.as_ref().is_some_and(|p| p.is_blocked(c, r)) {
+            let fixed = is_border_cell(w, self.blocked.height, c, r)
+                || self.prior.as_ref().is_some_and(|p| p.is_blocked(c, r));
+            if was != now && !fixed {
                 self.blocked.set_blocked(c, r, now);
                 let (c, r) = (c as i64, r as i64);
                 match dirty {
@@ -412,12 +438,19 @@ impl WorldModel {
         self.version += 1;
     }
 
-    /// Rebuilds `blocked` from the counts and the prior, then every derived layer.
+    /// Signed distance, µm, from `p_um` to the wall (the inner side of the border ring,
+    /// [`crate::border_gap_um`]); ≤ 0 on the ring or off the map.
+    pub fn wall_gap_um(&self, p_um: [f64; 2]) -> f64 {
+        border_gap_um(&self.blocked, p_um)
+    }
+
+    /// Rebuilds `blocked` from the counts, the prior and the wall, then every derived layer.
     fn rebuild_blocked(&mut self) {
         let (w, h) = (self.blocked.width, self.blocked.height);
         for r in 0..h {
             for c in 0..w {
                 let b = self.counts[(r * w + c) as usize] > 0
+                    || is_border_cell(w, h, c, r)
                     || self.prior.as_ref().is_some_and(|p| p.is_blocked(c, r));
                 self.blocked.set_blocked(c, r, b);
             }
