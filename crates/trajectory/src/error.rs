@@ -69,18 +69,22 @@ pub enum TrajectoryError {
     /// (bad input), or no path (the task failed).
     #[error("global path: {0}")]
     Global(helinav_planning::PlanError),
-    /// No safe box could be grown along the path near `at`.
+    /// No safe box could be grown along the path near `at`; `stall` says what failed there.
     #[error(
-        "no safe corridor near {at:?} µm: the path passes {clearance_um:.3} µm from an obstacle, \
-         {required_um:.3} µm is required"
+        "no safe corridor near ({:.1}, {:.1}) µm: {}",
+        .at[0],
+        .at[1],
+        .stall.describe(*.clearance_um, *.required_um)
     )]
     CorridorBlocked {
         /// Where the corridor chain got stuck, µm.
         at: Vec2,
-        /// Clearance of the path point there, µm.
+        /// Clearance of the path point there from the obstacles and the wall, µm.
         clearance_um: f64,
         /// Clearance every box must keep, µm.
         required_um: f64,
+        /// What failed there.
+        stall: CorridorStall,
     },
     /// The QP stayed infeasible after lengthening the segment times.
     #[error(
@@ -98,4 +102,40 @@ pub enum TrajectoryError {
     /// Dense verification still failed after the allowed refinements and retries.
     #[error("trajectory failed verification: {0}")]
     VerificationFailed(String),
+}
+
+/// What stopped a corridor chain ([`TrajectoryError::CorridorBlocked`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CorridorStall {
+    /// The path point itself is closer than the required clearance to an obstacle or the wall
+    /// (a grid path the inflation allowed but the corridor does not).
+    PathTooClose,
+    /// The path point keeps the clearance, but no box grown from the path there (nor from the
+    /// next points within reach) keeps it and reaches further along the path while meeting the
+    /// previous box.
+    NoBoxFurther,
+    /// The box grown at this waypoint keeps the clearance but does not meet the previous box
+    /// (the paper's eq. 4 sizing).
+    NoOverlap,
+}
+
+impl CorridorStall {
+    /// The failure in words, with the path point's clearance and the required one (µm).
+    pub fn describe(self, clearance_um: f64, required_um: f64) -> String {
+        match self {
+            CorridorStall::PathTooClose => format!(
+                "the path passes {clearance_um:.2} µm from an obstacle or the wall there, \
+                 {required_um:.2} µm is required"
+            ),
+            CorridorStall::NoBoxFurther => format!(
+                "no box keeping {required_um:.2} µm from the obstacles and the wall could be \
+                 grown from the path there that reaches further along it (the path itself keeps \
+                 {clearance_um:.2} µm there)"
+            ),
+            CorridorStall::NoOverlap => format!(
+                "the box keeping {required_um:.2} µm grown at this waypoint does not meet the \
+                 previous one (the path keeps {clearance_um:.2} µm there)"
+            ),
+        }
+    }
 }

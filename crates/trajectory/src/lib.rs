@@ -67,7 +67,7 @@ pub use solver::ipm;
 pub use verify::screen;
 
 pub use corridor::{Corridor, build_corridor};
-pub use error::TrajectoryError;
+pub use error::{CorridorStall, TrajectoryError};
 pub use global::{
     GlobalPath, PlanStages, global_path, global_path_with, plan_trajectory, search_path,
 };

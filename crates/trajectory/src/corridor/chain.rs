@@ -5,7 +5,7 @@
 use super::Growth;
 use crate::corridor::obstacles::point_box_distance;
 use crate::corridor::safe_box::SafeBox;
-use crate::error::TrajectoryError;
+use crate::error::{CorridorStall, TrajectoryError};
 use crate::reference::Polyline;
 use helinav_core::Vec2;
 
@@ -158,7 +158,7 @@ fn walk(
     let (cur, c0) = g
         .grow(path.seed(g, 0, c_full), &UNBOUNDED, false)
         .or_else(|| g.grow(path.seed(g, 0, c_min), &UNBOUNDED, true))
-        .ok_or_else(|| g.blocked_at(pts[0]))?;
+        .ok_or_else(|| g.blocked_at(pts[0], CorridorStall::NoBoxFurther))?;
     let mut i = path.furthest(&cur, 0);
     let mut raw = vec![cur];
     let mut raw_c = vec![c0];
@@ -166,7 +166,7 @@ fn walk(
     while i < n - 1 {
         let next = next_box(g, path, i, raw.last().unwrap());
         let Some((b, c, j)) = next else {
-            return Err(g.blocked_at(pts[(i + 1).min(n - 1)]));
+            return Err(g.blocked_at(pts[(i + 1).min(n - 1)], CorridorStall::NoBoxFurther));
         };
         raw.push(b);
         raw_c.push(c);
@@ -306,10 +306,10 @@ pub(super) fn paper(g: &Growth, poly: &Polyline, l: f64) -> Result<Chain, Trajec
         let (b, c) = g
             .grow(SafeBox::point(p), &capb, false)
             .or_else(|| g.grow(SafeBox::point(p), &capb, true))
-            .ok_or_else(|| g.blocked_at(p))?;
+            .ok_or_else(|| g.blocked_at(p, CorridorStall::NoBoxFurther))?;
         if let Some(last) = boxes.last() {
             if b.intersection(last).is_none() {
-                return Err(g.blocked_at(p));
+                return Err(g.blocked_at(p, CorridorStall::NoOverlap));
             }
             joints.push(0.5 * (prev_s + s));
         }

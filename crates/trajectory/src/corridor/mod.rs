@@ -31,7 +31,7 @@ pub use grow::grow_box;
 
 use crate::corridor::obstacles::ObstacleIndex;
 use crate::corridor::safe_box::SafeBox;
-use crate::error::TrajectoryError;
+use crate::error::{CorridorStall, TrajectoryError};
 use crate::reference::Polyline;
 use crate::settings::{CorridorMode, TrajectorySettings};
 use helinav_core::Vec2;
@@ -181,12 +181,19 @@ impl Growth<'_> {
         grow_box(self.idx, init, c, self.step, cap).map(|b| (b, c))
     }
 
-    /// The error of a corridor that cannot continue at `p`.
-    fn blocked_at(&self, p: Vec2) -> TrajectoryError {
+    /// The error of a corridor that cannot continue at `p` because of `stall`; a path point
+    /// closer than the required clearance is reported as that, whatever the chain tried.
+    fn blocked_at(&self, p: Vec2, stall: CorridorStall) -> TrajectoryError {
+        let clearance_um = self.idx.clearance_um(p, self.probe);
         TrajectoryError::CorridorBlocked {
             at: p,
-            clearance_um: self.idx.clearance_um(p, self.probe),
+            clearance_um,
             required_um: self.c_min,
+            stall: if clearance_um < self.c_min {
+                CorridorStall::PathTooClose
+            } else {
+                stall
+            },
         }
     }
 }
