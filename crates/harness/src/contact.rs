@@ -1,6 +1,6 @@
 //! What the robot hit first (docs/design.md §5, `first_contact`): the run harness, which knows
 //! the twin's world, names the obstacle the true footprint overlapped at the first frame in
-//! contact.
+//! contact, or the wall (the workspace edge is an obstacle, docs/design.md §3.10).
 
 use helinav_core::Shape;
 use helinav_supervisor::metrics::{FirstContact, Metrics};
@@ -62,8 +62,29 @@ pub fn obstacle_hit(world: &World, fp: &Footprint, t_s: f64) -> Option<String> {
     None
 }
 
+/// The wall nearest the footprint `fp`: `wall x = 0 µm`, `wall x = W µm`, `wall y = 0 µm` or
+/// `wall y = H µm` (the workspace edge, `world.width_um` × `world.height_um`).
+pub fn nearest_wall(world: &World, fp: &Footprint) -> String {
+    let b = fp.bbox();
+    let (w, h) = (world.width_um, world.height_um);
+    let walls = [
+        (b[0], "x = 0 µm".to_string()),
+        (w - b[2], format!("x = {w:.0} µm")),
+        (b[1], "y = 0 µm".to_string()),
+        (h - b[3], format!("y = {h:.0} µm")),
+    ];
+    let (_, which) = walls
+        .into_iter()
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("four walls");
+    format!("wall {which}")
+}
+
 /// Fills `metrics.first_contact.obstacle` from the world, the robot's footprint
-/// (`length_um` × `width_um`) at the first contact's true pose.
+/// (`length_um` × `width_um`) at the first contact's true pose: the obstacle it overlaps, else
+/// the wall it touched (a collision frame that overlaps no obstacle is a wall contact: the twin
+/// counts a frame in which its walls held the body, whose sampled pose may lie up to the
+/// wobble amplitude off the edge).
 pub fn name_first_contact(metrics: &mut Metrics, world: &World, length_um: f64, width_um: f64) {
     if let Some(FirstContact {
         t_s,
@@ -74,7 +95,8 @@ pub fn name_first_contact(metrics: &mut Metrics, world: &World, length_um: f64, 
     }) = metrics.first_contact.as_mut()
     {
         let fp = Footprint::new([*x_um, *y_um], *heading_rad, length_um, width_um);
-        *obstacle = obstacle_hit(world, &fp, *t_s);
+        *obstacle =
+            Some(obstacle_hit(world, &fp, *t_s).unwrap_or_else(|| nearest_wall(world, &fp)));
     }
 }
 
@@ -100,5 +122,15 @@ mod tests {
         // 5 µm short of it: nothing.
         let fp = Footprint::new([455.0, 550.0], 0.0, 80.0, 30.0);
         assert_eq!(obstacle_hit(&w, &fp, 0.0), None);
+    }
+
+    #[test]
+    fn a_contact_that_overlaps_no_obstacle_names_the_nearest_wall() {
+        let w = World::empty(1000.0, 1321.0);
+        // Body 80 × 30 µm along +x, its top 1 µm below the edge y = 1321.
+        let fp = Footprint::new([500.0, 1305.0], 0.0, 80.0, 30.0);
+        assert_eq!(nearest_wall(&w, &fp), "wall y = 1321 µm");
+        let fp = Footprint::new([42.0, 600.0], 0.0, 80.0, 30.0);
+        assert_eq!(nearest_wall(&w, &fp), "wall x = 0 µm");
     }
 }

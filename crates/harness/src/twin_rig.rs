@@ -153,7 +153,8 @@ impl TwinTruth {
             course_window_um: main.map(|c| c.1),
             course_1rot_um_s: one.map_or(tr.velocity_um_s, |c| c.0),
             course_1rot_window_um: one.map(|c| c.1),
-            collision: tr.collision,
+            collision: tr.collision || tr.wall_contact,
+            wall_contact: tr.wall_contact,
             clearance_um: tr.clearance_um,
         }
     }

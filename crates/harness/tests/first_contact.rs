@@ -86,3 +86,73 @@ fn a_clean_run_has_no_first_contact() {
     assert_eq!(r.outcome.metrics.collisions, 0);
     assert_eq!(r.outcome.metrics.first_contact, None);
 }
+
+/// A line that ends 11 µm short of the top wall (y ≈ 1321 µm): following it to its end pushes
+/// the body (37.5 µm half-length) into the wall. No obstacle, ideal sensor, no disturbance.
+const INTO_THE_WALL: &str = r#"name = "into-the-wall"
+seed = 3
+duration_s = 45.0
+mode = "follow"
+
+[task]
+start = [400.0, 800.0]
+reference = { polyline = [[400.0, 800.0], [400.0, 1310.0]] }
+
+[disturbance]
+scale = 0.0
+
+[camera]
+sensor = "ideal"
+"#;
+
+#[test]
+fn a_run_pushed_into_the_wall_counts_wall_contact_frames_as_collisions() {
+    let sc = Scenario::parse(INTO_THE_WALL, "wall.toml", Path::new(".")).unwrap();
+    let h = sc.workspace_um()[1];
+    assert!((h - 1321.0).abs() < 0.1, "the default dish: {h} µm");
+    let r = run_scenario(
+        &sc,
+        &RunOptions {
+            keep_log: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let m = &r.outcome.metrics;
+    assert!(
+        m.wall_contact_frames > 0,
+        "the run was built to reach the wall"
+    );
+    // No obstacle: every collision frame is a wall contact, and a run in contact has not
+    // reached its goal cleanly.
+    assert_eq!(m.collisions, m.wall_contact_frames);
+    assert!(!m.reached_goal);
+    let c = m.first_contact.as_ref().expect("first_contact present");
+    assert_eq!(c.obstacle.as_deref(), Some("wall y = 1321 µm"));
+    // Independent truth from the logged poses: a frame in contact has its footprint's top at
+    // the wall (the twin held it there; no wobble without disturbance), and a frame whose
+    // footprint keeps 0.1 µm from the wall is no contact.
+    let (l, w) = (sc.robot.length_um, sc.robot.width_um);
+    let gap = |row: &helinav_supervisor::log::LogRow| {
+        h - Footprint::new(row.true_um, row.true_heading_rad, l, w).bbox()[3]
+    };
+    let log = &r.outcome.log;
+    assert_eq!(
+        log.iter().filter(|x| x.collision).count() as u64,
+        m.collisions
+    );
+    for row in log {
+        if row.collision {
+            assert!(
+                gap(row) < 1e-6,
+                "t = {}: {} µm off the wall",
+                row.t_s,
+                gap(row)
+            );
+        } else {
+            assert!(gap(row) > 0.1 || row.t_s > c.t_s, "t = {}", row.t_s);
+        }
+    }
+    let first = log.iter().find(|x| x.collision).unwrap();
+    assert_eq!((c.t_s, [c.x_um, c.y_um]), (first.t_s, first.true_um));
+}

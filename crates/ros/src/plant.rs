@@ -546,6 +546,7 @@ impl TruthProbe<RosPlant> for RosTruth {
             course_1rot_um_s: [0.0, 0.0],
             course_1rot_window_um: None,
             collision: false,
+            wall_contact: false,
             clearance_um: f64::INFINITY,
         })
     }

@@ -170,10 +170,10 @@ pub const COMMANDED_LAYOUT: &str = "current_a[8] at t0";
 /// course over the metrics' N rotations, then over one rotation).
 pub const TRUTH_LAYOUT: &str = "seq,t_s,x_um,y_um,heading_rad,course_x_um_s,course_y_um_s,\
 has_window,w0_x_um,w0_y_um,w1_x_um,w1_y_um,collision,clearance_um,course1_x_um_s,\
-course1_y_um_s,has_window1,v0_x_um,v0_y_um,v1_x_um,v1_y_um";
+course1_y_um_s,has_window1,v0_x_um,v0_y_um,v1_x_um,v1_y_um,wall_contact";
 
 /// Number of values of a `/helinav/rig/truth` message.
-const TRUTH_LEN: usize = 21;
+const TRUTH_LEN: usize = 22;
 
 /// A truth sample (for the metrics only) as a message, step `seq`. An infinite clearance is
 /// sent as −1 (CDR carries it, but a negative number is clearer to a reader).
@@ -210,6 +210,7 @@ pub fn truth_msg(seq: u64, t: &TruthSample) -> Float64MultiArray {
             v0[1],
             v1[0],
             v1[1],
+            if t.wall_contact { 1.0 } else { 0.0 },
         ],
     )
 }
@@ -230,6 +231,7 @@ pub fn truth_of(m: &Float64MultiArray) -> Result<(u64, TruthSample), String> {
             course_um_s: [d[5], d[6]],
             course_window_um: (d[7] != 0.0).then_some([[d[8], d[9]], [d[10], d[11]]]),
             collision: d[12] != 0.0,
+            wall_contact: d[21] != 0.0,
             clearance_um: clearance,
             course_1rot_um_s: [d[14], d[15]],
             course_1rot_window_um: (d[16] != 0.0).then_some([[d[17], d[18]], [d[19], d[20]]]),
@@ -311,6 +313,7 @@ mod tests {
             course_1rot_um_s: [-0.5, 1.0 / 3.0],
             course_1rot_window_um: Some([[10.0, 11.0], [12.0, 13.5]]),
             collision: true,
+            wall_contact: true,
             clearance_um: f64::INFINITY,
         };
         assert_eq!(truth_of(&truth_msg(3, &t)).unwrap(), (3, t));

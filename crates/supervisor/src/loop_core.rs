@@ -249,6 +249,7 @@ impl LoopCore {
                 e_theta_1rot_rad: err.e_theta_1rot_rad,
                 tracking,
                 collision: truth.collision,
+                wall_contact: truth.wall_contact,
                 clearance_um: truth.clearance_um,
                 position_um: truth.position_um,
                 heading_rad: truth.heading_rad,

@@ -18,6 +18,9 @@
 //!   max(0, max_t −sign(E_d(0))·E_d(t)) (Fig. 8 claim);
 //! - `settling_time_s`: the first time after which |E_d| stays below the settling band
 //!   (`supervisor.settle_band_um`, 5 µm) to the end of the run; `null` when it never settles;
+//! - `collisions`: frames whose true footprint overlaps a true obstacle or touches the wall
+//!   (the workspace edge is an obstacle, docs/design.md §3.10); `wall_contact_frames`: those
+//!   against the wall, counted on their own too; `first_contact`: the first of either;
 //! - `path_length_um`: distance travelled along the true course (wobble-free), ∫|v_course| dt;
 //! - `frame_compute_p50_ms`, `frame_compute_p99_ms`: wall time from frame receipt to the coil
 //!   command (perception, control, field, allocation), nearest-rank percentiles.
@@ -38,8 +41,10 @@ pub struct FrameSample {
     pub e_theta_1rot_rad: Option<f64>,
     /// The controller was tracking (a valid pose, watchdog not tripped).
     pub tracking: bool,
-    /// The true footprint overlaps a true obstacle.
+    /// The true footprint overlaps a true obstacle or touches the wall.
     pub collision: bool,
+    /// The true footprint touches the wall (counted in `collision` too).
+    pub wall_contact: bool,
     /// True clearance from the footprint to the nearest obstacle, µm (∞ when none).
     pub clearance_um: f64,
     /// True centroid, µm (where a contact happened).
@@ -104,9 +109,14 @@ pub struct Metrics {
     pub overshoot_um: f64,
     /// Time after which |E_d| stays inside the settling band, s (`null`: never).
     pub settling_time_s: Option<f64>,
-    /// Frames with footprint overlap.
+    /// Frames in collision: the true footprint overlaps a true obstacle or touches the wall
+    /// (the workspace edge is an obstacle, docs/design.md §3.10).
     pub collisions: u64,
-    /// Where and when the first footprint overlap began (absent when there was none).
+    /// Of those, frames with the footprint against the wall (the rig held it inside the
+    /// workspace).
+    #[serde(default)]
+    pub wall_contact_frames: u64,
+    /// Where and when the first collision began (absent when there was none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub first_contact: Option<FirstContact>,
     /// Smallest true clearance, µm (`null` when there are no obstacles).
@@ -406,6 +416,7 @@ impl MetricsAccumulator {
             overshoot_um,
             settling_time_s,
             collisions: s.iter().filter(|x| x.collision).count() as u64,
+            wall_contact_frames: s.iter().filter(|x| x.wall_contact).count() as u64,
             first_contact: s.iter().find(|x| x.collision).map(|x| FirstContact {
                 t_s: x.t_s,
                 x_um: x.position_um[0],
@@ -451,6 +462,7 @@ mod tests {
             e_theta_1rot_rad: Some(2.0 * e_th),
             tracking: true,
             collision: false,
+            wall_contact: false,
             clearance_um: f64::INFINITY,
             position_um: [t, -t],
             heading_rad: 0.5,
@@ -508,7 +520,8 @@ mod tests {
         let mut acc = MetricsAccumulator::new();
         for i in 0..4 {
             let mut s = sample(i as f64, 6.0, 0.0);
-            s.collision = i == 2;
+            s.collision = i == 2 || i == 3;
+            s.wall_contact = i == 3;
             s.saturated = i >= 2;
             s.clearance_um = 10.0 - i as f64;
             s.tracking = i != 1;
@@ -517,8 +530,10 @@ mod tests {
         let m = acc.finish(&info(), &EventCounts::default(), false, Some("x".into()));
         assert_eq!(m.settling_time_s, None);
         assert_eq!(m.tracking_error_um, None);
-        assert_eq!(m.collisions, 1);
-        // The first (only) contact is frame 2: its time and pose.
+        // Frame 3 touched the wall: a collision, and a wall contact on its own.
+        assert_eq!(m.collisions, 2);
+        assert_eq!(m.wall_contact_frames, 1);
+        // The first contact is frame 2: its time and pose.
         let c = m.first_contact.as_ref().expect("a contact");
         assert_eq!(
             (c.t_s, c.x_um, c.y_um, c.heading_rad),

@@ -36,8 +36,12 @@ pub struct TruthSample {
     pub course_1rot_um_s: Vec2,
     /// The ends of the one-rotation window, µm.
     pub course_1rot_window_um: Option<[Vec2; 2]>,
-    /// The true footprint overlaps a true obstacle.
+    /// The true footprint overlaps a true obstacle or touches the wall (the workspace edge is
+    /// an obstacle: docs/design.md §3.10).
     pub collision: bool,
+    /// The true footprint touches the wall (the rig held it inside the workspace), a collision
+    /// counted also on its own (`metrics.wall_contact_frames`).
+    pub wall_contact: bool,
     /// True clearance, µm (∞ without obstacles).
     pub clearance_um: f64,
 }

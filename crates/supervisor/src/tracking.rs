@@ -30,6 +30,7 @@ mod tests {
             e_theta_1rot_rad: None,
             tracking: true,
             collision: false,
+            wall_contact: false,
             clearance_um: f64::INFINITY,
             saturated: false,
             course_speed_um_s: 0.0,

@@ -84,7 +84,8 @@ impl SafetyMonitor {
         }
     }
 
-    /// One camera period ended with the footprint overlapping an obstacle or not.
+    /// One camera period ended with the footprint overlapping an obstacle or touching a wall
+    /// (a collision), or not.
     pub fn on_contact(&mut self, collision: bool) {
         if collision {
             self.counts.collision_frames += 1;

@@ -30,7 +30,9 @@
 //!    and one Gaussian random-walk draw that carries both the Brownian motion (variance
 //!    2·D·h per axis, D = scale²·D_t·f_wall) and the white velocity noise (σ_w²·h).
 //! 8. The workspace edges are walls: the body centre is clamped so that the footprint (plus
-//!    the wobble amplitude) stays inside.
+//!    the wobble amplitude) stays inside. A camera period in which the clamp held the body is
+//!    a wall contact ([`Truth::wall_contact`]): the physics keeps the robot in the dish, the
+//!    metrics count the contact as a collision (docs/design.md §3.10).
 //! 9. The body's rotation phase advances at 2π·Ω; the true centroid is the body centre plus
 //!    the wobble offset `wobble_um`·sin(phase) along the body's lateral normal (continuous in
 //!    time, so a 10 Hz wobble aliases at 30 fps as a real one does).
@@ -214,6 +216,9 @@ pub struct Truth {
     pub clearance_um: f64,
     /// Gap between the footprint's bounding box and the nearest workspace edge, µm.
     pub wall_clearance_um: f64,
+    /// True when the footprint touched a workspace edge during the last camera period: the
+    /// walls held the body (step 8 clamped it) or the footprint reaches the edge now.
+    pub wall_contact: bool,
 }
 
 #[cfg(test)]
@@ -294,6 +299,8 @@ pub struct Twin {
     b_prev: Vector3<f64>,
     axis: Vector3<f64>,
     truth: Truth,
+    /// The walls clamped the body since the last contact update (step 8).
+    wall_held: bool,
     frame_start_pos: Vec2,
     // Camera.
     captures: VecDeque<Snapshot>,
@@ -452,7 +459,9 @@ impl Twin {
                 collision: false,
                 clearance_um: f64::INFINITY,
                 wall_clearance_um: 0.0,
+                wall_contact: false,
             },
+            wall_held: false,
             frame_start_pos: c.start,
             captures: VecDeque::new(),
             delivered: 0,
@@ -550,7 +559,8 @@ impl Twin {
         let period = self.frame_period_s();
         self.truth.velocity_um_s = [(q[0] - p[0]) / period, (q[1] - p[1]) / period];
         self.update_contact();
-        self.safety.on_contact(self.truth.collision);
+        self.safety
+            .on_contact(self.truth.collision || self.truth.wall_contact);
         self.capture();
         let n = self.steps_per_frame as f64;
         let mon = &mut self.faults.rng_monitor;
@@ -659,6 +669,8 @@ impl Twin {
         self.truth.collision = c.collision;
         self.truth.clearance_um = c.clearance_um;
         self.truth.wall_clearance_um = self.cfg.world.wall_clearance_um(&fp);
+        self.truth.wall_contact = self.wall_held || self.truth.wall_clearance_um <= 0.0;
+        self.wall_held = false;
     }
 
     fn capture(&mut self) {
@@ -819,6 +831,7 @@ impl Twin {
             || c[1] > world.height_um - he[1]
         {
             c = world.keep_inside(c, he);
+            self.wall_held = true;
         }
         self.center_um = c;
         // The body's rotation phase (the wobble is evaluated at the frame's end).
