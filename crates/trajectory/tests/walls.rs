@@ -86,7 +86,7 @@ fn a_blocked_corridor_names_rounded_coordinates_and_what_failed() {
     // A wall across x ∈ [100, 105] µm with a gap y ∈ [50, 110] µm: 60 µm, narrower than two
     // clearances of 44 µm. The path runs straight through the gap's middle (y = 80.3 µm, 30.3 µm
     // from the gap's lower side).
-    let mut rows = vec![String::from(&"."[..]).repeat(40); 32];
+    let mut rows = vec![".".repeat(40); 32];
     for (r, row) in rows.iter_mut().enumerate() {
         let y0 = (31 - r) as f64 * 5.0;
         if !(50.0..110.0).contains(&y0) {

@@ -9,8 +9,8 @@
 
 use crate::error::CliError;
 use helinav_planning::{
-    DEFAULT_INFLATION_UM, GridError, OccupancyGrid, PlanError, PlannerKind, read_image_map,
-    read_movingai_map,
+    DEFAULT_INFLATION_UM, GridError, OccupancyGrid, PlanError, PlannerKind, block_border,
+    read_image_map, read_movingai_map,
 };
 use helinav_trajectory::{
     CorridorMode, GlobalSearch, Inflation, Limits, PlanStages, QpSolver, TrajectoryError,
@@ -273,7 +273,10 @@ fn grid_error(e: GridError) -> CliError {
     CliError::bad(e)
 }
 
-/// Stage 2: read the map (`.map` → Moving AI; `.png`/`.pgm` → image).
+/// Stage 2: read the map (`.map` → Moving AI; `.png`/`.pgm` → image) and block its border
+/// ring: the map's edge is a wall ([`helinav_planning::wall`]; the robot's body must stay on
+/// the map, as in a dish), so no path or corridor comes within the inflation of it. (The pure
+/// grid search of `gridbench` reads the map as given.)
 pub fn load_grid(req: &PlanRequest) -> Result<OccupancyGrid, CliError> {
     let ext = req
         .map
@@ -281,14 +284,16 @@ pub fn load_grid(req: &PlanRequest) -> Result<OccupancyGrid, CliError> {
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
-    match ext.as_str() {
+    let mut grid = match ext.as_str() {
         "map" => read_movingai_map(&req.map, req.cell_um).map_err(grid_error),
         "png" | "pgm" => read_image_map(&req.map, req.threshold, req.cell_um).map_err(grid_error),
         _ => Err(CliError::bad(format!(
             "{}: unknown map format (expected .map, .png or .pgm)",
             req.map.display()
         ))),
-    }
+    }?;
+    block_border(&mut grid);
+    Ok(grid)
 }
 
 /// Stage 3: the trajectory planner of the map. The obstacles are inflated by `--inflate-um`
