@@ -48,8 +48,10 @@ fn the_tutorial_scenario_runs_and_reaches_its_goal() {
         serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
     assert_eq!(m["reached_goal"], true, "{m}");
     assert_eq!(m["collisions"], 0, "{m}");
+    // The pop-up on the path is met by an emergency (seen within the emergency horizon) or a
+    // global replan (seen beyond it): which one depends on how far ahead it is seen.
     assert!(
-        m["emergencies"].as_u64().unwrap() >= 1,
+        m["emergencies"].as_u64().unwrap() + m["replans"].as_u64().unwrap() >= 1,
         "the pop-up is avoided: {m}"
     );
     let _ = std::fs::remove_dir_all(&dir);
