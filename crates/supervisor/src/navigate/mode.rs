@@ -52,8 +52,8 @@ pub enum NavMode {
     Rejoin,
     /// Following the global trajectory while a global replan runs beside the loop.
     Replan,
-    /// Holding position while a moving obstacle crosses the path ahead (its prediction blocks
-    /// the path within the emergency horizon but does not reach the robot where it stands).
+    /// Holding position while a moving obstacle passes: its prediction blocks the path within
+    /// the emergency horizon, or reaches the robot where it stands (the robot steps aside).
     Yield,
     /// No pose this frame: the controller coasts on its prediction.
     Coast,
@@ -117,8 +117,8 @@ pub struct BlockAhead {
     pub time_to_collision_s: f64,
     /// The blocked point lies within the emergency horizon.
     pub within_horizon: bool,
-    /// The blockage is a moving obstacle's prediction that does not reach the robot where it
-    /// stands within the prediction horizon: the robot waits for it to pass.
+    /// The blockage is a moving obstacle's prediction (on the path, or reaching the robot where
+    /// it stands): the robot waits for it to pass.
     pub yield_to_mover: bool,
 }
 
@@ -855,7 +855,7 @@ mod tests {
     }
 
     #[test]
-    fn a_crossing_mover_is_waited_for_and_one_that_comes_at_the_robot_is_evaded() {
+    fn a_mover_is_waited_for_and_a_static_blockage_during_the_wait_is_an_emergency() {
         let crossing = || {
             with(|x| {
                 x.blockage = Some(BlockAhead {

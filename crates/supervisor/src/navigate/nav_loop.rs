@@ -22,11 +22,11 @@
 //! at or after that one by which it has arrived. Replans whose CPU time exceeded the budget are
 //! counted either way.
 //!
-//! Moving obstacles (docs/navigation.md, "moving obstacles"): a mover whose constant-velocity
-//! prediction blocks the path ahead but never comes near the robot where it stands is waited
-//! for ([`NavMode::Yield`]: hold, pass behind it); one whose prediction reaches the robot is
-//! evaded by the IAPF with the mover's repulsion. Global replans plan around the static world;
-//! the same policy then applies to the new plan's time-stamped samples.
+//! Moving obstacles (docs/navigation.md, "moving obstacles"): the robot yields
+//! ([`NavMode::Yield`]) to a mover whose constant-velocity prediction blocks the path ahead
+//! (holds, passes behind it) and steps aside across the line of motion of one whose prediction
+//! reaches it where it stands. Global replans plan around the static world; the same policy
+//! then applies to the new plan's time-stamped samples.
 //!
 //! The frame's steps shared with the follow loop (frame, perception, watchdog, actuation,
 //! metrics) are [`LoopCore`]'s; the navigation's own are the methods of `NavLoop`, one per
@@ -195,8 +195,11 @@ struct NavLoop<'a> {
     /// Bumped whenever the map changes (for the rig's report, and to re-plan the local path).
     map_version: u64,
     fault_stop: Option<String>,
-    /// The back-away path being followed (inside the clearance or in contact).
+    /// The back-away path being followed (inside the clearance or in contact), or the step
+    /// aside from a mover.
     escape: Option<FollowedPath>,
+    /// The escape path is a step aside from a mover (followed to its end).
+    sidestep: bool,
     /// The rig waits for the loop (simulated time): replans are adopted at their fixed frame.
     lockstep: bool,
     /// Wall time this frame waited for a replan on a lockstep rig's behalf, s.
@@ -355,6 +358,7 @@ impl<'a> NavLoop<'a> {
             map_version: 0,
             fault_stop: None,
             escape: None,
+            sidestep: false,
             lockstep: true,
             waited_s: 0.0,
         }
@@ -479,17 +483,22 @@ impl<'a> NavLoop<'a> {
         let s_now = g.s_on_plan_um();
         let rem = p.remaining_from(s_now, now);
         let Some(b) = blockage_ahead(&self.world, &rem, &self.moving, now, self.s)? else {
+            // A mover coming at the robot off its path is yielded to as well (it steps aside).
+            if self.moving.iter().any(|m| self.mover_reaches(m, here, now)) {
+                return Ok(Some((
+                    BlockAhead {
+                        time_to_collision_s: 0.0,
+                        within_horizon: true,
+                        yield_to_mover: true,
+                    },
+                    0,
+                    s_now,
+                )));
+            }
             return Ok(None);
         };
         self.min_ttc = self.min_ttc.min(b.time_to_collision_s);
-        let yield_to_mover = match b.cause {
-            BlockCause::Moving(id) => self
-                .moving
-                .iter()
-                .find(|m| m.id == id)
-                .is_some_and(|m| !self.mover_reaches(m, here, now)),
-            BlockCause::Static => false,
-        };
+        let yield_to_mover = matches!(b.cause, BlockCause::Moving(_));
         Ok(Some((
             BlockAhead {
                 time_to_collision_s: b.time_to_collision_s,
@@ -585,6 +594,63 @@ impl<'a> NavLoop<'a> {
             }
         }
         false
+    }
+
+    /// Where to step aside from a moving obstacle whose prediction reaches the robot where it
+    /// stands: straight across the mover's line of motion, to the robot's side of it, until the
+    /// robot is the mover's clearance (see [`Self::mover_reaches`]) plus the back-out overshoot
+    /// clear of its swept band; the other side when the static world does not leave the robot's
+    /// body room there; `None` when no mover threatens or neither side is free.
+    fn sidestep_target(&self, here: Vec2, now: f64) -> Option<Vec2> {
+        let s = self.s;
+        let nav = &s.nav;
+        let keep = s.robot_half_length_um.max(nav.inflation_radius_um) + nav.moving_margin_um;
+        let m = self
+            .moving
+            .iter()
+            .find(|m| self.mover_reaches(m, here, now))?;
+        let speed = m.velocity_um_s[0].hypot(m.velocity_um_s[1]);
+        let (c, r) = m.shape_at(now).bounding_circle();
+        let rel = [here[0] - c[0], here[1] - c[1]];
+        let n = if speed > 1e-6 {
+            let u = [m.velocity_um_s[0] / speed, m.velocity_um_s[1] / speed];
+            [-u[1], u[0]]
+        } else {
+            let l = rel[0].hypot(rel[1]).max(1e-9);
+            [rel[0] / l, rel[1] / l]
+        };
+        let lateral = rel[0] * n[0] + rel[1] * n[1];
+        let side = if lateral >= 0.0 { 1.0 } else { -1.0 };
+        for sgn in [side, -side] {
+            let need = r + keep + ESCAPE_OVERSHOOT_UM - sgn * lateral;
+            if need <= 0.0 {
+                continue;
+            }
+            let end = [here[0] + sgn * need * n[0], here[1] + sgn * need * n[1]];
+            let room = s.robot_half_length_um;
+            let free = (1..=8).all(|k| {
+                let f = k as f64 / 8.0;
+                let p = [
+                    here[0] + f * (end[0] - here[0]),
+                    here[1] + f * (end[1] - here[1]),
+                ];
+                self.static_clearance(p) >= room
+            });
+            if free {
+                return Some(end);
+            }
+        }
+        None
+    }
+
+    /// The exact clearance of `p` to the known static shapes and the workspace edge, µm.
+    fn static_clearance(&self, p: Vec2) -> f64 {
+        let (w, h) = (self.s.workspace_um[0], self.s.workspace_um[1]);
+        let walls = p[0].min(w - p[0]).min(p[1]).min(h - p[1]);
+        self.world
+            .obstacles()
+            .map(|(_, sh)| sh.signed_distance(p))
+            .fold(walls, f64::min)
     }
 
     /// The exact clearance of `p` (µm: the distance to the nearest known obstacle shape, moving
@@ -942,9 +1008,11 @@ impl<'a> NavLoop<'a> {
                     .is_none_or(|l| l.outcome != LocalOutcome::Reached));
         if mode.coils_off() {
             self.escape = None;
+            self.sidestep = false;
             return Command::stop(last_heading);
         }
-        self.update_escape(controller, hold, seen.here, seen.track.t_s);
+        let inside_matters = hold || under == NavMode::Emergency;
+        self.update_escape(controller, hold, inside_matters, seen.here, seen.track.t_s);
         let escaping = self.escape.is_some();
         if hold && !escaping {
             return Command::stop(last_heading);
@@ -978,12 +1046,19 @@ impl<'a> NavLoop<'a> {
     }
 
     /// Starts, keeps or ends the back-away path: it starts when the robot's centre is closer to
-    /// an obstacle than half its body length (in contact, whatever the mode) or, in a hold,
-    /// than the clearance the plan keeps, and leads straight up the clearance gradient to that
+    /// an obstacle than half its body length (in contact, whatever the mode) or, in a hold or an
+    /// emergency (`inside_matters`), than the clearance the plan keeps, and leads straight up the clearance gradient to that
     /// clearance and a little beyond; it ends at its end or once the clearance is restored.
-    fn update_escape(&mut self, controller: &dyn PathFollower, hold: bool, here: Vec2, now: f64) {
+    fn update_escape(
+        &mut self,
+        controller: &dyn PathFollower,
+        hold: bool,
+        inside_matters: bool,
+        here: Vec2,
+        now: f64,
+    ) {
         let s = self.s;
-        let keep = if hold {
+        let keep = if inside_matters {
             s.robot_half_length_um
                 .max(s.trajectory.required_clearance_um())
         } else {
@@ -991,9 +1066,26 @@ impl<'a> NavLoop<'a> {
         };
         let (d, grad) = self.clearance_gradient(here, now);
         if self.escape.is_some() {
-            if controller.info().at_end || d >= keep + 0.5 * ESCAPE_OVERSHOOT_UM {
+            let done = if self.sidestep {
+                controller.info().at_end
+            } else {
+                controller.info().at_end || d >= keep + 0.5 * ESCAPE_OVERSHOOT_UM
+            };
+            if done {
                 self.escape = None;
+                self.sidestep = false;
                 self.path_version += 1;
+            }
+            return;
+        }
+        if hold && let Some(end) = self.sidestep_target(here, now) {
+            if let Ok(r) = ReferencePath::polyline(&[here, end])
+                && let Some(f) = FollowedPath::new(r, 0.0)
+            {
+                self.escape = Some(f);
+                self.sidestep = true;
+                self.path_version += 1;
+                self.record.escapes += 1;
             }
             return;
         }
