@@ -178,6 +178,9 @@ pub struct ModeInputs {
     pub fault_stop: Option<String>,
     /// The frame's time, s.
     pub t_s: f64,
+    /// A moving obstacle's prediction reaches the robot where it stands within the threat
+    /// horizon: it yields (and steps aside) before anything else.
+    pub mover_threat: bool,
 }
 
 impl Default for ModeInputs {
@@ -194,6 +197,7 @@ impl Default for ModeInputs {
             time_up: false,
             fault_stop: None,
             t_s: 0.0,
+            mover_threat: false,
         }
     }
 }
@@ -443,6 +447,9 @@ impl ModeMachine {
                 if let ReplanStatus::Arrived = x.replan {
                     return self.adopt(act, "replan adopted");
                 }
+                if x.mover_threat {
+                    return (Yield, None);
+                }
                 match x.blockage {
                     Some(b) if b.within_horizon && b.yield_to_mover => (Yield, None),
                     Some(b) if b.within_horizon => {
@@ -455,6 +462,12 @@ impl ModeMachine {
             Emergency => {
                 if x.at_goal {
                     return s(Arrived, "at the goal");
+                }
+                if x.mover_threat {
+                    return s(
+                        Yield,
+                        "a moving obstacle comes at the robot: stepping aside",
+                    );
                 }
                 match &x.replan {
                     ReplanStatus::Arrived => return self.adopt(act, "replan adopted"),
@@ -880,6 +893,25 @@ mod tests {
         let (modes, acts, _) = run(&seq);
         assert_eq!(modes[2..], [Yield, Emergency]);
         assert!(acts[3].enter_emergency);
+    }
+
+    #[test]
+    fn a_mover_coming_at_the_robot_in_an_emergency_is_stepped_aside_from_first() {
+        let mut seq = to_track();
+        seq.push(with(|x| x.blockage = near()));
+        seq.push(with(|x| {
+            x.blockage = near();
+            x.mover_threat = true
+        }));
+        seq.push(with(|x| {
+            x.blockage = near();
+            x.mover_threat = true
+        }));
+        seq.push(with(|x| x.blockage = near()));
+        let (modes, acts, _) = run(&seq);
+        use NavMode::*;
+        assert_eq!(modes[2..], [Emergency, Yield, Yield, Emergency]);
+        assert!(acts[2].enter_emergency && acts[5].enter_emergency);
     }
 
     #[test]

@@ -149,6 +149,10 @@ const GRADIENT_STEP_UM: f64 = 0.25;
 /// Time step of the check whether a moving obstacle's prediction reaches the robot, s.
 const MOVER_REACH_STEP_S: f64 = 0.1;
 
+/// A mover whose prediction reaches the robot within this long interrupts an emergency (the
+/// robot steps aside first), s.
+const MOVER_THREAT_S: f64 = 4.0;
+
 /// The global plan (or the path that rejoins it) as followed, or why it could not be.
 fn followed_global(
     reference: ReferencePath,
@@ -484,7 +488,12 @@ impl<'a> NavLoop<'a> {
         let rem = p.remaining_from(s_now, now);
         let Some(b) = blockage_ahead(&self.world, &rem, &self.moving, now, self.s)? else {
             // A mover coming at the robot off its path is yielded to as well (it steps aside).
-            if self.moving.iter().any(|m| self.mover_reaches(m, here, now)) {
+            let horizon = self.s.nav.prediction_horizon_s;
+            if self
+                .moving
+                .iter()
+                .any(|m| self.mover_reaches(m, here, now, horizon))
+            {
                 return Ok(Some((
                     BlockAhead {
                         time_to_collision_s: 0.0,
@@ -511,12 +520,11 @@ impl<'a> NavLoop<'a> {
     }
 
     /// Does the moving obstacle's prediction come within the clearance the robot keeps from
-    /// movers (the body, the inflation and the moving margin) of `here` within the prediction
-    /// horizon?
-    fn mover_reaches(&self, m: &MovingPrediction, here: Vec2, now: f64) -> bool {
+    /// movers (the body, the inflation and the moving margin) of `here` within `horizon_s`?
+    fn mover_reaches(&self, m: &MovingPrediction, here: Vec2, now: f64, horizon_s: f64) -> bool {
         let nav = &self.s.nav;
         let keep = self.s.robot_half_length_um.max(nav.inflation_radius_um) + nav.moving_margin_um;
-        let n = (nav.prediction_horizon_s / MOVER_REACH_STEP_S).ceil() as usize;
+        let n = (horizon_s / MOVER_REACH_STEP_S).ceil() as usize;
         (0..=n).any(|k| m.blocks(here, now + k as f64 * MOVER_REACH_STEP_S, keep))
     }
 
@@ -608,7 +616,7 @@ impl<'a> NavLoop<'a> {
         let m = self
             .moving
             .iter()
-            .find(|m| self.mover_reaches(m, here, now))?;
+            .find(|m| self.mover_reaches(m, here, now, s.nav.prediction_horizon_s))?;
         let speed = m.velocity_um_s[0].hypot(m.velocity_um_s[1]);
         let (c, r) = m.shape_at(now).bounding_circle();
         let rel = [here[0] - c[0], here[1] - c[1]];
@@ -845,6 +853,10 @@ impl<'a> NavLoop<'a> {
             time_up: false,
             fault_stop: self.fault_stop.clone(),
             t_s: now,
+            mover_threat: self
+                .moving
+                .iter()
+                .any(|m| self.mover_reaches(m, seen.here, now, MOVER_THREAT_S)),
         };
         let (mode, why, act) = self.machine.step(&inputs);
         if let Some(w) = why {
