@@ -13,6 +13,11 @@
 //!    error from the residuals, with `position_sigma_um` as a floor on the per-point noise)
 //!    and replaces the shape. A clipped detection (cut by the edge of a window inside the
 //!    sensor, or ambiguous: possibly merged with the robot) only refreshes `last_seen_s`.
+//!    A detection (whole, clipped or ambiguous) whose outline holds the predicted centres of
+//!    two or more confirmed tracks is a **merged blob** (a mover passing over or against another obstacle: the
+//!    camera's segmentation sees one region): it refreshes `last_seen_s` of each of them and
+//!    changes nothing else, so that each coasts on its prediction (a static one keeps its
+//!    shape, a mover its velocity) until they separate; it makes no track.
 //! 3. **New tracks** come only from whole, unambiguous detections; a track is confirmed after
 //!    `confirm_detections` associated detections. A detection cut by the sensor's own edge
 //!    is whole as far as the camera can tell: it makes a track marked `partial`.
@@ -256,6 +261,25 @@ impl ObstacleTracker {
         pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut track_used = vec![false; self.tracks.len()];
         let mut det_used = vec![false; result.seen.len()];
+        // Merged blobs: a detection (whole, clipped or ambiguous) over the predicted centres of
+        // two confirmed tracks.
+        for (di, d) in result.seen.iter().enumerate() {
+            let inside: Vec<usize> = (0..self.tracks.len())
+                .filter(|&ti| {
+                    let tr = &self.tracks[ti];
+                    tr.confirmed && !track_used[ti] && d.shape.contains(tr.predicted_center_um(t))
+                })
+                .collect();
+            if inside.len() >= 2 {
+                det_used[di] = true;
+                for ti in inside {
+                    track_used[ti] = true;
+                    let tr = &mut self.tracks[ti];
+                    tr.last_seen_s = tr.last_seen_s.max(t);
+                    ev.updated.push(tr.id);
+                }
+            }
+        }
         for (_, ti, di) in pairs {
             if track_used[ti] || det_used[di] {
                 continue;
@@ -495,6 +519,68 @@ mod tests {
         let want = p.position_sigma_um / den.sqrt();
         assert!((s.velocity_sigma_um_s - want).abs() < 1e-12);
         assert_eq!(s.predicted_shape(99.0), s.shape);
+    }
+
+    #[test]
+    fn a_mover_merged_with_a_static_obstacle_coasts_and_both_keep_their_ids() {
+        let p = ObstacleTrackParams::default();
+        let mut ot = ObstacleTracker::new(p).unwrap();
+        let v = [-20.0, 0.0];
+        let still: [f64; 2] = [300.0, 400.0];
+        let mover = |t: f64| [500.0 + v[0] * t, 400.0];
+        let mut merged_frames = 0;
+        // Apart, then one blob over both while they are closer than 70 µm (6.5–13.5 s), then
+        // apart again on the far side.
+        for k in 0..=100 {
+            let t = 0.2 * k as f64;
+            let m = mover(t);
+            let merged = (m[0] - still[0]).abs() < 70.0;
+            let seen = if merged {
+                merged_frames += 1;
+                let (x0, x1) = (still[0].min(m[0]) - 40.0, still[0].max(m[0]) + 40.0);
+                let blob = Shape::Polygon {
+                    vertices: vec![[x0, 360.0], [x1, 360.0], [x1, 440.0], [x0, 440.0]],
+                };
+                vec![SeenObstacle {
+                    shape: blob,
+                    center_um: [(x0 + x1) / 2.0, 400.0],
+                    radius_um: (x1 - x0) / 2.0,
+                    clipped: false,
+                    at_sensor_edge: false,
+                    ambiguous: false,
+                }]
+            } else {
+                vec![disc(still, 30.0), disc(m, 20.0)]
+            };
+            let ev = ot.update(&result(t, seen, VIEW));
+            assert!(ev.new.is_empty() || k == 0, "no new track at {t} s: {ev:?}");
+            assert!(ev.dropped.is_empty(), "nothing dropped at {t} s: {ev:?}");
+            if merged {
+                let s = &ot.tracks()[0];
+                let want = Shape::Circle {
+                    center: still,
+                    radius: 30.0,
+                };
+                assert_eq!(s.shape, want);
+                assert!(
+                    !s.moving,
+                    "the static track does not take the blob's motion"
+                );
+                let mv = &ot.tracks()[1];
+                assert!(mv.moving && (mv.predicted_center_um(t)[0] - m[0]).abs() < 1e-6);
+            }
+        }
+        assert!(merged_frames >= 30);
+        assert_eq!(ot.tracks().len(), 2);
+        let mv = &ot.tracks()[1];
+        assert!(
+            mv.moving && (mv.velocity_um_s[0] - v[0]).abs() < 1e-9,
+            "{mv:?}"
+        );
+        assert!(
+            (mv.shape_t_s - 20.0).abs() < 1e-9,
+            "re-associated after the blob split"
+        );
     }
 
     /// The U of `u-dock` (three touching 40 µm bars) as its outline, moved by `d`.

@@ -12,7 +12,9 @@ use crate::error::WorldError;
 use crate::grade::{GradeParams, grade_params};
 use crate::layout::Layout;
 use crate::mover::place_mover;
-use crate::oracle::{ORACLE_CELL_UM, OracleQuery, OracleResult, oracle_for, solve};
+use crate::oracle::{
+    MAP_RESOLUTION_MARGIN_UM, ORACLE_CELL_UM, OracleQuery, OracleResult, oracle_for, solve,
+};
 use crate::passage::add_passages;
 use crate::popup::{PlacedPopup, PopupContext, event_of, place_first, place_second};
 use crate::schedule::{START_DELAY_S, Schedule};
@@ -67,7 +69,7 @@ fn oracle_on(sc: &Scenario, shapes: Vec<Shape>, v: f64) -> Result<OracleResult, 
         shapes,
         start: sc.task.start,
         goal: sc.task.goal.unwrap_or(sc.task.start),
-        inflation_um: sc.navigation.inflation_radius_um,
+        inflation_um: sc.navigation.inflation_radius_um + MAP_RESOLUTION_MARGIN_UM,
         cruise_um_s: v,
         cell_um: ORACLE_CELL_UM,
     })

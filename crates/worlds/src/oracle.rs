@@ -3,8 +3,11 @@
 //! What it plans on: every static obstacle and every pop-up at its place (all at once, as if
 //! they had been there from the start), the dish wall as an obstacle; movers are left out
 //! (they pass). A cell of [`ORACLE_CELL_UM`] is free when its centre keeps more than the
-//! scenario's `navigation.inflation_radius_um` from every true shape (exact signed distances,
-//! not a rasterised map) and from the dish wall.
+//! scenario's `navigation.inflation_radius_um` plus [`MAP_RESOLUTION_MARGIN_UM`] from every
+//! true shape (exact signed distances, not a rasterised map) and from the dish wall. The
+//! margin is one cell of the map the robot plans on (5 µm, built from camera outlines): a gap
+//! that leaves the inflated path less than a cell on either side is closed at that resolution,
+//! so a world that needs one is not called feasible.
 //!
 //! How the length is found, honestly: the planning crate's JPS gives the optimal path of the
 //! 8-connected grid (`grid_length_um`, exact for that metric: diagonal steps √2, no corner
@@ -26,6 +29,10 @@ use serde::Serialize;
 
 /// The oracle's cell size, µm (half the world model's default 5 µm cells).
 pub const ORACLE_CELL_UM: f64 = 2.5;
+
+/// What the oracle's clearance adds to the scenario's inflation radius, µm: one cell of the
+/// world model's default map (see the module documentation).
+pub const MAP_RESOLUTION_MARGIN_UM: f64 = 5.0;
 
 /// What the oracle plans: a dish, its obstacles, start, goal, clearance and speed.
 #[derive(Debug, Clone, PartialEq)]
@@ -306,7 +313,7 @@ pub fn query_for(sc: &Scenario) -> Result<OracleQuery, WorldError> {
         shapes: oracle_shapes(sc),
         start: sc.task.start,
         goal,
-        inflation_um: sc.navigation.inflation_radius_um,
+        inflation_um: sc.navigation.inflation_radius_um + MAP_RESOLUTION_MARGIN_UM,
         cruise_um_s: crate::cruise::cruise_speed_um_s(sc)?,
         cell_um: ORACLE_CELL_UM,
     })

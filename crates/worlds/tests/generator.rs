@@ -2,7 +2,9 @@
 //! oracle, pop-ups on the oracle path at their stated lead, concave groups really concave.
 
 use helinav_core::Shape;
-use helinav_worlds::oracle::{ORACLE_CELL_UM, OracleQuery, clearance_um, solve};
+use helinav_worlds::oracle::{
+    MAP_RESOLUTION_MARGIN_UM, ORACLE_CELL_UM, OracleQuery, clearance_um, solve,
+};
 use helinav_worlds::polyline::{distance_to, first_entry_um};
 use helinav_worlds::world::{ConcaveKind, PopupKind};
 use helinav_worlds::world_file::world_toml;
@@ -32,10 +34,11 @@ fn every_world_is_feasible_valid_and_reloads() {
         let sc = &w.scenario;
         sc.validate().unwrap();
         assert!(w.oracle.feasible, "{}: {:?}", sc.name, w.oracle.why);
-        // The oracle path keeps the clearance from the true shapes (less half a cell
-        // diagonal) and from the wall, checked here against the shapes themselves.
+        // The oracle path keeps the clearance (the inflation and the map-resolution margin)
+        // from the true shapes (less half a cell diagonal) and from the wall, checked here
+        // against the shapes themselves.
         let shapes = helinav_worlds::oracle::oracle_shapes(sc);
-        let r = sc.navigation.inflation_radius_um;
+        let r = sc.navigation.inflation_radius_um + MAP_RESOLUTION_MARGIN_UM;
         let floor = r - ORACLE_CELL_UM * std::f64::consts::FRAC_1_SQRT_2 - 1e-9;
         for win in w.oracle.path_um.windows(2) {
             for k in 0..=20 {
@@ -63,7 +66,7 @@ fn every_world_is_feasible_valid_and_reloads() {
         let p = grade_params(w.grade).unwrap();
         assert_eq!(w.passages.len() as u32, p.passages);
         for ps in &w.passages {
-            let slack = ps.gap_width_um - 2.0 * r;
+            let slack = ps.gap_width_um - 2.0 * sc.navigation.inflation_radius_um;
             assert!(slack >= p.passage_slack_um[0] - 1e-9 && slack <= p.passage_slack_um[1]);
         }
         assert_eq!(w.concave_groups.len() as u32, p.concave_groups);
@@ -90,7 +93,7 @@ fn popups_are_on_the_oracle_path_at_the_stated_lead() {
             shapes: around,
             start: sc.task.start,
             goal: sc.task.goal.unwrap(),
-            inflation_um: sc.navigation.inflation_radius_um,
+            inflation_um: sc.navigation.inflation_radius_um + MAP_RESOLUTION_MARGIN_UM,
             cruise_um_s: v,
             cell_um: ORACLE_CELL_UM,
         })

@@ -181,6 +181,10 @@ pub struct ModeInputs {
     /// A moving obstacle's prediction reaches the robot where it stands within the threat
     /// horizon: it yields (and steps aside) before anything else.
     pub mover_threat: bool,
+    /// The robot stands farther from the global plan than it may steer back across (after a
+    /// step aside or a back-out): outside an emergency or a rejoin it replans from where it
+    /// stands, holding meanwhile.
+    pub off_plan: bool,
 }
 
 impl Default for ModeInputs {
@@ -198,6 +202,7 @@ impl Default for ModeInputs {
             fault_stop: None,
             t_s: 0.0,
             mover_threat: false,
+            off_plan: false,
         }
     }
 }
@@ -411,23 +416,33 @@ impl ModeMachine {
                         act.enter_emergency = true;
                         s(Emergency, "path blocked within the emergency horizon")
                     }
-                    Some(_) => match &x.replan {
-                        ReplanStatus::NoPath(w) => {
-                            let w = w.clone();
-                            let stop = (SafeStop, "no path to the goal: ");
-                            self.no_path(&w, x.t_s, Replan, stop, act)
+                    _ if x.blockage.is_some() || (x.off_plan && cur != Rejoin) => {
+                        let what = if x.blockage.is_some() {
+                            (
+                                "path blocked ahead",
+                                "path blocked further ahead: replanning",
+                            )
+                        } else {
+                            ("off the path", "off the path: replanning from here")
+                        };
+                        match &x.replan {
+                            ReplanStatus::NoPath(w) => {
+                                let w = w.clone();
+                                let stop = (SafeStop, "no path to the goal: ");
+                                self.no_path(&w, x.t_s, Replan, stop, act)
+                            }
+                            ReplanStatus::Failed(w) => {
+                                let w = w.clone();
+                                self.replan_failed(&w, Replan, SafeStop, what.0, act)
+                            }
+                            ReplanStatus::Idle => {
+                                act.start_replan = true;
+                                s(Replan, what.1)
+                            }
+                            _ => (Replan, None),
                         }
-                        ReplanStatus::Failed(w) => {
-                            let w = w.clone();
-                            self.replan_failed(&w, Replan, SafeStop, "path blocked ahead", act)
-                        }
-                        ReplanStatus::Idle => {
-                            act.start_replan = true;
-                            s(Replan, "path blocked further ahead: replanning")
-                        }
-                        _ => (Replan, None),
-                    },
-                    None => match (&x.replan, cur) {
+                    }
+                    _ => match (&x.replan, cur) {
                         // The blockage cleared before the replan arrived: carry on.
                         (ReplanStatus::Failed(_) | ReplanStatus::NoPath(_), Replan) => {
                             s(Track, "blockage cleared")
@@ -455,6 +470,13 @@ impl ModeMachine {
                     Some(b) if b.within_horizon => {
                         act.enter_emergency = true;
                         s(Emergency, "path blocked within the emergency horizon")
+                    }
+                    _ if x.off_plan => {
+                        act.start_replan = x.replan == ReplanStatus::Idle;
+                        s(
+                            Replan,
+                            "the moving obstacle has passed, off the path: replanning from here",
+                        )
                     }
                     _ => s(Track, "the moving obstacle has passed"),
                 }
@@ -893,6 +915,53 @@ mod tests {
         let (modes, acts, _) = run(&seq);
         assert_eq!(modes[2..], [Yield, Emergency]);
         assert!(acts[3].enter_emergency);
+    }
+
+    #[test]
+    fn off_the_path_after_a_step_aside_the_robot_replans_from_where_it_stands() {
+        let crossing = || {
+            with(|x| {
+                x.blockage = Some(BlockAhead {
+                    time_to_collision_s: 3.0,
+                    within_horizon: true,
+                    yield_to_mover: true,
+                })
+            })
+        };
+        let off = || with(|x| x.off_plan = true);
+        let pending = || {
+            with(|x| {
+                x.off_plan = true;
+                x.replan = ReplanStatus::Pending
+            })
+        };
+        let arrived = || with(|x| x.replan = ReplanStatus::Arrived);
+        let mut seq = to_track();
+        seq.extend([crossing(), off(), pending(), arrived(), ready()]);
+        let (modes, acts, _) = run(&seq);
+        use NavMode::*;
+        assert_eq!(modes[1..], [Track, Yield, Replan, Replan, Track, Track]);
+        assert!(acts[3].start_replan && !acts[4].start_replan && acts[5].adopt_plan);
+        // Off the path while tracking (a back-out): the same; on a rejoin path it is expected.
+        let mut mm = ModeMachine::new();
+        mm.step(&ready());
+        mm.step(&arrived());
+        let (mode, why, a) = mm.step(&off());
+        assert_eq!(mode, Replan);
+        assert!(a.start_replan);
+        assert_eq!(why.as_deref(), Some("off the path: replanning from here"));
+        // A failed replan from off the path is retried, not taken for "blockage cleared".
+        let mut seq = to_track();
+        seq.extend([
+            off(),
+            with(|x| {
+                x.off_plan = true;
+                x.replan = ReplanStatus::Failed("corridor".into())
+            }),
+        ]);
+        let (modes, acts, _) = run(&seq);
+        assert_eq!(modes[2..], [Replan, Replan]);
+        assert!(acts[3].start_replan);
     }
 
     #[test]

@@ -51,6 +51,7 @@ use crate::rig::{Rig, TruthProbe, TruthSample};
 use helinav_actuation::FieldProgram;
 use helinav_actuation::system::CoilSystem;
 use helinav_control::{Command, Observation, PathFollower, ReferencePath};
+use helinav_core::shape::distance_point_segment;
 use helinav_core::{PlantError, Shape, Vec2};
 use helinav_planning::iapf::{IapfParams, LocalOutcome};
 use helinav_planning::world_model::{
@@ -143,6 +144,12 @@ const ESCAPE_OVERSHOOT_UM: f64 = 4.0;
 /// Speed of a back-away manoeuvre, as a fraction of the cruise speed.
 const ESCAPE_SPEED_FRACTION: f64 = 0.5;
 
+/// Directions the step aside from a mover searches.
+const SIDESTEP_DIRECTIONS: usize = 24;
+
+/// Farthest the step aside from a mover goes, µm.
+const SIDESTEP_REACH_UM: f64 = 180.0;
+
 /// Step of the finite differences of the exact clearance's gradient, µm.
 const GRADIENT_STEP_UM: f64 = 0.25;
 
@@ -152,6 +159,12 @@ const MOVER_REACH_STEP_S: f64 = 0.1;
 /// A mover whose prediction reaches the robot within this long interrupts an emergency (the
 /// robot steps aside first), s.
 const MOVER_THREAT_S: f64 = 4.0;
+
+/// Farther than this from the global plan, outside an emergency or a rejoin, the robot does not
+/// steer back to it across whatever lies between (a step aside from a mover, a back-out): it
+/// holds and replans from where it stands, µm. The plan keeps the inflation radius (45 µm)
+/// from every obstacle; the body's half length is 37.5 µm.
+const OFF_PLAN_UM: f64 = 25.0;
 
 /// The global plan (or the path that rejoins it) as followed, or why it could not be.
 fn followed_global(
@@ -519,6 +532,20 @@ impl<'a> NavLoop<'a> {
         )))
     }
 
+    /// Is the robot farther than [`OFF_PLAN_UM`] from the global path it follows?
+    fn off_plan(&self, here: Vec2) -> bool {
+        let Some(g) = self.global.as_ref() else {
+            return false;
+        };
+        let d = g
+            .geometry
+            .points()
+            .windows(2)
+            .map(|w| distance_point_segment(here, w[0], w[1]))
+            .fold(f64::INFINITY, f64::min);
+        d > OFF_PLAN_UM
+    }
+
     /// Does the moving obstacle's prediction come within the clearance the robot keeps from
     /// movers (the body, the inflation and the moving margin) of `here` within `horizon_s`?
     fn mover_reaches(&self, m: &MovingPrediction, here: Vec2, now: f64, horizon_s: f64) -> bool {
@@ -604,51 +631,58 @@ impl<'a> NavLoop<'a> {
         false
     }
 
-    /// Where to step aside from a moving obstacle whose prediction reaches the robot where it
-    /// stands: straight across the mover's line of motion, to the robot's side of it, until the
-    /// robot is the mover's clearance (see [`Self::mover_reaches`]) plus the back-out overshoot
-    /// clear of its swept band; the other side when the static world does not leave the robot's
-    /// body room there; `None` when no mover threatens or neither side is free.
+    /// Where to step aside to from a mover whose prediction reaches the robot where it stands:
+    /// the nearest point (24 directions, 15 µm steps up to [`SIDESTEP_REACH_UM`]) that the
+    /// body reaches along a straight line clear of the static world (half the body length
+    /// from every known shape and the wall), that no mover's prediction reaches within the
+    /// prediction horizon after the robot gets there (at the cruise speed), and on the way to
+    /// which no mover touches the body. Straight across the mover's line of motion is the
+    /// usual answer; in clutter it may be diagonal, or back along the robot's way. `None`
+    /// when nothing within reach qualifies (the robot then holds).
     fn sidestep_target(&self, here: Vec2, now: f64) -> Option<Vec2> {
         let s = self.s;
-        let nav = &s.nav;
-        let keep = s.robot_half_length_um.max(nav.inflation_radius_um) + nav.moving_margin_um;
-        let m = self
-            .moving
+        let horizon = s.nav.prediction_horizon_s;
+        self.moving
             .iter()
-            .find(|m| self.mover_reaches(m, here, now, s.nav.prediction_horizon_s))?;
-        let speed = m.velocity_um_s[0].hypot(m.velocity_um_s[1]);
-        let (c, r) = m.shape_at(now).bounding_circle();
-        let rel = [here[0] - c[0], here[1] - c[1]];
-        let n = if speed > 1e-6 {
-            let u = [m.velocity_um_s[0] / speed, m.velocity_um_s[1] / speed];
-            [-u[1], u[0]]
-        } else {
-            let l = rel[0].hypot(rel[1]).max(1e-9);
-            [rel[0] / l, rel[1] / l]
-        };
-        let lateral = rel[0] * n[0] + rel[1] * n[1];
-        let side = if lateral >= 0.0 { 1.0 } else { -1.0 };
-        for sgn in [side, -side] {
-            let need = r + keep + ESCAPE_OVERSHOOT_UM - sgn * lateral;
-            if need <= 0.0 {
-                continue;
-            }
-            let end = [here[0] + sgn * need * n[0], here[1] + sgn * need * n[1]];
-            let room = s.robot_half_length_um;
-            let free = (1..=8).all(|k| {
-                let f = k as f64 / 8.0;
-                let p = [
-                    here[0] + f * (end[0] - here[0]),
-                    here[1] + f * (end[1] - here[1]),
-                ];
-                self.static_clearance(p) >= room
-            });
-            if free {
-                return Some(end);
+            .find(|m| self.mover_reaches(m, here, now, horizon))?;
+        let v = s.cruise_um_s.max(1e-6);
+        let body = s.robot_half_length_um;
+        let touch = body + SHAPE_JITTER_UM;
+        let mut best: Option<(f64, Vec2)> = None;
+        for k in 0..SIDESTEP_DIRECTIONS {
+            let a = std::f64::consts::TAU * k as f64 / SIDESTEP_DIRECTIONS as f64;
+            let u = [a.cos(), a.sin()];
+            let mut d = 0.0;
+            'out: while d < SIDESTEP_REACH_UM {
+                // Advance one step, checking the body's static room every 5 µm and that no
+                // mover touches it on the way.
+                for _ in 0..3 {
+                    d += 5.0;
+                    let p = [here[0] + d * u[0], here[1] + d * u[1]];
+                    if self.static_clearance(p) < body {
+                        break 'out;
+                    }
+                    let t = now + d / v;
+                    if self.moving.iter().any(|m| m.blocks(p, t, touch)) {
+                        break 'out;
+                    }
+                }
+                if best.is_some_and(|(bd, _)| bd <= d) {
+                    break;
+                }
+                let end = [here[0] + d * u[0], here[1] + d * u[1]];
+                let t_end = now + d / v;
+                if !self
+                    .moving
+                    .iter()
+                    .any(|m| self.mover_reaches(m, end, t_end, horizon))
+                {
+                    best = Some((d, end));
+                    break;
+                }
             }
         }
-        None
+        best.map(|(_, end)| end)
     }
 
     /// The exact clearance of `p` to the known static shapes and the workspace edge, µm.
@@ -857,6 +891,7 @@ impl<'a> NavLoop<'a> {
                 .moving
                 .iter()
                 .any(|m| self.mover_reaches(m, seen.here, now, MOVER_THREAT_S)),
+            off_plan: self.off_plan(seen.here),
         };
         let (mode, why, act) = self.machine.step(&inputs);
         if let Some(w) = why {
@@ -1013,6 +1048,7 @@ impl<'a> NavLoop<'a> {
         let last_heading = self.core.last_cmd.heading_rad;
         let under = self.machine.underlying();
         let hold = under == NavMode::Yield
+            || (under == NavMode::Replan && self.off_plan(seen.here))
             || (under == NavMode::Emergency
                 && self
                     .local
@@ -1024,12 +1060,19 @@ impl<'a> NavLoop<'a> {
             return Command::stop(last_heading);
         }
         let inside_matters = hold || under == NavMode::Emergency;
+        let was_escaping = self.escape.is_some();
         self.update_escape(controller, hold, inside_matters, seen.here, seen.track.t_s);
         let escaping = self.escape.is_some();
+        if was_escaping && !escaping {
+            // The back-out was commanded past the follower (see below): its observer and its
+            // heading slew start again from the robot as it stands.
+            controller.reset();
+        }
         if hold && !escaping {
             return Command::stop(last_heading);
         }
         let v_want = match (under, self.plan.as_ref(), self.global.as_ref()) {
+            _ if escaping && self.sidestep => s.cruise_um_s,
             _ if escaping => ESCAPE_SPEED_FRACTION * s.cruise_um_s,
             (NavMode::Emergency, _, _) | (_, None, _) | (_, _, None) => s.cruise_um_s,
             (_, Some(pl), Some(g)) => pl.speed_at(g.s_on_plan_um(), s.cruise_um_s),
@@ -1050,11 +1093,32 @@ impl<'a> NavLoop<'a> {
                     position_um: p.position_um,
                     heading_rad: p.heading_resolved.then_some(p.heading_rad),
                 };
-                controller.step(prog, &obs, dt)
+                let cmd = controller.step(prog, &obs, dt);
+                self.straight_escape(cmd, p.position_um)
             }
-            (Some(prog), None) => controller.coast(prog, dt),
+            (Some(prog), None) => {
+                let cmd = controller.coast(prog, dt);
+                self.straight_escape(cmd, seen.here)
+            }
             (None, _) => Command::stop(last_heading),
         }
+    }
+
+    /// While escaping, the command points straight along the escape, without the follower's
+    /// heading slew: a helix commanded more than 90° from its nose swims backwards along its
+    /// axis (docs/physics.md), which is how it backs out of a contact; slewing the heading
+    /// round instead would swing the body through the obstacle.
+    fn straight_escape(&self, mut cmd: Command, here: Vec2) -> Command {
+        if let Some(e) = self.escape.as_ref()
+            && cmd.frequency_hz > 0.0
+        {
+            let end = e.geometry.end();
+            let (dx, dy) = (end[0] - here[0], end[1] - here[1]);
+            if dx.hypot(dy) > 1e-6 {
+                cmd.heading_rad = dy.atan2(dx);
+            }
+        }
+        cmd
     }
 
     /// Starts, keeps or ends the back-away path: it starts when the robot's centre is closer to
