@@ -199,7 +199,11 @@ fn a_walled_in_goal_ends_in_a_safe_stop_after_the_replan_fails() {
     assert!(!m.reached_goal && m.collisions == 0, "{}", brief(&m));
     let f = m.failure.clone().unwrap();
     assert!(f.starts_with("safe-stop: "), "{f}");
-    assert!(f.contains("replan failed") || f.contains("local"), "{f}");
+    // The planner says why: the goal's cell is blocked (no path), after its patience.
+    assert!(
+        f.contains("no path to the goal") || f.contains("replan failed"),
+        "{f}"
+    );
 }
 
 #[test]
