@@ -55,11 +55,16 @@ pub struct LoopParts {
     pub controller: Box<dyn PathFollower>,
 }
 
+/// The first acquisition looks for the robot within this distance of the task's start, µm
+/// (two body lengths: where the user put it, give or take).
+pub const START_HINT_RADIUS_UM: f64 = 150.0;
+
 impl LoopParts {
     /// The components of `sc`, each checked (the error names the key).
     pub fn from_scenario(sc: &Scenario) -> Result<Self, RunError> {
         let coils = CoilSystem::new(&sc.actuation).map_err(|e| bad(&e))?;
-        let tracker = Tracker::new(sc.vision.clone()).map_err(|e| bad(&e))?;
+        let mut tracker = Tracker::new(sc.vision.clone()).map_err(|e| bad(&e))?;
+        tracker.set_start_hint(sc.task.start, START_HINT_RADIUS_UM);
         let controller = make_controller(&sc.controller, &sc.robot, sc.actuation.field_mt)
             .map_err(|e| bad(&e))?;
         Ok(LoopParts {

@@ -234,6 +234,9 @@ pub struct Tracker {
     levels: Option<Levels>,
     stats: TrackerStats,
     obstacles: ObstacleTracker,
+    /// Where the robot was put, and how far from there the first acquisition may look (see
+    /// [`Tracker::set_start_hint`]).
+    start_hint: Option<([f64; 2], f64)>,
 }
 
 impl Tracker {
@@ -249,7 +252,22 @@ impl Tracker {
             levels: None,
             stats: TrackerStats::default(),
             obstacles,
+            start_hint: None,
         })
+    }
+
+    /// The robot was put at `at_um` (world µm, the task's start): until the first acquisition,
+    /// only robot-like blobs within `radius_um` of it are taken for the robot, so that an
+    /// obstacle that looks like the robot elsewhere in the dish is never acquired instead.
+    /// Without a hint (or after the first acquisition) the best-scoring blob is taken.
+    pub fn set_start_hint(&mut self, at_um: [f64; 2], radius_um: f64) {
+        self.start_hint = Some((at_um, radius_um));
+    }
+
+    /// Is the world point `w` acceptable for a first acquisition (see [`Self::set_start_hint`])?
+    fn near_start(&self, w: [f64; 2]) -> bool {
+        self.start_hint
+            .is_none_or(|(c, r)| (w[0] - c[0]).hypot(w[1] - c[1]) <= r)
     }
 
     /// The obstacle tracks built from the frames so far.
@@ -548,6 +566,9 @@ impl Tracker {
                 .iter()
                 .enumerate()
                 .filter_map(|(i, s)| s.map(|s| (i, s)))
+                .filter(|&(i, _)| {
+                    self.near_start(cal_v.image_to_world(det.blobs[i].u, det.blobs[i].v))
+                })
                 .min_by(|a, b| a.1.total_cmp(&b.1)),
         };
         let kept: Vec<(Obstacle, bool)> = det
@@ -701,7 +722,9 @@ impl Tracker {
                     .min_by(|a, b| a.2.total_cmp(&b.2))
                     .map(|(i, s, _)| (i, s))
             }
-            None => cands.min_by(|a, b| a.1.total_cmp(&b.1)),
+            None => cands
+                .filter(|&(i, _)| self.near_start(cal.image_to_world(d.blobs[i].u, d.blobs[i].v)))
+                .min_by(|a, b| a.1.total_cmp(&b.1)),
         }
     }
 
@@ -775,6 +798,7 @@ impl Tracker {
     }
 
     fn accept(&mut self, t_s: f64, m: Measurement, mut res: TrackResult) -> TrackResult {
+        self.start_hint = None;
         let p = &self.params;
         let track = self.track.get_or_insert_with(|| Track {
             history: VecDeque::new(),

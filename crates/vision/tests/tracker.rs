@@ -285,3 +285,34 @@ fn robot_merged_flat_against_a_wall_is_ambiguous_in_the_tracker() {
     assert!(res.robot.is_none(), "{:?}", res.robot);
     assert_eq!(res.status, TrackStatus::Ambiguous);
 }
+
+#[test]
+fn the_start_hint_keeps_a_robot_like_obstacle_from_being_acquired() {
+    // Two identical robot-like blobs: without a hint either may be taken; with the task's start
+    // as a hint the one there is, and after the acquisition the track follows it.
+    let (a, b) = ((110.0, 100.0), (300.0, 220.0));
+    for (hint_px, want) in [(a, a), (b, b)] {
+        let mut tr = Tracker::new(params()).unwrap();
+        let cal = tr.params().calibration(H);
+        let hint = cal.image_to_world(hint_px.0 + 20.0, hint_px.1 - 10.0);
+        tr.set_start_hint(hint, 150.0);
+        for k in 0..4u64 {
+            let res = tr.update(&frame(k, vec![robot(a.0, a.1, 0.3), robot(b.0, b.1, 0.3)]));
+            let r = res
+                .robot
+                .unwrap_or_else(|| panic!("frame {k}: {:?}", res.status));
+            assert!(
+                (r.u - want.0).hypot(r.v - want.1) < 0.5,
+                "frame {k}: ({}, {}) vs {want:?}",
+                r.u,
+                r.v
+            );
+        }
+    }
+    // A hint where no robot is: nothing is acquired (rather than the wrong blob).
+    let mut tr = Tracker::new(params()).unwrap();
+    let far = tr.params().calibration(H).image_to_world(400.0, 20.0);
+    tr.set_start_hint(far, 50.0);
+    let res = tr.update(&frame(0, vec![robot(a.0, a.1, 0.3)]));
+    assert!(res.robot.is_none(), "{:?}", res.status);
+}
