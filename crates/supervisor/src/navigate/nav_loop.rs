@@ -520,7 +520,31 @@ impl<'a> NavLoop<'a> {
             return Ok(None);
         };
         self.min_ttc = self.min_ttc.min(b.time_to_collision_s);
-        let yield_to_mover = matches!(b.cause, BlockCause::Moving(_));
+        // Wait for a mover that crosses the path; one that comes down the path toward the robot
+        // (within 45° of head-on) would not pass for as long as it takes to arrive: the robot
+        // goes round it (an emergency, the mover in the IAPF at its predicted places), and
+        // steps aside if it comes at the robot.
+        let yield_to_mover = match b.cause {
+            BlockCause::Moving(id) => {
+                let i = b.sample_index.min(rem.len().saturating_sub(2));
+                let head_on = rem
+                    .get(i + 1)
+                    .zip(self.moving.iter().find(|m| m.id == id))
+                    .is_some_and(|(next, m)| {
+                        let t = [next.1[0] - rem[i].1[0], next.1[1] - rem[i].1[1]];
+                        let (lt, lv) = (
+                            t[0].hypot(t[1]),
+                            m.velocity_um_s[0].hypot(m.velocity_um_s[1]),
+                        );
+                        lt > 1e-9
+                            && lv > 1e-9
+                            && -(t[0] * m.velocity_um_s[0] + t[1] * m.velocity_um_s[1]) / (lt * lv)
+                                > std::f64::consts::FRAC_1_SQRT_2
+                    });
+                !head_on
+            }
+            _ => false,
+        };
         Ok(Some((
             BlockAhead {
                 time_to_collision_s: b.time_to_collision_s,
@@ -1005,11 +1029,23 @@ impl<'a> NavLoop<'a> {
         let n = (2.0 * self.s.nav.inflation_radius_um / step).ceil() as usize;
         for _ in 0..n {
             let Some(g) = self.clearance_gradient(p, now).1 else {
-                return here;
+                break;
             };
             p = [p[0] + step * g[0], p[1] + step * g[1]];
             if ok(p) {
                 return p;
+            }
+        }
+        // On a ridge (a narrow gap, equidistant sides) or where the gradient walk finds
+        // nothing: the nearest qualifying point on rings of 16 directions, one step apart.
+        for k in 1..=n {
+            let r = k as f64 * step;
+            for j in 0..16 {
+                let a = std::f64::consts::TAU * j as f64 / 16.0;
+                let q = [here[0] + r * a.cos(), here[1] + r * a.sin()];
+                if ok(q) {
+                    return q;
+                }
             }
         }
         here
