@@ -36,6 +36,12 @@ pub const MAX_REPLAN_ATTEMPTS: u32 = 3;
 /// for a while; replans are started again meanwhile.
 pub const NO_PATH_PATIENCE_S: f64 = 20.0;
 
+/// A yield ends once the mover has stayed clear of the path (and of the robot) this long, s:
+/// a crossing mover's prediction grazes the path's time-stamped samples on and off while the
+/// robot stands, and leaving at the first clear frame made it creep toward the mover, one
+/// frame of tracking at a time.
+pub const YIELD_CLEAR_S: f64 = 0.5;
+
 /// A navigation mode: what the loop does this frame (logged every frame).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -228,6 +234,8 @@ pub struct ModeMachine {
     failures: u32,
     /// Since when the global planner has found no path, s (reset when a plan is adopted).
     no_path_since: Option<f64>,
+    /// Since when a yield's mover has been clear, s.
+    clear_since: Option<f64>,
 }
 
 impl Default for ModeMachine {
@@ -245,6 +253,7 @@ impl ModeMachine {
             reason: None,
             failures: 0,
             no_path_since: None,
+            clear_since: None,
         }
     }
 
@@ -463,8 +472,17 @@ impl ModeMachine {
                     return self.adopt(act, "replan adopted");
                 }
                 if x.mover_threat {
+                    self.clear_since = None;
                     return (Yield, None);
                 }
+                let clear = !matches!(x.blockage, Some(b) if b.within_horizon);
+                if clear {
+                    let since = *self.clear_since.get_or_insert(x.t_s);
+                    if x.t_s - since < YIELD_CLEAR_S {
+                        return (Yield, None);
+                    }
+                }
+                self.clear_since = None;
                 match x.blockage {
                     Some(b) if b.within_horizon && b.yield_to_mover => (Yield, None),
                     Some(b) if b.within_horizon => {
@@ -900,11 +918,25 @@ mod tests {
                 })
             })
         };
+        let at = |t: f64| with(|x| x.t_s = t);
         let mut seq = to_track();
-        seq.extend([crossing(), crossing(), ready()]);
+        seq.extend([
+            crossing(),
+            crossing(),
+            at(10.0),
+            at(10.3),
+            crossing(),
+            at(11.0),
+            at(11.6),
+        ]);
         let (modes, acts, _) = run(&seq);
         use NavMode::*;
-        assert_eq!(modes[1..], [Track, Yield, Yield, Track]);
+        // It leaves only after the mover has stayed clear for YIELD_CLEAR_S (a graze at
+        // 10.3–11.0 s starts the count again).
+        assert_eq!(
+            modes[1..],
+            [Track, Yield, Yield, Yield, Yield, Yield, Yield, Track]
+        );
         assert!(
             acts[2..]
                 .iter()
@@ -929,6 +961,12 @@ mod tests {
             })
         };
         let off = || with(|x| x.off_plan = true);
+        let off_at = |t: f64| {
+            with(|x| {
+                x.off_plan = true;
+                x.t_s = t
+            })
+        };
         let pending = || {
             with(|x| {
                 x.off_plan = true;
@@ -937,11 +975,21 @@ mod tests {
         };
         let arrived = || with(|x| x.replan = ReplanStatus::Arrived);
         let mut seq = to_track();
-        seq.extend([crossing(), off(), pending(), arrived(), ready()]);
+        seq.extend([
+            crossing(),
+            off_at(5.0),
+            off_at(5.5),
+            pending(),
+            arrived(),
+            ready(),
+        ]);
         let (modes, acts, _) = run(&seq);
         use NavMode::*;
-        assert_eq!(modes[1..], [Track, Yield, Replan, Replan, Track, Track]);
-        assert!(acts[3].start_replan && !acts[4].start_replan && acts[5].adopt_plan);
+        assert_eq!(
+            modes[1..],
+            [Track, Yield, Yield, Replan, Replan, Track, Track]
+        );
+        assert!(acts[4].start_replan && !acts[5].start_replan && acts[6].adopt_plan);
         // Off the path while tracking (a back-out): the same; on a rejoin path it is expected.
         let mut mm = ModeMachine::new();
         mm.step(&ready());
