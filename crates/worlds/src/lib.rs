@@ -10,8 +10,8 @@
 //!   times, second pop-ups while the robot avoids a first one, and movers crossing or
 //!   approaching the path at graded speeds.
 //! - [`oracle`]: plans each world on its true geometry (every pop-up in place, movers left out,
-//!   the dish wall an obstacle, the scenario's inflation radius) and says whether it is
-//!   feasible, and its optimal length and time. The generator keeps only feasible draws and
+//!   the dish wall an obstacle, the scenario's inflation radius plus one 5 µm map cell) and says
+//!   whether it is feasible, and its optimal length and time. The generator keeps only feasible draws and
 //!   records the ones it rejected.
 //! - [`world_file`]: a world as a scenario file that `helinav simulate` re-runs.
 //!
