@@ -723,18 +723,11 @@ impl<'a> NavLoop<'a> {
     /// obstacles where predicted now, or the workspace edge) and its gradient, the unit
     /// direction in which it grows (central differences; `None` on a ridge).
     fn clearance_gradient(&self, p: Vec2, now: f64) -> (f64, Option<Vec2>) {
-        let (w, h) = (self.s.workspace_um[0], self.s.workspace_um[1]);
         let at = |q: Vec2| -> f64 {
-            let walls = q[0].min(w - q[0]).min(q[1]).min(h - q[1]);
-            let stat = self
-                .world
-                .obstacles()
-                .map(|(_, sh)| sh.signed_distance(q))
-                .fold(walls, f64::min);
             self.moving
                 .iter()
                 .map(|m| m.shape_at(now).signed_distance(q))
-                .fold(stat, f64::min)
+                .fold(self.static_clearance(q), f64::min)
         };
         let d = at(p);
         let e = GRADIENT_STEP_UM;
