@@ -43,8 +43,12 @@ pub struct RunResult {
     pub outcome: FollowOutcome,
     /// The reference path, µm.
     pub reference: Vec<[f64; 2]>,
-    /// The scenario as run (overrides applied).
+    /// The scenario as run (overrides applied; a triggered event that appeared carries the
+    /// time it appeared as a plain `at_s`, one that never appeared is left out).
     pub scenario: Scenario,
+    /// When each event of the scenario given (before the leaving out) appeared, s (`None`:
+    /// a triggered event that never did).
+    pub event_appeared_s: Vec<Option<f64>>,
     /// Navigate mode: plans, local paths, obstacle tracks, mode changes.
     pub nav: Option<helinav_supervisor::navigate::NavRecord>,
 }
@@ -86,7 +90,7 @@ pub fn apply_options(sc: &Scenario, opts: &RunOptions) -> Result<Scenario, RunEr
 pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     let sc = apply_options(sc, opts)?;
     if sc.mode == Mode::Navigate {
-        let out = crate::twin_nav::run_navigation_scenario(&sc, opts.keep_log)?;
+        let (out, appeared) = crate::twin_nav::run_navigation_scenario(&sc, opts.keep_log)?;
         let reference = out
             .record
             .plans
@@ -100,7 +104,8 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
                 captures: out.captures,
             },
             reference,
-            scenario: sc,
+            scenario: as_run(sc, &appeared),
+            event_appeared_s: appeared,
             nav: Some(out.record),
         });
     }
@@ -120,10 +125,75 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
     )
     .map_err(|e| RunError::Failed(e.to_string()))?;
     rig_reports(&twin, &sc, &mut outcome.metrics);
+    let mut appeared = twin.0.event_times_s();
+    appeared.truncate(sc.world.events.len());
     Ok(RunResult {
         outcome,
         reference: path.points().to_vec(),
-        scenario: sc,
+        scenario: as_run(sc, &appeared),
+        event_appeared_s: appeared,
         nav: None,
     })
+}
+
+/// `sc` with its triggered events resolved by `appeared` (when each event appeared): one that
+/// appeared becomes a plain event at that time, one that never did is left out.
+pub fn as_run(mut sc: Scenario, appeared: &[Option<f64>]) -> Scenario {
+    let events = std::mem::take(&mut sc.world.events);
+    sc.world.events = events
+        .into_iter()
+        .zip(appeared.iter().copied().chain(std::iter::repeat(None)))
+        .filter_map(|(mut ev, at)| {
+            if !ev.is_triggered() {
+                return Some(ev);
+            }
+            ev.at_s = at?;
+            ev.when_robot_within_um = None;
+            ev.after_event = None;
+            Some(ev)
+        })
+        .collect();
+    sc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::as_run;
+    use helinav_scenario::Scenario;
+    use helinav_scenario::scenario::{CircleSpec, EventSpec};
+
+    fn event(at_s: f64, within: Option<f64>, after: Option<usize>) -> EventSpec {
+        EventSpec {
+            at_s,
+            when_robot_within_um: within,
+            after_event: after,
+            circle: Some(CircleSpec {
+                center: [500.0, 500.0],
+                radius: 20.0,
+            }),
+            rect: None,
+            polygon: None,
+            velocity_um_s: [0.0, 0.0],
+        }
+    }
+
+    #[test]
+    fn triggered_events_become_what_happened() {
+        let mut sc = Scenario::default();
+        sc.world.events = vec![
+            event(3.0, None, None),
+            event(2.0, Some(80.0), None),
+            event(2.0, Some(60.0), Some(1)),
+            event(2.0, None, Some(0)),
+        ];
+        let run = as_run(sc, &[Some(3.0), Some(17.5), None, Some(3.0)]);
+        assert_eq!(
+            run.world.events,
+            vec![
+                event(3.0, None, None),
+                event(17.5, None, None),
+                event(3.0, None, None)
+            ]
+        );
+    }
 }

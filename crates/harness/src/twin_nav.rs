@@ -7,8 +7,12 @@ use helinav_scenario::Scenario;
 use helinav_supervisor::navigate::{NavOutcome, NavSettings, run_navigation};
 use helinav_supervisor::{LoopParts, RunError};
 
-/// Runs a navigate-mode scenario (options already applied) on the twin.
-pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutcome, RunError> {
+/// Runs a navigate-mode scenario (options already applied) on the twin: the outcome, and when
+/// each of `sc.world.events` appeared (`None`: a triggered event that never did).
+pub fn run_navigation_scenario(
+    sc: &Scenario,
+    keep_log: bool,
+) -> Result<(NavOutcome, Vec<Option<f64>>), RunError> {
     let settings = NavSettings::from_scenario(sc, keep_log)?;
     let mut twin = twin_for(sc)?;
     let mut parts = LoopParts::from_scenario(sc)?;
@@ -25,14 +29,19 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
     // Detection latency: each obstacle that appeared during the run, from its appearance to
     // the first confirmation of a track over it (truth side: the harness knows the events).
     let end_s = out.metrics.time_s;
+    let mut appeared = twin.0.event_times_s();
+    appeared.truncate(sc.world.events.len());
     let mut lat = Vec::new();
-    for ev in sc.world.events.iter().filter(|e| e.at_s < end_s) {
+    for (ev, at_s) in sc.world.events.iter().zip(&appeared) {
+        let Some(at_s) = at_s.filter(|&t| t < end_s) else {
+            continue;
+        };
         let Some(shape) = ev.shape() else { continue };
         let seen = out.record.track_events.iter().find(|te| {
-            te.t_s >= ev.at_s
+            te.t_s >= at_s
                 && te.shape.as_ref().is_some_and(|s| {
                     let c = s.bbox_centre();
-                    let dt = te.t_s - ev.at_s;
+                    let dt = te.t_s - at_s;
                     let (truth, radius) = shape.bounding_circle();
                     let tc = [
                         truth[0] + ev.velocity_um_s[0] * dt,
@@ -42,11 +51,11 @@ pub fn run_navigation_scenario(sc: &Scenario, keep_log: bool) -> Result<NavOutco
                 })
         });
         if let Some(te) = seen {
-            lat.push(te.t_s - ev.at_s);
+            lat.push(te.t_s - at_s);
         }
     }
     out.record.detection_latency_s = lat;
     out.metrics.navigation = Some(out.record.nav_metrics());
     rig_reports(&twin, sc, &mut out.metrics);
-    Ok(out)
+    Ok((out, appeared))
 }

@@ -7,7 +7,7 @@ use helinav_core::{CaptureRequest, Frame, Plant, PlantError, Vec2};
 use helinav_scenario::Scenario;
 use helinav_supervisor::metrics::{Metrics, SafetyReport};
 use helinav_supervisor::{Rig, RunError, TruthProbe, TruthSample};
-use helinav_twin::{Event, Twin, TwinConfig, World, WorldMap};
+use helinav_twin::{Event, Trigger, Twin, TwinConfig, World, WorldMap};
 use std::collections::VecDeque;
 
 /// The twin as a [`Rig`]: every [`Plant`] call goes to the twin, and a field program is played
@@ -210,10 +210,21 @@ pub fn twin_config(sc: &Scenario, seed: u64) -> Result<TwinConfig, ParamError> {
                 "needs exactly one of `circle`, `rect`, `polygon`",
             )
         })?;
+        let trigger = ev.is_triggered().then_some(Trigger {
+            armed_s: ev.at_s,
+            robot_within_um: ev.when_robot_within_um,
+            after_event: ev.after_event,
+        });
         world.events.push(Event {
-            at_s: ev.at_s,
+            // A triggered event has not appeared until the twin fires it.
+            at_s: if trigger.is_some() {
+                f64::INFINITY
+            } else {
+                ev.at_s
+            },
             shape,
             velocity_um_s: ev.velocity_um_s,
+            trigger,
         });
     }
     if let (Some(spec), Some(path)) = (&sc.world.map, sc.map_path()) {

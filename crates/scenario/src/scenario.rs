@@ -130,11 +130,23 @@ pub struct PolygonSpec {
 
 /// An obstacle that appears during the run (`world.events`), possibly moving. Exactly one of
 /// `circle`, `rect`, `polygon` is given.
+///
+/// Without a trigger it appears at `at_s`. With `when_robot_within_um` and/or `after_event` it
+/// is *triggered*: `at_s` only arms it, and it appears at the first camera period at or after
+/// `at_s` at which the robot's true centre is within `when_robot_within_um` of its edge and
+/// (with `after_event = k`) `world.events[k]` has appeared, but never over the robot's body.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EventSpec {
-    /// Time of appearance, s.
+    /// Time of appearance (of arming, for a triggered event), s.
     pub at_s: f64,
+    /// Triggered by the robot: appears once the robot's centre is this close to the obstacle's
+    /// edge, µm (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub when_robot_within_um: Option<f64>,
+    /// Armed only once `world.events[k]` (an earlier event) has appeared.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub after_event: Option<usize>,
     /// A disc.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub circle: Option<CircleSpec>,
@@ -167,6 +179,11 @@ impl EventSpec {
             }),
             _ => None,
         }
+    }
+
+    /// True when the event waits for a trigger (the robot's approach or an earlier event).
+    pub fn is_triggered(&self) -> bool {
+        self.when_robot_within_um.is_some() || self.after_event.is_some()
     }
 
     /// Moves the obstacle by `d_um`, µm.
@@ -931,6 +948,20 @@ impl Scenario {
         for (i, ev) in self.world.events.iter().enumerate() {
             let key = format!("world.events[{i}]");
             check_range(&format!("{key}.at_s"), ev.at_s, 0.0, f64::INFINITY)?;
+            if let Some(d) = ev.when_robot_within_um {
+                check_positive(&format!("{key}.when_robot_within_um"), d)?;
+            }
+            if let Some(k) = ev.after_event
+                && k >= i
+            {
+                return Err(ParamError::new(
+                    format!("{key}.after_event"),
+                    format!(
+                        "must name an earlier event (0 to {}), got {k}",
+                        i as i64 - 1
+                    ),
+                ));
+            }
             let shape = ev.shape().ok_or_else(|| {
                 ParamError::new(&key, "needs exactly one of `circle`, `rect`, `polygon`")
             })?;

@@ -222,3 +222,35 @@ fn a_derived_key_out_of_range_is_reported_under_the_key_it_came_from() {
     assert_eq!(e.key.as_deref(), Some("camera.latency_frames"), "{e}");
     assert!(e.message.contains("30"), "{e}");
 }
+
+#[test]
+fn event_triggers_are_checked_and_named() {
+    let ok = parse(&format!(
+        "{GOOD}\n[world]\nevents = [\n  {{ at_s = 2.0, when_robot_within_um = 80.0, circle = {{ center = [500.0, 500.0], radius = 30.0 }} }},\n  {{ at_s = 2.0, when_robot_within_um = 60.0, after_event = 0, circle = {{ center = [700.0, 500.0], radius = 30.0 }} }},\n]\n"
+    ))
+    .unwrap();
+    assert!(ok.world.events.iter().all(|e| e.is_triggered()));
+    assert_eq!(ok.world.events[1].after_event, Some(0));
+    for (bad, key) in [
+        (
+            "when_robot_within_um = 0.0, ",
+            "world.events[0].when_robot_within_um",
+        ),
+        (
+            "when_robot_within_um = -5.0, ",
+            "world.events[0].when_robot_within_um",
+        ),
+        (
+            "when_robot_within_um = nan, ",
+            "world.events[0].when_robot_within_um",
+        ),
+        ("after_event = 0, ", "world.events[0].after_event"),
+        ("after_event = 3, ", "world.events[0].after_event"),
+    ] {
+        let e = err(&format!(
+            "{GOOD}\n[world]\nevents = [\n  {{ at_s = 2.0, {bad}circle = {{ center = [500.0, 500.0], radius = 30.0 }} }},\n]\n"
+        ));
+        assert_eq!(e.key.as_deref(), Some(key), "{bad}: {e}");
+        assert_eq!(e.line, Some(10), "{bad}: {e}");
+    }
+}

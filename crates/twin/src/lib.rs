@@ -73,4 +73,4 @@ pub use helinav_core::rig_spec::{
 pub use render::{Region, RobotPose, Scene, render, render_binned};
 pub use safety::{SafetyCounts, SafetyMonitor};
 pub use twin::{MAX_PHYSICS_STEP_S, Truth, Twin, TwinConfig, TwinError};
-pub use world::{Contact, Event, World, WorldMap};
+pub use world::{Contact, Event, Trigger, World, WorldMap};

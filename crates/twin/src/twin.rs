@@ -546,6 +546,7 @@ impl Twin {
     /// Advances the physics by one camera period (without delivering a frame).
     pub fn advance_period(&mut self) {
         self.apply_timed_faults();
+        self.fire_triggers();
         self.measured_sum_a = [0.0; COIL_COUNT];
         self.refresh_field_model();
         self.reset_wave_phase();
@@ -629,6 +630,7 @@ impl Twin {
                     radius: o.radius_um,
                 },
                 velocity_um_s: [0.0, 0.0],
+                trigger: None,
             });
         }
         if let (Some(g), Some(goal)) = (spec.goal_unreachable, self.faults.goal_um)
@@ -642,9 +644,44 @@ impl Twin {
                     at_s: t,
                     shape: w,
                     velocity_um_s: [0.0, 0.0],
+                    trigger: None,
                 });
             }
         }
+    }
+
+    /// Triggered events whose condition holds now appear now (checked at the start of each
+    /// camera period, in index order, so that an `after_event` chain resolves in one pass).
+    fn fire_triggers(&mut self) {
+        let t = self.t_s;
+        let robot = self.truth.position_um;
+        let body = 0.5 * self.cfg.robot.length_um + crate::world::Trigger::BODY_MARGIN_UM;
+        for i in 0..self.cfg.world.events.len() {
+            let ev = &self.cfg.world.events[i];
+            let Some(tr) = ev.trigger else { continue };
+            if ev.at_s.is_finite() || t < tr.armed_s {
+                continue;
+            }
+            let d = ev.shape.signed_distance(robot);
+            let near = tr.robot_within_um.is_none_or(|r| d <= r);
+            let after = tr
+                .after_event
+                .is_none_or(|k| self.cfg.world.events.get(k).is_some_and(|e| t >= e.at_s));
+            if near && after && d > body {
+                self.cfg.world.events[i].at_s = t;
+            }
+        }
+    }
+
+    /// When each of the world's events appeared, s (`None`: a triggered one that has not;
+    /// events the faults injected are included, after the configured ones).
+    pub fn event_times_s(&self) -> Vec<Option<f64>> {
+        self.cfg
+            .world
+            .events
+            .iter()
+            .map(|e| e.at_s.is_finite().then_some(e.at_s))
+            .collect()
     }
 
     fn refresh_field_model(&mut self) {

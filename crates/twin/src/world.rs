@@ -268,15 +268,50 @@ impl Contact {
 /// An obstacle that appears at `at_s` and then moves at `velocity_um_s` (docs/design.md §4 `events`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
-    /// Time of appearance, s.
+    /// Time of appearance, s (`f64::INFINITY` while a triggered event waits for its trigger).
     pub at_s: f64,
     /// The obstacle's shape at `at_s`, µm.
     pub shape: Shape,
     /// Constant velocity after appearing, µm/s (zero: it stays put).
     pub velocity_um_s: Vec2,
+    /// What makes it appear, when not a time (`None`: it appears at `at_s`).
+    pub trigger: Option<Trigger>,
+}
+
+/// The condition a triggered [`Event`] waits for; the twin checks it at the start of every
+/// camera period and, when it holds, sets the event's `at_s` to that time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trigger {
+    /// Not before this time, s.
+    pub armed_s: f64,
+    /// Once the robot's true centre is within this distance of the obstacle's edge, µm.
+    pub robot_within_um: Option<f64>,
+    /// Once `events[k]` (an earlier event) has appeared.
+    pub after_event: Option<usize>,
+}
+
+impl Trigger {
+    /// A triggered event appears only where its edge keeps this much more than the robot's
+    /// half length from the robot's centre, µm (never over the body).
+    pub const BODY_MARGIN_UM: f64 = 5.0;
 }
 
 impl Event {
+    /// An event that appears at `at_s` (no trigger).
+    pub fn timed(at_s: f64, shape: Shape, velocity_um_s: Vec2) -> Event {
+        Event {
+            at_s,
+            shape,
+            velocity_um_s,
+            trigger: None,
+        }
+    }
+
+    /// True while a triggered event waits for its trigger.
+    pub fn is_pending(&self) -> bool {
+        self.trigger.is_some() && !self.at_s.is_finite()
+    }
+
     /// True when the obstacle moves.
     pub fn is_moving(&self) -> bool {
         self.velocity_um_s != [0.0, 0.0]
@@ -343,7 +378,28 @@ impl World {
             e.shape
                 .validate()
                 .map_err(|er| ParamError::new(format!("world.events[{i}]"), er.to_string()))?;
-            if !e.at_s.is_finite() || e.at_s < 0.0 {
+            if let Some(tr) = &e.trigger {
+                if !tr.armed_s.is_finite() || tr.armed_s < 0.0 {
+                    return Err(ParamError::new(
+                        format!("world.events[{i}].at_s"),
+                        format!("must be a finite time ≥ 0, got {}", tr.armed_s),
+                    ));
+                }
+                if let Some(d) = tr.robot_within_um
+                    && !(d.is_finite() && d > 0.0)
+                {
+                    return Err(ParamError::new(
+                        format!("world.events[{i}].when_robot_within_um"),
+                        format!("must be a finite distance > 0, got {d}"),
+                    ));
+                }
+                if tr.after_event.is_some_and(|k| k >= i) {
+                    return Err(ParamError::new(
+                        format!("world.events[{i}].after_event"),
+                        "must name an earlier event",
+                    ));
+                }
+            } else if !e.at_s.is_finite() || e.at_s < 0.0 {
                 return Err(ParamError::new(
                     format!("world.events[{i}].at_s"),
                     format!("must be a finite time ≥ 0, got {}", e.at_s),
@@ -527,6 +583,7 @@ mod tests {
                 radius: 20.0,
             },
             velocity_um_s: [-3.0, 0.0],
+            trigger: None,
         });
         w.validate().unwrap();
         assert!(w.obstacles_at(1.9).is_empty());

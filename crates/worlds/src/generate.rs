@@ -16,12 +16,15 @@ use crate::oracle::{
     MAP_RESOLUTION_MARGIN_UM, ORACLE_CELL_UM, OracleQuery, OracleResult, oracle_for, solve,
 };
 use crate::passage::add_passages;
-use crate::popup::{PlacedPopup, PopupContext, event_of, place_first, place_second};
+use crate::polyline::point_at;
+use crate::popup::{
+    EARLIEST_EVENT_S, PlacedPopup, PopupContext, event_of, place_first, place_second,
+};
 use crate::schedule::{START_DELAY_S, Schedule};
 use crate::world::{GeneratedWorld, Mover, MoverKind, Popup, PopupKind};
 use helinav_core::Shape;
 use helinav_scenario::Scenario;
-use helinav_scenario::scenario::Mode;
+use helinav_scenario::scenario::{EventSpec, Mode};
 
 /// Most draws per (grade, seed) before the generator gives up.
 pub const MAX_DRAWS: u32 = 200;
@@ -171,9 +174,23 @@ fn draw_world(
             seconds.push((k, s));
         }
     }
+    // Pop-ups and movers are triggered by the robot's approach (armed from
+    // EARLIEST_EVENT_S): each appears when the robot's true centre is as far from it as the
+    // nominal schedule puts it at the nominal time, so its lead holds however late the robot is.
+    let trigger_at = |mut e: EventSpec, within_um: f64, after: Option<usize>| {
+        e.at_s = EARLIEST_EVENT_S;
+        e.when_robot_within_um = Some(within_um);
+        e.after_event = after;
+        e
+    };
+    let lead_distance = |lead_s: f64| half_length + v * lead_s;
     let mut popups = Vec::new();
     for (k, f) in firsts.iter().enumerate() {
-        sc.world.events.push(event_of(&f.shape, f.at_s, [0.0, 0.0]));
+        sc.world.events.push(trigger_at(
+            event_of(&f.shape, f.at_s, [0.0, 0.0]),
+            lead_distance(f.lead_s),
+            None,
+        ));
         popups.push(Popup {
             event: k,
             kind: PopupKind::First,
@@ -192,7 +209,11 @@ fn draw_world(
             lead_s: s.lead_s,
             edge_arc_um: s.edge_arc_um,
         });
-        sc.world.events.push(event_of(&s.shape, s.at_s, [0.0, 0.0]));
+        sc.world.events.push(trigger_at(
+            event_of(&s.shape, s.at_s, [0.0, 0.0]),
+            lead_distance(s.lead_s),
+            Some(*k),
+        ));
     }
     let oracle = oracle_for(&sc)?;
     if !oracle.feasible {
@@ -219,9 +240,12 @@ fn draw_world(
             kind,
             speed_um_s: speed,
         });
-        sc.world
-            .events
-            .push(event_of(&m.shape, m.at_s, m.velocity_um_s));
+        let robot = point_at(&oracle.path_um, schedule.arc_at(m.at_s));
+        sc.world.events.push(trigger_at(
+            event_of(&m.shape, m.at_s, m.velocity_um_s),
+            m.shape.signed_distance(robot),
+            None,
+        ));
     }
     sc.name = format!("bench-g{}-s{seed}", p.grade);
     sc.seed = seed;

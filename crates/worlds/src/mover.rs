@@ -8,7 +8,9 @@
 //!   moves straight toward that place (head-on).
 //!
 //! A mover appears at least 150 µm plus its radius from the robot's scheduled place, inside
-//! the dish, not before [`crate::popup::EARLIEST_EVENT_S`].
+//! the dish, not before [`crate::popup::EARLIEST_EVENT_S`]. The world file triggers it by the
+//! robot (`when_robot_within_um`: the distance from the scheduled place to the disc's edge at
+//! the nominal time), so its timing relative to the robot holds however late the robot is.
 
 use crate::draw::Draws;
 use crate::polyline::{direction_at, length_um, point_at};

@@ -1,12 +1,15 @@
 //! Pop-ups: obstacles (at rest) that appear ON the oracle's path ahead of the robot.
 //!
-//! A first pop-up is centred on the static world's oracle path; it appears when the robot, on
-//! the nominal [`Schedule`], is `lead_s` from it: its nose (centre + half the body length)
-//! needs `lead_s` at cruise speed to reach the pop-up's edge along the path. A second pop-up
+//! A first pop-up is centred on the static world's oracle path with a lead time `lead_s`: it
+//! appears when the robot's nose (centre + half the body length) needs `lead_s` at cruise
+//! speed to reach the pop-up's edge. The world file triggers it by the robot's true position
+//! (`when_robot_within_um` = half length + cruise · lead, armed from [`EARLIEST_EVENT_S`]);
+//! the nominal [`Schedule`] only places it (not where, on that schedule, it would appear before
+//! the robot leaves, before [`EARLIEST_EVENT_S`], or over the robot: its edge stays half a body
+//! length plus 5 µm from the scheduled centre) and gives its nominal time. A second pop-up
 //! appears while the robot avoids a first one: centred on the oracle path around the first
-//! pop-up, just past its closest approach to it, with its own lead time on that path. A
-//! pop-up never appears over the robot's scheduled place (its edge stays half a body length
-//! plus 5 µm from the scheduled centre) nor before [`EARLIEST_EVENT_S`].
+//! pop-up, just past its closest approach to it, with its own lead time on that path, armed
+//! once the first has appeared (`after_event`).
 
 use crate::draw::Draws;
 use crate::polyline::{first_entry_um, length_um, point_at};
@@ -49,6 +52,8 @@ pub struct PopupContext<'a> {
 pub fn event_of(shape: &Shape, at_s: f64, velocity: Vec2) -> EventSpec {
     let mut e = EventSpec {
         at_s,
+        when_robot_within_um: None,
+        after_event: None,
         circle: None,
         rect: None,
         polygon: None,

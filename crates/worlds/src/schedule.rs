@@ -1,8 +1,9 @@
-//! The nominal schedule the generator times pop-ups and movers by: the robot leaves the start
+//! The nominal schedule the generator places pop-ups and movers by: the robot leaves the start
 //! [`START_DELAY_S`] after the run begins (survey scans, the first plan, speeding up) and then
 //! moves along the oracle's path at the cruise speed. The robot's real progress differs (its
-//! trajectory is not the oracle's path, emergencies slow it): `helinav bench` measures the
-//! lead each pop-up really had from the true track.
+//! trajectory is not the oracle's path, emergencies slow it), so the events are triggered by
+//! the robot's true position, not by these times; `helinav bench` measures the lead each pop-up
+//! really had from the true track.
 
 use serde::Serialize;
 

@@ -94,7 +94,10 @@ fn event_role(w: &GeneratedWorld, i: usize) -> String {
             crate::world::PopupKind::First => "first pop-up",
             crate::world::PopupKind::Second => "second pop-up",
         };
-        return format!("  # {kind}, nominal lead {:.2} s\n", p.lead_s);
+        return format!(
+            "  # {kind}, lead {:.2} s (nominal time {:.1} s)\n",
+            p.lead_s, p.at_s
+        );
     }
     if let Some(m) = w.movers.iter().find(|m| m.event == i) {
         let kind = match m.kind {
@@ -134,8 +137,15 @@ fn world_section(w: &GeneratedWorld, world: &WorldSpec) -> Result<String, WorldE
             .shape()
             .ok_or_else(|| WorldError::Toml(format!("world.events[{i}] has no shape")))?;
         t.push_str(&event_role(w, i));
+        let mut trigger = String::new();
+        if let Some(d) = e.when_robot_within_um {
+            trigger.push_str(&format!("when_robot_within_um = {}, ", num(d)));
+        }
+        if let Some(k) = e.after_event {
+            trigger.push_str(&format!("after_event = {k}, "));
+        }
         t.push_str(&format!(
-            "  {{ at_s = {}, {}, velocity_um_s = {} }},\n",
+            "  {{ at_s = {}, {trigger}{}, velocity_um_s = {} }},\n",
             num(e.at_s),
             shape_inline(&shape),
             point(e.velocity_um_s)

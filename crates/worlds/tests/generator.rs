@@ -102,7 +102,23 @@ fn popups_are_on_the_oracle_path_at_the_stated_lead() {
         for q in &w.popups {
             let ev = &sc.world.events[q.event];
             assert_eq!(ev.velocity_um_s, [0.0, 0.0]);
-            assert_eq!(ev.at_s, q.at_s);
+            // Triggered by the robot's approach: the reach is the nose's lead at cruise speed
+            // (plus half the body), armed from the earliest event time; a second pop-up only
+            // once its first has appeared.
+            assert_eq!(ev.at_s, helinav_worlds::popup::EARLIEST_EVENT_S);
+            let within = ev.when_robot_within_um.expect("a triggered pop-up");
+            assert!(
+                (within - (half + v * q.lead_s)).abs() < 1e-9,
+                "{}: reach {within}",
+                sc.name
+            );
+            match q.kind {
+                PopupKind::First => assert_eq!(ev.after_event, None),
+                PopupKind::Second => {
+                    let first = w.popups[q.follows.unwrap()].event;
+                    assert_eq!(ev.after_event, Some(first), "{}", sc.name);
+                }
+            }
             let shape = ev.shape().unwrap();
             let (path, range) = match q.kind {
                 PopupKind::First => (&w.static_path_um, p.lead_s),
@@ -134,6 +150,13 @@ fn popups_are_on_the_oracle_path_at_the_stated_lead() {
             if q.kind == PopupKind::Second {
                 assert!(q.at_s > w.popups[q.follows.unwrap()].at_s);
             }
+        }
+        // Movers are triggered too, at least 150 µm from the robot's centre.
+        for m in &w.movers {
+            let ev = &sc.world.events[m.event];
+            assert_ne!(ev.velocity_um_s, [0.0, 0.0]);
+            let within = ev.when_robot_within_um.expect("a triggered mover");
+            assert!(within >= 150.0 - 1e-9, "{}: mover reach {within}", sc.name);
         }
         assert_eq!(
             w.popups

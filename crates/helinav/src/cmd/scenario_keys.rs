@@ -30,7 +30,7 @@ pub const OTHER_KEYS: &[(&str, &str, &str)] = &[
     (
         "world.events",
         "µm, s",
-        "Obstacles appearing during the run: { at_s, circle|rect|polygon, velocity_um_s }",
+        "Obstacles appearing during the run: { at_s, circle|rect|polygon, velocity_um_s }; triggered by the robot with when_robot_within_um (µm from its edge) and/or after_event (an earlier event's index), at_s then only arms it",
     ),
     (
         "task.reference",

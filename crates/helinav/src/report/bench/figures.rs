@@ -141,7 +141,13 @@ fn draw_world<DB: DrawingBackend>(
             .map_err(plot_err)?;
     }
     let end_s = row.measures.as_ref().map_or(sc.duration_s, |m| m.time_s);
-    for ev in &sc.world.events {
+    let appeared = |i: usize| match &row.measures {
+        Ok(m) => m.event_appeared_s.get(i).copied().flatten(),
+        Err(_) => None,
+    };
+    for (i, ev) in sc.world.events.iter().enumerate() {
+        // A triggered event that never appeared in the run is not drawn.
+        let Some(at_s) = appeared(i) else { continue };
         let Some(s) = ev.shape() else { continue };
         let v = ev.velocity_um_s;
         let moving = v != [0.0, 0.0];
@@ -154,7 +160,7 @@ fn draw_world<DB: DrawingBackend>(
             .map_err(plot_err)?;
         if moving {
             let c = s.bbox_centre();
-            let t = (end_s - ev.at_s).max(0.0);
+            let t = (end_s - at_s).max(0.0);
             chart
                 .draw_series(std::iter::once(PathElement::new(
                     vec![(c[0], c[1]), (c[0] + v[0] * t, c[1] + v[1] * t)],

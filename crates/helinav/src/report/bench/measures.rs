@@ -56,8 +56,10 @@ pub struct PopupSeen {
     pub event: usize,
     /// First or second.
     pub kind: helinav_worlds::world::PopupKind,
-    /// Appearance, s.
-    pub at_s: f64,
+    /// Appearance, s (absent: it never appeared, its trigger never fired).
+    pub at_s: Option<f64>,
+    /// The nominal schedule's appearance time, s.
+    pub nominal_at_s: f64,
     /// The generator's nominal lead, s.
     pub nominal_lead_s: f64,
     /// Realised lead: the straight distance from the robot's nose (true centre + half the body
@@ -86,6 +88,8 @@ pub struct WorldMeasures {
     /// Where the robot's true centre was at the first contact, µm.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub first_contact_at_um: Option<Vec2>,
+    /// When each of the world's events appeared, s (`null`: a triggered one that never did).
+    pub event_appeared_s: Vec<Option<f64>>,
     /// Smallest true clearance, µm.
     pub min_clearance_um: Option<f64>,
     /// Time to goal over the oracle's optimal time (reached only).
@@ -229,15 +233,17 @@ pub fn measure(w: &GeneratedWorld, r: &RunResult) -> WorldMeasures {
         .iter()
         .map(|p| {
             let shape = w.scenario.world.events[p.event].shape();
-            let realised_lead_s = (p.at_s <= m.time_s)
-                .then(|| position_at(&nav.true_track, p.at_s))
-                .flatten()
+            let at_s = r.event_appeared_s.get(p.event).copied().flatten();
+            let realised_lead_s = at_s
+                .filter(|&t| t <= m.time_s)
+                .and_then(|t| position_at(&nav.true_track, t))
                 .zip(shape)
                 .map(|(q, s)| (s.signed_distance(q) - half) / w.oracle.cruise_um_s);
             PopupSeen {
                 event: p.event,
                 kind: p.kind,
-                at_s: p.at_s,
+                at_s,
+                nominal_at_s: p.at_s,
                 nominal_lead_s: p.lead_s,
                 realised_lead_s,
             }
@@ -251,6 +257,7 @@ pub fn measure(w: &GeneratedWorld, r: &RunResult) -> WorldMeasures {
         collision_frames: m.collisions,
         first_contact: m.first_contact.as_ref().and_then(|c| c.obstacle.clone()),
         first_contact_at_um: m.first_contact.as_ref().map(|c| [c.x_um, c.y_um]),
+        event_appeared_s: r.event_appeared_s.clone(),
         min_clearance_um: m.min_clearance_um,
         time_ratio: ratio(m.time_s, w.oracle.time_s),
         path_ratio: ratio(m.path_length_um, w.oracle.length_um),
