@@ -125,10 +125,10 @@ fn check_frame(log: &[Row], probe: &Value, asked_s: f64, what: &str) {
     );
 }
 
-#[test]
-fn replay_page_plays_seeks_and_shows_the_logged_frame_in_headless_chromium() {
-    let (chromium, pw) = match tools() {
-        Ok(t) => t,
+/// The tools, or `None` after a loud skip message (a panic under `CI=true`).
+fn tools_or_skip() -> Option<(PathBuf, PathBuf)> {
+    match tools() {
+        Ok(t) => Some(t),
         Err(why) => {
             let msg = format!(
                 "BROWSER TEST NOT RUN: {why} (run .ci/setup-browser.sh to install chromium and \
@@ -138,8 +138,144 @@ fn replay_page_plays_seeks_and_shows_the_logged_frame_in_headless_chromium() {
                 panic!("{msg}; CI=true needs it");
             }
             eprintln!("\n!!!!! {msg} !!!!!\n");
-            return;
+            None
         }
+    }
+}
+
+/// A TOML basic string.
+fn toml_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+#[test]
+fn hostile_scenario_names_are_shown_as_text_and_run_nothing_in_headless_chromium() {
+    let Some((chromium, pw)) = tools_or_skip() else {
+        return;
+    };
+    // Names a scenario file may carry (no path separators or control characters), each
+    // aimed at one way out of its context: the placeholders the page is filled from, markup
+    // in the title and heading, comment and script openers inside the data's <script>, quotes
+    // for attributes, the JavaScript line separators.
+    let names = [
+        "__DATA__<img src=x onerror=document.title=1337>",
+        "<!--<script>",
+        "__SCRIPT__ __TITLE__ __DATA__",
+        "<svg onload=window.pwned=1> & \"q\" 'a'",
+        "<img src=x onerror=window.pwned=2>",
+        "x\u{2028}y\u{2029}z <script>window.pwned=3<!--",
+        "&lt;b&gt; &amp; <b>bold<b>",
+    ];
+    let base = std::fs::read_to_string(repo().join("scenarios/line.toml")).expect("line.toml");
+    let dir = std::env::temp_dir().join(format!("helinav-replay-hostile-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut pages = Vec::new();
+    for (k, name) in names.iter().enumerate() {
+        let text: String = base
+            .lines()
+            .map(|l| {
+                if l.starts_with("name = ") {
+                    format!("name = {}", toml_string(name))
+                } else if l.starts_with("duration_s = ") {
+                    "duration_s = 2.0".to_string()
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let file = dir.join(format!("hostile-{k}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = dir.join(format!("run-{k}"));
+        let o = Command::new(env!("CARGO_BIN_EXE_helinav"))
+            .arg("simulate")
+            .arg(&file)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .expect("helinav runs");
+        // A 2 s run does not reach the end of the line (exit 1, "task failed"); its outputs
+        // are written all the same.
+        assert!(
+            matches!(o.status.code(), Some(0 | 1)),
+            "{name:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let html = std::fs::read_to_string(out.join("replay.html")).unwrap();
+        // Exactly one data element, and the data's <script> holds no markup at all.
+        let open = "<script type=\"application/json\" id=\"data\">";
+        assert_eq!(html.matches(open).count(), 1, "{name:?}");
+        let data = &html[html.find(open).unwrap() + open.len()..];
+        let data = &data[..data.find("</script>").unwrap()];
+        assert!(
+            !data.contains('<') && !data.contains('>'),
+            "{name:?}: {data:.200}"
+        );
+        pages.push(out.join("replay.html"));
+    }
+    let o = Command::new("node")
+        .arg(repo().join("crates/helinav/tests/browser/hostile_probe.mjs"))
+        .arg(&pw)
+        .arg(&chromium)
+        .arg(dir.join("profile"))
+        .args(&pages)
+        .output()
+        .expect("node runs");
+    assert!(
+        o.status.success(),
+        "the probe failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r: Value = serde_json::from_slice(&o.stdout).expect("the probe's JSON");
+    let r = r.as_array().unwrap();
+    assert_eq!(r.len(), names.len());
+    for (p, name) in r.iter().zip(names) {
+        let want = format!("helinav replay: {name}");
+        assert_eq!(
+            p["alive"],
+            Value::Bool(true),
+            "{name:?}: the page did not start: {p}"
+        );
+        assert_eq!(p["console_errors"], Value::Array(vec![]), "{name:?}: {p}");
+        assert_eq!(p["dialogs"], Value::Array(vec![]), "{name:?}: {p}");
+        assert_eq!(p["requests"], Value::Array(vec![]), "{name:?}: {p}");
+        assert_eq!(
+            p["pwned"],
+            Value::Null,
+            "{name:?}: injected script ran: {p}"
+        );
+        assert_eq!(
+            p["images"].as_u64(),
+            Some(0),
+            "{name:?}: markup was parsed: {p}"
+        );
+        // The title as the browser normalises it (ASCII whitespace collapsed).
+        let norm = |s: &str| s.split_ascii_whitespace().collect::<Vec<_>>().join(" ");
+        assert_eq!(
+            p["title"].as_str().map(norm),
+            Some(norm(&want)),
+            "{name:?}: {p}"
+        );
+        assert_eq!(p["h1"].as_str(), Some(want.as_str()), "{name:?}: {p}");
+        assert_eq!(p["data_name"].as_str(), Some(name), "{name:?}: {p}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn replay_page_plays_seeks_and_shows_the_logged_frame_in_headless_chromium() {
+    let Some((chromium, pw)) = tools_or_skip() else {
+        return;
     };
     let dir = std::env::temp_dir().join(format!("helinav-replay-browser-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

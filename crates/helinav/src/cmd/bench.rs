@@ -198,6 +198,7 @@ fn run_world(
         wall_s: 0.0,
         track: Vec::new(),
         compute_ms: Vec::new(),
+        cpu_ms: Vec::new(),
     };
     let Ok(w) = world else {
         return row;
@@ -239,6 +240,11 @@ fn run_world(
                     .collect();
             }
             row.compute_ms = r.outcome.log.iter().map(|x| x.compute_ms as f32).collect();
+            row.cpu_ms = r
+                .nav
+                .as_ref()
+                .map(|n| n.cpu_ms.iter().map(|&x| x as f32).collect())
+                .unwrap_or_default();
         }
         Err(e) => row.measures = Err(format!("the run could not be made: {e}")),
     }

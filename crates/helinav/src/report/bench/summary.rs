@@ -28,8 +28,11 @@ pub struct BenchRow {
     pub wall_s: f64,
     /// The true track, every 10th frame, µm (figures).
     pub track: Vec<Vec2>,
-    /// Per-frame compute, ms (pooled percentiles).
+    /// Per-frame compute, wall time, ms (pooled percentiles).
     pub compute_ms: Vec<f32>,
+    /// Per-frame compute, the loop thread's CPU time, ms (pooled percentiles; empty where the
+    /// platform has no thread clock).
+    pub cpu_ms: Vec<f32>,
 }
 
 impl BenchRow {
@@ -103,6 +106,8 @@ pub struct Spread {
     pub p50: f64,
     /// 95th percentile (nearest rank).
     pub p95: f64,
+    /// 99th percentile (nearest rank).
+    pub p99: f64,
     /// Largest.
     pub max: f64,
 }
@@ -120,6 +125,7 @@ pub fn spread(v: &[f64]) -> Option<Spread> {
         mean: w.iter().sum::<f64>() / w.len() as f64,
         p50: rank(0.5),
         p95: rank(0.95),
+        p99: rank(0.99),
         max: w[w.len() - 1],
     })
 }
@@ -168,8 +174,10 @@ pub struct GradeSummary {
     pub emergency_s: Option<Spread>,
     /// Heading reversals per world.
     pub heading_reversals: Option<Spread>,
-    /// Per-frame compute over every frame of these worlds, ms.
+    /// Per-frame compute over every frame of these worlds, wall time, ms.
     pub compute_ms: Option<Spread>,
+    /// Per-frame compute over every frame of these worlds, thread CPU time, ms.
+    pub cpu_ms: Option<Spread>,
     /// Realised lead of the pop-ups, s.
     pub realised_lead_s: Option<Spread>,
     /// Draws the generator rejected for these worlds.
@@ -215,6 +223,10 @@ pub fn summarise(local_planner: &str, grade: Option<u8>, rows: &[&BenchRow]) -> 
         .iter()
         .flat_map(|r| r.compute_ms.iter().map(|&x| f64::from(x)))
         .collect();
+    let cpu: Vec<f64> = rows
+        .iter()
+        .flat_map(|r| r.cpu_ms.iter().map(|&x| f64::from(x)))
+        .collect();
     GradeSummary {
         local_planner: local_planner.to_string(),
         grade,
@@ -246,6 +258,7 @@ pub fn summarise(local_planner: &str, grade: Option<u8>, rows: &[&BenchRow]) -> 
                 .collect::<Vec<_>>(),
         ),
         compute_ms: spread(&compute),
+        cpu_ms: spread(&cpu),
         realised_lead_s: spread(
             &measured
                 .iter()
@@ -318,13 +331,13 @@ pub fn markdown(summaries: &[GradeSummary], command: &str) -> String {
     s.push_str(
         "| planner | grade | worlds | feasible | reached | success | collision worlds | \
          collision frames | time / optimal (p50 / p95) | path / optimal (p50 / p95) | \
-         emergency s (mean / max) | heading reversals (mean / max) | frame compute ms \
-         (mean / p95) | pop-up lead realised s (min / p50) |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+         emergency s (mean / max) | heading reversals (mean / max) | frame compute wall ms \
+         (mean / p99) | frame compute CPU ms (mean / p99) | pop-up lead realised s (min / p50) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for g in summaries {
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             g.local_planner,
             g.grade.map_or("all".into(), |x| x.to_string()),
             g.worlds,
@@ -338,7 +351,9 @@ pub fn markdown(summaries: &[GradeSummary], command: &str) -> String {
             mean_max(&g.emergency_s, 1),
             mean_max(&g.heading_reversals, 1),
             g.compute_ms
-                .map_or("–".into(), |c| format!("{:.3} / {:.3}", c.mean, c.p95)),
+                .map_or("–".into(), |c| format!("{:.3} / {:.3}", c.mean, c.p99)),
+            g.cpu_ms
+                .map_or("–".into(), |c| format!("{:.3} / {:.3}", c.mean, c.p99)),
             g.realised_lead_s
                 .map_or("–".into(), |l| format!("{:.1} / {:.1}", l.min, l.p50)),
         ));

@@ -322,8 +322,13 @@ if (!(D.nav && D.nav.model)) $('modelbox').style.display = 'none';
 $('model').onchange = () => { drawBase(); drawAll(); };
 // Legend.
 (function legend() {
+  // Built as DOM nodes, the text as textContent: a run's name is data, never markup.
   const items = [];
-  const sw = (css, text) => items.push('<span><i class="sw" style="' + css + '"></i>' + text + '</span>');
+  const sw = (css, text) => {
+    const span = document.createElement('span'), i = document.createElement('i');
+    i.className = 'sw'; i.style.cssText = css; span.appendChild(i);
+    span.appendChild(document.createTextNode(text)); items.push(span);
+  };
   D.runs.forEach(r => sw('background:' + r.colour + ';border-radius:5px', r.name + (D.runs.length > 1 ? '' : ' (true pose)')));
   sw('border:1.5px dashed #000;border-radius:5px;height:6px', 'estimated pose');
   sw('background:rgba(60,60,60,.85)', 'obstacles (true)');
@@ -337,7 +342,7 @@ $('model').onchange = () => { drawBase(); drawAll(); };
   sw('border:1.5px dashed rgb(0,170,200);height:6px', 'camera capture window');
   sw('background:#009600;border-radius:5px', 'start'); if (D.goal) sw('background:#000;height:3px', 'goal (×)');
   sw('border:2px solid #e00;border-radius:6px', 'first contact');
-  $('legend').innerHTML = items.join('');
+  $('legend').replaceChildren(...items);
 })();
 window.helinav = { seek, play, pause, state, data: D };
 buildPlots();
