@@ -3,10 +3,24 @@
 //! Exit codes: 0 done; 1 the task failed (no path, goal not reached, collision); 2 bad input,
 //! with a message naming the file, key or line. No input may make it panic.
 
+/// `println!` on standard output that never panics: a closed pipe (`helinav … | head`) ends
+/// the program quietly with status 141 (as a tool killed by SIGPIPE), another write error
+/// (`> /dev/full`) with a message and status 1.
+macro_rules! outln {
+    () => { $crate::stdout::write_out(format_args!("\n")) };
+    ($($t:tt)*) => { $crate::stdout::write_out(format_args!("{}\n", format_args!($($t)*))) };
+}
+
+/// `print!` on standard output, as [`outln!`].
+macro_rules! out {
+    ($($t:tt)*) => { $crate::stdout::write_out(format_args!($($t)*)) };
+}
+
 mod cmd;
 mod error;
 mod plot;
 mod report;
+mod stdout;
 
 use clap::{Parser, Subcommand};
 use error::CliError;

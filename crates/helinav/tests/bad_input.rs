@@ -354,7 +354,31 @@ fn cases() -> Vec<Case> {
             "cell tiny",
             Vec::new(),
             &["plan", "--map", "@MAP", "--cell-um", "1e-300", "--start", "150,150", "--goal", "1600,1150"],
-            &["--inflate-um", "cells of --cell-um"],
+            &["--cell-um", "0.01 to 1000"],
+        ),
+        case(
+            "cell huge",
+            Vec::new(),
+            &["plan", "--map", "@MAP", "--cell-um", "1e20", "--start", "1.5e21,1.5e21", "--goal", "1.6e22,1.2e22"],
+            &["--cell-um", "0.01 to 1000"],
+        ),
+        case(
+            "cell nan",
+            Vec::new(),
+            &["plan", "--map", "@MAP", "--cell-um", "nan", "--start", "150,150", "--goal", "1600,1150"],
+            &["--cell-um", "NaN"],
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[world]\nmap = { file = \"m.map\", cell_um = 1e300 }\n"),
+            &["s.toml", "world.map.cell_um"],
+            "scenario map cell 1e300",
+        ),
+        sim(
+            "s.toml",
+            scenario("", "[world]\nmap = { file = \"m.map\", cell_um = 1e-6 }\n"),
+            &["s.toml", "world.map.cell_um"],
+            "scenario map cell 1e-6",
         ),
         case(
             "start three numbers",

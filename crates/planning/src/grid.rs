@@ -47,6 +47,11 @@ impl std::fmt::Debug for OccupancyGrid {
 /// Largest number of cells a grid may hold (indices are `u32`).
 pub const MAX_CELLS: u64 = 1 << 31;
 
+/// The cell sizes a grid may have, µm: from 10 nm (far below any microscope's pixel) to 1 mm
+/// (a dish a few cells wide). Outside it the geometry's arithmetic loses its meaning (1e-6 µm
+/// cells overflow the planners' integer coordinates, 1e20 µm ones their lengths).
+pub const CELL_UM_RANGE: [f64; 2] = [0.01, 1000.0];
+
 fn all_ones_lines(lines: usize, stride: usize) -> Vec<u64> {
     vec![u64::MAX; lines * stride]
 }
@@ -54,8 +59,8 @@ fn all_ones_lines(lines: usize, stride: usize) -> Vec<u64> {
 impl OccupancyGrid {
     /// An all-free grid of `width` × `height` cells of `cell_um` µm.
     ///
-    /// Errors when a size is zero, the grid would exceed [`MAX_CELLS`], or `cell_um` is not a
-    /// positive finite number.
+    /// Errors when a size is zero, the grid would exceed [`MAX_CELLS`], or `cell_um` is outside
+    /// [`CELL_UM_RANGE`].
     pub fn new(width: u32, height: u32, cell_um: f64) -> Result<Self, GridError> {
         if width == 0 || height == 0 {
             return Err(GridError::BadArgument(format!(
@@ -67,9 +72,10 @@ impl OccupancyGrid {
                 "grid of {width} × {height} cells is too large (max {MAX_CELLS} cells)"
             )));
         }
-        if !(cell_um.is_finite() && cell_um > 0.0) {
+        if !(cell_um >= CELL_UM_RANGE[0] && cell_um <= CELL_UM_RANGE[1]) {
             return Err(GridError::BadArgument(format!(
-                "cell size must be a positive finite number of µm, got {cell_um}"
+                "cell size must be {} to {} µm, got {cell_um}",
+                CELL_UM_RANGE[0], CELL_UM_RANGE[1]
             )));
         }
         let (w, h) = (width as usize, height as usize);

@@ -936,7 +936,8 @@ impl Scenario {
             check_positive("world.height_um", h)?;
         }
         if let Some(m) = &self.world.map {
-            check_positive("world.map.cell_um", m.cell_um)?;
+            let [lo, hi] = helinav_planning::grid::CELL_UM_RANGE;
+            check_range("world.map.cell_um", m.cell_um, lo, hi)?;
             if m.file.as_os_str().is_empty() {
                 return Err(ParamError::new("world.map.file", "must not be empty"));
             }

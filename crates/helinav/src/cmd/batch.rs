@@ -62,6 +62,9 @@ fn env_u64(env: &dyn Fn(&str) -> Option<String>, name: &str) -> Result<Option<u6
         .transpose()
 }
 
+/// Most shards of one batch (the largest batch, `montecarlo --runs 100000`, one run each).
+pub const MAX_SHARDS: u64 = 100_000;
+
 /// Parses `--shard`: `K/N`, `auto` or `auto/N`; `env` reads the environment (the scheduler's
 /// variables: Slurm's SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_COUNT;
 /// Kubernetes' 0-based JOB_COMPLETION_INDEX).
@@ -81,13 +84,17 @@ pub fn parse_shard(s: &str, env: &dyn Fn(&str) -> Option<String>) -> Result<Shar
         let index = match (slurm, k8s) {
             (Some(id), _) => {
                 let min = env_u64(env, "SLURM_ARRAY_TASK_MIN")?.unwrap_or(1);
-                (id + 1).checked_sub(min).ok_or_else(|| {
-                    bad(format!(
-                        "SLURM_ARRAY_TASK_ID {id} below SLURM_ARRAY_TASK_MIN {min}"
-                    ))
-                })?
+                id.checked_add(1)
+                    .and_then(|i| i.checked_sub(min))
+                    .ok_or_else(|| {
+                        bad(format!(
+                            "SLURM_ARRAY_TASK_ID {id} below SLURM_ARRAY_TASK_MIN {min}"
+                        ))
+                    })?
             }
-            (None, Some(i)) => i + 1,
+            (None, Some(i)) => i
+                .checked_add(1)
+                .ok_or_else(|| bad(format!("JOB_COMPLETION_INDEX {i} is not a shard index")))?,
             (None, None) => {
                 return Err(bad(
                     "neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is set".into(),
@@ -111,6 +118,11 @@ pub fn parse_shard(s: &str, env: &dyn Fn(&str) -> Option<String>) -> Result<Shar
             n.ok_or_else(|| bad("expected K/N, auto or auto/N".into()))?,
         )
     };
+    if count > MAX_SHARDS {
+        return Err(bad(format!(
+            "{count} shards: at most {MAX_SHARDS} (one run each at the largest batch)"
+        )));
+    }
     if count == 0 || index == 0 || index > count {
         return Err(bad(format!(
             "shard {index} of {count}: needs 1 ≤ K ≤ N (a Slurm array must be contiguous)"
@@ -539,6 +551,19 @@ mod tests {
         );
         assert!(parse_shard("auto/3", &k8s).is_err());
         assert!(parse_shard("auto", &k8s).is_err());
+        // Counts beyond the largest batch, and indices that would wrap, are refused.
+        for bad in ["1/1000000000000", "1/100001", "1/18446744073709551615"] {
+            assert!(parse_shard(bad, &none).is_err(), "{bad}");
+        }
+        assert!(parse_shard("1/100000", &none).is_ok());
+        let wrap = env_of(&[("JOB_COMPLETION_INDEX", "18446744073709551615")]);
+        assert!(parse_shard("auto/4", &wrap).is_err());
+        let wrap = env_of(&[
+            ("SLURM_ARRAY_TASK_ID", "18446744073709551615"),
+            ("SLURM_ARRAY_TASK_MIN", "0"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ]);
+        assert!(parse_shard("auto", &wrap).is_err());
     }
 
     #[test]

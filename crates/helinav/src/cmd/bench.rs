@@ -427,7 +427,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         write(&out.join("worlds").join(format!("{stem}.toml")), &toml)?;
         plot_world(&out.join("worlds"), &stem, r)?;
     }
-    print!("{md}");
+    out!("{md}");
     eprintln!("helinav bench: wrote {}", out.display());
     let failed = rows.iter().filter(|r| r.is_failure()).count();
     if failed == 0 {

@@ -102,10 +102,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
     stage.commit()?;
     let out = final_out;
     if args.output.json {
-        println!("{text}");
+        outln!("{text}");
     } else {
-        print!("{tab}");
-        println!("outputs in {}/", out.display());
+        out!("{tab}");
+        outln!("outputs in {}/", out.display());
     }
     // Every output is written; then exit 1 if any controller failed its task (docs/design.md §5).
     let failed: Vec<String> = metrics

@@ -19,7 +19,11 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
 
-/// Parses `--seeds`: `A..=B`, `A..B` (B excluded), `A-B`, or a comma list.
+/// Most seeds one `--seeds` may name.
+pub const MAX_SEEDS: u64 = 10_000;
+
+/// Parses `--seeds`: `A..=B`, `A..B` (B excluded), `A-B`, or a comma list without repeats; the
+/// count is checked before anything is allocated.
 pub fn parse_seeds(s: &str) -> Result<Vec<u64>, CliError> {
     let bad = |why: &str| CliError::bad(format!("--seeds: {why} (got `{s}`; e.g. 1..=10)"));
     let num = |t: &str| {
@@ -27,20 +31,37 @@ pub fn parse_seeds(s: &str) -> Result<Vec<u64>, CliError> {
             .parse::<u64>()
             .map_err(|_| bad("not a seed number"))
     };
+    // A range is checked for its size before anything is allocated.
+    let range = |a: u64, b_incl: Option<u64>| -> Result<Vec<u64>, CliError> {
+        let Some(b) = b_incl.filter(|b| *b >= a) else {
+            return Err(bad("no seed in the range"));
+        };
+        if b - a >= MAX_SEEDS {
+            return Err(bad(&format!("at most {MAX_SEEDS} seeds")));
+        }
+        Ok((a..=b).collect())
+    };
     let seeds: Vec<u64> = if let Some((a, b)) = s.split_once("..=") {
-        (num(a)?..=num(b)?).collect()
+        range(num(a)?, Some(num(b)?))?
     } else if let Some((a, b)) = s.split_once("..") {
-        (num(a)?..num(b)?).collect()
+        range(num(a)?, num(b)?.checked_sub(1))?
     } else if let Some((a, b)) = s.split_once('-') {
-        (num(a)?..=num(b)?).collect()
+        range(num(a)?, Some(num(b)?))?
     } else {
-        s.split(',').map(num).collect::<Result<_, _>>()?
+        let parts: Vec<&str> = s.split(',').collect();
+        if parts.len() as u64 > MAX_SEEDS {
+            return Err(bad(&format!("at most {MAX_SEEDS} seeds")));
+        }
+        let v: Vec<u64> = parts.into_iter().map(num).collect::<Result<_, _>>()?;
+        let mut sorted = v.clone();
+        sorted.sort_unstable();
+        if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+            return Err(bad(&format!("seed {} is given twice", w[0])));
+        }
+        v
     };
     if seeds.is_empty() {
         return Err(bad("no seed in the range"));
-    }
-    if seeds.len() > 10_000 {
-        return Err(bad("at most 10000 seeds"));
     }
     Ok(seeds)
 }
@@ -513,10 +534,10 @@ pub fn run(
         markdown(&name, sweep, seeds, &groups),
     )?;
     if json {
-        println!("{text}");
+        outln!("{text}");
     } else {
-        print!("{}", plain_text(sweep, seeds, &groups));
-        println!("outputs in {}/", out.display());
+        out!("{}", plain_text(sweep, seeds, &groups));
+        outln!("outputs in {}/", out.display());
     }
     Ok(results
         .iter()
@@ -542,7 +563,29 @@ mod tests {
         assert_eq!(parse_seeds("3..5").unwrap(), vec![3, 4]);
         assert_eq!(parse_seeds("2-4").unwrap(), vec![2, 3, 4]);
         assert_eq!(parse_seeds("7,1").unwrap(), vec![7, 1]);
-        for bad in ["", "5..=1", "a..=3", "1..=x", "1,,2"] {
+        assert_eq!(parse_seeds("1..=10000").unwrap().len(), 10_000);
+        assert_eq!(
+            parse_seeds("18446744073709551610..=18446744073709551615")
+                .unwrap()
+                .len(),
+            6
+        );
+        for bad in [
+            "",
+            "5..=1",
+            "5..5",
+            "0..0",
+            "a..=3",
+            "1..=x",
+            "1,,2",
+            "1..=10001",
+            "1..=18446744073709551615",
+            "0..18446744073709551615",
+            "1..=4000000000",
+            "1-4000000000",
+            "1,1,1",
+            "3,2,3",
+        ] {
             assert!(parse_seeds(bad).is_err(), "{bad}");
         }
         let s = parse_sweep("disturbance.scale=0,0.5,1").unwrap();

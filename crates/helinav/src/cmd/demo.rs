@@ -47,6 +47,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .filter(|n| !n.starts_with('.'))
         .collect();
     names.sort();
-    println!("wrote {}/: {}", args.out.display(), names.join(", "));
+    outln!("wrote {}/: {}", args.out.display(), names.join(", "));
     finish(&r)
 }

@@ -267,7 +267,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )));
     }
     for w in &written {
-        println!("{}/{w}.png (.svg, .pdf)", out.display());
+        outln!("{}/{w}.png (.svg, .pdf)", out.display());
     }
     Ok(())
 }

@@ -110,12 +110,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
             results,
             totals: totals.clone(),
         };
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&report).map_err(|e| CliError::failed(format!("JSON: {e}")))?
         );
     } else {
-        println!(
+        outln!(
             "{}: {} × {} cells, {} scenarios from {}",
             args.map.display(),
             grid.width,
@@ -123,15 +123,20 @@ pub fn run(args: Args) -> Result<(), CliError> {
             scen.len(),
             args.scen.display()
         );
-        println!(
+        outln!(
             "{:<10} {:>9} {:>12} {:>11} {:>12} {:>10}",
-            "planner", "optimal", "total ms", "µs/query", "expanded", "vs astar"
+            "planner",
+            "optimal",
+            "total ms",
+            "µs/query",
+            "expanded",
+            "vs astar"
         );
         let astar_t = totals.get("astar").map(|t| t.time_us);
         for &kind in &planners {
             let t = totals[kind.name()];
             let bad = wrong.get(kind.name()).map_or(0, Vec::len);
-            println!(
+            outln!(
                 "{:<10} {:>9} {:>12.1} {:>11.1} {:>12} {:>10}",
                 kind.name(),
                 format!("{}/{}", scen.len() - bad, scen.len()),

@@ -79,9 +79,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .map(|o| json!({ "u": o.u, "v": o.v, "radius_px": o.radius_px }))
             .collect();
         let doc = json!({ "robot": robot, "obstacles": obstacles });
-        println!("{doc}");
+        outln!("{doc}");
     } else {
-        println!(
+        outln!(
             "{}: {}×{} px at {} µm/px (background {:.1}, dark {:.1}, threshold {})",
             args.frame.display(),
             frame.width_px,
@@ -95,7 +95,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 .map_or("none".to_string(), |t| t.to_string())
         );
         match &found.robot {
-            Some(r) => println!(
+            Some(r) => outln!(
                 "robot: (u, v) = ({:.3}, {:.3}) px, (x, y) = ({:.2}, {:.2}) µm, axis {:.4} rad, \
                  {:.1} × {:.1} px{}",
                 r.u,
@@ -111,17 +111,17 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     ""
                 }
             ),
-            None => println!("robot: not found"),
+            None => outln!("robot: not found"),
         }
         if found.robot_candidates > 1 {
-            println!(
+            outln!(
                 "note: {} blobs match the robot's size; the best match is reported",
                 found.robot_candidates
             );
         }
-        println!("obstacles: {}", found.obstacles.len());
+        outln!("obstacles: {}", found.obstacles.len());
         for o in &found.obstacles {
-            println!(
+            outln!(
                 "  (u, v) = ({:.2}, {:.2}) px, radius {:.2} px{}{}",
                 o.u,
                 o.v,

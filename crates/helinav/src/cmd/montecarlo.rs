@@ -289,22 +289,27 @@ pub fn summarise_grid(scenario: &str, points: &[GridPoint], rows: &[Row]) -> Gri
 }
 
 fn print_summary(s: &Summary) {
-    println!("scenario        {}", s.scenario);
-    println!("runs            {}", s.runs);
-    println!("reached         {} / {}", s.reached, s.runs);
-    println!("collision runs  {}", s.collision_runs);
-    println!(
+    outln!("scenario        {}", s.scenario);
+    outln!("runs            {}", s.runs);
+    outln!("reached         {} / {}", s.reached, s.runs);
+    outln!("collision runs  {}", s.collision_runs);
+    outln!(
         "mean_error_um   mean {:.3}  p50 {:.3}  p95 {:.3}  max {:.3}",
-        s.mean_error_um.mean, s.mean_error_um.p50, s.mean_error_um.p95, s.mean_error_um.max
+        s.mean_error_um.mean,
+        s.mean_error_um.p50,
+        s.mean_error_um.p95,
+        s.mean_error_um.max
     );
-    println!("emergencies     {}   replans {}", s.emergencies, s.replans);
-    println!("frame p99 (max) {:.3} ms", s.frame_compute_p99_ms);
+    outln!("emergencies     {}   replans {}", s.emergencies, s.replans);
+    outln!("frame p99 (max) {:.3} ms", s.frame_compute_p99_ms);
     let f = &s.faults_and_safety;
-    println!(
+    outln!(
         "faults          {} runs with faults; {} coil faults detected, {} safe stops",
-        f.runs_with_faults, f.coil_faults_detected, f.safe_stops
+        f.runs_with_faults,
+        f.coil_faults_detected,
+        f.safe_stops
     );
-    println!(
+    outln!(
         "safety          {} limit, {} NaN, {} watchdog, {} workspace violations; \
          {} collisions in successful runs",
         f.limit_violations,
@@ -313,12 +318,13 @@ fn print_summary(s: &Summary) {
         f.workspace_violations,
         f.collisions_in_successful_runs
     );
-    println!(
+    outln!(
         "failures        {} safe stops with a reason, {} other",
-        f.failures_safe_stop, f.failures_other
+        f.failures_safe_stop,
+        f.failures_other
     );
     for f in &s.failures {
-        println!("failed: seed {}: {}", f.seed, f.reason);
+        outln!("failed: seed {}: {}", f.seed, f.reason);
     }
 }
 
@@ -339,12 +345,12 @@ pub fn report(
         } else {
             serde_json::to_string_pretty(&g)
         };
-        println!("{}", text.map_err(CliError::failed)?);
+        outln!("{}", text.map_err(CliError::failed)?);
     } else {
         for p in &g.grid {
             if !plain {
                 let set: Vec<String> = p.set.iter().map(|(k, v)| format!("{k}={v}")).collect();
-                println!("--set {}", set.join(" --set "));
+                outln!("--set {}", set.join(" --set "));
             }
             print_summary(&p.summary);
         }

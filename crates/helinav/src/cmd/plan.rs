@@ -144,12 +144,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
         stage.commit()?;
     }
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&out).map_err(|e| CliError::failed(format!("JSON: {e}")))?
         );
     } else {
-        println!(
+        outln!(
             "{}: {} planner, {} × {} cells of {} µm, inflation {} µm",
             req.map.display(),
             req.planner,
@@ -158,7 +158,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             req.cell_um,
             req.inflate_um
         );
-        println!(
+        outln!(
             "path: {:.1} µm ({:.3} cells), {} waypoints, {} nodes expanded",
             path.length_um(inflated),
             path.cost,
@@ -166,10 +166,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
             path.expanded
         );
         for w in &out.waypoints {
-            println!("  {:.1}, {:.1}", w[0], w[1]);
+            outln!("  {:.1}, {:.1}", w[0], w[1]);
         }
         let rep = &planned.report;
-        println!(
+        outln!(
             "trajectory: {} segments (degree {}), {:.1} s, {:.1} µm; max speed {:.2} µm/s, \
              max accel {:.2} µm/s², min clearance {:.2} µm (≥ {:.2} required); \
              verified at {} samples; {} QP solves, {} refinements, {} time lengthenings",
@@ -187,7 +187,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             rep.time_retries
         );
         if let Some(dir) = &args.out {
-            println!("wrote {0}/plan.png and {0}/plan.svg", dir.display());
+            outln!("wrote {0}/plan.png and {0}/plan.svg", dir.display());
         }
     }
     Ok(())
@@ -218,9 +218,10 @@ pub fn parse_point(key: &str, s: &str) -> Result<[f64; 2], CliError> {
 
 /// Stage 1: validate the arguments.
 pub fn parse_args(args: &Args) -> Result<PlanRequest, CliError> {
-    if !(args.cell_um.is_finite() && args.cell_um > 0.0) {
+    let [lo, hi] = helinav_planning::grid::CELL_UM_RANGE;
+    if !(args.cell_um >= lo && args.cell_um <= hi) {
         return Err(CliError::bad(format!(
-            "--cell-um must be a positive finite number, got {}",
+            "--cell-um must be {lo} to {hi} µm, got {}",
             args.cell_um
         )));
     }

@@ -72,7 +72,7 @@ fn description(text: &str) -> String {
 pub fn run(args: Args) -> Result<(), CliError> {
     if args.defaults {
         let text = Scenario::defaults_toml().map_err(CliError::failed)?;
-        print!(
+        out!(
             "{}",
             super::scenario_keys::commented(&text).map_err(CliError::failed)?
         );
@@ -84,12 +84,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .iter()
             .find(|(f, _)| *f == want)
             .ok_or_else(|| CliError::bad(format!("no shipped scenario named `{name}`")))?;
-        print!("{text}");
+        out!("{text}");
         return Ok(());
     }
     for (file, text) in SHIPPED {
         let sc = Scenario::parse(text, file, Path::new("scenarios")).map_err(CliError::failed)?;
-        println!(
+        outln!(
             "{:<11} — {} [{}, {:.0} s]",
             file.trim_end_matches(".toml"),
             description(text).trim_end_matches('.'),

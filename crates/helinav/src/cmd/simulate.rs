@@ -51,13 +51,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
     stage.commit()?;
     let m = &r.outcome.metrics;
     if args.output.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(m).map_err(CliError::failed)?
         );
     } else {
         print_summary(&r);
-        println!("outputs in {}/", out.display());
+        outln!("outputs in {}/", out.display());
     }
     finish(&r)
 }

@@ -146,7 +146,7 @@ impl Drop for OutputDir {
 /// A short human summary on stdout.
 pub fn print_summary(r: &RunResult) {
     let m = &r.outcome.metrics;
-    println!(
+    outln!(
         "{} / {} / {} sensor / seed {}: {}",
         m.scenario,
         m.controller,
@@ -162,11 +162,14 @@ pub fn print_summary(r: &RunResult) {
             "FAILED"
         }
     );
-    println!(
+    outln!(
         "  mean |E_d| {:.2} µm, steady |E_d| {:.2} µm, steady |E_θ| {:.4} rad, max |E_d| {:.1} µm",
-        m.mean_error_um, m.steady_error_um, m.steady_heading_error_rad, m.max_error_um
+        m.mean_error_um,
+        m.steady_error_um,
+        m.steady_heading_error_rad,
+        m.max_error_um
     );
-    println!(
+    outln!(
         "  overshoot {:.2} µm, settling (|E_d| < 5 µm) {}, time {:.1} s, travelled {:.0} µm",
         m.overshoot_um,
         m.settling_time_s
@@ -174,7 +177,7 @@ pub fn print_summary(r: &RunResult) {
         m.time_s,
         m.path_length_um
     );
-    println!(
+    outln!(
         "  collisions {}, saturated frames {}, lost frames {}, outliers {}, watchdog trips {}, frame compute p50 {:.3} ms / p99 {:.3} ms",
         m.collisions,
         m.saturation_frames,
@@ -185,7 +188,7 @@ pub fn print_summary(r: &RunResult) {
         m.frame_compute_p99_ms
     );
     if let Some(c) = &m.first_contact {
-        println!(
+        outln!(
             "  collision at t = {:.1} s at ({:.0}, {:.0}) µm{}, {} frames in contact",
             c.t_s,
             c.x_um,
@@ -197,7 +200,7 @@ pub fn print_summary(r: &RunResult) {
         );
     }
     if let Some(n) = &m.navigation {
-        println!(
+        outln!(
             "  navigation: {} emergencies, {} replans, {} local paths, min time to collision {}, detection latency {}, replan {}",
             m.emergencies,
             m.replans,
@@ -214,14 +217,14 @@ pub fn print_summary(r: &RunResult) {
             )),
         );
         if let Some(w) = &n.reason {
-            println!(
+            outln!(
                 "  final mode: {} ({w})",
                 n.final_mode.as_deref().unwrap_or("?")
             );
         }
     }
     if let Some(f) = &m.failure {
-        println!("  failure: {f}");
+        outln!("  failure: {f}");
     }
 }
 
