@@ -72,7 +72,7 @@ impl OccupancyGrid {
                 "grid of {width} × {height} cells is too large (max {MAX_CELLS} cells)"
             )));
         }
-        if !(cell_um >= CELL_UM_RANGE[0] && cell_um <= CELL_UM_RANGE[1]) {
+        if !(CELL_UM_RANGE[0]..=CELL_UM_RANGE[1]).contains(&cell_um) {
             return Err(GridError::BadArgument(format!(
                 "cell size must be {} to {} µm, got {cell_um}",
                 CELL_UM_RANGE[0], CELL_UM_RANGE[1]

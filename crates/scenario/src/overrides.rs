@@ -122,6 +122,22 @@ pub fn parse_set(arg: &str) -> Result<SetArg, OverrideError> {
     })
 }
 
+/// Most points of one grid (the product of the `--set` lists).
+pub const MAX_GRID_POINTS: u64 = 10_000;
+
+/// Two override values that mean the same (`1` and `1.0` for a number).
+fn same_value(a: &Value, b: &Value) -> bool {
+    let num = |v: &Value| match v {
+        Value::Integer(i) => Some(*i as f64),
+        Value::Float(x) => Some(*x),
+        _ => None,
+    };
+    match (num(a), num(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
 /// The grid over `sets`: the Cartesian product, first key slowest, last fastest. No `--set`
 /// gives one empty point; a key given twice is an error.
 pub fn grid(sets: &[SetArg]) -> Result<Vec<GridPoint>, OverrideError> {
@@ -133,7 +149,30 @@ pub fn grid(sets: &[SetArg]) -> Result<Vec<GridPoint>, OverrideError> {
             ));
         }
     }
-    let mut points: Vec<GridPoint> = vec![Vec::new()];
+    for s in sets {
+        for (j, v) in s.values.iter().enumerate() {
+            if s.values[..j].iter().any(|w| same_value(w, v)) {
+                return Err(err(&s.key, format!("the value {v} is given twice")));
+            }
+        }
+    }
+    // The size is known before anything is built.
+    let size = sets
+        .iter()
+        .try_fold(1u64, |n, s| n.checked_mul(s.values.len() as u64))
+        .filter(|&n| n <= MAX_GRID_POINTS)
+        .ok_or_else(|| {
+            err(
+                &sets
+                    .iter()
+                    .map(|s| s.key.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" × "),
+                format!("the grid would have more than {MAX_GRID_POINTS} points"),
+            )
+        })?;
+    let mut points: Vec<GridPoint> = Vec::with_capacity(size as usize);
+    points.push(Vec::new());
     for s in sets {
         points = points
             .into_iter()
@@ -307,6 +346,16 @@ mod tests {
         assert_eq!(grid(&[]).unwrap(), vec![Vec::new()]);
         let twice = [parse_set("a=1").unwrap(), parse_set("a=2").unwrap()];
         assert_eq!(grid(&twice).unwrap_err().key, "a");
+        // 1 and 1.0 are one value.
+        assert!(parse_set("a=1,1.0").map_or(true, |same| grid(&[same]).is_err()));
+        // Nine keys of ten values: 10⁹ points, refused before one is built.
+        let nine: Vec<SetArg> = (0..9)
+            .map(|k| parse_set(&format!("k{k}=0,1,2,3,4,5,6,7,8,9")).unwrap())
+            .collect();
+        let e = grid(&nine).unwrap_err();
+        assert!(e.message.contains("more than 10000 points"), "{e:?}");
+        // 10 000 points are fine.
+        assert_eq!(grid(&nine[..4]).unwrap().len(), 10_000);
     }
 
     #[test]

@@ -195,8 +195,20 @@ impl Batch {
             .map_err(|e| CliError::bad(format!("{}: cannot read: {e}", path.display())))?;
         let text = String::from_utf8_lossy(&bytes);
         let sets = parse_sets(set_args)?;
-        let grid = overrides::grid(&sets).map_err(CliError::bad)?;
         let file = path.display().to_string();
+        // Each key is checked alone (with its first value) before the grid is built.
+        for s in &sets {
+            if let Some(v) = s.values.first() {
+                overrides::scenario_with(
+                    &text,
+                    &file,
+                    &base.base_dir,
+                    &vec![(s.key.clone(), v.clone())],
+                )
+                .map_err(CliError::bad)?;
+            }
+        }
+        let grid = overrides::grid(&sets).map_err(CliError::bad)?;
         let points = grid
             .into_iter()
             .map(|p| {

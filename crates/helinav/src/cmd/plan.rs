@@ -219,7 +219,7 @@ pub fn parse_point(key: &str, s: &str) -> Result<[f64; 2], CliError> {
 /// Stage 1: validate the arguments.
 pub fn parse_args(args: &Args) -> Result<PlanRequest, CliError> {
     let [lo, hi] = helinav_planning::grid::CELL_UM_RANGE;
-    if !(args.cell_um >= lo && args.cell_um <= hi) {
+    if !(lo..=hi).contains(&args.cell_um) {
         return Err(CliError::bad(format!(
             "--cell-um must be {lo} to {hi} µm, got {}",
             args.cell_um
