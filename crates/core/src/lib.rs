@@ -14,6 +14,7 @@ pub mod named_kinds;
 pub mod param_table;
 pub mod params;
 pub mod plant;
+pub mod regular_file;
 pub mod rig_spec;
 pub mod robot;
 pub mod shape;

@@ -570,3 +570,105 @@ fn every_bad_input_exits_2_names_the_problem_and_leaves_nothing() {
         failures.join("\n")
     );
 }
+
+/// A FIFO (or a folder) where an input file is expected is refused at once (exit 2, naming the
+/// path), never opened: opening a FIFO for reading waits for a writer that never comes.
+#[cfg(unix)]
+#[test]
+fn fifos_and_folders_as_input_files_are_refused_without_waiting() {
+    use std::time::{Duration, Instant};
+    let dir = std::env::temp_dir().join(format!("helinav-fifo-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("folder.toml")).unwrap();
+    for name in ["in.map", "in.png", "in.toml"] {
+        let made = std::process::Command::new("mkfifo")
+            .arg(dir.join(name))
+            .status()
+            .is_ok_and(|s| s.success());
+        assert!(made, "mkfifo");
+    }
+    let shards = dir.join("shards");
+    std::fs::create_dir_all(&shards).unwrap();
+    let shard_fifo = shards.join("shard-1-of-1.json");
+    assert!(
+        std::process::Command::new("mkfifo")
+            .arg(&shard_fifo)
+            .status()
+            .is_ok_and(|s| s.success())
+    );
+    let cases: Vec<Vec<String>> = vec![
+        vec![
+            "plan",
+            "--map",
+            "in.map",
+            "--cell-um",
+            "5",
+            "--start",
+            "150,150",
+            "--goal",
+            "1600,1150",
+        ],
+        vec![
+            "plan",
+            "--map",
+            "in.png",
+            "--cell-um",
+            "5",
+            "--start",
+            "150,150",
+            "--goal",
+            "1600,1150",
+        ],
+        vec!["simulate", "in.toml", "--out", "o"],
+        vec!["montecarlo", "in.toml", "--runs", "2"],
+        vec!["compare", "in.toml", "--seeds", "1,2"],
+        vec![
+            "compare",
+            "in.toml",
+            "--seeds",
+            "1,2",
+            "--sweep",
+            "disturbance.scale=0,1",
+        ],
+        vec!["locate", "in.png"],
+        vec!["merge", shards.to_str().unwrap()],
+        vec![
+            "simulate",
+            dir.join("folder.toml").to_str().unwrap(),
+            "--out",
+            "o",
+        ],
+    ]
+    .into_iter()
+    .map(|v| v.into_iter().map(String::from).collect())
+    .collect();
+    for args in cases {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_helinav"))
+            .args(&args)
+            .current_dir(&dir)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let t0 = Instant::now();
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break s;
+            }
+            if t0.elapsed() > Duration::from_secs(30) {
+                let _ = child.kill();
+                panic!("{args:?}: still waiting after 30 s");
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        let mut err = String::new();
+        std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+        assert_eq!(status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("FIFO") || err.contains("folder"),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

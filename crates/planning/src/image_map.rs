@@ -45,7 +45,7 @@ pub fn read_image_map(
 ) -> Result<OccupancyGrid, GridError> {
     let path = path.as_ref();
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| GridError::Io {
+    let bytes = helinav_core::regular_file::read_regular(path).map_err(|source| GridError::Io {
         file: file.clone(),
         source,
     })?;

@@ -46,7 +46,7 @@ impl Scenario {
 }
 
 fn read_text(path: &Path) -> Result<String, GridError> {
-    let bytes = std::fs::read(path).map_err(|source| GridError::Io {
+    let bytes = helinav_core::regular_file::read_regular(path).map_err(|source| GridError::Io {
         file: path.display().to_string(),
         source,
     })?;

@@ -541,11 +541,13 @@ impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-            file: file.clone(),
-            line: None,
-            key: None,
-            message: format!("cannot read: {e}"),
+        let text = helinav_core::regular_file::read_regular_to_string(path).map_err(|e| {
+            ScenarioError {
+                file: file.clone(),
+                line: None,
+                key: None,
+                message: format!("cannot read: {e}"),
+            }
         })?;
         let base = path
             .parent()

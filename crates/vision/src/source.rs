@@ -105,7 +105,7 @@ impl FrameSource for ImageFiles {
 
 /// Reads a PNG or PGM file as 8-bit gray; the error names the file.
 pub fn load_image(path: &Path) -> Result<GrayImage, VisionError> {
-    let bytes = std::fs::read(path).map_err(|e| VisionError::Image {
+    let bytes = helinav_core::regular_file::read_regular(path).map_err(|e| VisionError::Image {
         path: path.to_path_buf(),
         reason: e.to_string(),
     })?;

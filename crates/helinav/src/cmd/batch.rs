@@ -191,7 +191,7 @@ impl Batch {
     /// the file and key).
     pub fn load(path: &Path, set_args: &[String], runs: u64) -> Result<Batch, CliError> {
         let base = load(path)?;
-        let bytes = std::fs::read(path)
+        let bytes = helinav_core::regular_file::read_regular(path)
             .map_err(|e| CliError::bad(format!("{}: cannot read: {e}", path.display())))?;
         let text = String::from_utf8_lossy(&bytes);
         let sets = parse_sets(set_args)?;
@@ -389,7 +389,7 @@ fn partial_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
 
 /// One partial results file, of this [`FORMAT`].
 fn read_partial(f: &Path) -> Result<Partial, CliError> {
-    let text = std::fs::read_to_string(f)
+    let text = helinav_core::regular_file::read_regular_to_string(f)
         .map_err(|e| CliError::bad(format!("{}: cannot read: {e}", f.display())))?;
     let part: Partial = serde_json::from_str(&text).map_err(|e| {
         CliError::bad(format!(

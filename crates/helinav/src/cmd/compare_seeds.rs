@@ -113,7 +113,7 @@ pub fn sweep_scenarios(path: &Path, sweep: Option<&Sweep>) -> Result<Vec<Scenari
     let Some(sw) = sweep else {
         return Ok(vec![super::common::load(path)?]);
     };
-    let text = std::fs::read_to_string(path)
+    let text = helinav_core::regular_file::read_regular_to_string(path)
         .map_err(|e| CliError::bad(format!("{}: cannot read: {e}", path.display())))?;
     let base_dir = path
         .parent()
