@@ -132,9 +132,12 @@ pub struct PolygonSpec {
 /// `circle`, `rect`, `polygon` is given.
 ///
 /// Without a trigger it appears at `at_s`. With `when_robot_within_um` and/or `after_event` it
-/// is *triggered*: `at_s` only arms it, and it appears at the first camera period at or after
-/// `at_s` at which the robot's true centre is within `when_robot_within_um` of its edge and
-/// (with `after_event = k`) `world.events[k]` has appeared, but never over the robot's body.
+/// is *triggered*: `at_s` only arms it (with `after_event = k`, so does the appearance of
+/// `world.events[k]`), and it appears at the first camera period, while armed, at which the
+/// robot's true centre *comes* within `when_robot_within_um` of its edge (it was farther at the
+/// previous period; the run's first period counts as coming from afar), never over the
+/// robot's body. An event armed while the robot is already inside its reach waits for the
+/// robot to leave and come back.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EventSpec {

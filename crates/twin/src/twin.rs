@@ -275,6 +275,9 @@ pub struct Twin {
     command: Command,
     rng_physics: Pcg64,
     rng_camera: Pcg64,
+    /// Per event, the robot's distance to it at the previous camera period, µm (triggers
+    /// fire when the robot comes within reach).
+    trigger_prev_um: Vec<f64>,
     t_s: f64,
     steps_per_frame: usize,
     step_s: f64,
@@ -414,6 +417,7 @@ impl Twin {
             bank,
             command: Command::Constant([0.0; COIL_COUNT]),
             rng_physics,
+            trigger_prev_um: Vec::new(),
             rng_camera,
             t_s: 0.0,
             steps_per_frame,
@@ -651,23 +655,30 @@ impl Twin {
     }
 
     /// Triggered events whose condition holds now appear now (checked at the start of each
-    /// camera period, in index order, so that an `after_event` chain resolves in one pass).
+    /// camera period, in index order, so that an `after_event` chain resolves in one pass). A
+    /// reach fires when the robot *comes* within it: at a period where it is within reach and
+    /// was not at the previous one (the first period counts as coming from afar). An event
+    /// armed while the robot is already inside its reach waits for the robot to leave and come
+    /// back: its moment, as the scenario gave it, has passed.
     fn fire_triggers(&mut self) {
         let t = self.t_s;
         let robot = self.truth.position_um;
         let body = 0.5 * self.cfg.robot.length_um + crate::world::Trigger::BODY_MARGIN_UM;
-        for i in 0..self.cfg.world.events.len() {
+        let n = self.cfg.world.events.len();
+        self.trigger_prev_um.resize(n, f64::INFINITY);
+        for i in 0..n {
             let ev = &self.cfg.world.events[i];
             let Some(tr) = ev.trigger else { continue };
+            let d = ev.shape.signed_distance(robot);
+            let prev = std::mem::replace(&mut self.trigger_prev_um[i], d);
             if ev.at_s.is_finite() || t < tr.armed_s {
                 continue;
             }
-            let d = ev.shape.signed_distance(robot);
-            let near = tr.robot_within_um.is_none_or(|r| d <= r);
+            let comes = tr.robot_within_um.is_none_or(|r| d <= r && prev > r);
             let after = tr
                 .after_event
                 .is_none_or(|k| self.cfg.world.events.get(k).is_some_and(|e| t >= e.at_s));
-            if near && after && d > body {
+            if comes && after && d > body {
                 self.cfg.world.events[i].at_s = t;
             }
         }

@@ -649,17 +649,21 @@ fn the_sensor_does_not_change_the_physics() {
 #[test]
 fn triggered_events_appear_when_the_robot_comes_within_reach() {
     use helinav_twin::{Event, Trigger};
-    // The robot swims along +x from (500, 660) at f = 6 Hz; three triggered obstacles:
-    // 0: a disc at x = 800 (edge at 770), appearing once the centre is within 150 µm of it;
-    // 1: a disc armed only after event 0, within 500 µm (already true when 0 fires);
-    // 2: a disc on the path 30 µm ahead, over the body from the start: it waits.
+    // The robot swims along +x from (500, 660) at f = 6 Hz; four triggered obstacles:
+    // 0: a disc at x = 800 (edge at 770), appearing once the centre comes within 150 µm of it;
+    // 1: a disc armed only after event 0, reach 500 µm: the robot is already inside it when
+    //    event 0 arms it, so its moment has passed and it does not appear in this pass;
+    // 2: a disc on the path 30 µm ahead, armed from the start and within reach, but over the
+    //    body: never;
+    // 3: a disc at x = 900 (edge 870), armed after event 0, reach 100 µm: when the robot
+    //    comes within 100 µm of it, after event 0.
     let disc = |x: f64, y: f64, r: f64| Shape::Circle {
         center: [x, y],
         radius: r,
     };
-    let trig = |within: f64, after: Option<usize>| {
+    let trig = |armed_s: f64, within: f64, after: Option<usize>| {
         Some(Trigger {
-            armed_s: 0.5,
+            armed_s,
             robot_within_um: Some(within),
             after_event: after,
         })
@@ -675,19 +679,19 @@ fn triggered_events_appear_when_the_robot_comes_within_reach() {
     cfg.start = [500.0, 660.0];
     cfg.start_heading_rad = 0.0;
     cfg.world.events = vec![
-        pending(disc(800.0, 660.0, 30.0), trig(150.0, None)),
-        pending(disc(1000.0, 900.0, 30.0), trig(500.0, Some(0))),
-        pending(disc(530.0, 660.0, 10.0), trig(1000.0, None)),
+        pending(disc(800.0, 660.0, 30.0), trig(0.5, 150.0, None)),
+        pending(disc(1000.0, 900.0, 30.0), trig(0.5, 500.0, Some(0))),
+        pending(disc(530.0, 660.0, 10.0), trig(0.0, 1000.0, None)),
+        pending(disc(900.0, 660.0, 30.0), trig(0.0, 100.0, Some(0))),
     ];
     let mut twin = Twin::new(cfg).unwrap();
-    let mut fired_at_x = [None; 3];
-    for _ in 0..900 {
+    let mut fired_at_x = [None; 4];
+    for _ in 0..2000 {
         let x_before = twin.truth().position_um[0];
         let t_before = twin.time_s();
         drive(&mut twin, 0.0, 6.0, 10.0);
         twin.advance_period();
-        let times = twin.event_times_s();
-        for (k, t) in times.iter().enumerate() {
+        for (k, t) in twin.event_times_s().iter().enumerate() {
             if let Some(t) = t
                 && fired_at_x[k].is_none()
             {
@@ -696,26 +700,23 @@ fn triggered_events_appear_when_the_robot_comes_within_reach() {
                     (t - t_before).abs() < 1e-9,
                     "event {k} at {t}, period {t_before}"
                 );
-                assert!(*t >= 0.5, "event {k} before it was armed");
                 fired_at_x[k] = Some(x_before);
             }
         }
-        if twin.truth().position_um[0] > 900.0 {
+        if twin.truth().position_um[0] > 800.0 {
             break;
         }
     }
+    assert!(twin.truth().position_um[0] > 800.0, "the robot swam on");
     // Event 0: the first period whose start has the centre within 150 µm of the edge (770).
     let x0 = fired_at_x[0].expect("event 0 appears");
-    assert!((620.0..622.0).contains(&x0), "event 0 fired at x = {x0}");
-    // Event 1 is armed by event 0 and its reach already holds: the same period.
-    assert_eq!(fired_at_x[1], fired_at_x[0]);
-    // Event 2 sits on the path: within reach from the start, but never over the body (its
-    // edge must keep half the length + 5 µm = 42.5 µm from the centre): it appears once the
-    // robot has passed it by that much.
-    let x2 = fired_at_x[2].expect("event 2 appears once the robot has passed");
-    assert!(x2 > 530.0 + 10.0 + 42.5, "event 2 fired at x = {x2}");
-    assert!(
-        x2 < 530.0 + 10.0 + 42.5 + 1.0,
-        "event 2 fired late, x = {x2}"
+    assert!((620.0..621.0).contains(&x0), "event 0 fired at x = {x0}");
+    assert_eq!(
+        fired_at_x[1], None,
+        "event 1 was armed with the robot inside its reach"
     );
+    assert_eq!(fired_at_x[2], None, "event 2 would have covered the body");
+    // Event 3: armed by event 0 (robot 250 µm from it then), fired on coming within 100 µm.
+    let x3 = fired_at_x[3].expect("event 3 appears");
+    assert!((770.0..771.0).contains(&x3), "event 3 fired at x = {x3}");
 }

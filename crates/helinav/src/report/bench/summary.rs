@@ -180,6 +180,11 @@ pub struct GradeSummary {
     pub cpu_ms: Option<Spread>,
     /// Realised lead of the pop-ups, s.
     pub realised_lead_s: Option<Spread>,
+    /// Pop-ups placed in the measured worlds, and how many of them appeared before the run
+    /// ended.
+    pub popups_placed: u64,
+    /// Of [`Self::popups_placed`], those that appeared.
+    pub popups_appeared: u64,
     /// Draws the generator rejected for these worlds.
     pub rejected_draws: u64,
     /// Wall time per run, s.
@@ -265,6 +270,12 @@ pub fn summarise(local_planner: &str, grade: Option<u8>, rows: &[&BenchRow]) -> 
                 .flat_map(|m| m.popups.iter().filter_map(|p| p.realised_lead_s))
                 .collect::<Vec<_>>(),
         ),
+        popups_placed: measured.iter().map(|m| m.popups.len() as u64).sum(),
+        popups_appeared: measured
+            .iter()
+            .flat_map(|m| &m.popups)
+            .filter(|p| p.at_s.is_some())
+            .count() as u64,
         rejected_draws: rows
             .iter()
             .filter_map(|r| r.world.as_ref().ok())
@@ -369,6 +380,10 @@ pub fn markdown(summaries: &[GradeSummary], command: &str) -> String {
                 l.min, l.p50, l.max
             ));
         }
+        s.push_str(&format!(
+            "- pop-ups that appeared: {} of {} (a triggered one whose moment passed does not)\n",
+            g.popups_appeared, g.popups_placed
+        ));
         s.push_str(&format!(
             "- generator draws rejected: {}\n",
             g.rejected_draws
