@@ -1,5 +1,7 @@
 //! World model and blockage check against independent truth: every local update equals a
-//! from-scratch rasterise + border wall + `inflate_true` + `DistanceField::compute`; clearance and the nearest
+//! from-scratch rasterise + border wall + `DistanceField::compute`, with the inflation the
+//! blocked cells, `inflate_true` of the wall and prior, and every centre within R of a shape by
+//! its exact signed distance; clearance and the nearest
 //! obstacle's direction equal a brute force over all blocked squares; the blockage check's
 //! first static blockage equals a brute force over the samples and its time to collision
 //! against a moving circle the closed-form root of the robot–circle quadratic; bad input gives
@@ -62,8 +64,9 @@ fn op() -> impl Strategy<Value = Op> {
     ]
 }
 
-/// From scratch: the shapes rasterised (with the prior and the border wall OR-ed in),
-/// inflated by the square rule, and their EDT.
+/// From scratch: the shapes rasterised (with the prior and the border wall OR-ed in) and their
+/// EDT; the inflation: the blocked cells, the wall and prior inflated by the square rule, and
+/// every cell whose centre lies within R of a shape (exact signed distance).
 fn check_against_scratch(
     m: &WorldModel,
     shapes: &BTreeMap<u32, Shape>,
@@ -76,7 +79,24 @@ fn check_against_scratch(
     }
     block_border(&mut g);
     prop_assert_eq!(m.blocked(), &g);
-    prop_assert_eq!(m.inflated(), &inflate_true(&g, CFG.inflation_radius_um));
+    let mut fixed = rasterize_shapes(CFG.width_um, CFG.height_um, CFG.cell_um, &[]).unwrap();
+    if let Some(p) = prior {
+        fixed.union_with(p).unwrap();
+    }
+    block_border(&mut fixed);
+    prop_assert_eq!(m.fixed_blocked(), &fixed);
+    let mut infl = inflate_true(&fixed, CFG.inflation_radius_um);
+    infl.union_with(&g).unwrap();
+    let r = CFG.inflation_radius_um * (1.0 + 5e-13);
+    for row in 0..g.height {
+        for c in 0..g.width {
+            let p = g.cell_center_world(c, row);
+            if list.iter().any(|s| s.signed_distance(p) <= r) {
+                infl.set_blocked(c, row, true);
+            }
+        }
+    }
+    prop_assert_eq!(m.inflated(), &infl);
     let df = DistanceField::compute(&g);
     for r in 0..g.height {
         for c in 0..g.width {
@@ -690,4 +710,60 @@ fn an_empty_world_reports_the_wall_distance_and_its_inward_normal() {
     .unwrap();
     let (nd, ndir) = m.nearest_obstacle([28.0, 100.0]).unwrap().unwrap();
     assert!(nd < 23.0 - 5.0 && ndir[0] < 0.0, "{nd} {ndir:?}");
+}
+
+/// A passage whose walls keep the radius plus less than a cell from the gap's middle row
+/// (bench-g4-s2026000254: a 99.8 µm gap between the camera's outlines of two passage walls,
+/// 45 µm inflation). The walls' cells reach up to a cell beyond their shapes (here 4 µm on
+/// each side); inflating those cells by the square rule left no free centre in the gap, and
+/// the global planner found no path the oracle called open. The inflation comes from the
+/// shapes: the passage stays open, and every free centre still keeps more than R from every
+/// shape.
+#[test]
+fn a_passage_a_cell_wider_than_the_inflation_stays_open() {
+    let cfg = WorldConfig {
+        width_um: 600.0,
+        height_um: 400.0,
+        cell_um: 5.0,
+        inflation_radius_um: 45.0,
+        distance_cap_um: 60.0,
+    };
+    let mut m = WorldModel::new(cfg).unwrap();
+    // Gap y ∈ [201, 299]: 98 µm, 8 µm wider than twice the radius; its cells [205, 295].
+    let walls = [
+        Shape::Rect {
+            min: [280.0, 0.0],
+            max: [320.0, 201.0],
+        },
+        Shape::Rect {
+            min: [280.0, 299.0],
+            max: [320.0, 400.0],
+        },
+    ];
+    for (i, w) in walls.iter().enumerate() {
+        m.add_obstacle(i as u32, w).unwrap();
+    }
+    let g = m.inflated();
+    // The old rule, for the record: the walls' cells inflated by the square rule close it.
+    let mut cells = rasterize_shapes(600.0, 400.0, 5.0, &walls).unwrap();
+    block_border(&mut cells);
+    let square_rule = inflate_true(&cells, 45.0);
+    let (a, b) = (
+        g.cell_of_world([100.0, 250.0]).unwrap(),
+        g.cell_of_world([500.0, 250.0]).unwrap(),
+    );
+    assert!(helinav_planning::jps(&square_rule, a, b).is_err());
+    let path = helinav_planning::jps(g, a, b).expect("the passage is open");
+    assert!(path.cells.len() > 2);
+    for r in 0..g.height {
+        for c in 0..g.width {
+            if !g.is_blocked(c, r) {
+                let p = g.cell_center_world(c, r);
+                for w in &walls {
+                    assert!(w.signed_distance(p) > 45.0, "free centre {p:?}");
+                }
+                assert!(m.wall_gap_um(p) > 45.0, "free centre {p:?} near the wall");
+            }
+        }
+    }
 }

@@ -1,5 +1,5 @@
-//! Local refresh of the distance field and the inflated grid after a change of the blocked
-//! grid inside a small rectangle of cells (docs/design.md §3.1, §3.10).
+//! Local refresh of the distance field after a change of the blocked grid inside a small
+//! rectangle of cells (docs/design.md §3.1, §3.10).
 //!
 //! **Why a window suffices.** Let `D` be the rectangle of cells whose blocked state changed and
 //! `k = ⌈cap / cell⌉` (the distance cap in cells). A cell farther than `k` cells (Chebyshev)
@@ -9,15 +9,10 @@
 //! the blocked cells of `W₂` alone, read on `W₁` and capped, equals the whole map's EDT capped
 //! there (a subset's minimum is ≥ the true one and contains the true minimiser).
 //!
-//! **The inflation** is the conservative one of [`crate::inflate_true`]: a cell is inflated when
-//! its centre lies within R of a blocked cell's *square* (the true geometry), so that a grid
-//! path through free cell centres keeps R from the obstacles, as the corridors require. A
-//! square within R of a centre has its own centre within `R + s/√2` of it, so `k` is at least
-//! `⌈R/s + 1⌉` (the reach covers it) and the rule reads the exact centre distance `d`: `d ≤ R`
-//! is inflated, `d > R + s/√2` is not, and the thin band between is decided by the exact
-//! point-to-square distance ([`super::clearance::nearest_square`]).
+//! The inflated layer is not derived here: it is the union of each obstacle's exact
+//! R-neighbourhood (cell centres within R of its shape) and the square-rule inflation of the
+//! wall and the prior, kept by [`super::model::WorldModel`] cell by cell.
 
-use super::clearance::nearest_square;
 use crate::grid::OccupancyGrid;
 
 /// Stored squared distance meaning "more than the cap from every blocked cell".
@@ -89,12 +84,6 @@ pub(crate) struct Caps {
     pub reach: i64,
     /// Largest stored squared distance, cells² (`(cap/cell)²` with a 1e-12 relative slack).
     pub cap2: f64,
-    /// Squared inflation radius, cells² (same slack as [`crate::inflate_true`]).
-    pub radius2: f64,
-    /// Squared `R/cell + 1/√2`, cells²: beyond it no blocked square is within R.
-    pub band2: f64,
-    /// Inflation radius R, µm, with the slack of `radius2` (the band's exact test).
-    pub radius_um: f64,
 }
 
 /// Merges dirty rectangles whose refresh windows would overlap (one EDT instead of two), so
@@ -136,7 +125,7 @@ fn column_has_blocked(g: &OccupancyGrid, c: i64, r0: i64, r1: i64) -> bool {
 }
 
 /// Recomputes the capped squared distances (`dist2`, row-major, [`BEYOND_CAP`] beyond the cap)
-/// and the inflated grid (centre within R of a blocked square) on the window
+/// on the window
 /// `W₁ = dirty ⊕ reach`, from the blocked cells of `W₂ = W₁ ⊕ reach` (see the module docs for
 /// why this is exact).
 ///
@@ -147,7 +136,6 @@ fn column_has_blocked(g: &OccupancyGrid, c: i64, r0: i64, r1: i64) -> bool {
 pub(crate) fn refresh_window(
     blocked: &OccupancyGrid,
     dist2: &mut [u32],
-    inflated: &mut OccupancyGrid,
     dirty: CellRect,
     caps: Caps,
 ) {
@@ -206,16 +194,6 @@ pub(crate) fn refresh_window(
             } else {
                 BEYOND_CAP
             };
-            let inside = d2 <= caps.radius2
-                || (d2 <= caps.band2
-                    && nearest_square(
-                        blocked,
-                        blocked.cell_center_world(c as u32, r as u32),
-                        caps.radius_um,
-                        false,
-                    )
-                    .is_some());
-            inflated.set_blocked(c as u32, r as u32, inside);
         }
     }
 }

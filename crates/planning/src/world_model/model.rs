@@ -12,14 +12,22 @@
 //! - `blocked` = count > 0 or prior or wall;
 //! - the squared centre-to-centre distance to the nearest blocked cell, exact up to the cap
 //!   (`distance_cap_um`) and "beyond the cap" past it;
-//! - `inflated` = every cell whose centre lies within `inflation_radius_um` of a blocked cell's
-//!   square, equal to [`crate::inflate_true`] of `blocked`: a grid path through free cell
-//!   centres keeps the full radius from the true geometry, the clearance the corridors and
-//!   their verification require (with the centre-to-centre rule of [`crate::inflate`] a free
-//!   centre could lie `cell/√2` closer, and the corridor then failed on a path the grid allowed).
+//! - `inflated` = every blocked cell, every cell whose centre lies within `inflation_radius_um`
+//!   of an obstacle's *shape* (its exact signed distance: per-cell reference counts of each
+//!   obstacle's R-neighbourhood), and every cell whose centre lies within the radius of a wall
+//!   or prior cell's *square* ([`crate::inflate_true`] of those fixed layers). A grid path
+//!   through free cell centres keeps the full radius from the known geometry, the clearance the
+//!   corridors and their verification require (with the centre-to-centre rule of
+//!   [`crate::inflate`] a free centre could lie `cell/√2` closer, and the corridor then failed on
+//!   a path the grid allowed). The shapes are inflated from the shapes themselves, not from
+//!   their conservative cells: inflating the cells as well would add up to a cell's width on
+//!   either side of every passage (the cells reach up to a cell beyond the shape), and a passage
+//!   that keeps the radius plus less than a cell from both walls was closed (the oracle's
+//!   margin is one cell, and the camera's outlines already take some of it).
 //!
-//! An update re-rasterises only the changed shape and refreshes the two derived layers on a
-//! window around the changed cells ([`super::local_inflation`]), never the whole map.
+//! An update re-rasterises only the changed shape and its R-neighbourhood and refreshes the
+//! distance field on a window around the changed cells ([`super::local_inflation`]), never the
+//! whole map.
 
 use super::clearance::nearest_square;
 use super::error::{WorldError, check_point};
@@ -49,11 +57,13 @@ pub struct WorldConfig {
     pub distance_cap_um: f64,
 }
 
-/// One obstacle: its true shape and the cells it set (row-major indices), for exact removal.
+/// One obstacle: its true shape, the cells it set and the cells of its R-neighbourhood
+/// (row-major indices), for exact removal.
 #[derive(Debug, Clone)]
 struct ObstacleRecord {
     shape: Shape,
     cells: Vec<u32>,
+    near: Vec<u32>,
 }
 
 /// The map as the camera has shown it, with its inflation and distance field. `Clone` copies
@@ -65,8 +75,14 @@ pub struct WorldModel {
     caps: Caps,
     /// Obstacles covering each cell (row-major).
     counts: Vec<u16>,
+    /// Obstacles whose shape lies within R of each cell's centre (row-major).
+    near_counts: Vec<u16>,
     prior: Option<OccupancyGrid>,
     blocked: OccupancyGrid,
+    /// The wall and the prior alone (the cells no obstacle shape stands for).
+    fixed: OccupancyGrid,
+    /// `fixed` inflated by the square rule ([`crate::inflate_true`]).
+    fixed_inflated: OccupancyGrid,
     inflated: OccupancyGrid,
     /// Squared centre distance to the nearest blocked cell, cells²; `BEYOND_CAP` past the cap.
     dist2: Vec<u32>,
@@ -121,34 +137,28 @@ impl WorldModel {
                 .map_err(|e| WorldError::BadArgument(e.to_string()))?;
         block_border(&mut blocked);
         let rc = r / config.cell_um;
-        let band = rc + std::f64::consts::FRAC_1_SQRT_2;
         let caps = Caps {
             reach: capc.max(rc + 1.0).ceil() as i64,
             cap2: capc * capc * (1.0 + 1e-12),
-            radius2: rc * rc * (1.0 + 1e-12),
-            band2: band * band * (1.0 + 1e-12),
-            radius_um: r * (1.0 + 5e-13),
         };
         let n = blocked.len();
         let (w, h) = (blocked.width, blocked.height);
+        let fixed_inflated = crate::distance::inflate_true(&blocked, r);
         let mut m = WorldModel {
             config,
             caps,
             counts: vec![0; n],
+            near_counts: vec![0; n],
             prior: None,
-            inflated: blocked.clone(),
+            inflated: fixed_inflated.clone(),
+            fixed: blocked.clone(),
+            fixed_inflated,
             blocked,
             dist2: vec![BEYOND_CAP; n],
             obstacles: BTreeMap::new(),
             version: 0,
         };
-        refresh_window(
-            &m.blocked,
-            &mut m.dist2,
-            &mut m.inflated,
-            CellRect::whole(w, h),
-            m.caps,
-        );
+        refresh_window(&m.blocked, &mut m.dist2, CellRect::whole(w, h), m.caps);
         Ok(m)
     }
 
@@ -173,11 +183,19 @@ impl WorldModel {
         &self.blocked
     }
 
-    /// The blocked grid inflated by R (cell centre within R of a blocked cell's square), equal
-    /// to `crate::inflate_true(self.blocked(), R)`. The planners and the blockage check read
-    /// this.
+    /// The inflated grid: every blocked cell, every cell whose centre lies within R of an
+    /// obstacle's shape, and every cell whose centre lies within R of a wall or prior cell's
+    /// square (see the module docs). The planners and the blockage check read this.
     pub fn inflated(&self) -> &OccupancyGrid {
         &self.inflated
+    }
+
+    /// The blocked cells that no obstacle shape stands for: the wall (the border ring) and the
+    /// prior. With [`Self::shapes`] this is the exact geometry the corridors and the
+    /// verification need (the obstacles' own cells over-approximate their shapes by up to a
+    /// cell).
+    pub fn fixed_blocked(&self) -> &OccupancyGrid {
+        &self.fixed
     }
 
     /// The prior map layer, if one was set.
@@ -226,13 +244,16 @@ impl WorldModel {
             return Err(WorldError::DuplicateObstacle(id));
         }
         let cells = self.raster_cells(id, shape)?;
+        let near = self.near_cells(shape);
         let mut dirty = None;
         self.stamp(&cells, true, &mut dirty);
+        self.stamp_near(&near, true);
         self.obstacles.insert(
             id,
             ObstacleRecord {
                 shape: shape.clone(),
                 cells,
+                near,
             },
         );
         self.refresh(dirty.into_iter().collect());
@@ -248,6 +269,7 @@ impl WorldModel {
             .ok_or(WorldError::UnknownObstacle(id))?;
         let mut dirty = None;
         self.stamp(&rec.cells, false, &mut dirty);
+        self.stamp_near(&rec.near, false);
         self.refresh(dirty.into_iter().collect());
         Ok(rec.shape)
     }
@@ -260,15 +282,19 @@ impl WorldModel {
             return Err(WorldError::UnknownObstacle(id));
         }
         let cells = self.raster_cells(id, shape)?;
+        let near = self.near_cells(shape);
         let old = self.obstacles.remove(&id).expect("checked above");
         let (mut d_old, mut d_new) = (None, None);
         self.stamp(&old.cells, false, &mut d_old);
+        self.stamp_near(&old.near, false);
         self.stamp(&cells, true, &mut d_new);
+        self.stamp_near(&near, true);
         self.obstacles.insert(
             id,
             ObstacleRecord {
                 shape: shape.clone(),
                 cells,
+                near,
             },
         );
         self.refresh(d_old.into_iter().chain(d_new).collect());
@@ -409,6 +435,7 @@ impl WorldModel {
                 || self.prior.as_ref().is_some_and(|p| p.is_blocked(c, r));
             if was != now && !fixed {
                 self.blocked.set_blocked(c, r, now);
+                self.refresh_inflated_cell(i);
                 let (c, r) = (c as i64, r as i64);
                 match dirty {
                     Some(d) => d.include(c, r),
@@ -418,16 +445,67 @@ impl WorldModel {
         }
     }
 
-    /// Refreshes the derived layers around the changed rectangles and bumps the version.
+    /// The cells (row-major indices) whose centre lies within R of a (valid) shape (signed
+    /// distance ≤ R, with the slack of [`crate::inflate_true`]): the shape's bounding box grown
+    /// by R, clipped to the map, each centre tested exactly.
+    fn near_cells(&self, shape: &Shape) -> Vec<u32> {
+        let g = &self.blocked;
+        let s = g.cell_um;
+        let r = self.config.inflation_radius_um * (1.0 + 5e-13);
+        let [x0, y0, x1, y1] = shape.bbox();
+        let (w, h) = (g.width as f64, g.height as f64);
+        // Columns whose centre x = (c + ½)s lies in [x0 − R, x1 + R]; rows likewise from the
+        // bottom (j = H − 1 − r).
+        let c0 = ((x0 - r) / s - 0.5).ceil().max(0.0);
+        let c1 = ((x1 + r) / s - 0.5).floor().min(w - 1.0);
+        let j0 = ((y0 - r) / s - 0.5).ceil().max(0.0);
+        let j1 = ((y1 + r) / s - 0.5).floor().min(h - 1.0);
+        let mut out = Vec::new();
+        if c0 > c1 || j0 > j1 {
+            return out;
+        }
+        for j in (j0 as u32..=j1 as u32).rev() {
+            let row = g.height - 1 - j;
+            for c in c0 as u32..=c1 as u32 {
+                if shape.signed_distance(g.cell_center_world(c, row)) <= r {
+                    out.push(row * g.width + c);
+                }
+            }
+        }
+        out
+    }
+
+    /// Adds (or removes) one obstacle's R-neighbourhood reference on each cell, keeping the
+    /// inflated layer in step.
+    fn stamp_near(&mut self, cells: &[u32], add: bool) {
+        for &i in cells {
+            let n = &mut self.near_counts[i as usize];
+            let was = *n > 0;
+            if add {
+                *n = n.saturating_add(1);
+            } else {
+                *n -= 1;
+            }
+            if was != (*n > 0) {
+                self.refresh_inflated_cell(i);
+            }
+        }
+    }
+
+    /// Sets one cell of the inflated layer from the layers it is the union of.
+    fn refresh_inflated_cell(&mut self, i: u32) {
+        let w = self.blocked.width;
+        let (c, r) = (i % w, i / w);
+        let v = self.near_counts[i as usize] > 0
+            || self.blocked.is_blocked(c, r)
+            || self.fixed_inflated.is_blocked(c, r);
+        self.inflated.set_blocked(c, r, v);
+    }
+
+    /// Refreshes the distance field around the changed rectangles and bumps the version.
     fn refresh(&mut self, dirty: Vec<CellRect>) {
         for d in merge_dirty(dirty, self.caps.reach) {
-            refresh_window(
-                &self.blocked,
-                &mut self.dist2,
-                &mut self.inflated,
-                d,
-                self.caps,
-            );
+            refresh_window(&self.blocked, &mut self.dist2, d, self.caps);
         }
         self.version += 1;
     }
@@ -438,16 +516,23 @@ impl WorldModel {
         border_gap_um(&self.blocked, p_um)
     }
 
-    /// Rebuilds `blocked` from the counts, the prior and the wall, then every derived layer.
+    /// Rebuilds `blocked` and the fixed layers from the counts, the prior and the wall, then
+    /// every derived layer.
     fn rebuild_blocked(&mut self) {
         let (w, h) = (self.blocked.width, self.blocked.height);
         for r in 0..h {
             for c in 0..w {
-                let b = self.counts[(r * w + c) as usize] > 0
-                    || is_border_cell(w, h, c, r)
+                let f = is_border_cell(w, h, c, r)
                     || self.prior.as_ref().is_some_and(|p| p.is_blocked(c, r));
-                self.blocked.set_blocked(c, r, b);
+                self.fixed.set_blocked(c, r, f);
+                self.blocked
+                    .set_blocked(c, r, f || self.counts[(r * w + c) as usize] > 0);
             }
+        }
+        self.fixed_inflated =
+            crate::distance::inflate_true(&self.fixed, self.config.inflation_radius_um);
+        for i in 0..w * h {
+            self.refresh_inflated_cell(i);
         }
         self.refresh(vec![CellRect::whole(w, h)]);
     }

@@ -84,7 +84,10 @@ pub(super) fn spawn_replan(
         let (t, cpu0) = (Instant::now(), thread_cpu_s());
         let shapes: Vec<Shape> = snapshot.shapes();
         let mut rest_fallback = false;
-        let r = TrajectoryPlanner::new(snapshot.blocked(), &shapes, settings).and_then(|p| {
+        // The corridors and the verification take the obstacles as their shapes, with only the
+        // wall and the prior as cells: the obstacles' cells reach up to a cell beyond the shapes,
+        // and the inflated grid lets paths pass that close to them.
+        let r = TrajectoryPlanner::new(snapshot.fixed_blocked(), &shapes, settings).and_then(|p| {
             p.plan_on(snapshot.inflated(), start, goal_um).or_else(|e| {
                 if (start.speed() > 0.0 || start.accel() > 0.0) && !is_no_path(&e) {
                     rest_fallback = true;
@@ -115,5 +118,67 @@ pub(super) fn spawn_replan(
         handle,
         started_at_s: now_s,
         initial,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use helinav_planning::world_model::WorldConfig;
+
+    /// A passage 8 µm wider than twice the inflation radius, between two walls whose cells
+    /// reach 4 µm beyond their shapes into it (bench-g4-s2026000254 stopped with "no plan:
+    /// global path: no path" on such a gap): the replan goes through it, and its corridors and
+    /// verification, on the exact shapes, accept the path the inflated grid allows.
+    #[test]
+    fn a_replan_goes_through_a_passage_a_cell_wider_than_the_inflation() {
+        let mut world = WorldModel::new(WorldConfig {
+            width_um: 600.0,
+            height_um: 400.0,
+            cell_um: 5.0,
+            inflation_radius_um: 45.0,
+            distance_cap_um: 130.0,
+        })
+        .unwrap();
+        let walls = [
+            Shape::Rect {
+                min: [280.0, 0.0],
+                max: [320.0, 201.0],
+            },
+            Shape::Rect {
+                min: [280.0, 299.0],
+                max: [320.0, 400.0],
+            },
+        ];
+        for (i, w) in walls.iter().enumerate() {
+            world.add_obstacle(i as u32 + 1, w).unwrap();
+        }
+        let pending = spawn_replan(
+            &world,
+            State::rest([100.0, 250.0]),
+            [500.0, 250.0],
+            TrajectorySettings::default(),
+            0,
+            0.0,
+            true,
+        );
+        let result = pending.rx.recv().unwrap();
+        pending.handle.join().unwrap();
+        let planned = result.trajectory.expect("a trajectory through the passage");
+        let clearance = (0..=400)
+            .map(|k| {
+                planned
+                    .trajectory
+                    .eval(planned.trajectory.duration() * k as f64 / 400.0)
+                    .p
+            })
+            .map(|p| {
+                walls
+                    .iter()
+                    .map(|w| w.signed_distance(p))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(clearance >= 44.0, "closest {clearance} µm");
     }
 }
