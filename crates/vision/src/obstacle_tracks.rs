@@ -13,16 +13,26 @@
 //!    error from the residuals, with `position_sigma_um` as a floor on the per-point noise)
 //!    and replaces the shape. A clipped detection (cut by the edge of a window inside the
 //!    sensor, or ambiguous: possibly merged with the robot) only refreshes `last_seen_s`.
-//!    A detection (whole, clipped or ambiguous) whose outline holds the predicted centres of
-//!    two or more confirmed tracks is a **merged blob** (a mover passing over or against another obstacle: the
-//!    camera's segmentation sees one region): it refreshes `last_seen_s` of each of them and
-//!    changes nothing else, so that each coasts on its prediction (a static one keeps its
-//!    shape, a mover its velocity) until they separate; it makes no track.
+//!    A detection (whole, clipped or ambiguous) that holds two or more confirmed tracks is a
+//!    **merged blob** (a mover passing over or against another obstacle: the camera's
+//!    segmentation sees one region): it refreshes `last_seen_s` of each of them and changes
+//!    nothing else, so that each coasts on its prediction (a static one keeps its shape, a
+//!    mover its velocity) until they separate; it makes no track. A moving track is held when
+//!    the detection's outline holds its predicted centre; a static one when the detection
+//!    **explains its shape**: every point of the shape's outline inside the processed region
+//!    lies within [`EXPLAIN_TOL_UM`] of the detection (a concave obstacle's centroid may lie
+//!    outside its own outline, in its dock). A clipped or ambiguous detection refreshes a
+//!    static track only where it explains the track's shape likewise. So a static track made
+//!    while a mover was merged with an obstacle (its shape the union of both) is not kept
+//!    alive by the obstacle's own blob once the mover has left, nor by a window's clipped view
+//!    of the obstacle: it goes unseen and is dropped, instead of closing a passage for good.
 //! 3. **New tracks** come only from whole, unambiguous detections; a track is confirmed after
 //!    `confirm_detections` associated detections. A detection cut by the sensor's own edge
 //!    is whole as far as the camera can tell: it makes a track marked `partial`.
 //! 4. **Absence** counts only where the frame's processed region covered the track's
-//!    predicted box entirely: there, an unconfirmed track is dropped at once (a speck), a
+//!    predicted box (its centre ± its enclosing radius) or its predicted shape's bounding box
+//!    entirely (the latter for elongated shapes along the dish's edge, whose enclosing box
+//!    reaches beyond the sensor): there, an unconfirmed track is dropped at once (a speck), a
 //!    confirmed one when it has not been seen for `drop_after_s`. A track outside every
 //!    processed region (e.g. away from the robot's window, between scans) is kept.
 //!
@@ -209,6 +219,87 @@ fn box_inside(b: [f64; 4], r: [f64; 4]) -> bool {
     b[0] >= r[0] && b[1] >= r[1] && b[2] <= r[2] && b[3] <= r[3]
 }
 
+/// How far, µm, a point of a static track's outline may lie outside a detection that explains
+/// it: the outlines of one obstacle from a ×4-binned scan and from a full-resolution window
+/// differ by up to about 5 µm; the part of a mover merged into a stale shape lies a mover's
+/// radius (30–60 µm) outside the obstacle's own blob.
+pub const EXPLAIN_TOL_UM: f64 = 10.0;
+
+/// Largest spacing, µm, of the outline points [`explains`] tests.
+const EXPLAIN_STEP_UM: f64 = 5.0;
+
+/// Does detection `det` explain the (static) shape `shape` within the processed region
+/// `region`: does every point of `shape`'s outline inside `region` lie within
+/// [`EXPLAIN_TOL_UM`] of `det` (its signed distance)? Points outside the region were not looked
+/// at and do not count. A shape with no outline point in the region is not explained.
+fn explains(det: &Shape, shape: &Shape, region: [f64; 4]) -> bool {
+    let (sb, db) = (shape.bbox(), det.bbox());
+    // Cheap rejection: the part of the shape's box inside the region must lie within the
+    // detection's box grown by the tolerance.
+    let clip = [
+        sb[0].max(region[0]),
+        sb[1].max(region[1]),
+        sb[2].min(region[2]),
+        sb[3].min(region[3]),
+    ];
+    if clip[0] > clip[2] || clip[1] > clip[3] {
+        return false;
+    }
+    let t = EXPLAIN_TOL_UM;
+    if clip[0] < db[0] - t || clip[1] < db[1] - t || clip[2] > db[2] + t || clip[3] > db[3] + t {
+        return false;
+    }
+    let inside = |p: [f64; 2]| {
+        p[0] >= region[0] && p[1] >= region[1] && p[0] <= region[2] && p[1] <= region[3]
+    };
+    let mut any = false;
+    let mut check = |p: [f64; 2]| {
+        if inside(p) {
+            any = true;
+            det.signed_distance(p) <= t
+        } else {
+            true
+        }
+    };
+    let ok = match shape {
+        Shape::Circle { center, radius } => {
+            let n = ((std::f64::consts::TAU * radius / EXPLAIN_STEP_UM).ceil() as usize).max(8);
+            (0..n).all(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                check([center[0] + radius * a.cos(), center[1] + radius * a.sin()])
+            })
+        }
+        Shape::Rect { min, max } => {
+            let v = [*min, [max[0], min[1]], *max, [min[0], max[1]]];
+            outline_points(&v).all(&mut check)
+        }
+        Shape::Polygon { vertices } => outline_points(vertices).all(&mut check),
+    };
+    ok && any
+}
+
+/// Points along a closed polygon's edges, at most [`EXPLAIN_STEP_UM`] apart, vertices included.
+fn outline_points(v: &[[f64; 2]]) -> impl Iterator<Item = [f64; 2]> + '_ {
+    (0..v.len()).flat_map(move |i| {
+        let (a, b) = (v[i], v[(i + 1) % v.len()]);
+        let n = (((b[0] - a[0]).hypot(b[1] - a[1]) / EXPLAIN_STEP_UM).ceil() as usize).max(1);
+        (0..n).map(move |k| {
+            let f = k as f64 / n as f64;
+            [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]
+        })
+    })
+}
+
+/// Does detection `det`, seen over `region` at `t_s`, hold track `tr` (see the module docs):
+/// a moving track by its predicted centre, a static one by its shape.
+fn holds(det: &SeenObstacle, tr: &ObstacleTrack, t_s: f64, region: [f64; 4]) -> bool {
+    if tr.moving {
+        det.shape.contains(tr.predicted_center_um(t_s))
+    } else {
+        explains(&det.shape, &tr.shape, region)
+    }
+}
+
 impl ObstacleTracker {
     /// A tracker with validated parameters.
     pub fn new(params: ObstacleTrackParams) -> Result<ObstacleTracker, VisionError> {
@@ -261,13 +352,13 @@ impl ObstacleTracker {
         pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut track_used = vec![false; self.tracks.len()];
         let mut det_used = vec![false; result.seen.len()];
-        // Merged blobs: a detection (whole, clipped or ambiguous) over the predicted centres of
-        // two confirmed tracks.
+        // Merged blobs: a detection (whole, clipped or ambiguous) that holds two confirmed
+        // tracks (a mover's predicted centre, a static track's shape).
         for (di, d) in result.seen.iter().enumerate() {
             let inside: Vec<usize> = (0..self.tracks.len())
                 .filter(|&ti| {
                     let tr = &self.tracks[ti];
-                    tr.confirmed && !track_used[ti] && d.shape.contains(tr.predicted_center_um(t))
+                    tr.confirmed && !track_used[ti] && holds(d, tr, t, region)
                 })
                 .collect();
             if inside.len() >= 2 {
@@ -284,9 +375,14 @@ impl ObstacleTracker {
             if track_used[ti] || det_used[di] {
                 continue;
             }
+            let d = &result.seen[di];
+            // A partial view refreshes a static track only where it shows the track's shape.
+            let tr = &self.tracks[ti];
+            if (d.clipped || d.ambiguous) && !tr.moving && !explains(&d.shape, &tr.shape, region) {
+                continue;
+            }
             track_used[ti] = true;
             det_used[di] = true;
-            let d = &result.seen[di];
             let tr = &mut self.tracks[ti];
             tr.last_seen_s = tr.last_seen_s.max(t);
             tr.detections += 1;
@@ -314,6 +410,7 @@ impl ObstacleTracker {
                 let c = tr.predicted_center_um(t);
                 let r = tr.radius_um;
                 box_inside([c[0] - r, c[1] - r, c[0] + r, c[1] + r], region)
+                    || box_inside(tr.predicted_shape(t).bbox(), region)
             };
             let drop = covered && (!tr.confirmed || t - tr.last_seen_s > p.drop_after_s);
             if drop {
@@ -467,15 +564,44 @@ mod tests {
         let ev = ot.update(&result(0.1, vec![edge], VIEW));
         assert_eq!(ev.new, vec![1]);
         assert!(ot.tracks()[0].partial);
-        // A clipped view of a known obstacle refreshes its last sighting, not its shape.
-        let mut seen_cut = disc([10.0, 100.0], 6.0);
-        seen_cut.clipped = true;
-        let ev = ot.update(&result(0.2, vec![seen_cut], [8.0, 0.0, 300.0, 300.0]));
+        // A clipped view of a known obstacle (the part of it inside the window x ≥ 8 µm)
+        // refreshes its last sighting, not its shape.
+        let region = [8.0, 0.0, 300.0, 300.0];
+        let mut seen_cut = clipped_disc([5.0, 100.0], 20.0, 8.0);
+        let ev = ot.update(&result(0.2, vec![seen_cut.clone()], region));
         assert_eq!(ev.updated, vec![1]);
         let t = &ot.tracks()[0];
         assert_eq!(t.last_seen_s, 0.2);
         assert_eq!(t.radius_um, 20.0);
         assert!(t.confirmed);
+        // A clipped view that does not show the part of the shape the window covers (a
+        // speck inside it) refreshes nothing.
+        seen_cut = disc([10.0, 100.0], 6.0);
+        seen_cut.clipped = true;
+        let ev = ot.update(&result(0.3, vec![seen_cut], region));
+        assert!(ev.updated.is_empty(), "{ev:?}");
+        assert_eq!(ot.tracks()[0].last_seen_s, 0.2);
+    }
+
+    /// The part x ≥ `x0` of the disc (`c`, `r`), as a window cutting it at `x0` sees it.
+    fn clipped_disc(c: [f64; 2], r: f64, x0: f64) -> SeenObstacle {
+        let a0 = ((x0 - c[0]) / r).acos();
+        let n = 16;
+        let mut vertices: Vec<[f64; 2]> = (0..=n)
+            .map(|k| {
+                let a = -a0 + 2.0 * a0 * k as f64 / n as f64;
+                [c[0] + r * a.cos(), c[1] + r * a.sin()]
+            })
+            .collect();
+        vertices.push([x0, c[1]]);
+        SeenObstacle {
+            shape: Shape::Polygon { vertices },
+            center_um: [x0 + 0.5 * (c[0] + r - x0), c[1]],
+            radius_um: 0.5 * (c[0] + r - x0),
+            clipped: true,
+            at_sensor_edge: false,
+            ambiguous: false,
+        }
     }
 
     #[test]
@@ -662,5 +788,105 @@ mod tests {
             );
         }
         assert!(!ahead.contains([1100.0 + 56.0, 600.0]) && ahead.contains([1100.0 + 56.0, 320.0]));
+    }
+
+    /// A whole detection of the polygon `v`: its area centroid and enclosing radius.
+    fn polygon_seen(v: Vec<[f64; 2]>) -> SeenObstacle {
+        let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
+        for i in 0..v.len() {
+            let (p, q) = (v[i], v[(i + 1) % v.len()]);
+            let c = p[0] * q[1] - q[0] * p[1];
+            a += c;
+            cx += (p[0] + q[0]) * c;
+            cy += (p[1] + q[1]) * c;
+        }
+        let c = [cx / (3.0 * a), cy / (3.0 * a)];
+        let r = v
+            .iter()
+            .map(|p| (p[0] - c[0]).hypot(p[1] - c[1]))
+            .fold(0.0, f64::max);
+        SeenObstacle {
+            shape: Shape::Polygon { vertices: v },
+            center_um: c,
+            radius_um: r,
+            clipped: false,
+            at_sensor_edge: false,
+            ambiguous: false,
+        }
+    }
+
+    /// bench-g2-s2027000422: a mover appeared against the end of a passage wall, so the camera
+    /// saw one blob, whose centroid lay 108 µm from the wall's: it became a new static track
+    /// with the union's shape. Its centroid lay inside the wall, so once the mover had left,
+    /// every sighting of the wall alone held the predicted centres of both tracks and was
+    /// taken for a merge: the stale union was refreshed, never updated nor dropped, and closed
+    /// the passage for the rest of the run ("no path to the goal"). A static track is now held
+    /// only by a detection that explains its shape: the union goes unseen and is dropped.
+    #[test]
+    fn a_stale_union_of_an_obstacle_and_a_mover_is_dropped_once_they_separate() {
+        let p = ObstacleTrackParams::default();
+        let mut ot = ObstacleTracker::new(p).unwrap();
+        let wall = vec![
+            [280.0, 100.0],
+            [320.0, 100.0],
+            [320.0, 500.0],
+            [280.0, 500.0],
+        ];
+        // The mover, an 80 µm square at x ∈ [x0, x0 + 80], y ∈ [480, 560], going −x at 5 µm/s:
+        // over the wall's corner until 4 s.
+        let x0 = |t: f64| 220.0 - 5.0 * t;
+        let square = |t: f64| {
+            let x = x0(t);
+            vec![[x, 480.0], [x + 80.0, 480.0], [x + 80.0, 560.0], [x, 560.0]]
+        };
+        for t in [-0.4, -0.2] {
+            ot.update(&result(t, vec![polygon_seen(wall.clone())], VIEW));
+        }
+        let mut union_ids = Vec::new();
+        for k in 0..=50 {
+            let t = 0.2 * k as f64;
+            let x = x0(t);
+            let seen = if x + 80.0 > 280.0 {
+                vec![polygon_seen(vec![
+                    [280.0, 100.0],
+                    [320.0, 100.0],
+                    [320.0, 500.0],
+                    [x + 80.0, 500.0],
+                    [x + 80.0, 560.0],
+                    [x, 560.0],
+                    [x, 480.0],
+                    [280.0, 480.0],
+                ])]
+            } else {
+                vec![polygon_seen(wall.clone()), polygon_seen(square(t))]
+            };
+            let ev = ot.update(&result(t, seen, VIEW));
+            if x + 80.0 > 280.0 {
+                union_ids.extend(ev.new);
+            }
+        }
+        assert!(!union_ids.is_empty(), "the union made a track");
+        // 6 s after they separated: the wall's track has the wall's shape, the union's is gone,
+        // and no static track reaches beyond the wall.
+        for tr in ot.confirmed().filter(|tr| !tr.moving) {
+            let b = tr.shape.bbox();
+            assert!(
+                b[0] >= 270.0 && b[1] >= 90.0 && b[2] <= 330.0 && b[3] <= 510.0,
+                "a static track beyond the wall: {tr:?}"
+            );
+        }
+        assert!(
+            ot.tracks().iter().all(|tr| !union_ids.contains(&tr.id)),
+            "the union's track is dropped"
+        );
+        assert!(ot.confirmed().any(|tr| tr.shape
+            == Shape::Polygon {
+                vertices: wall.clone()
+            }));
+        let mv = ot
+            .confirmed()
+            .find(|tr| tr.moving)
+            .expect("the mover's track");
+        assert!((mv.velocity_um_s[0] + 5.0).abs() < 0.5, "{mv:?}");
     }
 }
