@@ -84,7 +84,17 @@ fn check_against_scratch(
         fixed.union_with(p).unwrap();
     }
     block_border(&mut fixed);
-    prop_assert_eq!(m.fixed_blocked(), &fixed);
+    let mut interior = fixed.clone();
+    let depth = CFG.cell_um * std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-9);
+    for row in 0..g.height {
+        for c in 0..g.width {
+            let p = g.cell_center_world(c, row);
+            if list.iter().any(|s| s.signed_distance(p) <= -depth) {
+                interior.set_blocked(c, row, true);
+            }
+        }
+    }
+    prop_assert_eq!(m.interior_blocked(), &interior);
     let mut infl = inflate_true(&fixed, CFG.inflation_radius_um);
     infl.union_with(&g).unwrap();
     let r = CFG.inflation_radius_um * (1.0 + 5e-13);

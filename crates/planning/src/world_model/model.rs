@@ -57,12 +57,13 @@ pub struct WorldConfig {
     pub distance_cap_um: f64,
 }
 
-/// One obstacle: its true shape, the cells it set and the cells of its R-neighbourhood
-/// (row-major indices), for exact removal.
+/// One obstacle: its true shape, the cells it set, those of them wholly inside the shape and
+/// the cells of its R-neighbourhood (row-major indices), for exact removal.
 #[derive(Debug, Clone)]
 struct ObstacleRecord {
     shape: Shape,
     cells: Vec<u32>,
+    core: Vec<u32>,
     near: Vec<u32>,
 }
 
@@ -77,12 +78,16 @@ pub struct WorldModel {
     counts: Vec<u16>,
     /// Obstacles whose shape lies within R of each cell's centre (row-major).
     near_counts: Vec<u16>,
+    /// Obstacles whose shape holds each cell's whole square (row-major).
+    core_counts: Vec<u16>,
     prior: Option<OccupancyGrid>,
     blocked: OccupancyGrid,
     /// The wall and the prior alone (the cells no obstacle shape stands for).
     fixed: OccupancyGrid,
     /// `fixed` inflated by the square rule ([`crate::inflate_true`]).
     fixed_inflated: OccupancyGrid,
+    /// `fixed` and every cell whose square lies wholly inside an obstacle's shape.
+    interior: OccupancyGrid,
     inflated: OccupancyGrid,
     /// Squared centre distance to the nearest blocked cell, cells²; `BEYOND_CAP` past the cap.
     dist2: Vec<u32>,
@@ -149,9 +154,11 @@ impl WorldModel {
             caps,
             counts: vec![0; n],
             near_counts: vec![0; n],
+            core_counts: vec![0; n],
             prior: None,
             inflated: fixed_inflated.clone(),
             fixed: blocked.clone(),
+            interior: blocked.clone(),
             fixed_inflated,
             blocked,
             dist2: vec![BEYOND_CAP; n],
@@ -190,12 +197,14 @@ impl WorldModel {
         &self.inflated
     }
 
-    /// The blocked cells that no obstacle shape stands for: the wall (the border ring) and the
-    /// prior. With [`Self::shapes`] this is the exact geometry the corridors and the
-    /// verification need (the obstacles' own cells over-approximate their shapes by up to a
-    /// cell).
-    pub fn fixed_blocked(&self) -> &OccupancyGrid {
-        &self.fixed
+    /// The wall (the border ring), the prior, and every cell whose square lies wholly inside
+    /// an obstacle's shape (its centre at least half a cell diagonal inside): cells that are
+    /// obstacle through and through. With [`Self::shapes`] this is the exact geometry the
+    /// corridors and the verification need: [`Self::blocked`] over-approximates each shape by
+    /// up to a cell, and without the interior cells the corridor's clearance queries, which
+    /// scan the grid outward to the nearest blocked cell, would cross the map to the wall.
+    pub fn interior_blocked(&self) -> &OccupancyGrid {
+        &self.interior
     }
 
     /// The prior map layer, if one was set.
@@ -245,14 +254,17 @@ impl WorldModel {
         }
         let cells = self.raster_cells(id, shape)?;
         let near = self.near_cells(shape);
+        let core = self.core_cells(shape, &cells);
         let mut dirty = None;
         self.stamp(&cells, true, &mut dirty);
         self.stamp_near(&near, true);
+        self.stamp_core(&core, true);
         self.obstacles.insert(
             id,
             ObstacleRecord {
                 shape: shape.clone(),
                 cells,
+                core,
                 near,
             },
         );
@@ -270,6 +282,7 @@ impl WorldModel {
         let mut dirty = None;
         self.stamp(&rec.cells, false, &mut dirty);
         self.stamp_near(&rec.near, false);
+        self.stamp_core(&rec.core, false);
         self.refresh(dirty.into_iter().collect());
         Ok(rec.shape)
     }
@@ -283,17 +296,21 @@ impl WorldModel {
         }
         let cells = self.raster_cells(id, shape)?;
         let near = self.near_cells(shape);
+        let core = self.core_cells(shape, &cells);
         let old = self.obstacles.remove(&id).expect("checked above");
         let (mut d_old, mut d_new) = (None, None);
         self.stamp(&old.cells, false, &mut d_old);
         self.stamp_near(&old.near, false);
+        self.stamp_core(&old.core, false);
         self.stamp(&cells, true, &mut d_new);
         self.stamp_near(&near, true);
+        self.stamp_core(&core, true);
         self.obstacles.insert(
             id,
             ObstacleRecord {
                 shape: shape.clone(),
                 cells,
+                core,
                 near,
             },
         );
@@ -475,6 +492,38 @@ impl WorldModel {
         out
     }
 
+    /// The cells of `cells` (a shape's raster cells) whose square lies wholly inside the shape:
+    /// centre at least half a cell diagonal inside (signed distance).
+    fn core_cells(&self, shape: &Shape, cells: &[u32]) -> Vec<u32> {
+        let g = &self.blocked;
+        let depth = g.cell_um * std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-9);
+        cells
+            .iter()
+            .copied()
+            .filter(|&i| {
+                let p = g.cell_center_world(i % g.width, i / g.width);
+                shape.signed_distance(p) <= -depth
+            })
+            .collect()
+    }
+
+    /// Adds (or removes) one obstacle's interior reference on each cell, keeping the interior
+    /// layer in step.
+    fn stamp_core(&mut self, cells: &[u32], add: bool) {
+        let w = self.blocked.width;
+        for &i in cells {
+            let n = &mut self.core_counts[i as usize];
+            if add {
+                *n += 1;
+            } else {
+                *n -= 1;
+            }
+            let (c, r) = (i % w, i / w);
+            let v = *n > 0 || self.fixed.is_blocked(c, r);
+            self.interior.set_blocked(c, r, v);
+        }
+    }
+
     /// Adds (or removes) one obstacle's R-neighbourhood reference on each cell, keeping the
     /// inflated layer in step.
     fn stamp_near(&mut self, cells: &[u32], add: bool) {
@@ -525,6 +574,8 @@ impl WorldModel {
                 let f = is_border_cell(w, h, c, r)
                     || self.prior.as_ref().is_some_and(|p| p.is_blocked(c, r));
                 self.fixed.set_blocked(c, r, f);
+                self.interior
+                    .set_blocked(c, r, f || self.core_counts[(r * w + c) as usize] > 0);
                 self.blocked
                     .set_blocked(c, r, f || self.counts[(r * w + c) as usize] > 0);
             }

@@ -84,19 +84,21 @@ pub(super) fn spawn_replan(
         let (t, cpu0) = (Instant::now(), thread_cpu_s());
         let shapes: Vec<Shape> = snapshot.shapes();
         let mut rest_fallback = false;
-        // The corridors and the verification take the obstacles as their shapes, with only the
-        // wall and the prior as cells: the obstacles' cells reach up to a cell beyond the shapes,
-        // and the inflated grid lets paths pass that close to them.
-        let r = TrajectoryPlanner::new(snapshot.fixed_blocked(), &shapes, settings).and_then(|p| {
-            p.plan_on(snapshot.inflated(), start, goal_um).or_else(|e| {
-                if (start.speed() > 0.0 || start.accel() > 0.0) && !is_no_path(&e) {
-                    rest_fallback = true;
-                    p.plan_on(snapshot.inflated(), State::rest(start.p), goal_um)
-                } else {
-                    Err(e)
-                }
-            })
-        });
+        // The corridors and the verification take the obstacles as their shapes, with only
+        // the cells wholly inside them (and the wall and the prior) as cells: the obstacles'
+        // raster cells reach up to a cell beyond the shapes, and the inflated grid lets paths
+        // pass that close to them.
+        let r =
+            TrajectoryPlanner::new(snapshot.interior_blocked(), &shapes, settings).and_then(|p| {
+                p.plan_on(snapshot.inflated(), start, goal_um).or_else(|e| {
+                    if (start.speed() > 0.0 || start.accel() > 0.0) && !is_no_path(&e) {
+                        rest_fallback = true;
+                        p.plan_on(snapshot.inflated(), State::rest(start.p), goal_um)
+                    } else {
+                        Err(e)
+                    }
+                })
+            });
         let trajectory = r.map_err(|e| ReplanError {
             message: e.to_string(),
             no_path: is_no_path(&e),
