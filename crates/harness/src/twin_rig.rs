@@ -193,9 +193,57 @@ pub fn rig_reports(twin: &Twin, sc: &Scenario, m: &mut Metrics) {
 pub fn twin_for(sc: &Scenario) -> Result<TwinRig, RunError> {
     let bad = |e: &dyn std::fmt::Display| RunError::BadInput(e.to_string());
     let cfg = twin_config(sc, sc.seed).map_err(|e| bad(&e))?;
+    check_endpoints(sc, &cfg.world).map_err(|e| bad(&e))?;
     let mut twin = Twin::new(cfg).map_err(|e| bad(&e))?;
     arm_twin(&mut twin, sc).map_err(|e| bad(&e))?;
     Ok(TwinRig(twin))
+}
+
+/// The task's ends against the true world, before any run: the robot's body at the start
+/// must not overlap a static obstacle or a blocked map cell (`task.start`), and a navigate
+/// goal must not lie inside one (`task.goal`). Events are not checked: they appear later.
+pub fn check_endpoints(sc: &Scenario, world: &World) -> Result<(), ParamError> {
+    let static_world = World {
+        events: Vec::new(),
+        ..world.clone()
+    };
+    let fp = helinav_twin::Footprint::new(
+        sc.task.start,
+        sc.task.start_heading_rad,
+        sc.robot.length_um,
+        sc.robot.width_um,
+    );
+    if let Some(hit) = crate::contact::obstacle_hit(&static_world, &fp, 0.0) {
+        return Err(ParamError::new(
+            "task.start",
+            format!(
+                "the robot at [{:.1}, {:.1}] µm overlaps {hit}",
+                sc.task.start[0], sc.task.start[1]
+            ),
+        ));
+    }
+    if sc.mode == helinav_scenario::scenario::Mode::Navigate
+        && let Some(g) = sc.task.goal
+    {
+        let in_shape = world.obstacles.iter().position(|s| s.contains(g));
+        let in_cell = world.map.as_ref().and_then(|m| {
+            let grid = m.grid();
+            grid.cell_of_world(g)
+                .filter(|&(c, r)| grid.is_blocked(c, r))
+        });
+        let what = match (in_shape, in_cell) {
+            (Some(i), _) => Some(format!("world.obstacles[{i}]")),
+            (None, Some((c, r))) => Some(format!("map cell ({c}, {r})")),
+            _ => None,
+        };
+        if let Some(what) = what {
+            return Err(ParamError::new(
+                "task.goal",
+                format!("[{:.1}, {:.1}] µm lies inside {what}", g[0], g[1]),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The twin's configuration for a scenario (and a seed).

@@ -293,6 +293,31 @@ fn cases() -> Vec<Case> {
             &["missing.map"],
             "scenario map missing",
         ),
+        sim(
+            "s.toml",
+            scenario("", "[world]\nobstacles = [ { circle = { center = [230.0, 630.0], radius = 20.0 } } ]\n"),
+            &["task.start", "overlaps world.obstacles[0]"],
+            "follow start on an obstacle",
+        ),
+        sim(
+            "s.toml",
+            scenario("mode = \"navigate\"", "goal = [1600.0, 1150.0]\n[world]\nobstacles = [ { rect = { min = [1550.0, 1100.0], max = [1650.0, 1200.0] } } ]\n"),
+            &["task.goal", "inside world.obstacles[0]"],
+            "navigate goal inside an obstacle",
+        ),
+        case(
+            "navigate start on a map obstacle",
+            vec![(
+                "s.toml",
+                format!(
+                    "name = \"t\"\nmode = \"navigate\"\nduration_s = 5.0\n[world]\nmap = {{ file = \"{}\", cell_um = 10.0 }}\n[task]\nstart = [375.0, 1015.0]\ngoal = [1600.0, 1150.0]\n",
+                    repo().join("maps/dish.map").display()
+                )
+                .into_bytes(),
+            )],
+            &["simulate", "s.toml", "--out", "out"],
+            &["task.start", "overlaps map cell"],
+        ),
         case("scenario missing", Vec::new(), &["simulate", "nothere.toml", "--out", "out"], &["nothere.toml", "cannot read"]),
         sim("s.toml", vec![0xff, 0xfe, 0x00, b'a'], &["s.toml"], "scenario not utf-8"),
         sim("s.toml", Vec::new(), &["s.toml", "task.reference"], "empty scenario"),

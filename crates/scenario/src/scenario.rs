@@ -164,6 +164,60 @@ pub struct EventSpec {
     pub velocity_um_s: Vec2,
 }
 
+/// Largest workspace side, µm (10 cm).
+pub const MAX_WORKSPACE_UM: f64 = 1e5;
+
+/// Largest size or coordinate of a scenario's shape, in workspace diagonals: a shape may lie
+/// partly outside the dish, but not be absurdly large or far (a radius of 1e300 µm covers every
+/// frame, so no obstacle edge is ever seen).
+pub const SHAPE_EXTENT_DIAGONALS: f64 = 10.0;
+
+/// A scenario's obstacle shape, checked beyond [`helinav_core::Shape::validate`]: a polygon
+/// must enclose an area (not collinear or repeated vertices), and no size or coordinate may
+/// exceed [`SHAPE_EXTENT_DIAGONALS`] workspace diagonals.
+pub fn input_shape(s: &helinav_core::Shape, workspace_um: Vec2) -> Result<(), String> {
+    use helinav_core::Shape;
+    s.validate().map_err(|e| e.to_string())?;
+    let limit = SHAPE_EXTENT_DIAGONALS * workspace_um[0].hypot(workspace_um[1]);
+    let far = |p: &Vec2| p[0].abs() > limit || p[1].abs() > limit;
+    let too_far = match s {
+        Shape::Circle { center, radius } => far(center) || *radius > limit,
+        Shape::Rect { min, max } => far(min) || far(max),
+        Shape::Polygon { vertices } => vertices.iter().any(far),
+    };
+    if too_far {
+        return Err(format!(
+            "a size or coordinate beyond {limit:.0} µm ({SHAPE_EXTENT_DIAGONALS} workspace \
+             diagonals): lengths are in µm"
+        ));
+    }
+    if let Shape::Polygon { vertices } = s {
+        let n = vertices.len();
+        let twice_area: f64 = (0..n)
+            .map(|k| {
+                let (a, b) = (vertices[k], vertices[(k + 1) % n]);
+                a[0] * b[1] - b[0] * a[1]
+            })
+            .sum();
+        let (lo, hi) = vertices.iter().fold(
+            ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+            |(lo, hi), v| {
+                (
+                    [lo[0].min(v[0]), lo[1].min(v[1])],
+                    [hi[0].max(v[0]), hi[1].max(v[1])],
+                )
+            },
+        );
+        let scale = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        if 0.5 * twice_area.abs() <= 1e-9 * scale * scale || scale <= 0.0 {
+            return Err(
+                "the polygon encloses no area (its vertices are collinear or repeated)".into(),
+            );
+        }
+    }
+    Ok(())
+}
+
 impl EventSpec {
     /// The obstacle's shape at its appearance.
     pub fn shape(&self) -> Option<helinav_core::Shape> {
@@ -934,11 +988,14 @@ impl Scenario {
     }
 
     fn validate_world(&self) -> Result<(), ParamError> {
+        // Up to 10 cm a side (a large Petri dish; the world model's grid must fit in memory).
         if let Some(w) = self.world.width_um {
             check_positive("world.width_um", w)?;
+            check_range("world.width_um", w, 0.0, MAX_WORKSPACE_UM)?;
         }
         if let Some(h) = self.world.height_um {
             check_positive("world.height_um", h)?;
+            check_range("world.height_um", h, 0.0, MAX_WORKSPACE_UM)?;
         }
         if let Some(m) = &self.world.map {
             let [lo, hi] = helinav_planning::grid::CELL_UM_RANGE;
@@ -947,9 +1004,10 @@ impl Scenario {
                 return Err(ParamError::new("world.map.file", "must not be empty"));
             }
         }
+        let [w, h] = self.workspace_um();
         for (i, s) in self.world.obstacles.iter().enumerate() {
-            s.validate()
-                .map_err(|e| ParamError::new(format!("world.obstacles[{i}]"), e.to_string()))?;
+            input_shape(s, [w, h])
+                .map_err(|m| ParamError::new(format!("world.obstacles[{i}]"), m))?;
         }
         for (i, ev) in self.world.events.iter().enumerate() {
             let key = format!("world.events[{i}]");
@@ -971,9 +1029,7 @@ impl Scenario {
             let shape = ev.shape().ok_or_else(|| {
                 ParamError::new(&key, "needs exactly one of `circle`, `rect`, `polygon`")
             })?;
-            shape
-                .validate()
-                .map_err(|e| ParamError::new(&key, e.to_string()))?;
+            input_shape(&shape, [w, h]).map_err(|m| ParamError::new(&key, m))?;
             for (j, v) in ev.velocity_um_s.iter().enumerate() {
                 check_range(
                     &format!("{key}.velocity_um_s[{j}]"),

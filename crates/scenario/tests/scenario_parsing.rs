@@ -254,3 +254,50 @@ fn event_triggers_are_checked_and_named() {
         assert_eq!(e.line, Some(10), "{bad}: {e}");
     }
 }
+
+#[test]
+fn absurd_shapes_and_workspaces_are_refused_with_their_key() {
+    for (world, key, what) in [
+        (
+            "obstacles = [ { polygon = { vertices = [[0.0, 0.0], [100.0, 100.0], [200.0, 200.0]] } } ]",
+            "world.obstacles[0]",
+            "no area",
+        ),
+        (
+            "obstacles = [ { polygon = { vertices = [[10.0, 10.0], [10.0, 10.0], [10.0, 10.0]] } } ]",
+            "world.obstacles[0]",
+            "no area",
+        ),
+        (
+            "obstacles = [ { circle = { center = [500.0, 500.0], radius = 1e300 } } ]",
+            "world.obstacles[0]",
+            "µm",
+        ),
+        (
+            "obstacles = [ { rect = { min = [0.0, 0.0], max = [1e9, 10.0] } } ]",
+            "world.obstacles[0]",
+            "µm",
+        ),
+        (
+            "events = [ { at_s = 1.0, circle = { center = [500.0, 500.0], radius = 1e300 } } ]",
+            "world.events[0]",
+            "µm",
+        ),
+        (
+            "events = [ { at_s = 1.0, polygon = { vertices = [[0.0, 0.0], [5.0, 0.0], [10.0, 0.0]] } } ]",
+            "world.events[0]",
+            "no area",
+        ),
+        ("width_um = 1e12", "world.width_um", "100000"),
+        ("height_um = 1e12", "world.height_um", "100000"),
+    ] {
+        let e = err(&format!("{GOOD}\n[world]\n{world}\n"));
+        assert_eq!(e.key.as_deref(), Some(key), "{world}: {e}");
+        assert!(e.to_string().contains(what), "{world}: {e}");
+    }
+    // A concave polygon and a shape partly outside the dish are fine.
+    parse(&format!(
+        "{GOOD}\n[world]\nobstacles = [ {{ polygon = {{ vertices = [[0.0, 0.0], [200.0, 0.0], [100.0, 50.0], [200.0, 100.0], [0.0, 100.0]] }} }}, {{ circle = {{ center = [-50.0, 300.0], radius = 80.0 }} }} ]\n"
+    ))
+    .unwrap();
+}

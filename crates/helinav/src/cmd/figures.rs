@@ -132,8 +132,19 @@ pub fn measure_speed_frequency(
 
 /// Runs `helinav figures`.
 pub fn run(args: Args) -> Result<(), CliError> {
-    if args.runs == 0 {
-        return Err(CliError::bad("--runs: must be ≥ 1"));
+    if args.runs == 0 || args.runs > super::montecarlo::MAX_RUNS {
+        return Err(CliError::bad(format!(
+            "--runs: must be in 1..={}, got {}",
+            super::montecarlo::MAX_RUNS,
+            args.runs
+        )));
+    }
+    if args.sweep_seeds > super::montecarlo::MAX_RUNS {
+        return Err(CliError::bad(format!(
+            "--sweep-seeds: at most {}, got {}",
+            super::montecarlo::MAX_RUNS,
+            args.sweep_seeds
+        )));
     }
     if args.sweep_seeds == 0 {
         return Err(CliError::bad("--sweep-seeds: must be ≥ 1"));

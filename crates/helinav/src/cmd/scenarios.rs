@@ -35,7 +35,7 @@ pub const SHIPPED: &[(&str, &str)] = &[
 pub struct Args {
     /// Print every scenario key with its default value, unit and meaning (a complete, commented
     /// TOML document that loads as a scenario).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "show")]
     pub defaults: bool,
     /// Print the text of one shipped scenario (e.g. `curve` or `curve.toml`).
     #[arg(long, value_name = "NAME")]

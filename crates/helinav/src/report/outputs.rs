@@ -230,6 +230,15 @@ pub fn print_summary(r: &RunResult) {
 
 /// Creates `dir` and its parents (exit 1 when it cannot).
 pub fn create_dir(dir: &Path) -> Result<(), CliError> {
+    // An existing file (or FIFO, device) where the folder should be is the user's input, bad.
+    if let Ok(meta) = std::fs::metadata(dir)
+        && !meta.is_dir()
+    {
+        return Err(CliError::bad(format!(
+            "{}: exists and is not a folder (give --out a folder)",
+            dir.display()
+        )));
+    }
     std::fs::create_dir_all(dir)
         .map_err(|e| CliError::failed(format!("{}: cannot create: {e}", dir.display())))
 }
