@@ -3,7 +3,7 @@
 
 use super::ObstacleIndex;
 use super::block_count::{first_hit, last_hit};
-use super::geometry::box_shape_distance;
+use super::geometry::{BOX_BOUND_MARGIN_UM, box_box_distance, box_shape_distance};
 use super::side_limits::split_lines;
 use super::{floor_i64, floor_usize0};
 use crate::corridor::safe_box::SafeBox;
@@ -111,7 +111,10 @@ impl ObstacleIndex {
             }
         }
         let mut d = best * s;
-        for sh in &self.shapes {
+        for (sh, bb) in self.shapes.iter().zip(&self.shape_boxes) {
+            if box_box_distance(b, bb) > d + BOX_BOUND_MARGIN_UM {
+                continue;
+            }
             d = d.min(box_shape_distance(b, sh));
         }
         d
@@ -202,8 +205,9 @@ impl ObstacleIndex {
                 }
             }
         }
-        self.shapes
-            .iter()
-            .all(|sh| box_shape_distance(b, sh) >= c_um)
+        self.shapes.iter().zip(&self.shape_boxes).all(|(sh, bb)| {
+            box_box_distance(b, bb) > c_um + BOX_BOUND_MARGIN_UM
+                || box_shape_distance(b, sh) >= c_um
+        })
     }
 }

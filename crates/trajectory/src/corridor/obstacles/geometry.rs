@@ -41,6 +41,18 @@ fn segment_meets_box(a: Vec2, b: Vec2, bx: &SafeBox) -> bool {
     true
 }
 
+/// Distance between two boxes, µm (0 when they overlap): a lower bound of the distance from
+/// `a` to any shape inside `b`.
+pub fn box_box_distance(a: &SafeBox, b: &SafeBox) -> f64 {
+    let dx = (b.x_min - a.x_max).max(a.x_min - b.x_max).max(0.0);
+    let dy = (b.y_min - a.y_max).max(a.y_min - b.y_max).max(0.0);
+    dx.hypot(dy)
+}
+
+/// Margin by which a bounding box must clear a threshold before its shape is passed over, µm
+/// (against rounding in the exact distance).
+pub const BOX_BOUND_MARGIN_UM: f64 = 1e-6;
+
 /// Distance (µm) from a closed box to a shape (0 when they meet).
 pub fn box_shape_distance(b: &SafeBox, shape: &Shape) -> f64 {
     match shape {
@@ -116,5 +128,30 @@ mod tests {
         assert_eq!(box_shape_distance(&b(2.0, 0.5, 3.0, 2.0), &u), 0.0);
         // Entirely inside an arm.
         assert_eq!(box_shape_distance(&b(0.2, 2.0, 0.8, 3.0), &u), 0.0);
+    }
+
+    proptest::proptest! {
+        /// The bounding box's distance is a lower bound of the exact distance (what lets the
+        /// index pass a far shape over without changing any answer).
+        #[test]
+        fn the_bounding_box_distance_is_a_lower_bound(
+            x in -200.0f64..200.0, y in -200.0f64..200.0, w in 0.0f64..80.0, h in 0.0f64..80.0,
+            pts in proptest::collection::vec((-150.0f64..150.0, -150.0f64..150.0), 3..8),
+            r in 1.0f64..60.0,
+        ) {
+            let q = b(x, y, x + w, y + h);
+            let poly = Shape::Polygon { vertices: pts.iter().map(|&(a, c)| [a, c]).collect() };
+            let circle = Shape::Circle { center: [pts[0].0, pts[0].1], radius: r };
+            let rect = Shape::Rect {
+                min: [pts[0].0.min(pts[1].0), pts[0].1.min(pts[1].1)],
+                max: [pts[0].0.max(pts[1].0) + 1.0, pts[0].1.max(pts[1].1) + 1.0],
+            };
+            for sh in [poly, circle, rect] {
+                let [x0, y0, x1, y1] = sh.bbox();
+                let lower = box_box_distance(&q, &b(x0, y0, x1, y1));
+                let exact = box_shape_distance(&q, &sh);
+                proptest::prop_assert!(lower <= exact + BOX_BOUND_MARGIN_UM, "{lower} > {exact} for {sh:?}");
+            }
+        }
     }
 }

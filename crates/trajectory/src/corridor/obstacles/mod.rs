@@ -49,6 +49,9 @@ pub struct ObstacleIndex {
     /// Summed-area table of the blocked cells (bottom-based rows).
     count: BlockCount,
     shapes: Vec<Shape>,
+    /// Each shape's bounding box: a lower bound of its distance that is cheap to take, so that
+    /// a shape far from a query is passed over without its exact distance (same answers).
+    shape_boxes: Vec<SafeBox>,
     any_blocked: bool,
 }
 
@@ -161,6 +164,18 @@ impl ObstacleIndex {
             down,
             count: BlockCount::new(w, h, &occ),
             shapes: shapes.to_vec(),
+            shape_boxes: shapes
+                .iter()
+                .map(|sh| {
+                    let [x_min, y_min, x_max, y_max] = sh.bbox();
+                    SafeBox {
+                        x_min,
+                        y_min,
+                        x_max,
+                        y_max,
+                    }
+                })
+                .collect(),
             any_blocked,
         })
     }

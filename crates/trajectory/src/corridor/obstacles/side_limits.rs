@@ -4,7 +4,7 @@
 
 use super::ObstacleIndex;
 use super::block_count::{first_hit, last_hit};
-use super::geometry::box_shape_distance;
+use super::geometry::{BOX_BOUND_MARGIN_UM, box_box_distance, box_shape_distance};
 use super::{ceil_i64, floor_i64, floor_usize0};
 use crate::corridor::safe_box::SafeBox;
 
@@ -383,7 +383,7 @@ impl ObstacleIndex {
         };
         let mut lim = grid_lim * s;
         // Shapes: bisection on the (monotone) box-to-shape distance.
-        for sh in &self.shapes {
+        for (sh, bb) in self.shapes.iter().zip(&self.shape_boxes) {
             let with = |v: f64| {
                 let mut bb = *b;
                 match side {
@@ -394,7 +394,10 @@ impl ObstacleIndex {
                 }
                 bb
             };
-            if box_shape_distance(&with(lim), sh) >= c_um {
+            let reach = with(lim);
+            if box_box_distance(&reach, bb) > c_um + BOX_BOUND_MARGIN_UM
+                || box_shape_distance(&reach, sh) >= c_um
+            {
                 continue;
             }
             let cur = match side {
