@@ -27,18 +27,38 @@ pub fn describe_shape(s: &Shape) -> String {
 /// moved position), else the first blocked map cell (`map cell (column, row)`); `None` when
 /// the footprint overlaps nothing.
 pub fn obstacle_hit(world: &World, fp: &Footprint, t_s: f64) -> Option<String> {
-    for (i, s) in world.obstacles.iter().enumerate() {
-        if fp.overlaps(s) {
-            return Some(format!("world.obstacles[{i}] ({})", describe_shape(s)));
-        }
-    }
-    for (i, e) in world.events.iter().enumerate() {
-        if let Some(s) = e.shape_at(t_s)
-            && fp.overlaps(&s)
-        {
-            return Some(format!("world.events[{i}] ({})", describe_shape(&s)));
-        }
-    }
+    shape_hit(world, fp)
+        .or_else(|| event_hit(world, fp, t_s))
+        .or_else(|| map_hit(world, fp))
+}
+
+/// As [`obstacle_hit`] for the static world only: the obstacles, then the map's cells.
+pub fn static_obstacle_hit(world: &World, fp: &Footprint) -> Option<String> {
+    shape_hit(world, fp).or_else(|| map_hit(world, fp))
+}
+
+fn shape_hit(world: &World, fp: &Footprint) -> Option<String> {
+    world
+        .obstacles
+        .iter()
+        .position(|s| fp.overlaps(s))
+        .map(|i| {
+            format!(
+                "world.obstacles[{i}] ({})",
+                describe_shape(&world.obstacles[i])
+            )
+        })
+}
+
+fn event_hit(world: &World, fp: &Footprint, t_s: f64) -> Option<String> {
+    world.events.iter().enumerate().find_map(|(i, e)| {
+        e.shape_at(t_s)
+            .filter(|s| fp.overlaps(s))
+            .map(|s| format!("world.events[{i}] ({})", describe_shape(&s)))
+    })
+}
+
+fn map_hit(world: &World, fp: &Footprint) -> Option<String> {
     let m = world.map.as_ref()?;
     let g = m.grid();
     let bb = fp.bbox();

@@ -125,8 +125,7 @@ pub fn run_scenario(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunEr
     )
     .map_err(|e| RunError::Failed(e.to_string()))?;
     rig_reports(&twin, &sc, &mut outcome.metrics);
-    let mut appeared = twin.0.event_times_s();
-    appeared.truncate(sc.world.events.len());
+    let appeared = crate::twin_rig::scenario_event_times(&twin, &sc);
     Ok(RunResult {
         outcome,
         reference: path.points().to_vec(),

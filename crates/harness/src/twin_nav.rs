@@ -29,8 +29,7 @@ pub fn run_navigation_scenario(
     // Detection latency: each obstacle that appeared during the run, from its appearance to
     // the first confirmation of a track over it (truth side: the harness knows the events).
     let end_s = out.metrics.time_s;
-    let mut appeared = twin.0.event_times_s();
-    appeared.truncate(sc.world.events.len());
+    let appeared = crate::twin_rig::scenario_event_times(&twin, sc);
     let mut lat = Vec::new();
     for (ev, at_s) in sc.world.events.iter().zip(&appeared) {
         let Some(at_s) = at_s.filter(|&t| t < end_s) else {

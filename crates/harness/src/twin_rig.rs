@@ -199,21 +199,27 @@ pub fn twin_for(sc: &Scenario) -> Result<TwinRig, RunError> {
     Ok(TwinRig(twin))
 }
 
+/// When each of `sc.world.events` appeared in `twin` (`None`: a triggered one that has not;
+/// the events the faults injected are left out).
+pub fn scenario_event_times(twin: &TwinRig, sc: &Scenario) -> Vec<Option<f64>> {
+    let mut t = twin.0.event_times_s();
+    t.truncate(sc.world.events.len());
+    t
+}
+
 /// The task's ends against the true world, before any run: the robot's body at the start
 /// must not overlap a static obstacle or a blocked map cell (`task.start`), and a navigate
-/// goal must not lie inside one (`task.goal`). Events are not checked: they appear later.
+/// goal must not lie in a blocked map cell (`task.goal`; against the shapes the scenario's
+/// own validation already keeps it out of their inflation). Events are not checked: they
+/// appear later.
 pub fn check_endpoints(sc: &Scenario, world: &World) -> Result<(), ParamError> {
-    let static_world = World {
-        events: Vec::new(),
-        ..world.clone()
-    };
     let fp = helinav_twin::Footprint::new(
         sc.task.start,
         sc.task.start_heading_rad,
         sc.robot.length_um,
         sc.robot.width_um,
     );
-    if let Some(hit) = crate::contact::obstacle_hit(&static_world, &fp, 0.0) {
+    if let Some(hit) = crate::contact::static_obstacle_hit(world, &fp) {
         return Err(ParamError::new(
             "task.start",
             format!(
@@ -225,21 +231,18 @@ pub fn check_endpoints(sc: &Scenario, world: &World) -> Result<(), ParamError> {
     if sc.mode == helinav_scenario::scenario::Mode::Navigate
         && let Some(g) = sc.task.goal
     {
-        let in_shape = world.obstacles.iter().position(|s| s.contains(g));
         let in_cell = world.map.as_ref().and_then(|m| {
             let grid = m.grid();
             grid.cell_of_world(g)
                 .filter(|&(c, r)| grid.is_blocked(c, r))
         });
-        let what = match (in_shape, in_cell) {
-            (Some(i), _) => Some(format!("world.obstacles[{i}]")),
-            (None, Some((c, r))) => Some(format!("map cell ({c}, {r})")),
-            _ => None,
-        };
-        if let Some(what) = what {
+        if let Some((c, r)) = in_cell {
             return Err(ParamError::new(
                 "task.goal",
-                format!("[{:.1}, {:.1}] µm lies inside {what}", g[0], g[1]),
+                format!(
+                    "[{:.1}, {:.1}] µm lies inside map cell ({c}, {r})",
+                    g[0], g[1]
+                ),
             ));
         }
     }

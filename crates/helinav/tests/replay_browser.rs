@@ -143,6 +143,17 @@ fn tools_or_skip() -> Option<(PathBuf, PathBuf)> {
     }
 }
 
+/// What a probe script printed, as JSON (its failure shown with its stderr).
+fn probe_json(o: std::io::Result<std::process::Output>) -> Value {
+    let o = o.expect("node runs");
+    assert!(
+        o.status.success(),
+        "the probe failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).expect("the probe's JSON")
+}
+
 /// A TOML basic string.
 fn toml_string(s: &str) -> String {
     let mut out = String::from("\"");
@@ -229,14 +240,8 @@ fn hostile_scenario_names_are_shown_as_text_and_run_nothing_in_headless_chromium
         .arg(&chromium)
         .arg(dir.join("profile"))
         .args(&pages)
-        .output()
-        .expect("node runs");
-    assert!(
-        o.status.success(),
-        "the probe failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let r: Value = serde_json::from_slice(&o.stdout).expect("the probe's JSON");
+        .output();
+    let r = probe_json(o);
     let r = r.as_array().unwrap();
     assert_eq!(r.len(), names.len());
     for (p, name) in r.iter().zip(names) {
@@ -312,14 +317,8 @@ fn replay_page_plays_seeks_and_shows_the_logged_frame_in_headless_chromium() {
             &sliders.iter().map(|v| v.to_string()).collect::<Vec<_>>(),
         ))
         .arg(list(&api.iter().map(|v| v.to_string()).collect::<Vec<_>>()))
-        .output()
-        .expect("node runs");
-    assert!(
-        o.status.success(),
-        "the probe failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let r: Value = serde_json::from_slice(&o.stdout).expect("the probe's JSON");
+        .output();
+    let r = probe_json(o);
     assert_eq!(r["console_errors"], Value::Array(vec![]), "console errors");
     assert_eq!(r["requests"], Value::Array(vec![]), "network requests");
     // The animation advances: time goes on and the drawn robot moves.

@@ -192,24 +192,10 @@ pub fn input_shape(s: &helinav_core::Shape, workspace_um: Vec2) -> Result<(), St
         ));
     }
     if let Shape::Polygon { vertices } = s {
-        let n = vertices.len();
-        let twice_area: f64 = (0..n)
-            .map(|k| {
-                let (a, b) = (vertices[k], vertices[(k + 1) % n]);
-                a[0] * b[1] - b[0] * a[1]
-            })
-            .sum();
-        let (lo, hi) = vertices.iter().fold(
-            ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
-            |(lo, hi), v| {
-                (
-                    [lo[0].min(v[0]), lo[1].min(v[1])],
-                    [hi[0].max(v[0]), hi[1].max(v[1])],
-                )
-            },
-        );
-        let scale = (hi[0] - lo[0]).max(hi[1] - lo[1]);
-        if 0.5 * twice_area.abs() <= 1e-9 * scale * scale || scale <= 0.0 {
+        let area = helinav_vision::hull::polygon_area(vertices);
+        let [x0, y0, x1, y1] = s.bbox();
+        let scale = (x1 - x0).max(y1 - y0);
+        if area <= 1e-9 * scale * scale || scale <= 0.0 {
             return Err(
                 "the polygon encloses no area (its vertices are collinear or repeated)".into(),
             );
